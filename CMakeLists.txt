@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.22)
+project(rubble VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- options ---------------------------------------------------------------------------------
+option(RUBBLE_ENABLE_MPI "Build with MPI (domain decomposition; needs Open MPI)" OFF)
+option(RUBBLE_ENABLE_TESTS "Build the GoogleTest suite" ON)
+option(RUBBLE_ENABLE_PERF "Build the Google Benchmark suite in perf/" ON)
+option(RUBBLE_WARNINGS_AS_ERRORS "Treat warnings in rubble's own code as errors" ON)
+# The backend is the Kokkos installation found (Kokkos_ROOT): OpenMP+Serial here, CUDA or HIP in
+# production. RUBBLE_BACKENDS lists the execution spaces the tests run on; default: all enabled.
+set(RUBBLE_BACKENDS "" CACHE STRING "Execution spaces to test (Serial;OpenMP;Cuda;HIP); empty = all enabled")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+# ---- dependencies ----------------------------------------------------------------------------
+find_package(Kokkos 3.4 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
+if(RUBBLE_ENABLE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+include(RubbleBackends)   # RUBBLE_TEST_BACKENDS from the Kokkos build
+include(RubbleWarnings)   # rubble_project_warnings(target)
+
+# ---- version header --------------------------------------------------------------------------
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE RUBBLE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RUBBLE_GIT_DESCRIBE)
+  set(RUBBLE_GIT_DESCRIBE "unknown")
+endif()
+configure_file(core/Version.hpp.in ${PROJECT_BINARY_DIR}/generated/rubble/Version.hpp @ONLY)
+
+# ---- libraries: one per folder; the arrows below are the only allowed dependencies ------------
+#   core  <-  kernels, tree, contact  <-  analysis (core, tree)  <-  run driver (all)  <-  rubble
+add_subdirectory(core)       # rubble_core: state, config, units, HDF5/XDMF I/O, checkpoints
+add_subdirectory(kernels)    # rubble_kernels -> core: integrators, reductions
+add_subdirectory(tree)       # rubble_tree -> core: gravity (direct sum; octree later)
+add_subdirectory(contact)    # rubble_contact -> core: contact detection and force models
+add_subdirectory(analysis)   # rubble_analysis -> core, tree: host-side diagnostics (Eigen, Voro++)
+add_subdirectory(core/run)   # rubble_run -> everything: the run driver (top floor)
+add_subdirectory(core/app)   # bin/rubble
+
+if(RUBBLE_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RUBBLE_ENABLE_PERF)
+  add_subdirectory(perf)
+endif()

@@ -1,0 +1,24 @@
+# rubble_core: the ground floor (state, config, units, I/O). Includes nothing else of rubble's.
+#
+# The configuration parser is its own host-only target (no Kokkos, so never compiled by nvcc:
+# toml++ does not get through nvcc's front end).
+add_library(rubble_config Config.cpp ConfigSchema.cpp)
+target_include_directories(rubble_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(rubble_config PRIVATE tomlplusplus::tomlplusplus)
+rubble_project_warnings(rubble_config)
+
+add_library(rubble_core
+  Hdf5File.cpp
+  Progress.cpp
+  Snapshot.cpp
+  TimeSeries.cpp)
+target_include_directories(rubble_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+target_include_directories(rubble_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(rubble_core PUBLIC rubble_config Kokkos::kokkos ${HDF5_C_LIBRARIES})
+if(RUBBLE_ENABLE_MPI)
+  target_link_libraries(rubble_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(rubble_core PUBLIC RUBBLE_HAVE_MPI=1)
+endif()
+rubble_project_warnings(rubble_core)

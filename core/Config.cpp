@@ -1,0 +1,403 @@
+#include "Config.hpp"
+
+#include "Error.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace rubble
+{
+namespace
+{
+const ConfigKey* findKey( const std::string& name )
+{
+    for ( const auto& k : configSchema() )
+        if ( k.name == name )
+            return &k;
+    return nullptr;
+}
+
+const char* typeName( ConfigType t )
+{
+    switch ( t )
+    {
+    case ConfigType::Float:
+        return "a number";
+    case ConfigType::Integer:
+        return "an integer";
+    case ConfigType::Boolean:
+        return "true or false";
+    case ConfigType::String:
+        return "a string";
+    }
+    return "?";
+}
+
+std::size_t editDistance( const std::string& a, const std::string& b )
+{
+    std::vector<std::size_t> prev( b.size() + 1 ), cur( b.size() + 1 );
+    for ( std::size_t j = 0; j <= b.size(); ++j )
+        prev[j] = j;
+    for ( std::size_t i = 1; i <= a.size(); ++i )
+    {
+        cur[0] = i;
+        for ( std::size_t j = 1; j <= b.size(); ++j )
+            cur[j] = std::min( { prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + ( a[i - 1] == b[j - 1] ? 0 : 1 ) } );
+        std::swap( prev, cur );
+    }
+    return prev[b.size()];
+}
+
+std::string where( const std::string& source, const toml::source_region& region )
+{
+    std::ostringstream os;
+    os << source;
+    if ( region.begin.line > 0 )
+        os << ":" << region.begin.line;
+    return os.str();
+}
+
+std::string nodeText( const toml::node& node )
+{
+    std::ostringstream os;
+    if ( auto s = node.as_string() )
+        os << '"' << s->get() << '"';
+    else if ( node.is_table() )
+        os << "a table";
+    else if ( node.is_array() )
+        os << "an array";
+    else
+        node.visit( [&]( auto&& n ) { os << n; } );
+    return os.str();
+}
+
+bool inRange( const ConfigKey& k, double v )
+{
+    if ( std::isnan( v ) )
+        return false;
+    if ( k.min_exclusive ? !( v > k.min ) : !( v >= k.min ) )
+        return false;
+    return v <= k.max;
+}
+
+// Converts one TOML value to the key's type, or throws a message naming file, line, key and value.
+ConfigValue convert( const ConfigKey& k, const toml::node& node, const std::string& at )
+{
+    auto typeError = [&]()
+    {
+        return InputError( at + ": key '" + k.name + "' must be " + typeName( k.type ) +
+                           ( k.unit.empty() ? "" : " (" + k.unit + ")" ) + ", got " + nodeText( node ) +
+                           "; accepted: " + k.acceptedText() );
+    };
+    ConfigValue value;
+    switch ( k.type )
+    {
+    case ConfigType::Float:
+        if ( auto f = node.as_floating_point() )
+            value = f->get();
+        else if ( auto i = node.as_integer() )
+            value = static_cast<double>( i->get() );
+        else
+            throw typeError();
+        if ( !inRange( k, std::get<double>( value ) ) )
+            throw InputError( at + ": key '" + k.name + "' = " + nodeText( node ) +
+                              " is out of range; accepted: " + k.acceptedText() );
+        break;
+    case ConfigType::Integer:
+        if ( auto i = node.as_integer() )
+            value = i->get();
+        else
+            throw typeError();
+        if ( !inRange( k, static_cast<double>( std::get<std::int64_t>( value ) ) ) )
+            throw InputError( at + ": key '" + k.name + "' = " + nodeText( node ) +
+                              " is out of range; accepted: " + k.acceptedText() );
+        break;
+    case ConfigType::Boolean:
+        if ( auto b = node.as_boolean() )
+            value = b->get();
+        else
+            throw typeError();
+        break;
+    case ConfigType::String:
+        if ( auto s = node.as_string() )
+            value = s->get();
+        else
+            throw typeError();
+        if ( !k.choices.empty() &&
+             std::find( k.choices.begin(), k.choices.end(), std::get<std::string>( value ) ) == k.choices.end() )
+            throw InputError( at + ": key '" + k.name + "' = " + nodeText( node ) +
+                              " is not accepted; accepted: " + k.acceptedText() );
+        break;
+    }
+    return value;
+}
+
+void walk( const toml::table& table, const std::string& prefix, const std::string& source,
+           std::map<std::string, ConfigValue>& values, std::map<std::string, bool>& given )
+{
+    for ( auto&& [key, node] : table )
+    {
+        const std::string name = prefix.empty() ? std::string( key.str() ) : prefix + "." + std::string( key.str() );
+        const std::string at = where( source, node.source() );
+        const ConfigKey* k = findKey( name );
+        if ( !k && node.is_table() )
+        {
+            bool is_section = false;
+            for ( const auto& s : configSchema() )
+                is_section = is_section || s.name.rfind( name + ".", 0 ) == 0;
+            if ( is_section )
+            {
+                walk( *node.as_table(), name, source, values, given );
+                continue;
+            }
+        }
+        if ( !k && node.is_table() )
+        {
+            std::string msg = at + ": unknown section [" + name + "]";
+            std::string near;
+            std::size_t best = 3; // suggest sections within edit distance 2
+            for ( const auto& s : configSchema() )
+            {
+                const std::string section = s.name.substr( 0, s.name.rfind( '.' ) );
+                const std::size_t d = editDistance( name, section );
+                if ( d < best )
+                {
+                    best = d;
+                    near = section;
+                }
+            }
+            if ( !near.empty() )
+                msg += "; did you mean [" + near + "]?";
+            throw InputError( msg + " (`rubble config --list` shows every key)" );
+        }
+        if ( !k )
+        {
+            std::string msg = at + ": unknown key '" + name + "'";
+            const std::string near = nearestConfigKey( name );
+            if ( !near.empty() )
+                msg += "; did you mean '" + near + "'?";
+            msg += " (`rubble config --list` shows every key)";
+            throw InputError( msg );
+        }
+        values[name] = convert( *k, node, at );
+        given[name] = true;
+    }
+}
+} // namespace
+
+std::string formatConfigValue( const ConfigValue& v )
+{
+    std::ostringstream os;
+    std::visit(
+        [&]( auto&& x )
+        {
+            using T = std::decay_t<decltype( x )>;
+            if constexpr ( std::is_same_v<T, std::string> )
+                os << toml::value<std::string>( x );
+            else if constexpr ( std::is_same_v<T, bool> )
+                os << ( x ? "true" : "false" );
+            else if constexpr ( std::is_same_v<T, double> )
+            {
+                if ( std::isinf( x ) )
+                    os << ( x > 0 ? "inf" : "-inf" );
+                else
+                {
+                    std::ostringstream tmp;
+                    tmp << std::setprecision( 17 ) << x;
+                    std::string s = tmp.str();
+                    if ( s.find_first_of( ".eEn" ) == std::string::npos )
+                        s += ".0";
+                    os << s;
+                }
+            }
+            else
+                os << x;
+        },
+        v );
+    return os.str();
+}
+
+std::string ConfigKey::acceptedText() const
+{
+    std::ostringstream os;
+    if ( type == ConfigType::String )
+    {
+        if ( choices.empty() )
+            return "any string";
+        for ( std::size_t i = 0; i < choices.size(); ++i )
+            os << ( i ? ", " : "" ) << '"' << choices[i] << '"';
+        return os.str();
+    }
+    if ( type == ConfigType::Boolean )
+        return "true or false";
+    auto bound = [&]( double b )
+    {
+        if ( std::isinf( b ) )
+            return std::string( b > 0 ? "inf" : "-inf" );
+        std::ostringstream t;
+        t << b;
+        return t.str();
+    };
+    os << typeName( type ) << " in " << ( min_exclusive ? "(" : "[" ) << bound( min ) << ", " << bound( max )
+       << ( std::isinf( max ) ? ")" : "]" );
+    if ( !unit.empty() )
+        os << " " << unit;
+    return os.str();
+}
+
+std::string nearestConfigKey( const std::string& key )
+{
+    std::string best;
+    std::size_t best_d = std::string::npos;
+    const std::string leaf = key.substr( key.rfind( '.' ) + 1 );
+    for ( const auto& k : configSchema() )
+    {
+        std::size_t d = editDistance( key, k.name );
+        // A right leaf in the wrong section also counts as close.
+        const std::string kleaf = k.name.substr( k.name.rfind( '.' ) + 1 );
+        d = std::min( d, editDistance( leaf, kleaf ) + 1 );
+        if ( d < best_d )
+        {
+            best_d = d;
+            best = k.name;
+        }
+    }
+    const std::size_t limit = std::max<std::size_t>( 2, key.size() / 3 );
+    return best_d <= limit ? best : std::string();
+}
+
+Config::Config()
+{
+    for ( const auto& k : configSchema() )
+        _values[k.name] = k.default_value;
+}
+
+Config Config::fromString( const std::string& toml_text, const std::string& source_name )
+{
+    Config c;
+    c._source = source_name;
+    toml::table table;
+    try
+    {
+        table = toml::parse( toml_text, source_name );
+    }
+    catch ( const toml::parse_error& e )
+    {
+        std::ostringstream os;
+        os << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+           << ": TOML syntax error: " << e.description();
+        throw InputError( os.str() );
+    }
+    walk( table, "", source_name, c._values, c._given );
+    return c;
+}
+
+Config Config::fromFile( const std::string& path )
+{
+    std::ifstream in( path );
+    if ( !in )
+        throw InputError( "cannot open configuration file '" + path +
+                          "': no such file or not readable (give a TOML file; `rubble config --defaults` "
+                          "prints one with every key)" );
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return fromString( buffer.str(), path );
+}
+
+void Config::set( const std::string& assignment )
+{
+    const auto eq = assignment.find( '=' );
+    if ( eq == std::string::npos )
+        throw InputError( "command-line override '" + assignment + "' must look like section.key=value" );
+    const std::string key = assignment.substr( 0, eq );
+    std::string value = assignment.substr( eq + 1 );
+    const ConfigKey* k = findKey( key );
+    if ( k && k->type == ConfigType::String && ( value.empty() || value.front() != '"' ) )
+        value = formatConfigValue( ConfigValue( value ) );
+    // Reuse the file path: "a.b=v" is valid TOML with a dotted key.
+    Config parsed = fromString( key + " = " + value, "command line '" + assignment + "'" );
+    for ( auto& [name, g] : parsed._given )
+    {
+        _values[name] = parsed._values[name];
+        _given[name] = g;
+    }
+}
+
+const ConfigValue& Config::lookup( const std::string& key, ConfigType expected ) const
+{
+    const ConfigKey* k = findKey( key );
+    if ( !k || k->type != expected )
+        throw std::logic_error( "rubble internal error: configuration key '" + key +
+                                "' is not in the schema with the requested type" );
+    return _values.at( key );
+}
+
+double Config::getFloat( const std::string& key ) const { return std::get<double>( lookup( key, ConfigType::Float ) ); }
+std::int64_t Config::getInt( const std::string& key ) const
+{
+    return std::get<std::int64_t>( lookup( key, ConfigType::Integer ) );
+}
+bool Config::getBool( const std::string& key ) const { return std::get<bool>( lookup( key, ConfigType::Boolean ) ); }
+const std::string& Config::getString( const std::string& key ) const
+{
+    return std::get<std::string>( lookup( key, ConfigType::String ) );
+}
+bool Config::isSet( const std::string& key ) const { return _given.count( key ) > 0; }
+
+std::string Config::resolvedToml() const
+{
+    std::ostringstream os;
+    os << "# rubble resolved configuration (source: " << _source << ")\n";
+    std::string section;
+    for ( const auto& k : configSchema() )
+    {
+        const auto dot = k.name.find( '.' );
+        const std::string s = k.name.substr( 0, dot );
+        if ( s != section )
+        {
+            os << ( section.empty() ? "" : "\n" ) << "[" << s << "]\n";
+            section = s;
+        }
+        os << k.name.substr( dot + 1 ) << " = " << formatConfigValue( _values.at( k.name ) ) << "\n";
+    }
+    return os.str();
+}
+
+std::string Config::defaultsToml()
+{
+    std::ostringstream os;
+    os << "# rubble configuration: every key with its default. Units are in the key name or below.\n";
+    std::string section;
+    for ( const auto& k : configSchema() )
+    {
+        const auto dot = k.name.find( '.' );
+        const std::string s = k.name.substr( 0, dot );
+        if ( s != section )
+        {
+            os << "\n[" << s << "]\n";
+            section = s;
+        }
+        os << "# " << k.doc << "\n#   accepted: " << k.acceptedText() << "\n";
+        os << k.name.substr( dot + 1 ) << " = " << formatConfigValue( k.default_value ) << "\n";
+    }
+    return os.str();
+}
+
+std::string Config::markdownReference()
+{
+    std::ostringstream os;
+    os << "# Configuration reference\n\n"
+       << "Generated by `rubble config --markdown` from `core/ConfigSchema.cpp`; do not edit by hand "
+       << "(a test checks that this file matches the schema).\n\n"
+       << "| key | default | unit | accepted | meaning |\n|---|---|---|---|---|\n";
+    for ( const auto& k : configSchema() )
+        os << "| `" << k.name << "` | `" << formatConfigValue( k.default_value ) << "` | "
+           << ( k.unit.empty() ? "–" : k.unit ) << " | " << k.acceptedText() << " | " << k.doc << " |\n";
+    return os.str();
+}
+} // namespace rubble

@@ -1,0 +1,227 @@
+#include "Snapshot.hpp"
+
+#include "Error.hpp"
+#include "Hdf5File.hpp"
+
+#include <rubble/Version.hpp>
+
+#include <iomanip>
+#include <sstream>
+
+namespace rubble
+{
+namespace
+{
+template <class T>
+const char* xdmfNumberType()
+{
+    if constexpr ( std::is_floating_point_v<T> )
+        return "Float";
+    else if constexpr ( std::is_unsigned_v<T> )
+        return "UInt";
+    else
+        return "Int";
+}
+
+std::string stripH5( const std::string& path )
+{
+    if ( path.size() > 3 && path.compare( path.size() - 3, 3, ".h5" ) == 0 )
+        return path.substr( 0, path.size() - 3 );
+    return path;
+}
+
+std::string baseName( const std::string& path )
+{
+    const auto slash = path.rfind( '/' );
+    return slash == std::string::npos ? path : path.substr( slash + 1 );
+}
+
+void writeVec3Table( Hdf5File& f, const std::string& name, const std::vector<double>& v )
+{
+    f.writeDataset( name, v, { v.size() / 3, 3 } );
+}
+
+std::vector<double> readVec3Table( const Hdf5File& f, const std::string& name, std::size_t rows )
+{
+    std::vector<std::uint64_t> dims;
+    auto v = f.readDataset<double>( name, &dims );
+    if ( dims.size() != 2 || dims[0] != rows || dims[1] != 3 )
+        throw IoError( "'" + f.path() + "': dataset '" + name + "' should be " + std::to_string( rows ) + " x 3" );
+    return v;
+}
+} // namespace
+
+namespace
+{
+// One <Grid> of particles: positions as a Polyvertex geometry, every other field as an attribute.
+void writeXdmfGrid( std::ostream& os, const XdmfEntry& e, const std::string& indent )
+{
+    const std::size_t n = e.n_particles;
+    os << std::setprecision( 17 );
+    os << indent << "<Grid Name=\"particles\" GridType=\"Uniform\">\n"
+       << indent << " <Time Value=\"" << e.time_s << "\"/>\n"
+       << indent << " <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+       << indent << " <Geometry GeometryType=\"XYZ\">\n"
+       << indent << "  <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+       << e.h5_name << ":/particles/position</DataItem>\n"
+       << indent << " </Geometry>\n";
+    const HostState fields; // only for the field list and element types
+    fields.forEachField(
+        [&]( const char* name, auto& view )
+        {
+            using V = std::decay_t<decltype( view )>;
+            using T = typename V::non_const_value_type;
+            if ( std::string( name ) == "position" )
+                return;
+            const bool vec = V::rank == 2;
+            os << indent << " <Attribute Name=\"" << name << "\" AttributeType=\"" << ( vec ? "Vector" : "Scalar" )
+               << "\" Center=\"Node\">\n"
+               << indent << "  <DataItem Dimensions=\"" << n << ( vec ? " 3" : "" ) << "\" NumberType=\""
+               << xdmfNumberType<T>() << "\" Precision=\"" << sizeof( T ) << "\" Format=\"HDF\">" << e.h5_name
+               << ":/particles/" << name << "</DataItem>\n"
+               << indent << " </Attribute>\n";
+        } );
+    os << indent << "</Grid>\n";
+}
+} // namespace
+
+std::string xdmfForSnapshot( const std::string& h5_name, const HostState& particles, double time_s )
+{
+    std::ostringstream os;
+    os << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
+    writeXdmfGrid( os, { h5_name, time_s, particles.numOwned() }, "  " );
+    os << " </Domain>\n</Xdmf>\n";
+    return os.str();
+}
+
+std::string xdmfCollection( const std::vector<XdmfEntry>& entries )
+{
+    std::ostringstream os;
+    os << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+       << "  <Grid Name=\"rubble\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for ( const auto& e : entries )
+        writeXdmfGrid( os, e, "   " );
+    os << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    return os.str();
+}
+
+void writeSnapshot( const std::string& path, const HostState& particles, const RunMetadata& meta,
+                    const CheckpointState* checkpoint )
+{
+    const std::uint64_t n = particles.numOwned();
+    {
+        Hdf5File f( path, Hdf5File::Mode::WriteAtomic );
+        f.writeAttribute( "/", "format", "rubble" );
+        f.writeAttribute( "/", "schema_version", kSnapshotSchemaVersion );
+        f.writeAttribute( "/", "file_kind", checkpoint ? "checkpoint" : "snapshot" );
+        f.writeAttribute( "/", "code_version", kVersion );
+        f.writeAttribute( "/", "git_describe", kGitDescribe );
+        f.createGroup( "/header" );
+        f.writeAttribute( "/header", "time_s", meta.time_s );
+        f.writeAttribute( "/header", "step", meta.step );
+        f.writeAttribute( "/header", "dt_s", meta.dt_s );
+        f.writeAttribute( "/header", "n_particles", n );
+        f.writeString( "/config", meta.config_toml );
+        f.createGroup( "/particles" );
+        particles.forEachField(
+            [&]( const char* name, auto& view )
+            {
+                using V = std::decay_t<decltype( view )>;
+                using T = typename V::non_const_value_type;
+                std::vector<std::uint64_t> dims{ n };
+                if constexpr ( V::rank == 2 )
+                    dims.push_back( 3 );
+                f.writeDataset<T>( std::string( "/particles/" ) + name, view.data(), dims );
+            } );
+        if ( checkpoint )
+        {
+            const auto& c = *checkpoint;
+            f.createGroup( "/checkpoint" );
+            f.writeDataset( "/checkpoint/rng_state", c.rng_state.data(), { 4 } );
+            f.createGroup( "/checkpoint/contacts" );
+            f.writeDataset( "/checkpoint/contacts/id_pair", c.contacts.id_pair, { c.contacts.size(), 2 } );
+            writeVec3Table( f, "/checkpoint/contacts/delta_s", c.contacts.delta_s );
+            writeVec3Table( f, "/checkpoint/contacts/delta_t", c.contacts.delta_t );
+            writeVec3Table( f, "/checkpoint/contacts/delta_r", c.contacts.delta_r );
+            writeVec3Table( f, "/checkpoint/contacts/normal_prev", c.contacts.normal_prev );
+            f.createGroup( "/checkpoint/walls" );
+            f.writeDataset( "/checkpoint/walls/wall_index", c.walls.wall_index, { c.walls.size() } );
+            f.writeDataset( "/checkpoint/walls/particle_id", c.walls.particle_id, { c.walls.size() } );
+            writeVec3Table( f, "/checkpoint/walls/delta_s", c.walls.delta_s );
+            writeVec3Table( f, "/checkpoint/walls/delta_t", c.walls.delta_t );
+            writeVec3Table( f, "/checkpoint/walls/delta_r", c.walls.delta_r );
+            writeVec3Table( f, "/checkpoint/walls/normal_prev", c.walls.normal_prev );
+            f.createGroup( "/checkpoint/modules" );
+            for ( const auto& [name, values] : c.modules )
+                f.writeDataset( "/checkpoint/modules/" + name, values, { values.size() } );
+        }
+        f.commit();
+    }
+    writeTextFileAtomic( stripH5( path ) + ".xmf", xdmfForSnapshot( baseName( path ), particles, meta.time_s ) );
+}
+
+SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
+{
+    Hdf5File f( path, Hdf5File::Mode::Read );
+    if ( !f.hasAttribute( "/", "format" ) || f.readStringAttribute( "/", "format" ) != "rubble" )
+        throw IoError( "'" + path + "' is an HDF5 file but not a rubble snapshot (no format=\"rubble\" attribute)" );
+    const auto version = f.readAttribute<std::int64_t>( "/", "schema_version" );
+    if ( version != kSnapshotSchemaVersion )
+        throw IoError( "'" + path + "' was written with snapshot schema version " + std::to_string( version ) +
+                       " (by rubble " + f.readStringAttribute( "/", "code_version" ) + "); this rubble (" + kVersion +
+                       ") reads schema version " + std::to_string( kSnapshotSchemaVersion ) +
+                       " only. Continue the run with the rubble version that wrote it." );
+    SnapshotData out;
+    out.is_checkpoint = f.readStringAttribute( "/", "file_kind" ) == "checkpoint";
+    if ( require_checkpoint && !out.is_checkpoint )
+        throw IoError( "'" + path +
+                       "' is a snapshot, not a checkpoint: it lacks contact history and the other "
+                       "state a restart needs (use a checkpoint_*.h5 file, or start a new run from it with "
+                       "initial.kind = \"file\")" );
+    out.meta.time_s = f.readAttribute<double>( "/header", "time_s" );
+    out.meta.step = f.readAttribute<std::uint64_t>( "/header", "step" );
+    out.meta.dt_s = f.readAttribute<double>( "/header", "dt_s" );
+    out.meta.config_toml = f.readString( "/config" );
+    const auto n = f.readAttribute<std::uint64_t>( "/header", "n_particles" );
+    out.particles.resize( n );
+    out.particles.forEachField(
+        [&]( const char* name, auto& view )
+        {
+            using V = std::decay_t<decltype( view )>;
+            using T = typename V::non_const_value_type;
+            const std::string dname = std::string( "/particles/" ) + name;
+            std::vector<std::uint64_t> dims;
+            const auto data = f.readDataset<T>( dname, &dims );
+            const std::size_t cols = V::rank == 2 ? 3 : 1;
+            if ( dims.empty() || dims[0] != n || ( V::rank == 2 && ( dims.size() != 2 || dims[1] != 3 ) ) )
+                throw IoError( "'" + path + "': dataset '" + dname + "' has the wrong shape for " +
+                               std::to_string( n ) + " particles" );
+            std::copy( data.begin(), data.begin() + n * cols, view.data() );
+        } );
+    if ( out.is_checkpoint )
+    {
+        auto& c = out.checkpoint;
+        const auto rng = f.readDataset<std::uint64_t>( "/checkpoint/rng_state" );
+        if ( rng.size() != 4 )
+            throw IoError( "'" + path + "': /checkpoint/rng_state must hold 4 values" );
+        std::copy( rng.begin(), rng.end(), c.rng_state.begin() );
+        c.contacts.id_pair = f.readDataset<std::uint64_t>( "/checkpoint/contacts/id_pair" );
+        const std::size_t m = c.contacts.size();
+        c.contacts.delta_s = readVec3Table( f, "/checkpoint/contacts/delta_s", m );
+        c.contacts.delta_t = readVec3Table( f, "/checkpoint/contacts/delta_t", m );
+        c.contacts.delta_r = readVec3Table( f, "/checkpoint/contacts/delta_r", m );
+        c.contacts.normal_prev = readVec3Table( f, "/checkpoint/contacts/normal_prev", m );
+        c.walls.wall_index = f.readDataset<std::uint64_t>( "/checkpoint/walls/wall_index" );
+        c.walls.particle_id = f.readDataset<std::uint64_t>( "/checkpoint/walls/particle_id" );
+        const std::size_t w = c.walls.size();
+        c.walls.delta_s = readVec3Table( f, "/checkpoint/walls/delta_s", w );
+        c.walls.delta_t = readVec3Table( f, "/checkpoint/walls/delta_t", w );
+        c.walls.delta_r = readVec3Table( f, "/checkpoint/walls/delta_r", w );
+        c.walls.normal_prev = readVec3Table( f, "/checkpoint/walls/normal_prev", w );
+        for ( const auto& object : f.listObjects() )
+            if ( object.rfind( "/checkpoint/modules/", 0 ) == 0 )
+                c.modules[object.substr( 20 )] = f.readDataset<double>( object );
+    }
+    return out;
+}
+} // namespace rubble

@@ -1,0 +1,102 @@
+#pragma once
+// Snapshots and checkpoints (HDF5 + XDMF sidecar). Schema version 1:
+//
+//   /                 attrs format="rubble", schema_version, file_kind ("snapshot"|"checkpoint"),
+//                     code_version, git_describe
+//   /header           attrs time_s, step, dt_s, n_particles
+//   /config           the full resolved configuration (TOML text)
+//   /particles/<f>    one dataset per field of ParticleState::forEachField (N or N x 3)
+//   /checkpoint       only in checkpoints: everything needed to resume bitwise
+//     attrs           rng_state (4 x uint64 in /checkpoint/rng_state)
+//     contacts/       id_pair (M x 2 uint64), delta_s, delta_t, delta_r, normal_prev (M x 3)
+//     walls/          wall_index, particle_id (M), delta_s, delta_t, delta_r, normal_prev (M x 3)
+//     modules/<name>  float64 state vectors of stateful modules (spin controller, shaker, ...)
+//
+// A reader refuses files with another schema_version, naming both versions.
+#include "ParticleState.hpp"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace rubble
+{
+inline constexpr std::int64_t kSnapshotSchemaVersion = 1;
+
+struct RunMetadata
+{
+    double time_s = 0.0;
+    std::uint64_t step = 0;
+    double dt_s = 0.0;
+    std::string config_toml; // resolved configuration
+};
+
+// History of persistent pair contacts, keyed by stable ids (contact/ fills and reads it).
+struct PairHistoryTable
+{
+    std::vector<std::uint64_t> id_pair;                         // 2 per contact: (id_i, id_j), id_i < id_j
+    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact
+    std::size_t size() const { return id_pair.size() / 2; }
+    bool operator==( const PairHistoryTable& o ) const
+    {
+        return id_pair == o.id_pair && delta_s == o.delta_s && delta_t == o.delta_t && delta_r == o.delta_r &&
+               normal_prev == o.normal_prev;
+    }
+};
+
+// History of particle-wall contacts.
+struct WallHistoryTable
+{
+    std::vector<std::uint64_t> wall_index, particle_id;
+    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact
+    std::size_t size() const { return particle_id.size(); }
+    bool operator==( const WallHistoryTable& o ) const
+    {
+        return wall_index == o.wall_index && particle_id == o.particle_id && delta_s == o.delta_s &&
+               delta_t == o.delta_t && delta_r == o.delta_r && normal_prev == o.normal_prev;
+    }
+};
+
+// Everything beyond particle fields that a bitwise restart needs.
+struct CheckpointState
+{
+    std::array<std::uint64_t, 4> rng_state{};
+    PairHistoryTable contacts;
+    WallHistoryTable walls;
+    std::map<std::string, std::vector<double>> modules;
+    bool operator==( const CheckpointState& o ) const
+    {
+        return rng_state == o.rng_state && contacts == o.contacts && walls == o.walls && modules == o.modules;
+    }
+};
+
+struct SnapshotData
+{
+    HostState particles;
+    RunMetadata meta;
+    bool is_checkpoint = false;
+    CheckpointState checkpoint; // meaningful when is_checkpoint
+};
+
+// Writes <path> (HDF5, atomically) and <path without .h5>.xmf (XDMF 3 for ParaView).
+// Pass a CheckpointState to write a checkpoint.
+void writeSnapshot( const std::string& path, const HostState& particles, const RunMetadata& meta,
+                    const CheckpointState* checkpoint = nullptr );
+
+// Reads a snapshot or checkpoint. require_checkpoint: refuse a plain snapshot (for restarts).
+SnapshotData readSnapshot( const std::string& path, bool require_checkpoint = false );
+
+// XDMF text describing the particles of one HDF5 snapshot (h5_name relative to the .xmf file).
+std::string xdmfForSnapshot( const std::string& h5_name, const HostState& particles, double time_s );
+
+// A temporal collection over several snapshots (ParaView opens it as one time series).
+struct XdmfEntry
+{
+    std::string h5_name;
+    double time_s;
+    std::size_t n_particles;
+};
+std::string xdmfCollection( const std::vector<XdmfEntry>& entries );
+} // namespace rubble

@@ -1,0 +1,70 @@
+#pragma once
+// Basic types shared by every module: sizes, ids and a small 3-vector usable inside kernels.
+#include <Kokkos_Core.hpp>
+
+#include <cstdint>
+
+namespace rubble
+{
+using ParticleId = std::uint64_t; // stable across sorting, migration and restart
+using Index = std::size_t;        // particle counts and offsets (never int)
+
+// 3-vector for kernel arithmetic; state itself lives in Views of double[3].
+struct Vec3
+{
+    double x = 0, y = 0, z = 0;
+
+    KOKKOS_INLINE_FUNCTION Vec3() = default;
+    KOKKOS_INLINE_FUNCTION Vec3( double a, double b, double c ) : x( a ), y( b ), z( c ) {}
+    KOKKOS_INLINE_FUNCTION double& operator[]( int d ) { return d == 0 ? x : ( d == 1 ? y : z ); }
+    KOKKOS_INLINE_FUNCTION double operator[]( int d ) const { return d == 0 ? x : ( d == 1 ? y : z ); }
+    KOKKOS_INLINE_FUNCTION Vec3& operator+=( const Vec3& o )
+    {
+        x += o.x;
+        y += o.y;
+        z += o.z;
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION Vec3& operator-=( const Vec3& o )
+    {
+        x -= o.x;
+        y -= o.y;
+        z -= o.z;
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION Vec3& operator*=( double s )
+    {
+        x *= s;
+        y *= s;
+        z *= s;
+        return *this;
+    }
+};
+
+KOKKOS_INLINE_FUNCTION Vec3 operator+( Vec3 a, const Vec3& b ) { return a += b; }
+KOKKOS_INLINE_FUNCTION Vec3 operator-( Vec3 a, const Vec3& b ) { return a -= b; }
+KOKKOS_INLINE_FUNCTION Vec3 operator-( const Vec3& a ) { return Vec3( -a.x, -a.y, -a.z ); }
+KOKKOS_INLINE_FUNCTION Vec3 operator*( double s, Vec3 a ) { return a *= s; }
+KOKKOS_INLINE_FUNCTION Vec3 operator*( Vec3 a, double s ) { return a *= s; }
+KOKKOS_INLINE_FUNCTION double dot( const Vec3& a, const Vec3& b ) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+KOKKOS_INLINE_FUNCTION Vec3 cross( const Vec3& a, const Vec3& b )
+{
+    return Vec3( a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x );
+}
+KOKKOS_INLINE_FUNCTION double norm2( const Vec3& a ) { return dot( a, a ); }
+KOKKOS_INLINE_FUNCTION double norm( const Vec3& a ) { return Kokkos::Experimental::sqrt( dot( a, a ) ); }
+
+// Load/store a row of an (N x 3) View as a Vec3.
+template <class View>
+KOKKOS_INLINE_FUNCTION Vec3 load3( const View& v, Index i )
+{
+    return Vec3( v( i, 0 ), v( i, 1 ), v( i, 2 ) );
+}
+template <class View>
+KOKKOS_INLINE_FUNCTION void store3( const View& v, Index i, const Vec3& a )
+{
+    v( i, 0 ) = a.x;
+    v( i, 1 ) = a.y;
+    v( i, 2 ) = a.z;
+}
+} // namespace rubble

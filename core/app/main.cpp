@@ -1,0 +1,182 @@
+// rubble: soft-sphere DEM for self-gravitating rubble piles. The entry point is thin: parse the
+// command line, validate, call the library; every error is printed as "rubble: error: ...".
+#include "Info.hpp"
+
+#include "core/Config.hpp"
+#include "core/Error.hpp"
+#include "core/run/RunDriver.hpp"
+
+#include <rubble/Version.hpp>
+
+#include <CLI/CLI.hpp>
+#include <Kokkos_Core.hpp>
+
+#include <iostream>
+#include <memory>
+#include <vector>
+
+namespace
+{
+constexpr const char* kDescription =
+    "rubble - soft-sphere discrete element solver for self-gravitating granular bodies (rubble-pile asteroids).\n"
+    "Units are SI (m, kg, s); periods are in hours. Kokkos options (e.g. --kokkos-threads=2) may be given too.\n";
+
+constexpr const char* kExamples =
+    "\nExamples:\n"
+    "  rubble run                          run the embedded default (a small Didymos-mass cloud)\n"
+    "  rubble run my.toml --set run.t_end_s=5000\n"
+    "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
+    "  rubble info output/snap_0000000100.h5\n"
+    "  rubble config --defaults > my.toml  every key with its default, unit and range\n";
+
+int notYet( const std::string& what, const std::string& issue )
+{
+    std::cerr << "rubble: '" << what << "' is not yet available in rubble " << rubble::kVersion << " (it arrives with "
+              << issue << ").\n";
+    return 3;
+}
+} // namespace
+
+int main( int argc, char* argv[] )
+{
+    // --kokkos-* arguments go to Kokkos, which is initialised only by the subcommands that compute.
+    std::vector<char*> kokkos_args{ argv[0] }, cli_args;
+    for ( int i = 0; i < argc; ++i )
+        ( i > 0 && std::string( argv[i] ).rfind( "--kokkos-", 0 ) == 0 ? kokkos_args : cli_args ).push_back( argv[i] );
+    int kokkos_argc = static_cast<int>( kokkos_args.size() );
+    std::unique_ptr<Kokkos::ScopeGuard> kokkos;
+    auto initKokkos = [&] { kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() ); };
+
+    CLI::App app( kDescription, "rubble" );
+    app.footer( kExamples );
+    app.require_subcommand( 1 );
+
+    // run
+    auto* run = app.add_subcommand( "run", "Run a simulation from a TOML configuration (default: the embedded demo)" );
+    std::string run_config;
+    std::vector<std::string> overrides;
+    rubble::RunOptions options;
+    std::string output_dir;
+    run->add_option( "config", run_config, "Configuration file (TOML); omit for the embedded default" );
+    run->add_option( "--set", overrides, "Override a key: section.key=value (repeatable)" );
+    run->add_option( "--output-dir,-o", output_dir, "Same as --set output.dir=DIR" );
+    auto* restart_opt = run->add_option( "--restart", options.restart_path, "Resume from this checkpoint file" )
+                            ->check( CLI::ExistingFile );
+    run->add_flag( "--resume", options.resume_latest, "Resume from the newest checkpoint in output.dir, if any" )
+        ->excludes( restart_opt );
+    run->add_flag( "--overwrite", options.overwrite, "Replace an earlier run's files in output.dir" );
+    run->add_flag( "--quiet,-q", options.quiet, "No progress lines" );
+
+    auto* build = app.add_subcommand( "build", "Build a rubble-pile model from a shape model (not yet available)" );
+    std::string build_config;
+    build->add_option( "config", build_config, "Builder configuration (TOML)" );
+    auto* study = app.add_subcommand( "study", "Run a study: spin limits, sweeps, tables (not yet available)" );
+    std::string study_config;
+    study->add_option( "study", study_config, "Study file (TOML)" );
+    auto* shape = app.add_subcommand( "shape", "Shape-model statistics and slopes (not yet available)" );
+    std::string shape_file;
+    shape->add_option( "file", shape_file, "Shape model (OBJ or vertex/facet CSV)" );
+
+    auto* info =
+        app.add_subcommand( "info", "Print what a rubble HDF5 file (snapshot, checkpoint, diagnostics) holds" );
+    std::string info_file;
+    bool info_config = false;
+    info->add_option( "file", info_file, "HDF5 file" )->required();
+    info->add_flag( "--config", info_config, "Also print the configuration stored in the file" );
+
+    auto* config = app.add_subcommand( "config", "Configuration keys: list, defaults, check a file" );
+    bool list_keys = false, defaults = false, markdown = false;
+    std::string check_file;
+    config->add_flag( "--list", list_keys, "One line per key: name, default, accepted values" );
+    config->add_flag( "--defaults", defaults, "A TOML file with every key, its default and documentation" );
+    config->add_flag( "--markdown", markdown, "The key reference as Markdown (docs/config.md)" );
+    config->add_option( "--check", check_file, "Validate a configuration file and print it resolved" );
+
+    auto* version = app.add_subcommand( "version", "Version, build and Kokkos configuration" );
+
+    try
+    {
+        app.parse( static_cast<int>( cli_args.size() ), cli_args.data() );
+    }
+    catch ( const CLI::ParseError& e )
+    {
+        return app.exit( e );
+    }
+
+    try
+    {
+        if ( *run )
+        {
+            initKokkos();
+            rubble::Config c = run_config.empty() ? rubble::Config() : rubble::Config::fromFile( run_config );
+            for ( const auto& o : overrides )
+                c.set( o );
+            if ( !output_dir.empty() )
+                c.set( "output.dir=" + output_dir );
+            std::cerr << "rubble " << rubble::kVersion << " (" << rubble::kGitDescribe
+                      << "): " << ( run_config.empty() ? "embedded default configuration" : run_config ) << ", Kokkos "
+                      << Kokkos::DefaultExecutionSpace::name() << " with "
+                      << Kokkos::DefaultExecutionSpace::concurrency() << " thread(s)\n";
+            const auto s = rubble::runSimulation( c, options );
+            std::cout << ( s.interrupted ? "interrupted" : "finished" ) << ": " << s.steps << " steps in " << s.wall_s
+                      << " s wall; t = " << s.final_time_s << " s (step " << s.final_step << ")\n"
+                      << "outputs in " << s.output_dir << "/:\n"
+                      << "  diagnostics   " << s.diagnostics << "   (scripts/plot-diagnostics.py)\n"
+                      << "  snapshots     " << s.collection << "   (open in ParaView: all snapshots as a time series)\n"
+                      << "  last snapshot " << s.last_snapshot << "\n"
+                      << "  checkpoint    " << s.last_checkpoint << "   (rubble run CONFIG --resume)\n";
+            return s.interrupted ? 130 : 0;
+        }
+        if ( *info )
+        {
+            rubble::printFileInfo( info_file, std::cout, info_config );
+            return 0;
+        }
+        if ( *config )
+        {
+            if ( !check_file.empty() )
+            {
+                std::cout << rubble::Config::fromFile( check_file ).resolvedToml();
+                return 0;
+            }
+            if ( markdown )
+                std::cout << rubble::Config::markdownReference();
+            else if ( defaults )
+                std::cout << rubble::Config::defaultsToml();
+            else
+                for ( const auto& k : rubble::configSchema() )
+                    std::cout << k.name << " = " << rubble::formatConfigValue( k.default_value ) << "    # "
+                              << k.acceptedText() << "\n";
+            return 0;
+        }
+        if ( *version )
+        {
+            initKokkos();
+            std::cout << "rubble " << rubble::kVersion << " (" << rubble::kGitDescribe << ")\n";
+            Kokkos::print_configuration( std::cout, false );
+            return 0;
+        }
+        if ( *build )
+            return notYet( "rubble build", "the rubble-pile builder issue" );
+        if ( *study )
+            return notYet( "rubble study", "the critical-limits study issue" );
+        if ( *shape )
+            return notYet( "rubble shape", "the rubble-pile builder issue" );
+    }
+    catch ( const rubble::InputError& e )
+    {
+        std::cerr << "rubble: error: " << e.what() << "\n";
+        return 2;
+    }
+    catch ( const rubble::IoError& e )
+    {
+        std::cerr << "rubble: error: " << e.what() << "\n";
+        return 2;
+    }
+    catch ( const rubble::RunError& e )
+    {
+        std::cerr << "rubble: run stopped: " << e.what() << "\n";
+        return 4;
+    }
+    return 0;
+}

@@ -1,0 +1,422 @@
+#include "RunDriver.hpp"
+
+#include "InitialConditions.hpp"
+
+#include "analysis/PrincipalAxes.hpp"
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Progress.hpp"
+#include "core/Random.hpp"
+#include "core/Snapshot.hpp"
+#include "core/TimeSeries.hpp"
+#include "core/Units.hpp"
+#include "kernels/Leapfrog.hpp"
+#include "kernels/Reductions.hpp"
+#include "tree/DirectGravity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace rubble
+{
+namespace
+{
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void onStopSignal( int sig ) { g_stop_signal = sig; }
+
+using Exec = Kokkos::DefaultExecutionSpace;
+using Mem = Exec::memory_space;
+using DeviceState = ParticleState<Mem>;
+
+std::string stepName( const std::string& dir, const char* prefix, std::uint64_t step )
+{
+    char buf[64];
+    std::snprintf( buf, sizeof buf, "%s_%010llu.h5", prefix, static_cast<unsigned long long>( step ) );
+    return ( fs::path( dir ) / buf ).string();
+}
+
+// Files "<prefix>_<step>.h5" in dir, sorted by step.
+std::vector<std::pair<std::uint64_t, std::string>> stepFiles( const std::string& dir, const std::string& prefix )
+{
+    std::vector<std::pair<std::uint64_t, std::string>> out;
+    std::error_code ec;
+    if ( !fs::is_directory( dir, ec ) )
+        return out;
+    for ( const auto& e : fs::directory_iterator( dir ) )
+    {
+        const std::string name = e.path().filename().string();
+        if ( name.rfind( prefix + "_", 0 ) != 0 || e.path().extension() != ".h5" )
+            continue;
+        const std::string digits = name.substr( prefix.size() + 1, name.size() - prefix.size() - 4 );
+        if ( digits.empty() || digits.find_first_not_of( "0123456789" ) != std::string::npos )
+            continue;
+        out.emplace_back( std::stoull( digits ), e.path().string() );
+    }
+    std::sort( out.begin(), out.end() );
+    return out;
+}
+
+// Keys whose values differ between two resolved configurations (for the restart warning).
+std::vector<std::string> changedKeys( const std::string& a, const std::string& b )
+{
+    auto lines = []( const std::string& t )
+    {
+        std::vector<std::string> out;
+        std::istringstream in( t );
+        std::string section, line;
+        while ( std::getline( in, line ) )
+        {
+            if ( line.empty() || line[0] == '#' )
+                continue;
+            if ( line[0] == '[' )
+                section = line.substr( 1, line.size() - 2 );
+            else
+                out.push_back( section + "." + line );
+        }
+        return out;
+    };
+    const auto la = lines( a ), lb = lines( b );
+    std::vector<std::string> changed;
+    for ( const auto& l : lb )
+        if ( std::find( la.begin(), la.end(), l ) == la.end() )
+            changed.push_back( l.substr( 0, l.find( " =" ) ) );
+    return changed;
+}
+
+std::vector<TimeSeriesColumn> diagnosticColumns()
+{
+    return {
+        { "time_s", "s", "simulated time" },
+        { "step", "", "step number" },
+        { "total_mass_kg", "kg", "total mass of the particles" },
+        { "kinetic_energy_J", "J", "translational kinetic energy" },
+        { "rotational_energy_J", "J", "rotational kinetic energy of the spheres" },
+        { "potential_energy_J", "J", "gravitational potential energy" },
+        { "total_energy_J", "J", "kinetic + rotational + potential" },
+        { "momentum_x_kg_m_s", "kg m/s", "total linear momentum, x" },
+        { "momentum_y_kg_m_s", "kg m/s", "total linear momentum, y" },
+        { "momentum_z_kg_m_s", "kg m/s", "total linear momentum, z" },
+        { "angular_momentum_x_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, x" },
+        { "angular_momentum_y_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, y" },
+        { "angular_momentum_z_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, z" },
+        { "a_m", "m", "largest extent along the principal axes" },
+        { "b_m", "m", "intermediate extent" },
+        { "c_m", "m", "smallest extent" },
+        { "b_over_a", "", "axis ratio b/a" },
+        { "c_over_a", "", "axis ratio c/a" },
+        { "max_distance_m", "m", "largest distance of a particle from the centre of mass" },
+    };
+}
+
+class Simulation
+{
+  public:
+    Simulation( const Config& config, const RunOptions& options )
+        : _config( config ), _options( options ), _dir( config.getString( "output.dir" ) ),
+          _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ),
+          _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() )
+    {
+        std::error_code ec;
+        fs::create_directories( _dir, ec );
+        if ( ec )
+            throw IoError( "cannot create output directory '" + _dir + "': " + ec.message() +
+                           " (set output.dir to a writable place)" );
+        std::string restart = options.restart_path;
+        if ( restart.empty() && options.resume_latest )
+            restart = latestCheckpoint( _dir );
+        if ( !restart.empty() )
+            restartFrom( restart );
+        else
+            startFresh();
+        _max_distance = config.getFloat( "safety.max_distance_m" );
+        if ( _max_distance == 0.0 )
+            _max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
+    }
+
+    RunSummary run()
+    {
+        const double t_end = _config.getFloat( "run.t_end_s" );
+        const auto max_steps = static_cast<std::uint64_t>( _config.getInt( "run.max_steps" ) );
+        const double snap_dt = _config.getFloat( "output.snapshot_interval_s" );
+        const double ckpt_dt = _config.getFloat( "output.checkpoint_interval_s" );
+        const double ckpt_wall = _config.getFloat( "output.checkpoint_wall_interval_s" );
+        const double diag_dt = _config.getFloat( "output.diagnostics_interval_s" );
+        Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
+        auto next = [&]( double interval )
+        { return interval > 0 ? ( std::floor( _time / interval + 1e-9 ) + 1 ) * interval : INFINITY; };
+        double next_snap = next( snap_dt ), next_ckpt = next( ckpt_dt ), next_diag = next( diag_dt );
+        double last_ckpt_wall = 0.0;
+        const std::uint64_t first_step = _step;
+        auto old_int = std::signal( SIGINT, onStopSignal );
+        auto old_term = std::signal( SIGTERM, onStopSignal );
+        g_stop_signal = 0;
+        RunSummary summary;
+        const double eps = 1e-9 * _dt;
+        try
+        {
+            if ( _step == 0 && !_resumed )
+            {
+                writeDiagnostics();
+                writeSnapshotFile();
+            }
+            while ( _time < t_end - eps && ( max_steps == 0 || _step - first_step < max_steps ) )
+            {
+                // The last step is shortened to end exactly at t_end (KDK with a variable step stays
+                // second order); the nominal dt is what checkpoints store.
+                step( std::min( _dt, t_end - _time ) );
+                checkHealth();
+                if ( _time >= next_diag - eps )
+                {
+                    writeDiagnostics();
+                    next_diag = next( diag_dt );
+                }
+                if ( _time >= next_snap - eps )
+                {
+                    writeSnapshotFile();
+                    next_snap = next( snap_dt );
+                }
+                const bool wall_due = ckpt_wall > 0 && progress.elapsedWall() - last_ckpt_wall >= ckpt_wall;
+                if ( _time >= next_ckpt - eps || wall_due )
+                {
+                    writeCheckpoint();
+                    next_ckpt = next( ckpt_dt );
+                    last_ckpt_wall = progress.elapsedWall();
+                }
+                if ( !_options.quiet )
+                    progress.update( _step, _time, _state.numOwned() );
+                if ( g_stop_signal )
+                {
+                    summary.interrupted = true;
+                    break;
+                }
+            }
+        }
+        catch ( ... )
+        {
+            std::signal( SIGINT, old_int );
+            std::signal( SIGTERM, old_term );
+            throw;
+        }
+        std::signal( SIGINT, old_int );
+        std::signal( SIGTERM, old_term );
+        // Close with a complete set: diagnostics, snapshot and checkpoint of the final state.
+        if ( _table.rows() == 0 || _table.row( _table.rows() - 1 )[1] != double( _step ) )
+            writeDiagnostics();
+        if ( _last_snapshot_step != _step )
+            writeSnapshotFile();
+        if ( _last_checkpoint_step != _step )
+            writeCheckpoint();
+        if ( !_options.quiet )
+            progress.update( _step, _time, _state.numOwned(), true );
+        summary.steps = _step - first_step;
+        summary.final_step = _step;
+        summary.final_time_s = _time;
+        summary.wall_s = progress.elapsedWall();
+        summary.output_dir = _dir;
+        summary.last_snapshot = stepName( _dir, "snap", _last_snapshot_step );
+        summary.last_checkpoint = stepName( _dir, "checkpoint", _last_checkpoint_step );
+        summary.diagnostics = ( fs::path( _dir ) / "diagnostics.h5" ).string();
+        summary.collection = ( fs::path( _dir ) / "snapshots.xmf" ).string();
+        return summary;
+    }
+
+  private:
+    void startFresh()
+    {
+        HostState host = makeInitialState( _config, _rng );
+        _state = copyState<Mem>( host );
+        allocateScratch();
+        _dt = chooseTimeStep( host );
+        computeForces();
+        _initial_extent = computePrincipalAxes( host ).extent[0];
+        // Never overwrite an earlier run silently.
+        const std::string earlier = latestCheckpoint( _dir );
+        if ( !earlier.empty() && !_options.overwrite )
+            throw InputError( "output directory '" + _dir + "' holds an earlier run (latest checkpoint '" + earlier +
+                              "'): resume it with --resume, choose another output.dir (or --output-dir), or pass "
+                              "--overwrite to replace it" );
+        for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
+            fs::remove( f );
+        for ( const auto& [s, f] : stepFiles( _dir, "checkpoint" ) )
+            fs::remove( f );
+    }
+
+    void restartFrom( const std::string& path )
+    {
+        SnapshotData data = readSnapshot( path, /*require_checkpoint=*/true );
+        const auto changed = changedKeys( data.meta.config_toml, _config.resolvedToml() );
+        if ( !changed.empty() )
+        {
+            std::string list;
+            for ( const auto& k : changed )
+                list += " " + k;
+            std::fprintf( stderr, "rubble: note: restarting from '%s' with changed keys:%s\n", path.c_str(),
+                          list.c_str() );
+        }
+        _state = copyState<Mem>( data.particles );
+        allocateScratch();
+        _time = data.meta.time_s;
+        _step = data.meta.step;
+        _dt = data.meta.dt_s;
+        _rng.setState( data.checkpoint.rng_state );
+        _resumed = true;
+        _last_checkpoint_step = _step;
+        // Forces and torques of the last step come from the file (not recomputed): bitwise resume.
+        // Potentials are diagnostics only and are recomputed.
+        directGravity( Exec(), _state, _acc, _phi );
+        _initial_extent = computePrincipalAxes( data.particles ).extent[0];
+        _table.resumeFrom( _time );
+        for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
+        {
+            if ( s > _step )
+                fs::remove( f );
+            else
+                _snapshots.push_back( { fs::path( f ).filename().string(), timeOf( f ), _state.numOwned() } );
+        }
+        std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
+                      static_cast<unsigned long long>( _step ), _time );
+    }
+
+    static double timeOf( const std::string& snapshot ) { return readSnapshot( snapshot ).meta.time_s; }
+
+    void allocateScratch()
+    {
+        _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", _state.numOwned() );
+        _phi = Kokkos::View<double*, Mem>( "rubble::gravity_phi", _state.numOwned() );
+    }
+
+    double chooseTimeStep( const HostState& host )
+    {
+        const double dt_user = _config.getFloat( "run.dt_s" );
+        if ( dt_user > 0 )
+        {
+            std::fprintf( stderr, "rubble: time step %.6g s (run.dt_s)\n", dt_user );
+            return dt_user;
+        }
+        double r_min = INFINITY, m_max = 0;
+        for ( Index i = 0; i < host.numOwned(); ++i )
+        {
+            r_min = std::min( r_min, host.radius( i ) );
+            m_max = std::max( m_max, host.mass( i ) );
+        }
+        const double t_pair = std::sqrt( r_min * r_min * r_min / ( units::G * m_max ) );
+        const double dt = t_pair / 50.0;
+        std::fprintf( stderr,
+                      "rubble: time step %.6g s = 1/50 of sqrt(r_min^3/(G m_max)) = %.6g s "
+                      "(r_min = %.6g m, m_max = %.6g kg; set run.dt_s to override)\n",
+                      dt, t_pair, r_min, m_max );
+        return dt;
+    }
+
+    void computeForces()
+    {
+        Exec space;
+        zeroForces( space, _state );
+        directGravity( space, _state, _acc, _phi );
+        addGravityForce( space, _state, _acc );
+    }
+
+    void step( double h )
+    {
+        Exec space;
+        kick( space, _state, 0.5 * h );
+        drift( space, _state, h );
+        computeForces();
+        kick( space, _state, 0.5 * h );
+        _time += h;
+        ++_step;
+    }
+
+    void checkHealth()
+    {
+        const Moments mom = computeMoments( Exec(), _state );
+        const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
+        if ( h.non_finite == 0 && h.max_distance <= _max_distance )
+            return;
+        const std::string failed = stepName( _dir, "failed", _step );
+        writeSnapshot( failed, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
+        std::ostringstream os;
+        os << "step " << _step << ", t = " << _time << " s: ";
+        if ( h.non_finite )
+            os << h.non_finite << " particle(s) have a non-finite position, velocity or force";
+        else
+            os << "a particle is " << h.max_distance
+               << " m from the centre of mass, beyond safety.max_distance_m = " << _max_distance << " m";
+        os << ". The state is in '" << failed << "'";
+        if ( _last_checkpoint_step != ~std::uint64_t( 0 ) )
+            os << "; the last good checkpoint is '" << stepName( _dir, "checkpoint", _last_checkpoint_step ) << "'";
+        os << ". Try a smaller run.dt_s.";
+        throw RunError( os.str() );
+    }
+
+    RunMetadata metadata() const { return { _time, _step, _dt, _config.resolvedToml() }; }
+
+    void writeDiagnostics()
+    {
+        const Moments mom = computeMoments( Exec(), _state );
+        const double pe = potentialEnergy( Exec(), _state, _phi );
+        const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
+        const PrincipalAxes ax = computePrincipalAxes( copyState<Kokkos::HostSpace>( _state ) );
+        const Vec3 p = mom.momentum(), l = mom.angularMomentum();
+        _table.append( { _time, double( _step ), mom.mass, mom.ke_trans, mom.ke_rot, pe, mom.kineticEnergy() + pe, p.x,
+                         p.y, p.z, l.x, l.y, l.z, ax.extent[0], ax.extent[1], ax.extent[2], ax.ratioBA(), ax.ratioCA(),
+                         h.max_distance } );
+        _table.flush();
+    }
+
+    void writeSnapshotFile()
+    {
+        const std::string path = stepName( _dir, "snap", _step );
+        writeSnapshot( path, copyState<Kokkos::HostSpace>( _state ), metadata() );
+        _snapshots.push_back( { fs::path( path ).filename().string(), _time, _state.numOwned() } );
+        writeTextFileAtomic( ( fs::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
+        _last_snapshot_step = _step;
+    }
+
+    void writeCheckpoint()
+    {
+        _checkpoint_extra.rng_state = _rng.state();
+        const std::string path = stepName( _dir, "checkpoint", _step );
+        writeSnapshot( path, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
+        _last_checkpoint_step = _step;
+        // Keep the two newest checkpoints.
+        auto files = stepFiles( _dir, "checkpoint" );
+        for ( std::size_t k = 0; k + 2 < files.size(); ++k )
+            fs::remove( files[k].second );
+    }
+
+    const Config& _config;
+    RunOptions _options;
+    std::string _dir;
+    Random _rng;
+    TimeSeriesTable _table;
+    DeviceState _state;
+    Kokkos::View<double* [3], Mem> _acc;
+    Kokkos::View<double*, Mem> _phi;
+    CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
+    std::vector<XdmfEntry> _snapshots;
+    double _time = 0.0, _dt = 0.0, _initial_extent = 0.0, _max_distance = 0.0;
+    std::uint64_t _step = 0;
+    std::uint64_t _last_snapshot_step = ~std::uint64_t( 0 ), _last_checkpoint_step = ~std::uint64_t( 0 );
+    bool _resumed = false;
+};
+} // namespace
+
+std::string latestCheckpoint( const std::string& dir )
+{
+    const auto files = stepFiles( dir, "checkpoint" );
+    return files.empty() ? std::string() : files.back().second;
+}
+
+RunSummary runSimulation( const Config& config, const RunOptions& options )
+{
+    Simulation sim( config, options );
+    return sim.run();
+}
+} // namespace rubble

@@ -1,0 +1,32 @@
+#pragma once
+// The run driver: the time-step loop with its outputs (the top floor; knows every module).
+#include "core/Config.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace rubble
+{
+struct RunOptions
+{
+    std::string restart_path;   // resume from this checkpoint
+    bool resume_latest = false; // resume from the newest checkpoint in output.dir (if any)
+    bool quiet = false;         // no progress lines
+    bool overwrite = false;     // a fresh run may replace an earlier run's files in output.dir
+};
+
+struct RunSummary
+{
+    std::uint64_t steps = 0; // steps taken by this invocation
+    std::uint64_t final_step = 0;
+    double final_time_s = 0.0;
+    double wall_s = 0.0;
+    std::string output_dir, last_snapshot, last_checkpoint, diagnostics, collection;
+    bool interrupted = false; // stopped by SIGINT/SIGTERM after writing a checkpoint
+};
+
+RunSummary runSimulation( const Config& config, const RunOptions& options );
+
+// The checkpoint with the highest step in dir, or "" when there is none.
+std::string latestCheckpoint( const std::string& dir );
+} // namespace rubble

@@ -1,0 +1,12 @@
+# Benchmarks (Google Benchmark, manual timing fenced around the timed region, rates as counters).
+# Every benchmark also runs at a tiny size under ctest (label unit) so that it cannot rot.
+find_package(benchmark REQUIRED)
+add_executable(rubble-bench BenchMain.cpp bench_core.cpp bench_gravity.cpp)
+target_link_libraries(rubble-bench PRIVATE rubble_core rubble_kernels rubble_tree benchmark::benchmark)
+rubble_project_warnings(rubble-bench)
+set(_threads "")
+if(Kokkos_ENABLE_OPENMP)
+  set(_threads --kokkos-threads=2)
+endif()
+add_test(NAME perf_tiny COMMAND rubble-bench --tiny ${_threads} --benchmark_min_time=0.01)
+set_tests_properties(perf_tiny PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false")

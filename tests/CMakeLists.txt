@@ -1,0 +1,67 @@
+# Tests are written once and run on every enabled backend (Cabana's harness is the model):
+# rubble_add_test(NAME SOURCES ... LABELS ...) builds NAME_<Backend> for each backend in
+# RUBBLE_TEST_BACKENDS with RUBBLE_TEST_EXECSPACE set; SINGLE tests (host code, or the run driver on
+# the default execution space) build once.
+# Labels: unit, physics, mpi, long (the default suite excludes long).
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+add_library(rubble_test_main OBJECT TestMain.cpp)
+target_link_libraries(rubble_test_main PUBLIC rubble_core GTest::gtest)
+
+function(rubble_add_test name)
+  cmake_parse_arguments(T "SINGLE" "" "SOURCES;LABELS;LIBS" ${ARGN})
+  if(T_SINGLE)
+    set(_backends Single)   # host code or the run driver (default execution space): built once
+  else()
+    set(_backends ${RUBBLE_TEST_BACKENDS})
+  endif()
+  foreach(_b ${_backends})
+    if(_b STREQUAL "Single")
+      set(_exe ${name})
+    else()
+      set(_exe ${name}_${_b})
+    endif()
+    add_executable(${_exe} ${T_SOURCES} $<TARGET_OBJECTS:rubble_test_main>)
+    target_link_libraries(${_exe} PRIVATE rubble_core GTest::gtest ${T_LIBS})
+    target_include_directories(${_exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    if(NOT _b STREQUAL "Single")
+      target_compile_definitions(${_exe} PRIVATE RUBBLE_TEST_EXECSPACE=Kokkos::${_b})
+    endif()
+    target_compile_definitions(${_exe} PRIVATE RUBBLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               RUBBLE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    rubble_project_warnings(${_exe})
+    set(_args "")
+    if(_b STREQUAL "OpenMP" OR (_b STREQUAL "Single" AND Kokkos_ENABLE_OPENMP))
+      set(_args --kokkos-threads=2)
+    endif()
+    add_test(NAME ${_exe} COMMAND ${_exe} ${_args})
+    set_tests_properties(${_exe} PROPERTIES LABELS "${T_LABELS}"
+                         ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+  endforeach()
+endfunction()
+
+rubble_add_test(test_config SINGLE SOURCES test_config.cpp LABELS unit)
+rubble_add_test(test_snapshot SOURCES test_snapshot.cpp LABELS unit)
+rubble_add_test(test_particle_state SOURCES test_particle_state.cpp LABELS unit)
+rubble_add_test(test_gravity SOURCES test_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
+rubble_add_test(test_run SINGLE SOURCES test_run.cpp LABELS physics LIBS rubble_run)
+
+# The command-line tool itself.
+add_test(NAME cli_help COMMAND rubble --help)
+add_test(NAME cli_version COMMAND rubble version)
+add_test(NAME cli_unknown_key COMMAND rubble run --set run.dt=1)
+set_tests_properties(cli_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "did you mean 'run.dt_s'")
+add_test(NAME cli_not_yet COMMAND rubble build x.toml)
+set_tests_properties(cli_not_yet PROPERTIES WILL_FAIL TRUE)
+add_test(NAME docs_config_in_sync
+         COMMAND ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble> -DDOC=${PROJECT_SOURCE_DIR}/docs/config.md
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigDoc.cmake)
+set_tests_properties(cli_help cli_version cli_unknown_key cli_not_yet docs_config_in_sync PROPERTIES LABELS unit)
+
+# The files as a user reads them: h5py and a real XML parser (skipped without python3-h5py).
+add_test(NAME files_h5py_xdmf
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_h5py_xdmf.py $<TARGET_FILE:rubble>
+                 ${PROJECT_BINARY_DIR}/test-scratch/h5py_xdmf)
+set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")

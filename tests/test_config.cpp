@@ -1,0 +1,117 @@
+// Configuration: every error names the file, line, key, value and what is accepted (one test per message).
+#include "core/Config.hpp"
+#include "core/Error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace rubble;
+
+namespace
+{
+// Runs f, expects InputError, returns its message.
+template <class F>
+std::string errorOf( F&& f )
+{
+    try
+    {
+        f();
+    }
+    catch ( const InputError& e )
+    {
+        return e.what();
+    }
+    ADD_FAILURE() << "no InputError was thrown";
+    return "";
+}
+} // namespace
+
+TEST( Config, DefaultsCoverEverySchemaKey )
+{
+    Config c;
+    EXPECT_DOUBLE_EQ( c.getFloat( "run.t_end_s" ), 2000.0 );
+    EXPECT_EQ( c.getString( "initial.kind" ), "cloud" );
+    EXPECT_EQ( c.getInt( "initial.n_particles" ), 2000 );
+    for ( const auto& k : configSchema() )
+    {
+        EXPECT_FALSE( k.doc.empty() ) << k.name << " is undocumented";
+        EXPECT_NE( k.name.find( '.' ), std::string::npos ) << k.name << " has no section";
+    }
+}
+
+TEST( Config, ParsesValuesAndAcceptsIntegersForFloats )
+{
+    Config c = Config::fromString( "[run]\nt_end_s = 100\ndt_s = 0.5\n[initial]\nkind = \"cloud\"\n", "a.toml" );
+    EXPECT_DOUBLE_EQ( c.getFloat( "run.t_end_s" ), 100.0 );
+    EXPECT_DOUBLE_EQ( c.getFloat( "run.dt_s" ), 0.5 );
+    EXPECT_TRUE( c.isSet( "run.dt_s" ) );
+    EXPECT_FALSE( c.isSet( "run.seed" ) );
+}
+
+TEST( Config, TypoSuggestsNearestKey )
+{
+    const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = 1\ndt = 0.5\n", "typo.toml" ); } );
+    EXPECT_NE( msg.find( "typo.toml:3" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "unknown key 'run.dt'" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "did you mean 'run.dt_s'" ), std::string::npos ) << msg;
+    const auto sec = errorOf( [] { Config::fromString( "[ouptut]\ndir = \"x\"\n", "sec.toml" ); } );
+    EXPECT_NE( sec.find( "unknown section [ouptut]; did you mean [output]?" ), std::string::npos ) << sec;
+}
+
+TEST( Config, WrongTypeNamesKeyValueAndAccepted )
+{
+    const auto msg = errorOf( [] { Config::fromString( "[run]\ndt_s = \"fast\"\n", "type.toml" ); } );
+    EXPECT_NE( msg.find( "type.toml:2" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "'run.dt_s' must be a number" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "\"fast\"" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "accepted: a number in [0, inf) s" ), std::string::npos ) << msg;
+    const auto i = errorOf( [] { Config::fromString( "[initial]\nn_particles = 2.5\n", "int.toml" ); } );
+    EXPECT_NE( i.find( "must be an integer" ), std::string::npos ) << i;
+}
+
+TEST( Config, OutOfRangeNamesRange )
+{
+    const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = -5\n", "range.toml" ); } );
+    EXPECT_NE( msg.find( "range.toml:2" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "'run.t_end_s' = -5 is out of range" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "(0, inf) s" ), std::string::npos ) << msg;
+    const auto choice = errorOf( [] { Config::fromString( "[gravity]\nmethod = \"fmm\"\n", "c.toml" ); } );
+    EXPECT_NE( choice.find( "accepted: \"direct\"" ), std::string::npos ) << choice;
+}
+
+TEST( Config, MissingFileIsClear )
+{
+    const auto msg = errorOf( [] { Config::fromFile( "/nonexistent/run.toml" ); } );
+    EXPECT_NE( msg.find( "cannot open configuration file '/nonexistent/run.toml'" ), std::string::npos ) << msg;
+}
+
+TEST( Config, DuplicateKeyIsASyntaxErrorWithLine )
+{
+    const auto msg = errorOf( [] { Config::fromString( "[run]\ndt_s = 1\ndt_s = 2\n", "dup.toml" ); } );
+    EXPECT_NE( msg.find( "dup.toml:3" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "dt_s" ), std::string::npos ) << msg;
+}
+
+TEST( Config, ResolvedTomlRoundTrips )
+{
+    Config c = Config::fromString( "[run]\ndt_s = 0.1\n[output]\ndir = \"out dir\"\n", "r.toml" );
+    c.set( "initial.n_particles=77" );
+    c.set( "output.dir=elsewhere" );
+    const Config back = Config::fromString( c.resolvedToml(), "resolved" );
+    EXPECT_EQ( back.resolvedToml().substr( back.resolvedToml().find( '\n' ) ),
+               c.resolvedToml().substr( c.resolvedToml().find( '\n' ) ) );
+    EXPECT_EQ( back.getInt( "initial.n_particles" ), 77 );
+    EXPECT_EQ( back.getString( "output.dir" ), "elsewhere" );
+    // Defaults file is itself valid input.
+    EXPECT_NO_THROW( Config::fromString( Config::defaultsToml(), "defaults" ) );
+}
+
+TEST( Config, CommandLineOverrideIsValidated )
+{
+    Config c;
+    const auto msg = errorOf( [&] { c.set( "run.t_end_s=abc" ); } );
+    EXPECT_NE( msg.find( "run.t_end_s" ), std::string::npos ) << msg;
+    const auto eq = errorOf( [&] { c.set( "run.t_end_s" ); } );
+    EXPECT_NE( eq.find( "section.key=value" ), std::string::npos ) << eq;
+}

@@ -1,0 +1,154 @@
+// The run driver end to end: outputs, energy, restart against no restart (bitwise), refusal to
+// overwrite, and the safety stop with a checkpoint.
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Snapshot.hpp"
+#include "core/run/RunDriver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+using namespace rubble;
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string freshDir( const std::string& name )
+{
+    const std::string dir = std::string( RUBBLE_BINARY_DIR ) + "/test-scratch/run_" + name;
+    fs::remove_all( dir );
+    return dir;
+}
+
+Config smallRun( const std::string& dir )
+{
+    Config c;
+    c.set( "initial.n_particles=150" );
+    c.set( "initial.cloud_radius_m=200" );
+    c.set( "initial.total_mass_kg=1e11" );
+    c.set( "initial.particle_radius_m=8" ); // pair time sqrt((2r)^3/(G m)) ~ 270 s >> dt
+    c.set( "run.dt_s=5" );
+    c.set( "run.t_end_s=400" );
+    c.set( "output.snapshot_interval_s=100" );
+    c.set( "output.checkpoint_interval_s=200" );
+    c.set( "output.diagnostics_interval_s=50" );
+    c.set( "output.dir=" + dir );
+    return c;
+}
+
+void expectSameParticles( const HostState& a, const HostState& b )
+{
+    ASSERT_EQ( a.numOwned(), b.numOwned() );
+    for ( Index i = 0; i < a.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            ASSERT_EQ( a.x( i, d ), b.x( i, d ) ) << "particle " << i;
+            ASSERT_EQ( a.v( i, d ), b.v( i, d ) ) << "particle " << i;
+            ASSERT_EQ( a.force( i, d ), b.force( i, d ) ) << "particle " << i;
+        }
+}
+} // namespace
+
+TEST( Run, WritesOutputsAndConservesEnergy )
+{
+    const auto dir = freshDir( "outputs" );
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary s = runSimulation( smallRun( dir ), o );
+    EXPECT_EQ( s.final_step, 80u );
+    EXPECT_DOUBLE_EQ( s.final_time_s, 400.0 );
+    for ( const char* f : { "snap_0000000000.h5", "snap_0000000020.h5", "snap_0000000080.h5", "snap_0000000080.xmf",
+                            "snapshots.xmf", "checkpoint_0000000080.h5", "diagnostics.h5" } )
+        EXPECT_TRUE( fs::exists( fs::path( dir ) / f ) ) << f;
+    EXPECT_FALSE( fs::exists( fs::path( dir ) / "checkpoint_0000000000.h5" ) ); // only the 2 newest are kept
+    // Energy of the collapsing cloud: leapfrog at dt = 5 s, far below the pair time scale: 1e-4.
+    Hdf5File f( s.diagnostics, Hdf5File::Mode::Read );
+    const auto e = f.readDataset<double>( "/diagnostics/total_energy_J" );
+    const auto t = f.readDataset<double>( "/diagnostics/time_s" );
+    ASSERT_EQ( e.size(), 9u ); // t = 0, 50, ..., 400
+    EXPECT_EQ( t.back(), 400.0 );
+    EXPECT_LT( std::abs( e.back() - e.front() ) / std::abs( e.front() ), 1e-4 );
+    // The configuration is in every output file.
+    const SnapshotData snap = readSnapshot( s.last_snapshot );
+    EXPECT_NE( snap.meta.config_toml.find( "n_particles = 150" ), std::string::npos );
+}
+
+TEST( Run, RestartIsBitwiseTheSameAsNoRestart )
+{
+    const auto straight = freshDir( "straight" ), split = freshDir( "split" );
+    RunOptions o;
+    o.quiet = true;
+    runSimulation( smallRun( straight ), o );
+
+    Config first = smallRun( split );
+    first.set( "run.max_steps=37" ); // stops between checkpoints: resumes from step 37's final checkpoint
+    const RunSummary part = runSimulation( first, o );
+    EXPECT_EQ( part.final_step, 37u );
+    RunOptions resume = o;
+    resume.resume_latest = true;
+    const RunSummary rest = runSimulation( smallRun( split ), resume );
+    EXPECT_EQ( rest.final_step, 80u );
+    EXPECT_EQ( rest.steps, 43u );
+
+    const SnapshotData a = readSnapshot( straight + "/checkpoint_0000000080.h5", true );
+    const SnapshotData b = readSnapshot( split + "/checkpoint_0000000080.h5", true );
+    expectSameParticles( a.particles, b.particles );
+    EXPECT_TRUE( a.checkpoint == b.checkpoint );
+    EXPECT_EQ( a.meta.time_s, b.meta.time_s );
+    // The diagnostics table continues without duplicate rows.
+    Hdf5File fa( straight + "/diagnostics.h5", Hdf5File::Mode::Read ),
+        fb( split + "/diagnostics.h5", Hdf5File::Mode::Read );
+    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ),
+               tb = fb.readDataset<double>( "/diagnostics/time_s" );
+    const auto ea = fa.readDataset<double>( "/diagnostics/total_energy_J" ),
+               eb = fb.readDataset<double>( "/diagnostics/total_energy_J" );
+    // The split run has one extra row: the final state of its first part (step 37).
+    ASSERT_EQ( tb.size(), ta.size() + 1 );
+    EXPECT_EQ( ta.back(), tb.back() );
+    EXPECT_EQ( ea.back(), eb.back() );
+}
+
+TEST( Run, RefusesToOverwriteAnEarlierRun )
+{
+    const auto dir = freshDir( "overwrite" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = smallRun( dir );
+    c.set( "run.max_steps=3" );
+    runSimulation( c, o );
+    try
+    {
+        runSimulation( c, o );
+        FAIL() << "an earlier run was overwritten";
+    }
+    catch ( const InputError& e )
+    {
+        EXPECT_NE( std::string( e.what() ).find( "--resume" ), std::string::npos ) << e.what();
+    }
+    o.overwrite = true;
+    EXPECT_NO_THROW( runSimulation( c, o ) );
+}
+
+TEST( Run, BlowUpStopsWithAMessageAndAState )
+{
+    const auto dir = freshDir( "blowup" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = smallRun( dir );
+    c.set( "safety.max_distance_m=150" ); // inside the cloud: the first step trips it
+    try
+    {
+        runSimulation( c, o );
+        FAIL() << "no RunError";
+    }
+    catch ( const RunError& e )
+    {
+        const std::string msg = e.what();
+        EXPECT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
+        EXPECT_NE( msg.find( "failed_0000000001.h5" ), std::string::npos ) << msg;
+    }
+    EXPECT_TRUE( fs::exists( dir + "/failed_0000000001.h5" ) );
+    EXPECT_TRUE( readSnapshot( dir + "/failed_0000000001.h5", true ).is_checkpoint );
+}

@@ -1,0 +1,238 @@
+// Snapshots and checkpoints: bitwise round trip, XDMF that matches the HDF5 datasets, refusal of
+// other schema versions, atomic writes, and the appendable diagnostics table.
+#include "TestSpace.hpp"
+
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Random.hpp"
+#include "core/Snapshot.hpp"
+#include "core/TimeSeries.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <unistd.h>
+
+using namespace rubble;
+
+namespace
+{
+HostState randomState( Index n, std::uint64_t seed )
+{
+    Random rng( seed );
+    HostState p( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+        {
+            p.x( i, d ) = rng.uniform( -1e3, 1e3 );
+            p.v( i, d ) = rng.uniform( -1, 1 ) * 1e-3;
+            p.omega( i, d ) = rng.uniform( -1, 1 ) * 1e-4;
+            p.force( i, d ) = rng.uniform( -1, 1 ) * 1e6;
+            p.torque( i, d ) = rng.uniform( -1, 1 ) * 1e7;
+        }
+        p.radius( i ) = rng.uniform( 4, 32 );
+        p.mass( i ) = rng.uniform( 1e8, 1e9 );
+        p.inertia( i ) = 0.4 * p.mass( i ) * p.radius( i ) * p.radius( i );
+        p.id( i ) = ( std::uint64_t( 1 ) << 40 ) + 7 * i; // not just 0..n-1
+        p.group( i ) = static_cast<int>( i % 3 );
+    }
+    return p;
+}
+
+// Every field, compared bit for bit.
+void expectBitwiseEqual( const HostState& a, const HostState& b )
+{
+    ASSERT_EQ( a.numOwned(), b.numOwned() );
+    std::vector<std::pair<const void*, std::size_t>> fa, fb;
+    auto collect = [&]( std::vector<std::pair<const void*, std::size_t>>& out )
+    {
+        return [&]( const char*, auto& view )
+        {
+            using V = std::decay_t<decltype( view )>;
+            out.emplace_back( view.data(), a.numOwned() * ( V::rank == 2 ? 3 : 1 ) * sizeof( typename V::value_type ) );
+        };
+    };
+    a.forEachField( collect( fa ) );
+    b.forEachField( collect( fb ) );
+    ASSERT_EQ( fa.size(), fb.size() );
+    for ( std::size_t k = 0; k < fa.size(); ++k )
+        EXPECT_EQ( std::memcmp( fa[k].first, fb[k].first, fa[k].second ), 0 ) << "field " << k << " differs";
+}
+
+std::string readText( const std::string& path )
+{
+    std::ifstream in( path );
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+} // namespace
+
+TEST( Snapshot, RoundTripIsBitwise )
+{
+    const auto dir = test::scratchDir( "snapshot_roundtrip" );
+    const HostState p = randomState( 257, 1 );
+    RunMetadata meta{ 1234.5678901234567, 42, 0.1 + 0.2, "[run]\nt_end_s = 1.0\n" };
+    writeSnapshot( dir + "/s.h5", p, meta );
+    const SnapshotData back = readSnapshot( dir + "/s.h5" );
+    expectBitwiseEqual( p, back.particles );
+    EXPECT_EQ( std::memcmp( &back.meta.time_s, &meta.time_s, sizeof( double ) ), 0 );
+    EXPECT_EQ( std::memcmp( &back.meta.dt_s, &meta.dt_s, sizeof( double ) ), 0 );
+    EXPECT_EQ( back.meta.step, 42u );
+    EXPECT_EQ( back.meta.config_toml, meta.config_toml );
+    EXPECT_FALSE( back.is_checkpoint );
+    // A plain snapshot cannot be used to restart.
+    EXPECT_THROW( readSnapshot( dir + "/s.h5", true ), IoError );
+}
+
+TEST( Snapshot, CheckpointKeepsHistoryAndModuleState )
+{
+    const auto dir = test::scratchDir( "checkpoint_roundtrip" );
+    const HostState p = randomState( 64, 2 );
+    CheckpointState c;
+    Random rng( 99 );
+    rng.next();
+    c.rng_state = rng.state();
+    Random continued = rng; // what an uninterrupted run would draw next
+    for ( int k = 0; k < 5; ++k )
+    {
+        c.contacts.id_pair.insert( c.contacts.id_pair.end(), { std::uint64_t( k ), std::uint64_t( k + 10 ) } );
+        for ( int d = 0; d < 3; ++d )
+        {
+            c.contacts.delta_s.push_back( rng.uniform() * 1e-3 );
+            c.contacts.delta_t.push_back( rng.uniform() );
+            c.contacts.delta_r.push_back( rng.uniform() );
+            c.contacts.normal_prev.push_back( rng.uniform() );
+        }
+    }
+    c.walls.wall_index = { 0 };
+    c.walls.particle_id = { 3 };
+    c.walls.delta_s = { 1, 2, 3 };
+    c.walls.delta_t = { 4, 5, 6 };
+    c.walls.delta_r = { 7, 8, 9 };
+    c.walls.normal_prev = { 0, 0, 1 };
+    c.modules["spin_controller"] = { 1.0, 2.5, 1e-300 };
+    writeSnapshot( dir + "/c.h5", p, { 10.0, 100, 0.5, "" }, &c );
+    const SnapshotData back = readSnapshot( dir + "/c.h5", true );
+    EXPECT_TRUE( back.is_checkpoint );
+    expectBitwiseEqual( p, back.particles );
+    EXPECT_TRUE( back.checkpoint == c );
+    Random resumed( 0 );
+    resumed.setState( back.checkpoint.rng_state );
+    EXPECT_EQ( resumed.next(), continued.next() );
+}
+
+TEST( Snapshot, XdmfMatchesHdf5Datasets )
+{
+    const auto dir = test::scratchDir( "xdmf" );
+    const HostState p = randomState( 33, 3 );
+    writeSnapshot( dir + "/snap_1.h5", p, { 5.0, 1, 1.0, "" } );
+    const std::string xml = readText( dir + "/snap_1.xmf" );
+    ASSERT_FALSE( xml.empty() );
+    EXPECT_NE( xml.find( "<Xdmf Version=\"3.0\">" ), std::string::npos );
+    EXPECT_NE( xml.find( "TopologyType=\"Polyvertex\" NumberOfElements=\"33\"" ), std::string::npos );
+    Hdf5File f( dir + "/snap_1.h5", Hdf5File::Mode::Read );
+    // Every DataItem must name an existing dataset of exactly the stated dimensions and type.
+    std::regex item( "<DataItem Dimensions=\"([0-9 ]+)\" NumberType=\"(\\w+)\" Precision=\"(\\d)\" "
+                     "Format=\"HDF\">([^:<]+):([^<]+)</DataItem>" );
+    int items = 0;
+    for ( auto it = std::sregex_iterator( xml.begin(), xml.end(), item ); it != std::sregex_iterator(); ++it, ++items )
+    {
+        const auto& m = *it;
+        EXPECT_EQ( m[4].str(), "snap_1.h5" );
+        const std::string name = m[5].str();
+        ASSERT_TRUE( f.exists( name ) ) << name;
+        std::ostringstream dims;
+        const auto d = f.datasetDims( name );
+        for ( std::size_t k = 0; k < d.size(); ++k )
+            dims << ( k ? " " : "" ) << d[k];
+        EXPECT_EQ( dims.str(), m[1].str() ) << name;
+        const std::string type = f.datasetType( name );
+        const std::string expect = m[2].str() == "Float" ? "float" : ( m[2].str() == "UInt" ? "uint" : "int" );
+        EXPECT_EQ( type, expect + std::to_string( 8 * std::stoi( m[3].str() ) ) ) << name;
+    }
+    EXPECT_EQ( items, 10 ); // position + 9 attributes: every field of ParticleState
+    // The temporal collection lists each snapshot with its time.
+    const std::string coll = xdmfCollection( { { "a.h5", 1.0, 3 }, { "b.h5", 2.0, 3 } } );
+    EXPECT_NE( coll.find( "CollectionType=\"Temporal\"" ), std::string::npos );
+    EXPECT_NE( coll.find( "<Time Value=\"2\"/>" ), std::string::npos );
+}
+
+TEST( Snapshot, OtherSchemaVersionIsRefusedClearly )
+{
+    const auto dir = test::scratchDir( "schema" );
+    writeSnapshot( dir + "/old.h5", randomState( 4, 4 ), { 0, 0, 1, "" }, nullptr );
+    {
+        hid_t file = H5Fopen( ( dir + "/old.h5" ).c_str(), H5F_ACC_RDWR, H5P_DEFAULT );
+        ASSERT_GE( file, 0 );
+        hid_t attr = H5Aopen( file, "schema_version", H5P_DEFAULT );
+        const std::int64_t v = 99;
+        ASSERT_GE( H5Awrite( attr, H5T_NATIVE_INT64, &v ), 0 );
+        H5Aclose( attr );
+        H5Fclose( file );
+    }
+    try
+    {
+        readSnapshot( dir + "/old.h5" );
+        FAIL() << "schema 99 was accepted";
+    }
+    catch ( const IoError& e )
+    {
+        const std::string msg = e.what();
+        EXPECT_NE( msg.find( "schema version 99" ), std::string::npos ) << msg;
+        EXPECT_NE( msg.find( "reads schema version 1" ), std::string::npos ) << msg;
+    }
+    std::ofstream( dir + "/not.h5" ) << "plain text";
+    EXPECT_THROW( readSnapshot( dir + "/not.h5" ), IoError );
+    EXPECT_THROW( readSnapshot( dir + "/missing.h5" ), IoError );
+}
+
+TEST( Snapshot, FailedWriteLeavesNoFileUnderTheRealName )
+{
+    const auto dir = test::scratchDir( "atomic" );
+    const std::string path = dir + "/x.h5";
+    {
+        Hdf5File f( path, Hdf5File::Mode::WriteAtomic );
+        f.createGroup( "/particles" );
+        // Dropped without commit(), as if an exception were thrown half-way.
+    }
+    EXPECT_NE( access( path.c_str(), F_OK ), 0 );
+    EXPECT_NE( access( ( path + ".tmp." + std::to_string( getpid() ) ).c_str(), F_OK ), 0 );
+    {
+        Hdf5File f( path, Hdf5File::Mode::WriteAtomic );
+        f.createGroup( "/g" );
+        EXPECT_NE( access( path.c_str(), F_OK ), 0 ); // not there until commit
+        f.commit();
+    }
+    EXPECT_EQ( access( path.c_str(), F_OK ), 0 );
+    EXPECT_THROW( Hdf5File( dir + "/no/such/dir/y.h5", Hdf5File::Mode::WriteAtomic ), IoError );
+}
+
+TEST( TimeSeries, AppendsFlushesAndResumes )
+{
+    const auto dir = test::scratchDir( "timeseries" );
+    const std::string path = dir + "/diag.h5";
+    std::vector<TimeSeriesColumn> cols{ { "time_s", "s", "t" }, { "energy_J", "J", "E" } };
+    {
+        TimeSeriesTable t( path, cols, "cfg" );
+        for ( int r = 0; r < 5; ++r )
+        {
+            t.append( { double( r ), 10.0 * r } );
+            t.flush();
+        }
+        EXPECT_THROW( t.append( { 1.0 } ), std::invalid_argument );
+    }
+    Hdf5File f( path, Hdf5File::Mode::Read );
+    EXPECT_EQ( f.readDataset<double>( "/diagnostics/energy_J" ), ( std::vector<double>{ 0, 10, 20, 30, 40 } ) );
+    EXPECT_EQ( f.readStringAttribute( "/diagnostics/energy_J", "unit" ), "J" );
+    TimeSeriesTable resumed( path, cols, "cfg" );
+    resumed.resumeFrom( 2.5 ); // a checkpoint at t = 2.5: later rows are dropped
+    ASSERT_EQ( resumed.rows(), 3u );
+    EXPECT_EQ( resumed.row( 2 )[1], 20.0 );
+    TimeSeriesTable other( path, { { "time_s", "s", "" }, { "other", "", "" } }, "" );
+    EXPECT_THROW( other.resumeFrom( 10 ), IoError );
+}
