@@ -7,7 +7,9 @@ function(rubble_project_warnings target)
   endif()
   if(Kokkos_ENABLE_CUDA)
     # nvcc_wrapper forwards host flags with -Xcompiler; keep the set small there.
-    target_compile_options(${target} ${_scope} -Wall)
+    # 20012: "__host__ __device__ annotation ignored on a defaulted function" (Eigen's headers).
+    target_compile_options(${target} ${_scope} -Wall
+                           $<$<COMPILE_LANGUAGE:CXX>:SHELL:-Xcudafe --diag_suppress=20012>)
   else()
     target_compile_options(${target} ${_scope} -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
   endif()

@@ -6,6 +6,9 @@ add_library(rubble_config Config.cpp ConfigSchema.cpp)
 target_include_directories(rubble_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rubble_config PRIVATE tomlplusplus::tomlplusplus)
 rubble_project_warnings(rubble_config)
+if(Kokkos_ENABLE_CUDA)
+  target_compile_options(rubble_config PRIVATE --host-only) # nvcc_wrapper: run the host compiler only
+endif()
 
 add_library(rubble_core
   Hdf5File.cpp

@@ -14,7 +14,7 @@ struct Vec3
 {
     double x = 0, y = 0, z = 0;
 
-    KOKKOS_INLINE_FUNCTION Vec3() = default;
+    Vec3() = default;
     KOKKOS_INLINE_FUNCTION Vec3( double a, double b, double c ) : x( a ), y( b ), z( c ) {}
     KOKKOS_INLINE_FUNCTION double& operator[]( int d ) { return d == 0 ? x : ( d == 1 ? y : z ); }
     KOKKOS_INLINE_FUNCTION double operator[]( int d ) const { return d == 0 ? x : ( d == 1 ? y : z ); }

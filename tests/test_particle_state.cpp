@@ -58,6 +58,17 @@ void expectConsistent( const HostState& h )
         ASSERT_EQ( h.group( i ), static_cast<int>( h.id( i ) % 5 ) );
     }
 }
+// ~id for each particle (a device kernel outside TEST bodies: nvcc forbids extended lambdas in
+// private member functions such as TestBody).
+Kokkos::View<std::uint64_t*, test::MemSpace> reversedIds( const State& s )
+{
+    Kokkos::View<std::uint64_t*, test::MemSpace> keys( "keys", s.numOwned() );
+    auto ids = s.id;
+    Kokkos::parallel_for(
+        "reversedIds", Kokkos::RangePolicy<test::ExecSpace>( 0, s.numOwned() ),
+        KOKKOS_LAMBDA( const Index i ) { keys( i ) = ~ids( i ); } );
+    return keys;
+}
 } // namespace
 
 TEST( ParticleState, ResizeKeepsOwnedDataAndMakesRoomForGhosts )
@@ -121,10 +132,7 @@ TEST( ParticleState, SortByKeyAndBackById )
     fillFromId( h );
     State s = copyState<test::MemSpace>( h );
     // Sort by a key unrelated to the id (the reversed id bits): keys are unique.
-    Kokkos::View<std::uint64_t*, test::MemSpace> keys( "keys", n );
-    auto ids = s.id;
-    Kokkos::parallel_for(
-        Kokkos::RangePolicy<test::ExecSpace>( 0, n ), KOKKOS_LAMBDA( const Index i ) { keys( i ) = ~ids( i ); } );
+    auto keys = reversedIds( s );
     s.sortByKey( test::ExecSpace(), keys );
     HostState sorted = copyState<Kokkos::HostSpace>( s );
     for ( Index i = 1; i < n; ++i )
