@@ -1,3 +1,5 @@
-# rubble_contact -> core: contact detection, history and force models (the contact issue fills it).
-add_library(rubble_contact INTERFACE)
-target_link_libraries(rubble_contact INTERFACE rubble_core)
+# rubble_contact -> core: cell list, neighbour list with skin, id-keyed contact history, the
+# spring-dashpot-slider law and walls. Explicitly instantiated for every enabled execution space.
+add_library(rubble_contact ContactSolver.cpp)
+target_link_libraries(rubble_contact PUBLIC rubble_core)
+rubble_project_warnings(rubble_contact)

@@ -60,4 +60,54 @@ void zeroForces( const ExecSpace& space, const ParticleState<MemSpace>& p )
             }
         } );
 }
+// Predicted velocities at the force time for velocity-dependent forces (SPEC "Integration"):
+// v_pred = v_{n+1/2} + (dt/2) F_n/m, omega_pred likewise. Call after the drift, before the
+// forces are zeroed (it reads F_n). Ghost entries are copied as they are.
+template <class ExecSpace, class MemSpace, class VecView>
+void predictVelocities( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt, const VecView& v_pred,
+                        const VecView& w_pred )
+{
+    auto v = p.v;
+    auto w = p.omega;
+    auto f = p.force;
+    auto t = p.torque;
+    auto m = p.mass;
+    auto inertia = p.inertia;
+    const Index n_owned = p.numOwned();
+    Kokkos::parallel_for(
+        "rubble::Leapfrog::predictVelocities", Kokkos::RangePolicy<ExecSpace>( space, 0, p.size() ),
+        KOKKOS_LAMBDA( const Index i ) {
+            const double a = i < n_owned ? 0.5 * dt / m( i ) : 0.0;
+            const double b = i < n_owned ? 0.5 * dt / inertia( i ) : 0.0;
+            for ( int d = 0; d < 3; ++d )
+            {
+                v_pred( i, d ) = v( i, d ) + a * f( i, d );
+                w_pred( i, d ) = w( i, d ) + b * t( i, d );
+            }
+        } );
+}
+
+// Adds m g for a uniform external field g (e.g. the 1 g of the shaking step).
+template <class ExecSpace, class MemSpace>
+void addUniformField( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3& g )
+{
+    auto f = p.force;
+    auto m = p.mass;
+    Kokkos::parallel_for(
+        "rubble::Leapfrog::addUniformField", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
+        KOKKOS_LAMBDA( const Index i ) {
+            for ( int d = 0; d < 3; ++d )
+                f( i, d ) += m( i ) * g[d];
+        } );
+}
+
+// One kick-drift-kick step; forces() must leave F_{n+1}, T_{n+1} in p.force, p.torque.
+template <class ExecSpace, class MemSpace, class Forces>
+void leapfrogStep( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt, Forces&& forces )
+{
+    kick( space, p, 0.5 * dt );
+    drift( space, p, dt );
+    forces();
+    kick( space, p, 0.5 * dt );
+}
 } // namespace rubble

@@ -38,6 +38,10 @@ function(rubble_add_test name)
     add_test(NAME ${_exe} COMMAND ${_exe} ${_args})
     set_tests_properties(${_exe} PROPERTIES LABELS "${T_LABELS}"
                          ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+    if(_args)
+      # Two threads: ctest -j2 must not run another test beside it (oversubscription).
+      set_tests_properties(${_exe} PROPERTIES PROCESSORS 2)
+    endif()
   endforeach()
 endfunction()
 
@@ -65,3 +69,6 @@ add_test(NAME files_h5py_xdmf
                  ${PROJECT_BINARY_DIR}/test-scratch/h5py_xdmf)
 set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
+
+rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp LABELS physics LIBS rubble_contact rubble_kernels)
+rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels)

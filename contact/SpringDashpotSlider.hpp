@@ -1,0 +1,149 @@
+#pragma once
+// The contact law of SPEC "Contact" (paper Eqs. 2-12) as small model pieces called by one generic
+// kernel (ContactSolver): the geometry and kinematics of a contact, the shared spring-dashpot-slider
+// element, and the full model (normal, tangential, twisting, rolling). Forces and torques are those
+// on particle i; j gets the reaction.
+#include "ContactHistory.hpp"
+#include "ContactMaterial.hpp"
+
+namespace rubble
+{
+// Geometry and kinematics of one contact, seen from particle i.
+struct ContactPoint
+{
+    Vec3 n;             // unit normal from i towards j (towards the wall)
+    double overlap = 0; // x = r_i + r_j - |x_j - x_i| > 0
+    double l_i = 0;     // lever arm r_i - x/2 (contact point at the middle of the overlap)
+    double l_j = 0;     // lever arm r_j - x/2 (unused for walls)
+    double inv_l_j = 0; // 1 / l_j; 0 for a wall (infinite radius)
+    double R = 0;       // effective radius r_i r_j / (r_i + r_j); r_i for a wall
+    double mu = 0;      // reduced mass m_i m_j / (m_i + m_j); m_i for a wall
+    Vec3 v_c;           // velocity of j's contact point relative to i's
+    Vec3 dw;            // omega_j - omega_i
+};
+
+struct ContactResult
+{
+    Vec3 force_i;  // F_N + F_S on i (j gets -force_i)
+    Vec3 torque_i; // l_i n x F_S + M_T + M_R
+    Vec3 torque_j; // l_j n x F_S - M_T - M_R
+};
+
+// Pair of spheres: SPEC "Contact" definitions.
+KOKKOS_INLINE_FUNCTION ContactPoint pairContact( const Vec3& xi, const Vec3& xj, double ri, double rj, double mi,
+                                                 double mj, const Vec3& vi, const Vec3& vj, const Vec3& wi,
+                                                 const Vec3& wj )
+{
+    ContactPoint c;
+    const Vec3 d = xj - xi;
+    const double dist = norm( d );
+    c.n = ( 1.0 / dist ) * d;
+    c.overlap = ri + rj - dist;
+    c.l_i = ri - 0.5 * c.overlap;
+    c.l_j = rj - 0.5 * c.overlap;
+    c.inv_l_j = 1.0 / c.l_j;
+    c.R = ri * rj / ( ri + rj );
+    c.mu = mi * mj / ( mi + mj );
+    c.v_c = ( vj - c.l_j * cross( wj, c.n ) ) - ( vi + c.l_i * cross( wi, c.n ) );
+    c.dw = wj - wi;
+    return c;
+}
+
+// Sphere against a wall whose contact point moves with velocity v_wall (walls do not rotate).
+// n points from the sphere's centre towards the wall; gap = distance from the centre to the wall.
+KOKKOS_INLINE_FUNCTION ContactPoint wallContact( const Vec3& n, double gap, double ri, double mi, const Vec3& vi,
+                                                 const Vec3& wi, const Vec3& v_wall )
+{
+    ContactPoint c;
+    c.n = n;
+    c.overlap = ri - gap;
+    c.l_i = ri - 0.5 * c.overlap;
+    c.l_j = 0.0;
+    c.inv_l_j = 0.0;
+    c.R = ri;
+    c.mu = mi;
+    c.v_c = v_wall - ( vi + c.l_i * cross( wi, c.n ) );
+    c.dw = -wi;
+    return c;
+}
+
+// Keeps a spring in the current tangent plane with its length preserved (SPEC: "rotate it with
+// the contact plane"): project out the normal part, then restore the length.
+KOKKOS_INLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
+{
+    const double len2 = norm2( delta );
+    if ( len2 == 0.0 )
+        return delta;
+    Vec3 t = delta - dot( delta, n ) * n;
+    const double t2 = norm2( t );
+    if ( t2 == 0.0 )
+        return Vec3();
+    return Kokkos::Experimental::sqrt( len2 / t2 ) * t;
+}
+
+// The shared element of Eqs. (2), (4), (9): a spring k on the displacement delta (already
+// advanced by rate*dt), a dashpot c on the rate, and a slider at `limit`.
+//  - The spring slips when |k delta| >= limit: delta is cut back so that k |delta| = limit (SPEC).
+//  - The element's output is k delta + c rate, capped in magnitude at `limit`: the paper's Eq. (2)
+//    takes "the vector of least magnitude" of the two, so the dashpot can never push a contact
+//    past its Coulomb (or twisting/rolling) limit. (When delta = 0, e.g. at the first touch, the
+//    direction of the capped force is that of k delta + c rate.)
+KOKKOS_INLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& delta, const Vec3& rate, double limit )
+{
+    const double spring = k * norm( delta );
+    if ( spring >= limit )
+        delta = spring > 0.0 ? ( limit / spring ) * delta : Vec3();
+    const Vec3 out = k * delta + c * rate;
+    const double mag = norm( out );
+    return mag > limit ? ( limit / mag ) * out : out;
+}
+
+// The full model: linear spring-dashpot normal force, tangential stick-slip, twisting and rolling
+// spring-dashpot-sliders with Jiang et al.'s (2015) beta parameters.
+struct SpringDashpotSlider
+{
+    ContactMaterial m;
+
+    // Advances the history by dt (0 for an evaluation that does not advance time) and returns the
+    // forces and torques. c.overlap must be > 0.
+    KOKKOS_INLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
+    {
+        ContactResult out;
+        // Normal (Eq. 2): F_N = -k_N x n + C_N u_n.
+        const Vec3 u_n = dot( c.v_c, c.n ) * c.n;
+        const Vec3 u_t = c.v_c - u_n;
+        const double c_n = dampingCoefficient( m.k_n, c.mu, m.eps_n );
+        const Vec3 f_n = ( -m.k_n * c.overlap ) * c.n + c_n * u_n;
+        const double fn = norm( f_n );
+
+        // Tangential (Eq. 2): delta_S rotated with the contact plane, advanced by u_t dt, Coulomb slider.
+        const double k_s = m.kS();
+        const double c_s = dampingCoefficient( k_s, c.mu, m.eps_t );
+        h.delta_s = rotateIntoPlane( h.delta_s, c.n );
+        h.delta_s += dt * u_t;
+        const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
+
+        const double bR = m.beta * c.R;
+        const double bR2 = bR * bR;
+        // Twisting (Eqs. 3-5, 11-12): omega_T along n; delta_T kept along the new normal.
+        const Vec3 w_t = dot( c.dw, c.n ) * c.n;
+        h.delta_t = dot( h.delta_t, h.normal_prev ) * c.n;
+        h.delta_t += dt * w_t;
+        const Vec3 m_t =
+            springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_t, m.mu_t * bR * m.mu_s * fn );
+
+        // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t.
+        const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );
+        h.delta_r = rotateIntoPlane( h.delta_r, c.n );
+        h.delta_r += dt * w_r;
+        const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
+
+        h.normal_prev = c.n;
+        out.force_i = f_n + f_s;
+        const Vec3 n_x_fs = cross( c.n, f_s );
+        out.torque_i = c.l_i * n_x_fs + m_t + m_r;
+        out.torque_j = c.l_j * n_x_fs - m_t - m_r;
+        return out;
+    }
+};
+} // namespace rubble

@@ -1,0 +1,61 @@
+#pragma once
+// A minimal time loop for contact tests: kick-drift-kick with predicted velocities, a uniform
+// field and the contact solver, on the test's execution space (the same kernels as the driver).
+#include "TestSpace.hpp"
+
+#include "contact/ContactSolver.hpp"
+#include "kernels/Leapfrog.hpp"
+#include "kernels/Reductions.hpp"
+
+namespace rubble::test
+{
+using State = ParticleState<MemSpace>;
+using Vec3View = Kokkos::View<double* [3], MemSpace>;
+
+struct ContactRig
+{
+    State p;
+    ContactSolver<ExecSpace> solver;
+    Vec3View v_pred, w_pred;
+    Vec3 g;
+    double t = 0.0;
+
+    ContactRig( const HostState& h, const ContactParams& params, const Vec3& gravity = Vec3() )
+        : p( copyState<MemSpace>( h ) ), solver( params ), v_pred( "v_pred", h.numOwned() ),
+          w_pred( "w_pred", h.numOwned() ), g( gravity )
+    {
+        forces( 0.0 ); // F_0; springs do not advance
+    }
+    void forces( double dt )
+    {
+        ExecSpace space;
+        predictVelocities( space, p, dt, v_pred, w_pred );
+        zeroForces( space, p );
+        addUniformField( space, p, g );
+        solver.addForces( space, p, v_pred, w_pred, t, dt );
+    }
+    void step( double dt )
+    {
+        leapfrogStep( ExecSpace(), p, dt,
+                      [&]
+                      {
+                          t += dt;
+                          forces( dt );
+                      } );
+    }
+    HostState host() const { return copyState<Kokkos::HostSpace>( p ); }
+};
+
+inline HostState spheres( Index n, double r, double m )
+{
+    HostState h( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        h.radius( i ) = r;
+        h.mass( i ) = m;
+        h.inertia( i ) = 0.4 * m * r * r;
+        h.id( i ) = i;
+    }
+    return h;
+}
+} // namespace rubble::test

@@ -1,0 +1,202 @@
+// Contact detection and history: the neighbour list equals an O(N^2) search on polydisperse sets
+// (radius ratio 8), history survives rebuilds, re-sorting and checkpoints, and the result does
+// not depend on the execution space.
+#include "ContactRig.hpp"
+
+#include "core/Random.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+using namespace rubble;
+using namespace rubble::test;
+
+namespace
+{
+// dN/dr ~ r^-3 on [r_min, r_max] (SPEC "Rubble piles"), positions uniform in a cube.
+HostState polydisperse( Index n, double r_min, double r_max, double side, std::uint64_t seed )
+{
+    Random rng( seed );
+    HostState h( n );
+    const double a = 1.0 / ( r_min * r_min ), b = 1.0 / ( r_max * r_max );
+    for ( Index i = 0; i < n; ++i )
+    {
+        const double r = 1.0 / std::sqrt( a - rng.uniform() * ( a - b ) ); // inverse CDF
+        h.radius( i ) = r;
+        h.mass( i ) = 3000.0 * 4.18879 * r * r * r;
+        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
+        h.id( i ) = 7 * i + 3;
+        for ( int d = 0; d < 3; ++d )
+            h.x( i, d ) = rng.uniform( 0.0, side );
+    }
+    return h;
+}
+
+std::set<std::pair<ParticleId, ParticleId>> touchingBruteForce( const HostState& h )
+{
+    std::set<std::pair<ParticleId, ParticleId>> out;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( Index j = i + 1; j < h.numOwned(); ++j )
+            if ( norm( load3( h.x, i ) - load3( h.x, j ) ) < h.radius( i ) + h.radius( j ) )
+                out.insert( { std::min( h.id( i ), h.id( j ) ), std::max( h.id( i ), h.id( j ) ) } );
+    return out;
+}
+
+std::size_t candidatesBruteForce( const HostState& h, double skin )
+{
+    std::size_t c = 0;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( Index j = i + 1; j < h.numOwned(); ++j )
+            c += norm( load3( h.x, i ) - load3( h.x, j ) ) < h.radius( i ) + h.radius( j ) + skin;
+    return c;
+}
+
+std::set<std::pair<ParticleId, ParticleId>> touchingFound( const ContactSolver<ExecSpace>& s )
+{
+    std::set<std::pair<ParticleId, ParticleId>> out;
+    const auto t = s.exportPairHistory();
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        out.insert( { std::min( t.id_pair[2 * k], t.id_pair[2 * k + 1] ),
+                      std::max( t.id_pair[2 * k], t.id_pair[2 * k + 1] ) } );
+    return out;
+}
+
+ContactParams params( double k_n, double skin )
+{
+    ContactParams p;
+    p.material.k_n = k_n;
+    p.skin = skin;
+    return p;
+}
+} // namespace
+
+TEST( ContactDetection, NeighbourListEqualsBruteForceOnPolydisperseSets )
+{
+    for ( std::uint64_t seed : { 1u, 2u, 3u } )
+    {
+        // 4-32 m (PP1's ratio of 8), dense enough for many contacts; a few far-away particles test
+        // the hashed grid (no dense array over the bounding box).
+        HostState h = polydisperse( 1500, 4.0, 32.0, 400.0, seed );
+        h.x( 0, 0 ) = 1e6;
+        h.x( 1, 1 ) = -3e5;
+        const double skin = 1.5;
+        ContactRig rig( h, params( 1e8, skin ) );
+        const auto expected = touchingBruteForce( h );
+        EXPECT_GT( expected.size(), 100u );
+        EXPECT_EQ( touchingFound( rig.solver ), expected ) << "seed " << seed;
+        EXPECT_EQ( rig.solver.stats().candidate_pairs, candidatesBruteForce( h, skin ) ) << "seed " << seed;
+        EXPECT_EQ( rig.solver.stats().pair_contacts, expected.size() );
+    }
+}
+
+TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
+{
+    // Two spheres pressed together and sheared: the tangential spring loads up.
+    HostState h = spheres( 3, 1.0, 1000.0 );
+    h.x( 1, 0 ) = 1.999; // overlap 1 mm: 10 N at k = 1e4 N/m, they stay in contact
+    h.x( 2, 0 ) = 50.0;  // a bystander, so that re-sorting really moves indices
+    h.v( 1, 1 ) = 1e-3;
+    h.id( 0 ) = 40;
+    h.id( 1 ) = 10;
+    h.id( 2 ) = 20;
+    ContactRig rig( h, params( 1e4, 0.1 ) );
+    for ( int s = 0; s < 20; ++s )
+        rig.step( 1e-3 );
+    ContactHistory before;
+    ASSERT_TRUE( rig.solver.findPairHistory( 10, 40, before ) );
+    ASSERT_GT( norm( before.delta_s ), 0.0 );
+    const auto builds = rig.solver.stats().builds;
+
+    // Reverse the particle order, invalidate, evaluate without advancing: the same springs.
+    Kokkos::View<Index*, MemSpace> perm( "perm", 3 );
+    auto ph = Kokkos::create_mirror_view( perm );
+    ph( 0 ) = 2;
+    ph( 1 ) = 1;
+    ph( 2 ) = 0;
+    Kokkos::deep_copy( perm, ph );
+    rig.p.permute( ExecSpace(), perm );
+    rig.solver.invalidate();
+    ExecSpace space;
+    zeroForces( space, rig.p );
+    rig.solver.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 0.0 );
+    EXPECT_EQ( rig.solver.stats().builds, builds + 1 );
+    ContactHistory after;
+    ASSERT_TRUE( rig.solver.findPairHistory( 10, 40, after ) );
+    // Re-evaluating (dt = 0) re-applies the frame rotation, idempotent up to one rounding.
+    EXPECT_NEAR( norm( after.delta_s - before.delta_s ), 0.0, 1e-14 * norm( before.delta_s ) );
+
+    // Checkpoint round trip: a new solver seeded from the exported table gives the same forces.
+    const HostState f1 = rig.host();
+    ContactSolver<ExecSpace> fresh( params( 1e4, 0.1 ) );
+    fresh.importHistory( rig.solver.exportPairHistory(), rig.solver.exportWallHistory() );
+    zeroForces( space, rig.p );
+    fresh.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 0.0 );
+    const HostState f2 = rig.host();
+    for ( Index i = 0; i < 3; ++i )
+        for ( int d = 0; d < 3; ++d )
+            EXPECT_EQ( f1.force( i, d ), f2.force( i, d ) );
+    EXPECT_TRUE( fresh.exportPairHistory() == rig.solver.exportPairHistory() );
+}
+
+TEST( ContactDetection, GrowingListsNeverDropAContact )
+{
+    // Start sparse, then squeeze everything into a small box: the lists grow by their counts.
+    HostState h = polydisperse( 400, 1.0, 2.0, 200.0, 9 );
+    ContactRig rig( h, params( 1e6, 0.2 ) );
+    EXPECT_LT( rig.solver.stats().pair_contacts, 20u );
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+            h.x( i, d ) *= 0.08;
+    ContactRig dense( h, params( 1e6, 0.2 ) );
+    EXPECT_EQ( touchingFound( dense.solver ), touchingBruteForce( h ) );
+    EXPECT_GT( dense.solver.stats().pair_contacts, 500u );
+}
+
+#if defined( KOKKOS_ENABLE_SERIAL )
+TEST( ContactDetection, TrajectoriesAreTheSameOnSerialAndThisSpace )
+{
+    // A dense polydisperse clump collapsing under a uniform field onto a floor, full model.
+    HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
+    ContactParams p = params( 1e7, 0.1 );
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ) };
+    ContactRig here( h, p, Vec3( 0, 0, -9.81 ) );
+    ParticleState<Kokkos::HostSpace> hs = h;
+    ContactSolver<Kokkos::Serial> serial( p );
+    Kokkos::View<double*[3], Kokkos::HostSpace> vp( "vp", h.numOwned() ), wp( "wp", h.numOwned() );
+    Kokkos::Serial s;
+    double t = 0;
+    auto serialForces = [&]( double dt )
+    {
+        predictVelocities( s, hs, dt, vp, wp );
+        zeroForces( s, hs );
+        addUniformField( s, hs, Vec3( 0, 0, -9.81 ) );
+        serial.addForces( s, hs, vp, wp, t, dt );
+    };
+    serialForces( 0.0 );
+    const double dt = 2e-4;
+    for ( int k = 0; k < 500; ++k )
+    {
+        here.step( dt );
+        leapfrogStep( s, hs, dt,
+                      [&]
+                      {
+                          t += dt;
+                          serialForces( dt );
+                      } );
+    }
+    const HostState a = here.host();
+    EXPECT_GT( here.solver.stats().pair_contacts, 50u );
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            // Host spaces: bitwise (no atomics in the force path, sorted lists). A GPU may fuse
+            // multiply-adds: there the trajectories agree to round-off growth.
+            if ( std::is_same<MemSpace, Kokkos::HostSpace>::value )
+                ASSERT_EQ( a.x( i, d ), hs.x( i, d ) ) << i;
+            else
+                ASSERT_NEAR( a.x( i, d ), hs.x( i, d ), 1e-9 ) << i;
+        }
+}
+#endif

@@ -1,0 +1,355 @@
+// The contact law against physical laws: restitution and duration of a binary collision, a sliding
+// sphere's deceleration and its 5/7 rolling speed, rolling and twisting resistance, static friction
+// on an incline, energy without dissipation, momentum with the full model.
+#include "ContactRig.hpp"
+
+#include "core/Random.hpp"
+#include "core/Units.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace rubble;
+using namespace rubble::test;
+
+namespace
+{
+ContactMaterial frictionless( double k_n, double eps )
+{
+    ContactMaterial m;
+    m.k_n = k_n;
+    m.eps_n = m.eps_t = eps;
+    m.mu_s = m.mu_t = m.mu_r = 0.0;
+    return m;
+}
+} // namespace
+
+class BinaryCollision : public ::testing::TestWithParam<double>
+{
+};
+
+TEST_P( BinaryCollision, RestitutionAndDurationMatchTheLinearSpring )
+{
+    const double eps = GetParam(), k = 1e6, m = 2.0, r = 0.5, v0 = 0.2;
+    HostState h = spheres( 2, r, m );
+    h.x( 0, 0 ) = -r - 1e-3;
+    h.x( 1, 0 ) = r + 1e-3;
+    h.v( 0, 0 ) = v0;
+    h.v( 1, 0 ) = -v0;
+    ContactParams params;
+    params.material = frictionless( k, eps );
+    params.material.mu_s = 1.0; // head-on: friction must not matter
+    ContactRig rig( h, params );
+    const double mu = 0.5 * m;
+    const double t_c = contactDuration( k, mu, eps );
+    // 2000 steps per contact: contact start/end are resolved to dt/t_c = 5e-4, far inside the 1% bound.
+    const double dt = t_c / 2000.0;
+    int in_contact = 0;
+    double t_first = -1, t_last = -1;
+    for ( int s = 0; s < 6000; ++s )
+    {
+        rig.step( dt );
+        if ( rig.solver.stats().pair_contacts > 0 )
+        {
+            ++in_contact;
+            if ( t_first < 0 )
+                t_first = rig.t;
+            t_last = rig.t;
+        }
+    }
+    const HostState out = rig.host();
+    const double e_measured = ( out.v( 1, 0 ) - out.v( 0, 0 ) ) / ( 2 * v0 );
+    EXPECT_NEAR( e_measured, eps, 0.01 * eps ) << "eps_n = " << eps;
+    // Duration: pi / omega_d with omega_d^2 = (k/mu) pi^2 / (pi^2 + ln^2 eps); measured to +-dt.
+    EXPECT_NEAR( t_last - t_first + dt, t_c, 0.01 * t_c );
+    EXPECT_EQ( out.v( 0, 1 ), 0.0 );
+    EXPECT_EQ( out.omega( 0, 2 ), 0.0 );
+}
+INSTANTIATE_TEST_SUITE_P( Contact, BinaryCollision, ::testing::Values( 0.3, 0.55, 0.9 ) );
+
+namespace
+{
+// A sphere resting on the plane z = 0 (at its equilibrium overlap), under g.
+struct SphereOnPlane
+{
+    double r = 0.1, m = 1.0, k = 2e6, g = 9.81;
+    HostState h;
+    ContactParams params;
+    SphereOnPlane( const ContactMaterial& mat, const Vec3& normal = Vec3( 0, 0, 1 ) )
+    {
+        h = spheres( 1, r, m );
+        const Vec3 n = ( 1.0 / norm( normal ) ) * normal;
+        const double depth = r - m * g * n.z / k; // centre height above the plane
+        for ( int d = 0; d < 3; ++d )
+            h.x( 0, d ) = depth * n[d];
+        params.material = mat;
+        params.material.k_n = k;
+        params.walls = { Wall::plane( Vec3(), n ) };
+    }
+    double contactTime() const { return contactDuration( k, m, params.material.eps_n ); }
+};
+} // namespace
+
+TEST( Contact, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths )
+{
+    ContactMaterial mat;
+    mat.mu_s = 0.4;
+    mat.mu_r = 0.0; // rolling resistance off
+    mat.mu_t = 0.0;
+    SphereOnPlane s( mat );
+    const double v0 = 1.0;
+    s.h.v( 0, 0 ) = v0;
+    ContactRig rig( s.h, s.params, Vec3( 0, 0, -s.g ) );
+    const double dt = s.contactTime() / 50.0;
+    // Sliding phase ends when v = r omega, after t_s = (2/7) v0 / (mu g).
+    const double t_s = 2.0 / 7.0 * v0 / ( mat.mu_s * s.g );
+    const int n_half = static_cast<int>( 0.5 * t_s / dt );
+    for ( int k = 0; k < n_half; ++k )
+        rig.step( dt );
+    const double v_half = rig.host().v( 0, 0 );
+    // Deceleration mu g during sliding (2%: the first steps settle the normal spring).
+    EXPECT_NEAR( ( v0 - v_half ) / rig.t, mat.mu_s * s.g, 0.02 * mat.mu_s * s.g );
+    while ( rig.t < 3 * t_s )
+        rig.step( dt );
+    const HostState out = rig.host();
+    EXPECT_NEAR( out.v( 0, 0 ), 5.0 / 7.0 * v0, 0.01 * 5.0 / 7.0 * v0 );
+    EXPECT_NEAR( out.omega( 0, 1 ) * s.r, out.v( 0, 0 ), 0.01 * out.v( 0, 0 ) ); // rolls without slipping
+}
+
+TEST( Contact, RollingResistanceStopsARollingSphere )
+{
+    ContactMaterial mat;
+    mat.mu_s = 0.4;
+    mat.mu_r = 0.3;
+    SphereOnPlane s( mat );
+    const double v0 = 0.5;
+    s.h.v( 0, 0 ) = v0;
+    s.h.omega( 0, 1 ) = v0 / s.r; // rolling from the start
+    ContactRig rig( s.h, s.params, Vec3( 0, 0, -s.g ) );
+    const double dt = s.contactTime() / 50.0;
+    // The rolling torque is at most M_R,max = mu_R beta R m g: it stops the sphere no sooner than
+    // t_min = (7/5) m v0 r / M_R,max... with R = r for a wall: decelerates at <= (5/7) mu_R beta g.
+    const double a_max = 5.0 / 7.0 * mat.mu_r * mat.beta * s.g;
+    double t_stop = -1;
+    while ( rig.t < 3 * v0 / a_max )
+    {
+        rig.step( dt );
+        if ( t_stop < 0 && std::abs( rig.host().v( 0, 0 ) ) < 1e-3 * v0 )
+            t_stop = rig.t;
+    }
+    EXPECT_LT( std::abs( rig.host().v( 0, 0 ) ), 1e-3 * v0 );
+    // The capped torque decelerates the rolling sphere at (5/7) mu_R beta g on average (the
+    // tangential spring rings around that): it stops at v0 / a_max, within 5%.
+    EXPECT_NEAR( t_stop, v0 / a_max, 0.05 * v0 / a_max );
+}
+
+TEST( Contact, RollingTorqueNeverExceedsItsCap )
+{
+    // The model alone, for a sphere rolling on a wall (u_t = 0, spin about the tangent): then
+    // F_S = 0 and M_T = 0, so the torque on i is M_R, which must never exceed mu_R beta R |F_N|.
+    ContactMaterial mat;
+    mat.k_n = 2e6;
+    const SpringDashpotSlider model{ mat };
+    ContactHistory h;
+    const double r = 0.1, m = 1.0, x = 5e-6, dt = 4e-5;
+    double max_ratio = 0;
+    for ( int k = 0; k < 4000; ++k )
+    {
+        const double w = 10.0 * std::sin( 0.003 * k ); // spin reverses: stick, slip, back
+        const Vec3 wi( 0, w, 0 ), n( 0, 0, -1 );
+        ContactPoint c = wallContact( n, r - x, r, m, Vec3(), wi, Vec3() );
+        c.v_c = Vec3(); // pure rolling: no slip at the contact point
+        const ContactResult out = model.evaluate( c, dt, h );
+        const double m_r_max = mat.mu_r * mat.beta * r * mat.k_n * x;
+        max_ratio = std::max( max_ratio, norm( out.torque_i ) / m_r_max );
+        EXPECT_EQ( out.force_i.x, 0.0 );
+    }
+    EXPECT_LE( max_ratio, 1.0 + 1e-12 );
+    EXPECT_GT( max_ratio, 0.99 ); // the cap is reached (the test would pass vacuously otherwise)
+}
+
+TEST( Contact, TangentialSpringTurnsWithARigidlyRotatingPair )
+{
+    // Frame indifference: a pressed pair with a loaded tangential spring, turned rigidly by 90 deg
+    // about an axis normal to the contact (velocities v = Omega x r, spins Omega: u_t = 0). The
+    // spring must turn with the pair; left fixed in space it would end up along the normal.
+    ContactMaterial mat;
+    mat.k_n = 1e6;
+    const SpringDashpotSlider model{ mat };
+    const double r = 0.5, m = 10.0, x = 1e-3, d = 2 * r - x, big_omega = 0.5;
+    const double delta0 = 1e-4; // k_S delta0 = 29 N < mu_S k_N x = 1000 N: sticks
+    ContactHistory h;
+    h.delta_s = Vec3( 0, delta0, 0 ); // tangent to the rotation at theta = 0
+    const int steps = 2000;
+    const double dt = 0.5 * units::pi / big_omega / steps;
+    ContactResult out;
+    for ( int k = 1; k <= steps; ++k )
+    {
+        const double th = big_omega * dt * k;
+        const Vec3 e( std::cos( th ), std::sin( th ), 0 ), w( 0, 0, big_omega );
+        const Vec3 xi = -0.5 * d * e, xj = 0.5 * d * e;
+        const ContactPoint c = pairContact( xi, xj, r, r, m, m, cross( w, xi ), cross( w, xj ), w, w );
+        ASSERT_LT( norm( c.v_c - dot( c.v_c, c.n ) * c.n ), 1e-12 );
+        out = model.evaluate( c, dt, h );
+    }
+    // At 90 deg the spring points along -x: F_S = k_S delta0 (-1, 0, 0); F_N is along +-y.
+    EXPECT_NEAR( out.force_i.x, -mat.kS() * delta0, 1e-9 * mat.kS() * delta0 );
+    EXPECT_NEAR( h.delta_s.x, -delta0, 1e-9 * delta0 );
+    EXPECT_NEAR( h.delta_s.y, 0.0, 1e-9 * delta0 );
+}
+
+TEST( Contact, TwistingTorqueIsCappedAndStopsASpinningSphere )
+{
+    ContactMaterial mat;
+    mat.mu_s = 0.5;
+    SphereOnPlane s( mat );
+    const double w0 = 5.0;
+    s.h.omega( 0, 2 ) = w0;
+    ContactRig rig( s.h, s.params, Vec3( 0, 0, -s.g ) );
+    const double dt = s.contactTime() / 50.0;
+    // While slipping: I dw/dt = -M_T,max = -mu_T beta r mu_S m g.
+    const double alpha = mat.mu_t * mat.beta * s.r * mat.mu_s * s.m * s.g / ( 0.4 * s.m * s.r * s.r );
+    const double t_stop = w0 / alpha;
+    while ( rig.t < 0.5 * t_stop )
+        rig.step( dt );
+    EXPECT_NEAR( ( w0 - rig.host().omega( 0, 2 ) ) / rig.t, alpha, 0.02 * alpha );
+    while ( rig.t < 2.0 * t_stop )
+        rig.step( dt );
+    EXPECT_LT( std::abs( rig.host().omega( 0, 2 ) ), 1e-3 * w0 );
+}
+
+TEST( Contact, SphereRestsBelowItsFrictionAngleAndMovesAbove )
+{
+    // A sphere on an incline stays put while the rolling torque cap holds it, tan a < mu_R beta,
+    // and sliding friction holds it, tan a < mu_S (here mu_R beta = 0.525, mu_S = 1).
+    ContactMaterial mat; // nominal: mu_S = 1, beta = 0.5, mu_R = 1.05
+    for ( double deg : { 20.0, 35.0 } )
+    {
+        const double a = deg * units::pi / 180.0;
+        SphereOnPlane s( mat, Vec3( -std::sin( a ), 0, std::cos( a ) ) );
+        ContactRig rig( s.h, s.params, Vec3( 0, 0, -s.g ) );
+        const double dt = s.contactTime() / 50.0;
+        const double x0 = s.h.x( 0, 0 );
+        while ( rig.t < 0.5 )
+            rig.step( dt );
+        const double moved = std::abs( rig.host().x( 0, 0 ) - x0 );
+        if ( deg < 27 )
+            // Held by springs: only the elastic set-up displacement, microns (mg sin a / k_S ~ 1e-5 m).
+            EXPECT_LT( moved, 1e-4 ) << deg << " deg";
+        else
+            // Free rolling would cover (5/14) g sin a t^2 = 0.5 m; the capped resistance leaves most of it.
+            EXPECT_GT( moved, 0.05 ) << deg << " deg";
+    }
+}
+
+TEST( Contact, EnergyIsConservedWithoutDissipation )
+{
+    // ~1000 spheres in a closed box of six walls, elastic and frictionless: E = KE + sum 1/2 k x^2.
+    const int side = 10;
+    const double r = 0.5, m = 1.0, k = 1e4;
+    HostState h = spheres( side * side * side, r, m );
+    Random rng( 11 );
+    for ( int i = 0; i < side * side * side; ++i )
+    {
+        h.x( i, 0 ) = ( i % side + 0.5 ) * 1.05;
+        h.x( i, 1 ) = ( ( i / side ) % side + 0.5 ) * 1.05;
+        h.x( i, 2 ) = ( i / ( side * side ) + 0.5 ) * 1.05;
+        for ( int d = 0; d < 3; ++d )
+            h.v( i, d ) = rng.uniform( -0.5, 0.5 );
+    }
+    const double box = side * 1.05;
+    ContactParams params;
+    params.material = frictionless( k, 1.0 );
+    for ( int d = 0; d < 3; ++d )
+    {
+        Vec3 n;
+        n[d] = 1.0;
+        params.walls.push_back( Wall::plane( Vec3(), n ) );
+        Vec3 p;
+        p[d] = box;
+        params.walls.push_back( Wall::plane( p, -n ) );
+    }
+    ContactRig rig( h, params );
+    auto energy = [&]()
+    {
+        const HostState s = rig.host();
+        double e = computeMoments( ExecSpace(), rig.p ).kineticEnergy();
+        for ( Index i = 0; i < s.numOwned(); ++i )
+        {
+            for ( Index j = i + 1; j < s.numOwned(); ++j )
+            {
+                const double d = norm( load3( s.x, i ) - load3( s.x, j ) );
+                if ( d < 2 * r )
+                    e += 0.5 * k * ( 2 * r - d ) * ( 2 * r - d );
+            }
+            for ( int d = 0; d < 3; ++d )
+            {
+                const double lo = r - s.x( i, d ), hi = s.x( i, d ) + r - box;
+                e += lo > 0 ? 0.5 * k * lo * lo : 0.0;
+                e += hi > 0 ? 0.5 * k * hi * hi : 0.0;
+            }
+        }
+        return e;
+    };
+    const double e0 = energy();
+    const double dt = contactDuration( k, 0.5 * m, 1.0 ) / 100.0;
+    const int steps = 100000;
+    for ( int s = 0; s < steps; ++s )
+        rig.step( dt );
+    const double e1 = energy();
+    // Leapfrog on piecewise-linear springs: each contact onset/release (a kink in the force) leaves
+    // an O((omega dt)^2) energy error of random sign; with 100 steps per contact the sum over the
+    // run's ~1e5 collisions stays below the 1e-4 (measured 4e-5; 50 steps gave 1.4e-4).
+    EXPECT_LT( std::abs( e1 - e0 ) / e0, 1e-4 ) << "e0 = " << e0 << ", e1 = " << e1;
+    EXPECT_GT( rig.solver.stats().builds, 1u );
+}
+
+TEST( Contact, MomentumAndAngularMomentumAreConservedWithTheFullModel )
+{
+    // An isolated, tightly packed cluster with random velocities and spins, full model on.
+    const Index n = 200;
+    Random rng( 12 );
+    HostState h( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        const double r = rng.uniform( 0.39, 0.41 );
+        h.radius( i ) = r;
+        h.mass( i ) = 2000.0 * 4.18879 * r * r * r;
+        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
+        h.id( i ) = 100 + 3 * i;
+        h.x( i, 0 ) = ( i % 6 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        h.x( i, 1 ) = ( ( i / 6 ) % 6 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        h.x( i, 2 ) = ( i / 36 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        for ( int d = 0; d < 3; ++d )
+        {
+            // Converging flow (about the block's centre) plus noise: the cluster stays in contact.
+            const double c = d < 2 ? 2.075 : 2.3;
+            h.v( i, d ) = -0.1 * ( h.x( i, d ) - c ) + rng.uniform( -0.005, 0.005 );
+            h.omega( i, d ) = rng.uniform( -0.5, 0.5 );
+        }
+    }
+    ContactParams params;
+    params.material.k_n = 1e6;
+    ContactRig rig( h, params );
+    const Moments m0 = computeMoments( ExecSpace(), rig.p );
+    double p_scale = 0, l_scale = 0;
+    for ( Index i = 0; i < n; ++i )
+    {
+        p_scale += h.mass( i ) * norm( load3( h.v, i ) );
+        l_scale += h.inertia( i ) * norm( load3( h.omega, i ) ) + h.mass( i ) * norm( load3( h.v, i ) ) * 5.0;
+    }
+    const double dt = contactDuration( 1e6, 0.5 * 2000.0 * 4.18879 * 0.059, 0.55 ) / 50.0;
+    std::size_t max_contacts = 0;
+    for ( int s = 0; s < 2000; ++s )
+    {
+        rig.step( dt );
+        max_contacts = std::max( max_contacts, rig.solver.stats().pair_contacts );
+    }
+    const Moments m1 = computeMoments( ExecSpace(), rig.p );
+    EXPECT_GT( max_contacts, 100u );
+    // Pair forces are equal and opposite and act at one shared point, the twisting/rolling
+    // couples cancel: both momenta are conserved to round-off (1e-12 of their scales).
+    EXPECT_LT( norm( m1.momentum() - m0.momentum() ), 1e-12 * p_scale );
+    EXPECT_LT( norm( m1.angularMomentum() - m0.angularMomentum() ), 1e-12 * l_scale );
+}
