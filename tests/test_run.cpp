@@ -22,9 +22,11 @@ std::string freshDir( const std::string& name )
     return dir;
 }
 
+// A cold self-gravitating cloud, gravity only (energy is conserved).
 Config smallRun( const std::string& dir )
 {
     Config c;
+    c.set( "contact.enabled=false" );
     c.set( "initial.n_particles=150" );
     c.set( "initial.cloud_radius_m=200" );
     c.set( "initial.total_mass_kg=1e11" );
@@ -34,6 +36,30 @@ Config smallRun( const std::string& dir )
     c.set( "output.snapshot_interval_s=100" );
     c.set( "output.checkpoint_interval_s=200" );
     c.set( "output.diagnostics_interval_s=50" );
+    c.set( "output.dir=" + dir );
+    return c;
+}
+
+// Every piece of state at once: spheres falling under 1 g onto a floor, full contact model, with
+// self-gravity refreshed every 3 steps.
+Config pileRun( const std::string& dir )
+{
+    Config c;
+    c.set( "initial.n_particles=150" );
+    c.set( "initial.cloud_radius_m=8" );
+    c.set( "initial.particle_radius_m=1" );
+    c.set( "initial.total_mass_kg=1.26e6" );
+    c.set( "gravity.refresh_steps=3" );
+    c.set( "gravity.external_z_m_s2=-9.81" );
+    c.set( "walls.kind=\"floor\"" );
+    c.set( "walls.floor_z_m=-9" );
+    c.set( "contact.k_n_N_m=2e8" );
+    c.set( "contact.overlap_stop_fraction=0.5" ); // impacts at ~13 m/s; not a physics test
+    c.set( "contact.overlap_warn_fraction=0.5" );
+    c.set( "run.t_end_s=4" );
+    c.set( "output.snapshot_interval_s=1" );
+    c.set( "output.checkpoint_interval_s=2" );
+    c.set( "output.diagnostics_interval_s=0.1" );
     c.set( "output.dir=" + dir );
     return c;
 }
@@ -80,34 +106,51 @@ TEST( Run, RestartIsBitwiseTheSameAsNoRestart )
     const auto straight = freshDir( "straight" ), split = freshDir( "split" );
     RunOptions o;
     o.quiet = true;
-    runSimulation( smallRun( straight ), o );
+    const RunSummary full = runSimulation( pileRun( straight ), o );
 
-    Config first = smallRun( split );
-    first.set( "run.max_steps=37" ); // stops between checkpoints: resumes from step 37's final checkpoint
+    Config first = pileRun( split );
+    first.set( "run.max_steps=5432" ); // stops between checkpoints and between gravity refreshes
     const RunSummary part = runSimulation( first, o );
-    EXPECT_EQ( part.final_step, 37u );
+    EXPECT_EQ( part.final_step, 5432u );
     RunOptions resume = o;
     resume.resume_latest = true;
-    const RunSummary rest = runSimulation( smallRun( split ), resume );
-    EXPECT_EQ( rest.final_step, 80u );
-    EXPECT_EQ( rest.steps, 43u );
+    const RunSummary rest = runSimulation( pileRun( split ), resume );
+    EXPECT_EQ( rest.final_step, full.final_step );
+    EXPECT_EQ( rest.steps, full.final_step - 5432u );
 
-    const SnapshotData a = readSnapshot( straight + "/checkpoint_0000000080.h5", true );
-    const SnapshotData b = readSnapshot( split + "/checkpoint_0000000080.h5", true );
+    const std::string last = "/checkpoint_" + std::string( 10 - std::to_string( full.final_step ).size(), '0' ) +
+                             std::to_string( full.final_step ) + ".h5";
+    const SnapshotData a = readSnapshot( straight + last, true );
+    const SnapshotData b = readSnapshot( split + last, true );
     expectSameParticles( a.particles, b.particles );
+    EXPECT_GT( a.checkpoint.contacts.size(), 100u ); // a pile has formed: history was carried
+    EXPECT_GT( a.checkpoint.walls.size(), 10u );
     EXPECT_TRUE( a.checkpoint == b.checkpoint );
     EXPECT_EQ( a.meta.time_s, b.meta.time_s );
     // The diagnostics table continues without duplicate rows.
     Hdf5File fa( straight + "/diagnostics.h5", Hdf5File::Mode::Read ),
         fb( split + "/diagnostics.h5", Hdf5File::Mode::Read );
-    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ),
-               tb = fb.readDataset<double>( "/diagnostics/time_s" );
-    const auto ea = fa.readDataset<double>( "/diagnostics/total_energy_J" ),
-               eb = fb.readDataset<double>( "/diagnostics/total_energy_J" );
-    // The split run has one extra row: the final state of its first part (step 37).
+    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ), tb = fb.readDataset<double>( "/diagnostics/time_s" );
+    const auto ea = fa.readDataset<double>( "/diagnostics/kinetic_energy_J" ),
+               eb = fb.readDataset<double>( "/diagnostics/kinetic_energy_J" );
+    // The split run has one extra row: the final state of its first part.
     ASSERT_EQ( tb.size(), ta.size() + 1 );
     EXPECT_EQ( ta.back(), tb.back() );
     EXPECT_EQ( ea.back(), eb.back() );
+}
+
+TEST( Run, ContactsSettleAPileAndReportTheirState )
+{
+    const auto dir = freshDir( "pile" );
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary s = runSimulation( pileRun( dir ), o );
+    Hdf5File f( s.diagnostics, Hdf5File::Mode::Read );
+    const auto cn = f.readDataset<double>( "/diagnostics/coordination_number" );
+    const auto walls = f.readDataset<double>( "/diagnostics/wall_contacts" );
+    EXPECT_EQ( cn.front(), 0.0 ); // a cloud of separated spheres
+    EXPECT_GT( cn.back(), 1.0 ); // a spread heap on the (infinite) floor
+    EXPECT_GT( walls.back(), 10.0 );
 }
 
 TEST( Run, RefusesToOverwriteAnEarlierRun )

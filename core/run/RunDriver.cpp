@@ -1,5 +1,6 @@
 #include "RunDriver.hpp"
 
+#include "ForceField.hpp"
 #include "InitialConditions.hpp"
 
 #include "analysis/PrincipalAxes.hpp"
@@ -12,7 +13,6 @@
 #include "core/Units.hpp"
 #include "kernels/Leapfrog.hpp"
 #include "kernels/Reductions.hpp"
-#include "tree/DirectGravity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +111,10 @@ std::vector<TimeSeriesColumn> diagnosticColumns()
         { "b_over_a", "", "axis ratio b/a" },
         { "c_over_a", "", "axis ratio c/a" },
         { "max_distance_m", "m", "largest distance of a particle from the centre of mass" },
+        { "pair_contacts", "", "touching particle pairs" },
+        { "wall_contacts", "", "touching particle-wall pairs" },
+        { "coordination_number", "", "mean number of particle contacts per particle (2 pairs / N)" },
+        { "max_overlap_over_rmin", "", "largest overlap divided by the smallest radius" },
     };
 }
 
@@ -231,9 +235,12 @@ class Simulation
     {
         HostState host = makeInitialState( _config, _rng );
         _state = copyState<Mem>( host );
-        allocateScratch();
-        _dt = chooseTimeStep( host );
-        computeForces();
+        makeForces( host );
+        const double dt_user = _config.getFloat( "run.dt_s" );
+        std::string reason = "run.dt_s";
+        _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
+        std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
+        _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
         // Never overwrite an earlier run silently.
         const std::string earlier = latestCheckpoint( _dir );
@@ -245,6 +252,24 @@ class Simulation
             fs::remove( f );
         for ( const auto& [s, f] : stepFiles( _dir, "checkpoint" ) )
             fs::remove( f );
+    }
+
+    void makeForces( const HostState& host )
+    {
+        std::string log;
+        _forces = std::make_unique<ForceField>( _config, host, log );
+        if ( !log.empty() )
+            std::fprintf( stderr, "rubble: %s\n", log.c_str() );
+        if ( _forces->contactStats() )
+            _r_min = minRadius( host );
+    }
+
+    static double minRadius( const HostState& h )
+    {
+        double r = INFINITY;
+        for ( Index i = 0; i < h.numOwned(); ++i )
+            r = std::min( r, h.radius( i ) );
+        return r;
     }
 
     void restartFrom( const std::string& path )
@@ -260,16 +285,17 @@ class Simulation
                           list.c_str() );
         }
         _state = copyState<Mem>( data.particles );
-        allocateScratch();
+        makeForces( data.particles );
         _time = data.meta.time_s;
         _step = data.meta.step;
         _dt = data.meta.dt_s;
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         _last_checkpoint_step = _step;
-        // Forces and torques of the last step come from the file (not recomputed): bitwise resume.
-        // Potentials are diagnostics only and are recomputed.
-        directGravity( Exec(), _state, _acc, _phi );
+        // Forces and torques of the last step come from the file (not recomputed), and the contact
+        // history and kept gravity from /checkpoint: bitwise resume.
+        _forces->restoreFrom( data.checkpoint, _state );
+        _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
         for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
@@ -285,51 +311,14 @@ class Simulation
 
     static double timeOf( const std::string& snapshot ) { return readSnapshot( snapshot ).meta.time_s; }
 
-    void allocateScratch()
-    {
-        _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", _state.numOwned() );
-        _phi = Kokkos::View<double*, Mem>( "rubble::gravity_phi", _state.numOwned() );
-    }
-
-    double chooseTimeStep( const HostState& host )
-    {
-        const double dt_user = _config.getFloat( "run.dt_s" );
-        if ( dt_user > 0 )
-        {
-            std::fprintf( stderr, "rubble: time step %.6g s (run.dt_s)\n", dt_user );
-            return dt_user;
-        }
-        double r_min = INFINITY, m_max = 0;
-        for ( Index i = 0; i < host.numOwned(); ++i )
-        {
-            r_min = std::min( r_min, host.radius( i ) );
-            m_max = std::max( m_max, host.mass( i ) );
-        }
-        const double t_pair = std::sqrt( r_min * r_min * r_min / ( units::G * m_max ) );
-        const double dt = t_pair / 50.0;
-        std::fprintf( stderr,
-                      "rubble: time step %.6g s = 1/50 of sqrt(r_min^3/(G m_max)) = %.6g s "
-                      "(r_min = %.6g m, m_max = %.6g kg; set run.dt_s to override)\n",
-                      dt, t_pair, r_min, m_max );
-        return dt;
-    }
-
-    void computeForces()
-    {
-        Exec space;
-        zeroForces( space, _state );
-        directGravity( space, _state, _acc, _phi );
-        addGravityForce( space, _state, _acc );
-    }
-
     void step( double h )
     {
-        Exec space;
-        kick( space, _state, 0.5 * h );
-        drift( space, _state, h );
-        computeForces();
-        kick( space, _state, 0.5 * h );
-        _time += h;
+        leapfrogStep( Exec(), _state, h,
+                      [&]
+                      {
+                          _time += h;
+                          _forces->compute( _state, _time, h, _step + 1 );
+                      } );
         ++_step;
     }
 
@@ -337,21 +326,38 @@ class Simulation
     {
         const Moments mom = computeMoments( Exec(), _state );
         const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
-        if ( h.non_finite == 0 && h.max_distance <= _max_distance )
+        const ContactStats* cs = _forces->contactStats();
+        const double overlap = cs ? cs->max_overlap / _r_min : 0.0;
+        const double warn = _config.getFloat( "contact.overlap_warn_fraction" );
+        const double stop = _config.getFloat( "contact.overlap_stop_fraction" );
+        if ( overlap > warn && overlap > 1.25 * _last_overlap_warning && overlap <= stop )
+        {
+            std::fprintf( stderr,
+                          "rubble: WARNING: step %llu, t = %.6g s: largest overlap %.3g%% of the smallest radius "
+                          "(above contact.overlap_warn_fraction = %.3g%%): k_N is too soft for this load or dt too "
+                          "large\n",
+                          static_cast<unsigned long long>( _step ), _time, 100 * overlap, 100 * warn );
+            _last_overlap_warning = overlap;
+        }
+        if ( h.non_finite == 0 && h.max_distance <= _max_distance && overlap <= stop )
             return;
         const std::string failed = stepName( _dir, "failed", _step );
+        _forces->saveTo( _checkpoint_extra );
         writeSnapshot( failed, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
         std::ostringstream os;
         os << "step " << _step << ", t = " << _time << " s: ";
         if ( h.non_finite )
             os << h.non_finite << " particle(s) have a non-finite position, velocity or force";
+        else if ( overlap > stop )
+            os << "the largest overlap is " << 100 * overlap << "% of the smallest radius, above "
+               << "contact.overlap_stop_fraction = " << 100 * stop << "% (k_N = " << _forces->kN() << " N/m)";
         else
             os << "a particle is " << h.max_distance
                << " m from the centre of mass, beyond safety.max_distance_m = " << _max_distance << " m";
         os << ". The state is in '" << failed << "'";
         if ( _last_checkpoint_step != ~std::uint64_t( 0 ) )
             os << "; the last good checkpoint is '" << stepName( _dir, "checkpoint", _last_checkpoint_step ) << "'";
-        os << ". Try a smaller run.dt_s.";
+        os << ". Try a smaller run.dt_s" << ( overlap > stop ? " or a stiffer contact.k_n_N_m." : "." );
         throw RunError( os.str() );
     }
 
@@ -360,13 +366,34 @@ class Simulation
     void writeDiagnostics()
     {
         const Moments mom = computeMoments( Exec(), _state );
-        const double pe = potentialEnergy( Exec(), _state, _phi );
+        const double pe = _forces->potentialEnergy( _state );
         const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
         const PrincipalAxes ax = computePrincipalAxes( copyState<Kokkos::HostSpace>( _state ) );
         const Vec3 p = mom.momentum(), l = mom.angularMomentum();
-        _table.append( { _time, double( _step ), mom.mass, mom.ke_trans, mom.ke_rot, pe, mom.kineticEnergy() + pe, p.x,
-                         p.y, p.z, l.x, l.y, l.z, ax.extent[0], ax.extent[1], ax.extent[2], ax.ratioBA(), ax.ratioCA(),
-                         h.max_distance } );
+        const ContactStats* cs = _forces->contactStats();
+        _table.append( { _time,
+                         double( _step ),
+                         mom.mass,
+                         mom.ke_trans,
+                         mom.ke_rot,
+                         pe,
+                         mom.kineticEnergy() + pe,
+                         p.x,
+                         p.y,
+                         p.z,
+                         l.x,
+                         l.y,
+                         l.z,
+                         ax.extent[0],
+                         ax.extent[1],
+                         ax.extent[2],
+                         ax.ratioBA(),
+                         ax.ratioCA(),
+                         h.max_distance,
+                         double( cs ? cs->pair_contacts : 0 ),
+                         double( cs ? cs->wall_contacts : 0 ),
+                         cs ? 2.0 * double( cs->pair_contacts ) / double( _state.numOwned() ) : 0.0,
+                         cs ? cs->max_overlap / _r_min : 0.0 } );
         _table.flush();
     }
 
@@ -382,6 +409,7 @@ class Simulation
     void writeCheckpoint()
     {
         _checkpoint_extra.rng_state = _rng.state();
+        _forces->saveTo( _checkpoint_extra );
         const std::string path = stepName( _dir, "checkpoint", _step );
         writeSnapshot( path, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
         _last_checkpoint_step = _step;
@@ -397,8 +425,9 @@ class Simulation
     Random _rng;
     TimeSeriesTable _table;
     DeviceState _state;
-    Kokkos::View<double* [3], Mem> _acc;
-    Kokkos::View<double*, Mem> _phi;
+    std::unique_ptr<ForceField> _forces;
+    double _r_min = 1.0;
+    double _last_overlap_warning = 0.0;
     CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
     std::vector<XdmfEntry> _snapshots;
     double _time = 0.0, _dt = 0.0, _initial_extent = 0.0, _max_distance = 0.0;

@@ -1,0 +1,52 @@
+#pragma once
+// Everything that makes forces in a run: self-gravity (optionally refreshed every k steps), a
+// uniform external field, and contacts with particles and walls, assembled from the configuration.
+// Owns their state, exports it to checkpoints and restores it, so a resumed run is bitwise the same.
+#include "contact/ContactSolver.hpp"
+#include "contact/StiffnessAdvisor.hpp"
+#include "core/Config.hpp"
+#include "core/Snapshot.hpp"
+
+#include <memory>
+#include <string>
+
+namespace rubble
+{
+class ForceField
+{
+  public:
+    using Exec = Kokkos::DefaultExecutionSpace;
+    using Mem = Exec::memory_space;
+    using State = ParticleState<Mem>;
+
+    // Chooses k_N (unless given) for the initial particles; `log` receives what was chosen and why.
+    ForceField( const Config& config, const HostState& initial, std::string& log );
+
+    // F_{n+1}, T_{n+1} at time t for the step of length dt (dt = 0: initial forces, springs do not
+    // advance). step is the number of the step whose end these forces belong to.
+    void compute( const State& p, double t, double dt, std::uint64_t step );
+
+    // A time step that resolves both gravity and contacts, with its reason.
+    double suggestedTimeStep( const HostState& initial, std::string& reason ) const;
+
+    double potentialEnergy( const State& p ) const; // of the last gravity evaluation
+    bool hasContacts() const { return static_cast<bool>( _contacts ); }
+    const ContactStats* contactStats() const { return _contacts ? &_contacts->stats() : nullptr; }
+    Kokkos::View<int*, Mem> contactCount() const;
+    double kN() const { return _k_n; }
+
+    void saveTo( CheckpointState& c ) const;
+    void restoreFrom( const CheckpointState& c, const State& p );
+
+  private:
+    void evaluateGravity( const State& p );
+    bool _self_gravity = true;
+    int _refresh = 1;
+    Vec3 _g_ext;
+    double _k_n = 0.0, _contact_dt = 0.0;
+    bool _k_n_auto = true;
+    std::unique_ptr<ContactSolver<Exec>> _contacts;
+    Kokkos::View<double*[3], Mem> _acc, _v_pred, _w_pred;
+    Kokkos::View<double*, Mem> _phi;
+};
+} // namespace rubble
