@@ -25,17 +25,16 @@ StiffnessProposal proposeStiffness( const StiffnessInput& in )
     p.k_n = std::max( p.static_k, p.impact_k );
     p.t_coll = units::pi * std::sqrt( in.mu_min / p.k_n );
     p.dt = p.t_coll / in.steps_per_collision;
-    char buf[640];
+    char impact[160] = "no impact load (contact.stiffness_load = \"static\")";
+    if ( in.impact_speed > 0 )
+        std::snprintf( impact, sizeof impact, "impacts at %.4g m/s need k_N >= %.4g N/m", in.impact_speed, p.impact_k );
+    char buf[800];
     std::snprintf( buf, sizeof buf,
                    "k_N = %.4g N/m from the %s load: central pressure %.4g Pa (bulk density %.4g kg/m^3, radius "
                    "%.4g m%s) on spheres of r_max = %.4g m gives k_N >= %.4g N/m; %s. Largest overlap target %.3g%% "
                    "of r_min = %.4g m. Collision time pi sqrt(mu_min/k_N) = %.4g s, dt = t_coll/%.0f = %.4g s.",
                    p.k_n, p.impact_k > p.static_k ? "impact" : "static", p.central_pressure, rho, big_r,
-                   in.external_g > 0 ? ", plus the external field" : "", in.r_max, p.static_k,
-                   in.impact_speed > 0 ? ( std::string( "impacts at " ) + std::to_string( in.impact_speed ) +
-                                           " m/s need k_N >= " + std::to_string( p.impact_k ) + " N/m" )
-                                             .c_str()
-                                       : "no impact load (contact.stiffness_load = \"static\")",
+                   in.external_g > 0 ? ", plus the external field" : "", in.r_max, p.static_k, impact,
                    100.0 * in.overlap_fraction, in.r_min, p.t_coll, in.steps_per_collision, p.dt );
     p.reason = buf;
     return p;

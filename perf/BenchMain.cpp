@@ -62,6 +62,7 @@ std::size_t bytesPerParticle()
 
 void registerCoreBenchmarks();
 void registerGravityBenchmarks();
+void registerContactBenchmarks();
 } // namespace rubble::bench
 
 int main( int argc, char* argv[] )
@@ -77,6 +78,7 @@ int main( int argc, char* argv[] )
     benchmark::Initialize( &n, args.data() );
     rubble::bench::registerCoreBenchmarks();
     rubble::bench::registerGravityBenchmarks();
+    rubble::bench::registerContactBenchmarks();
     benchmark::AddCustomContext( "kokkos_execution_space", Kokkos::DefaultExecutionSpace::name() );
     benchmark::AddCustomContext( "kokkos_concurrency", std::to_string( Kokkos::DefaultExecutionSpace::concurrency() ) );
     benchmark::RunSpecifiedBenchmarks();

@@ -22,7 +22,7 @@ def main():
     with h5py.File(a.table, "r") as f:
         d = {k: f["diagnostics"][k][:] for k in f["diagnostics"]}
     t = d["time_s"] / 3600.0
-    fig, ax = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    fig, ax = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
     ax[0, 0].plot(t, d["kinetic_energy_J"], label="kinetic")
     ax[0, 0].plot(t, d["rotational_energy_J"], label="rotational")
     ax[0, 0].plot(t, d["potential_energy_J"], label="potential")
@@ -57,7 +57,15 @@ def main():
     ax2.set_ylabel("a (m)")
     ax[1, 1].set_ylabel("axis ratio")
     ax[1, 1].legend(loc="lower left")
-    for axis in ax[1]:
+    ax[2, 0].plot(t, d["coordination_number"], label="coordination number")
+    ax[2, 0].plot(t, d["wall_contacts"] / max(1.0, d["wall_contacts"].max()), label="wall contacts (scaled)")
+    ax[2, 0].set_ylabel("contacts")
+    ax[2, 0].legend()
+    ax[2, 1].plot(t, 100 * d["max_overlap_over_rmin"])
+    ax[2, 1].axhline(1.0, color="r", ls=":", label="1% of r_min")
+    ax[2, 1].set_ylabel("largest overlap (% of r_min)")
+    ax[2, 1].legend()
+    for axis in ax[2]:
         axis.set_xlabel("time (h)")
     fig.suptitle(a.table)
     fig.tight_layout()

@@ -1,4 +1,8 @@
 # bin/rubble: the command-line entry point (thin: parse, validate, call the library).
+# configs/demo.toml is embedded as the default job (`rubble run` without a file).
+file(READ ${PROJECT_SOURCE_DIR}/configs/demo.toml RUBBLE_DEMO_TOML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/demo.toml)
+configure_file(DemoConfig.hpp.in ${PROJECT_BINARY_DIR}/generated/rubble/DemoConfig.hpp @ONLY)
 add_executable(rubble main.cpp Info.cpp)
 target_link_libraries(rubble PRIVATE rubble_run CLI11::CLI11)
 rubble_project_warnings(rubble)
