@@ -83,10 +83,15 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "initial.spin_period_h", 0.0, "h", "Initial rigid rotation of the cloud about +z (0 = none).", 0.0,
                   inf ),
         // [gravity]
-        stringKey( "gravity.method", "direct",
-                   "Self-gravity evaluation: 'direct' = O(N^2) summation (exact; the octree arrives with the "
-                   "gravity issue); 'none' = no self-gravity (e.g. a bed under a uniform field).",
-                   { "direct", "none" } ),
+        stringKey( "gravity.method", "tree",
+                   "Self-gravity evaluation: 'tree' = linear octree with quadrupoles and a Barnes-Hut walk; "
+                   "'direct' = O(N^2) summation (exact; small N and tests); 'none' = no self-gravity (e.g. a bed "
+                   "under a uniform field).",
+                   { "tree", "direct", "none" } ),
+        floatKey( "gravity.theta", 0.5, "",
+                  "Opening angle of the tree walk (rms relative force error ~6e-4 at 0.5, ~2.4e-3 at 0.7).", 0.0, 1.5,
+                  true ),
+        intKey( "gravity.leaf_size", 16, "Particles per tree leaf (bucket).", 1, 4096 ),
         intKey( "gravity.refresh_steps", 1,
                 "Evaluate self-gravity every this many steps and keep the accelerations in between (1 = every "
                 "step). Rubble piles are quasi-static: larger values trade accuracy for speed.",

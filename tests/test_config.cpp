@@ -77,7 +77,7 @@ TEST( Config, OutOfRangeNamesRange )
     EXPECT_NE( msg.find( "'run.t_end_s' = -5 is out of range" ), std::string::npos ) << msg;
     EXPECT_NE( msg.find( "(0, inf) s" ), std::string::npos ) << msg;
     const auto choice = errorOf( [] { Config::fromString( "[gravity]\nmethod = \"fmm\"\n", "c.toml" ); } );
-    EXPECT_NE( choice.find( "accepted: \"direct\"" ), std::string::npos ) << choice;
+    EXPECT_NE( choice.find( "accepted: \"tree\", \"direct\", \"none\"" ), std::string::npos ) << choice;
 }
 
 TEST( Config, MissingFileIsClear )

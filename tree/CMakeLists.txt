@@ -1,3 +1,5 @@
-# rubble_tree -> core: self-gravity (direct summation now; the linear octree comes with its issue).
-add_library(rubble_tree INTERFACE)
-target_link_libraries(rubble_tree INTERFACE rubble_core)
+# rubble_tree -> core: self-gravity. Direct summation (header templates: the oracle) and the linear
+# octree with quadrupoles and a Barnes-Hut walk (explicitly instantiated per execution space).
+add_library(rubble_tree TreeGravity.cpp)
+target_link_libraries(rubble_tree PUBLIC rubble_core)
+rubble_project_warnings(rubble_tree)

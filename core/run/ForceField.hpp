@@ -6,6 +6,7 @@
 #include "contact/StiffnessAdvisor.hpp"
 #include "core/Config.hpp"
 #include "core/Snapshot.hpp"
+#include "tree/TreeGravity.hpp"
 
 #include <memory>
 #include <string>
@@ -46,6 +47,7 @@ class ForceField
     double _k_n = 0.0, _contact_dt = 0.0;
     bool _k_n_auto = true;
     std::unique_ptr<ContactSolver<Exec>> _contacts;
+    std::unique_ptr<TreeGravity<Exec>> _tree; // null: direct summation
     Kokkos::View<double*[3], Mem> _acc, _v_pred, _w_pred;
     Kokkos::View<double*, Mem> _phi;
 };

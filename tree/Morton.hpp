@@ -1,0 +1,50 @@
+#pragma once
+// 63-bit Morton codes: 21 bits per axis of a position normalised to a bounding cube, interleaved
+// as ...z1 y1 x1 z0 y0 x0 (x in the lowest bit of each triple).
+#include "core/Types.hpp"
+
+#include <cstdint>
+
+namespace rubble
+{
+inline constexpr int kMortonBits = 21; // per axis
+inline constexpr std::uint64_t kMortonCells = std::uint64_t( 1 ) << kMortonBits;
+
+// Spreads the lower 21 bits of v so that there are two zero bits between consecutive bits.
+KOKKOS_INLINE_FUNCTION std::uint64_t spreadBits3( std::uint64_t v )
+{
+    v &= 0x1fffffULL;
+    v = ( v | ( v << 32 ) ) & 0x1f00000000ffffULL;
+    v = ( v | ( v << 16 ) ) & 0x1f0000ff0000ffULL;
+    v = ( v | ( v << 8 ) ) & 0x100f00f00f00f00fULL;
+    v = ( v | ( v << 4 ) ) & 0x10c30c30c30c30c3ULL;
+    v = ( v | ( v << 2 ) ) & 0x1249249249249249ULL;
+    return v;
+}
+
+KOKKOS_INLINE_FUNCTION std::uint64_t mortonCode( std::uint64_t ix, std::uint64_t iy, std::uint64_t iz )
+{
+    return spreadBits3( ix ) | ( spreadBits3( iy ) << 1 ) | ( spreadBits3( iz ) << 2 );
+}
+
+// Integer cell coordinate (0 .. 2^21-1) of x in [lo, lo + side).
+KOKKOS_INLINE_FUNCTION std::uint64_t mortonCoordinate( double x, double lo, double inv_side )
+{
+    double u = ( x - lo ) * inv_side * double( kMortonCells );
+    u = u < 0.0 ? 0.0 : u;
+    const double top = double( kMortonCells - 1 );
+    return static_cast<std::uint64_t>( u > top ? top : u );
+}
+
+// Inverse of spreadBits3.
+KOKKOS_INLINE_FUNCTION std::uint64_t compactBits3( std::uint64_t v )
+{
+    v &= 0x1249249249249249ULL;
+    v = ( v | ( v >> 2 ) ) & 0x10c30c30c30c30c3ULL;
+    v = ( v | ( v >> 4 ) ) & 0x100f00f00f00f00fULL;
+    v = ( v | ( v >> 8 ) ) & 0x1f0000ff0000ffULL;
+    v = ( v | ( v >> 16 ) ) & 0x1f00000000ffffULL;
+    v = ( v | ( v >> 32 ) ) & 0x1fffffULL;
+    return v;
+}
+} // namespace rubble

@@ -1,0 +1,456 @@
+#include "TreeGravity.hpp"
+
+#include "Morton.hpp"
+
+#include <Kokkos_Sort.hpp>
+
+#include <stdexcept>
+
+namespace rubble
+{
+namespace
+{
+KOKKOS_INLINE_FUNCTION int shiftOf( int level ) { return 3 * ( kMortonBits - level ); }
+
+template <class ExecSpace, class View>
+Index scanCounts( const ExecSpace& space, const View& counts, const View& offsets, Index n )
+{
+    Index total = 0;
+    Kokkos::parallel_scan(
+        "rubble::TreeGravity::scan", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index i, Index& sum, const bool final ) {
+            if ( final )
+                offsets( i ) = sum;
+            sum += counts( i );
+        },
+        total );
+    return total;
+}
+
+// Acceleration and potential at displacement R = x - com of a cell (mass m, traceless quadrupole
+// Q = sum m (3 d d - d^2 I) about its centre of mass):
+//   phi = -G m / |R| - G (R.Q.R) / (2 |R|^5)
+//   a   = -G m R / |R|^3 + G [Q R / |R|^5 - 5/2 (R.Q.R) R / |R|^7]
+KOKKOS_INLINE_FUNCTION void multipole( const Vec3& R, double m, const double q[6], double G, Vec3& a, double& phi )
+{
+    const double r2 = norm2( R );
+    const double inv_r = 1.0 / Kokkos::Experimental::sqrt( r2 );
+    const double inv_r2 = inv_r * inv_r;
+    const double inv_r3 = inv_r * inv_r2;
+    const double inv_r5 = inv_r3 * inv_r2;
+    const Vec3 qr( q[0] * R.x + q[3] * R.y + q[4] * R.z, q[3] * R.x + q[1] * R.y + q[5] * R.z,
+                   q[4] * R.x + q[5] * R.y + q[2] * R.z );
+    const double rqr = dot( R, qr );
+    a += ( -G * m * inv_r3 - 2.5 * G * rqr * inv_r5 * inv_r2 ) * R + ( G * inv_r5 ) * qr;
+    phi -= G * m * inv_r + 0.5 * G * rqr * inv_r5;
+}
+
+// m (3 d d - d^2 I) added to q.
+KOKKOS_INLINE_FUNCTION void addQuadrupole( double q[6], double m, const Vec3& d )
+{
+    const double d2 = norm2( d );
+    q[0] += m * ( 3 * d.x * d.x - d2 );
+    q[1] += m * ( 3 * d.y * d.y - d2 );
+    q[2] += m * ( 3 * d.z * d.z - d2 );
+    q[3] += m * 3 * d.x * d.y;
+    q[4] += m * 3 * d.x * d.z;
+    q[5] += m * 3 * d.y * d.z;
+}
+} // namespace
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::sortByMorton( const ExecSpace& space, const ParticleState<MemSpace>& p )
+{
+    const Index n = p.size();
+    _n = n;
+    auto x = p.x;
+    for ( int d = 0; d < 3; ++d )
+    {
+        double lo = 0, hi = 0;
+        Kokkos::parallel_reduce(
+            "rubble::TreeGravity::bounds", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+            KOKKOS_LAMBDA( const Index i, double& l, double& h ) {
+                if ( x( i, d ) < l )
+                    l = x( i, d );
+                if ( x( i, d ) > h )
+                    h = x( i, d );
+            },
+            Kokkos::Min<double>( lo ), Kokkos::Max<double>( hi ) );
+        _lo[d] = lo;
+        _side = d == 0 ? hi - lo : std::max( _side, hi - lo );
+    }
+    _side = _side > 0 ? _side * ( 1.0 + 1e-9 ) : 1.0;
+    const double lo0 = _lo[0], lo1 = _lo[1], lo2 = _lo[2], inv = 1.0 / _side;
+    _code = Kokkos::View<std::uint64_t*, MemSpace>(
+        Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::code" ), n );
+    auto code = _code;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::morton", Kokkos::RangePolicy<ExecSpace>( space, 0, n ), KOKKOS_LAMBDA( const Index i ) {
+            code( i ) = mortonCode( mortonCoordinate( x( i, 0 ), lo0, inv ), mortonCoordinate( x( i, 1 ), lo1, inv ),
+                                    mortonCoordinate( x( i, 2 ), lo2, inv ) );
+        } );
+    // Sort (Kokkos BinSort; a radix sort can replace it on GPUs), then break ties by index so that
+    // the order, and everything after it, is deterministic.
+    _order = IndexView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::order" ), n );
+    auto order = _order;
+    if ( n > 0 )
+    {
+        std::uint64_t cmin = 0, cmax = 0;
+        Kokkos::parallel_reduce(
+            "rubble::TreeGravity::code_bounds", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+            KOKKOS_LAMBDA( const Index i, std::uint64_t& l, std::uint64_t& h ) {
+                if ( code( i ) < l )
+                    l = code( i );
+                if ( code( i ) > h )
+                    h = code( i );
+            },
+            Kokkos::Min<std::uint64_t>( cmin ), Kokkos::Max<std::uint64_t>( cmax ) );
+        using Op = Kokkos::BinOp1D<Kokkos::View<std::uint64_t*, MemSpace>>;
+        Kokkos::BinSort<Kokkos::View<std::uint64_t*, MemSpace>, Op> sorter(
+            code, Op( static_cast<int>( n / 2 + 1 ), cmin, cmax ), true );
+        sorter.create_permute_vector();
+        auto perm = sorter.get_permute_vector();
+        Kokkos::parallel_for(
+            "rubble::TreeGravity::order", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+            KOKKOS_LAMBDA( const Index k ) { order( k ) = static_cast<Index>( perm( k ) ); } );
+        sorter.sort( code );
+        Kokkos::parallel_for(
+            "rubble::TreeGravity::ties", Kokkos::RangePolicy<ExecSpace>( space, 0, n ), KOKKOS_LAMBDA( const Index k ) {
+                if ( k > 0 && code( k - 1 ) == code( k ) )
+                    return; // not the start of a run
+                Index e = k + 1;
+                while ( e < n && code( e ) == code( k ) )
+                    ++e;
+                for ( Index a = k + 1; a < e; ++a )
+                {
+                    const Index v = order( a );
+                    Index b = a;
+                    for ( ; b > k && order( b - 1 ) > v; --b )
+                        order( b ) = order( b - 1 );
+                    order( b ) = v;
+                }
+            } );
+    }
+    _xs = Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::x" ), n );
+    _ms = ScalarView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::m" ), n );
+    _rs = ScalarView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::r" ), n );
+    auto xs = _xs;
+    auto ms = _ms;
+    auto rs = _rs;
+    auto m = p.mass;
+    auto r = p.radius;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::gather", Kokkos::RangePolicy<ExecSpace>( space, 0, n ), KOKKOS_LAMBDA( const Index k ) {
+            const Index i = order( k );
+            for ( int d = 0; d < 3; ++d )
+                xs( k, d ) = x( i, d );
+            ms( k ) = m( i );
+            rs( k ) = r( i );
+        } );
+}
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::buildHierarchy( const ExecSpace& space )
+{
+    const Index n = _n;
+    const Index leaf_size = static_cast<Index>( _params.leaf_size );
+    Index capacity = 2 * ( n / leaf_size + 1 ) + 64;
+    auto allocate = [&]( Index cap )
+    {
+        Kokkos::resize( _begin, cap );
+        Kokkos::resize( _end, cap );
+        Kokkos::resize( _first_child, cap );
+        Kokkos::resize( _n_children, cap );
+        Kokkos::resize( _level, cap );
+        Kokkos::resize( _prefix, cap );
+    };
+    allocate( capacity );
+    Kokkos::deep_copy( space, Kokkos::subview( _begin, 0 ), Index( 0 ) );
+    Kokkos::deep_copy( space, Kokkos::subview( _end, 0 ), n );
+    Kokkos::deep_copy( space, Kokkos::subview( _level, 0 ), 0 );
+    Kokkos::deep_copy( space, Kokkos::subview( _prefix, 0 ), std::uint64_t( 0 ) );
+    _level_offset = { 0, 1 };
+    auto code = _code;
+    for ( int level = 0;; ++level )
+    {
+        const Index lo = _level_offset[level], hi = _level_offset[level + 1];
+        const Index count_n = hi - lo;
+        IndexView counts( "rubble::tree::child_count", count_n ), offsets( "rubble::tree::child_offset", count_n );
+        auto begin = _begin;
+        auto end = _end;
+        const int child_shift = level < kMortonBits ? shiftOf( level + 1 ) : 0;
+        const bool deepest = level >= kMortonBits;
+        // count: distinct child prefixes in each node's (sorted) range; leaves have none.
+        Kokkos::parallel_for(
+            "rubble::TreeGravity::hierarchy::count", Kokkos::RangePolicy<ExecSpace>( space, 0, count_n ),
+            KOKKOS_LAMBDA( const Index k ) {
+                const Index node = lo + k;
+                Index c = 0;
+                if ( !deepest && end( node ) - begin( node ) > leaf_size )
+                    for ( Index a = begin( node ); a < end( node ); ++a )
+                        c += ( a == begin( node ) || ( code( a ) >> child_shift ) != ( code( a - 1 ) >> child_shift ) );
+                counts( k ) = c;
+            } );
+        const Index new_nodes = scanCounts( space, counts, offsets, count_n );
+        if ( hi + new_nodes > capacity )
+        {
+            capacity = 2 * ( hi + new_nodes );
+            allocate( capacity );
+            begin = _begin;
+            end = _end;
+        }
+        auto first_child = _first_child;
+        auto n_children = _n_children;
+        auto lvl = _level;
+        auto prefix = _prefix;
+        // fill: children in Morton order.
+        Kokkos::parallel_for(
+            "rubble::TreeGravity::hierarchy::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, count_n ),
+            KOKKOS_LAMBDA( const Index k ) {
+                const Index node = lo + k;
+                n_children( node ) = counts( k );
+                first_child( node ) = hi + offsets( k );
+                if ( counts( k ) == 0 )
+                    return;
+                Index child = hi + offsets( k );
+                for ( Index a = begin( node ); a < end( node ); ++a )
+                {
+                    if ( a == begin( node ) || ( code( a ) >> child_shift ) != ( code( a - 1 ) >> child_shift ) )
+                    {
+                        if ( a != begin( node ) )
+                            end( child++ ) = a;
+                        begin( child ) = a;
+                        lvl( child ) = level + 1;
+                        prefix( child ) = code( a ) >> child_shift;
+                    }
+                }
+                end( child ) = end( node );
+            } );
+        if ( new_nodes == 0 )
+            break;
+        _level_offset.push_back( hi + new_nodes );
+    }
+    const Index total = _level_offset.back();
+    _stats.nodes = total;
+    _stats.depth = static_cast<int>( _level_offset.size() ) - 2;
+    // Leaves, in node order.
+    IndexView is_leaf( "rubble::tree::is_leaf", total ), leaf_pos( "rubble::tree::leaf_pos", total );
+    auto n_children = _n_children;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::leaves::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
+        KOKKOS_LAMBDA( const Index k ) { is_leaf( k ) = n_children( k ) == 0; } );
+    const Index n_leaves = scanCounts( space, is_leaf, leaf_pos, total );
+    _leaves = IndexView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::leaves" ), n_leaves );
+    auto leaves = _leaves;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::leaves::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
+        KOKKOS_LAMBDA( const Index k ) {
+            if ( is_leaf( k ) )
+                leaves( leaf_pos( k ) ) = k;
+        } );
+    _stats.leaves = n_leaves;
+}
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::upwardPass( const ExecSpace& space )
+{
+    const Index total = _level_offset.back();
+    _mass = ScalarView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::mass" ), total );
+    _delta = ScalarView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::delta" ), total );
+    _com = Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::com" ), total );
+    _quad = Kokkos::View<double* [6], MemSpace>(
+        Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::quad" ), total );
+    auto mass = _mass;
+    auto delta = _delta;
+    auto com = _com;
+    auto quad = _quad;
+    auto begin = _begin;
+    auto end = _end;
+    auto first_child = _first_child;
+    auto n_children = _n_children;
+    auto prefix = _prefix;
+    auto lvl = _level;
+    auto xs = _xs;
+    auto ms = _ms;
+    const double lo0 = _lo[0], lo1 = _lo[1], lo2 = _lo[2], side = _side;
+    for ( int level = static_cast<int>( _level_offset.size() ) - 2; level >= 0; --level )
+    {
+        Kokkos::parallel_for(
+            "rubble::TreeGravity::upward",
+            Kokkos::RangePolicy<ExecSpace>( space, _level_offset[level], _level_offset[level + 1] ),
+            KOKKOS_LAMBDA( const Index node ) {
+                double m = 0;
+                Vec3 mx;
+                const bool leaf = n_children( node ) == 0;
+                const Index a0 = leaf ? begin( node ) : first_child( node );
+                const Index a1 = leaf ? end( node ) : first_child( node ) + n_children( node );
+                for ( Index a = a0; a < a1; ++a )
+                {
+                    const double ma = leaf ? ms( a ) : mass( a );
+                    m += ma;
+                    mx += ma * ( leaf ? load3( xs, a ) : load3( com, a ) );
+                }
+                // Geometric centre of the cell from its Morton prefix.
+                const double size = side / double( std::uint64_t( 1 ) << lvl( node ) );
+                const std::uint64_t pfx = prefix( node );
+                const Vec3 centre( lo0 + ( double( compactBits3( pfx ) ) + 0.5 ) * size,
+                                   lo1 + ( double( compactBits3( pfx >> 1 ) ) + 0.5 ) * size,
+                                   lo2 + ( double( compactBits3( pfx >> 2 ) ) + 0.5 ) * size );
+                const Vec3 c = m > 0 ? ( 1.0 / m ) * mx : centre;
+                double q[6] = { 0, 0, 0, 0, 0, 0 };
+                for ( Index a = a0; a < a1; ++a )
+                {
+                    if ( leaf )
+                        addQuadrupole( q, ms( a ), load3( xs, a ) - c );
+                    else
+                    {
+                        addQuadrupole( q, mass( a ), load3( com, a ) - c ); // parallel-axis shift
+                        for ( int k = 0; k < 6; ++k )
+                            q[k] += quad( a, k );
+                    }
+                }
+                mass( node ) = m;
+                store3( com, node, c );
+                for ( int k = 0; k < 6; ++k )
+                    quad( node, k ) = q[k];
+                delta( node ) = norm( c - centre );
+            } );
+    }
+}
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& acc,
+                                   const ScalarView& phi )
+{
+    const Index n = _n;
+    Vec3View acc_s( "rubble::tree::acc_sorted", n );
+    ScalarView phi_s( "rubble::tree::phi_sorted", n );
+    auto leaves = _leaves;
+    auto begin = _begin;
+    auto end = _end;
+    auto first_child = _first_child;
+    auto n_children = _n_children;
+    auto lvl = _level;
+    auto mass = _mass;
+    auto delta = _delta;
+    auto com = _com;
+    auto quad = _quad;
+    auto xs = _xs;
+    auto ms = _ms;
+    auto rs = _rs;
+    const double side = _side, inv_theta = 1.0 / _params.theta;
+    const GravityLaw law = _law;
+    constexpr int kStack = 256;
+    double interactions = 0;
+    Kokkos::parallel_reduce(
+        "rubble::TreeGravity::walk", Kokkos::RangePolicy<ExecSpace>( space, 0, leaves.extent( 0 ) ),
+        KOKKOS_LAMBDA( const Index l, double& count ) {
+            const Index leaf = leaves( l );
+            const Index b = begin( leaf ), e = end( leaf );
+            Vec3 lo = load3( xs, b ), hi = lo;
+            for ( Index k = b + 1; k < e; ++k )
+                for ( int d = 0; d < 3; ++d )
+                {
+                    lo[d] = xs( k, d ) < lo[d] ? xs( k, d ) : lo[d];
+                    hi[d] = xs( k, d ) > hi[d] ? xs( k, d ) : hi[d];
+                }
+            Index stack[kStack];
+            int top = 0;
+            stack[top++] = 0;
+            while ( top > 0 )
+            {
+                const Index node = stack[--top];
+                if ( mass( node ) == 0.0 )
+                    continue;
+                const Vec3 c = load3( com, node );
+                Vec3 gap;
+                for ( int d = 0; d < 3; ++d )
+                    gap[d] = c[d] < lo[d] ? lo[d] - c[d] : ( c[d] > hi[d] ? c[d] - hi[d] : 0.0 );
+                const double size = side / double( std::uint64_t( 1 ) << lvl( node ) );
+                const double open = size * inv_theta + delta( node );
+                if ( node != leaf && norm2( gap ) > open * open )
+                {
+                    double q[6];
+                    for ( int k = 0; k < 6; ++k )
+                        q[k] = quad( node, k );
+                    for ( Index k = b; k < e; ++k )
+                    {
+                        Vec3 a = load3( acc_s, k );
+                        double ph = phi_s( k );
+                        multipole( load3( xs, k ) - c, mass( node ), q, law.G, a, ph );
+                        store3( acc_s, k, a );
+                        phi_s( k ) = ph;
+                    }
+                    count += double( e - b );
+                }
+                else if ( n_children( node ) == 0 )
+                {
+                    for ( Index k = b; k < e; ++k )
+                    {
+                        const Vec3 xk = load3( xs, k );
+                        Vec3 a = load3( acc_s, k );
+                        double ph = phi_s( k );
+                        for ( Index j = begin( node ); j < end( node ); ++j )
+                        {
+                            if ( j == k )
+                                continue;
+                            const double s = rs( k ) < rs( j ) ? rs( k ) : rs( j );
+                            law.accumulate( load3( xs, j ) - xk, ms( j ), s, a, ph );
+                        }
+                        store3( acc_s, k, a );
+                        phi_s( k ) = ph;
+                    }
+                    count += double( e - b ) * double( end( node ) - begin( node ) );
+                }
+                else
+                {
+                    // Children in reverse so that they are visited in Morton order.
+                    for ( Index ch = first_child( node ) + n_children( node ); ch > first_child( node ); --ch )
+                        if ( top < kStack )
+                            stack[top++] = ch - 1;
+                }
+            }
+        },
+        interactions );
+    _stats.interactions = interactions;
+    auto order = _order;
+    const Index n_owned = p.numOwned();
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::scatter", Kokkos::RangePolicy<ExecSpace>( space, 0, n ), KOKKOS_LAMBDA( const Index k ) {
+            const Index i = order( k );
+            if ( i < n_owned )
+            {
+                for ( int d = 0; d < 3; ++d )
+                    acc( i, d ) = acc_s( k, d );
+                phi( i ) = phi_s( k );
+            }
+        } );
+}
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::compute( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& acc,
+                                      const ScalarView& phi )
+{
+    if ( !( _params.theta > 0 ) || _params.leaf_size < 1 )
+        throw std::invalid_argument( "TreeGravity: theta must be > 0 and leaf_size >= 1" );
+    sortByMorton( space, p );
+    if ( _n == 0 )
+        return;
+    buildHierarchy( space );
+    upwardPass( space );
+    walk( space, p, acc, phi );
+}
+
+#ifdef KOKKOS_ENABLE_SERIAL
+template class TreeGravity<Kokkos::Serial>;
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+template class TreeGravity<Kokkos::OpenMP>;
+#endif
+#ifdef KOKKOS_ENABLE_CUDA
+template class TreeGravity<Kokkos::Cuda>;
+#endif
+#ifdef KOKKOS_ENABLE_HIP
+template class TreeGravity<Kokkos::Experimental::HIP>;
+#endif
+} // namespace rubble
