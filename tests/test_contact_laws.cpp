@@ -3,6 +3,7 @@
 // on an incline, energy without dissipation, momentum with the full model.
 #include "ContactRig.hpp"
 
+#include "contact/StiffnessAdvisor.hpp"
 #include "core/Random.hpp"
 #include "core/Units.hpp"
 
@@ -352,4 +353,70 @@ TEST( Contact, MomentumAndAngularMomentumAreConservedWithTheFullModel )
     // couples cancel: both momenta are conserved to round-off (1e-12 of their scales).
     EXPECT_LT( norm( m1.momentum() - m0.momentum() ), 1e-12 * p_scale );
     EXPECT_LT( norm( m1.angularMomentum() - m0.angularMomentum() ), 1e-12 * l_scale );
+}
+
+TEST( Contact, ProposedStiffnessKeepsAnImpactBelowTheTargetOverlap )
+{
+    // The advisor's impact criterion, checked by the law it is derived from: a head-on collision
+    // at the design speed between the lightest spheres peaks below 1% of r_min (damping only
+    // lowers the peak), and the proposed dt resolves the collision with 40 steps.
+    const double r = 10.0, m = 1.2e7, v = 0.4;
+    StiffnessInput in;
+    in.r_min = in.r_max = r;
+    in.mu_min = 0.5 * m;
+    in.body_mass = 5.23e11;
+    in.body_radius = 390.0;
+    in.impact_speed = v;
+    const StiffnessProposal p = proposeStiffness( in );
+    EXPECT_GT( p.impact_k, p.static_k );
+    EXPECT_NE( p.reason.find( "impact" ), std::string::npos );
+    HostState h = spheres( 2, r, m );
+    h.x( 0, 0 ) = -r - 0.01;
+    h.x( 1, 0 ) = r + 0.01;
+    h.v( 0, 0 ) = 0.5 * v;
+    h.v( 1, 0 ) = -0.5 * v;
+    ContactParams params;
+    params.material = frictionless( p.k_n, 0.55 );
+    ContactRig rig( h, params );
+    double peak = 0;
+    for ( int k = 0; k < 400; ++k )
+    {
+        rig.step( p.dt );
+        peak = std::max( peak, rig.solver.stats().max_overlap );
+    }
+    EXPECT_LE( peak, 0.01 * r );
+    EXPECT_GT( peak, 0.005 * r ); // and not needlessly stiff
+    // Static criterion: the central pressure of a uniform sphere, (2 pi / 3) G rho^2 R^2.
+    const double rho = in.body_mass / ( 4.0 / 3.0 * units::pi * std::pow( in.body_radius, 3 ) );
+    EXPECT_NEAR( p.central_pressure, 2.0 * units::pi / 3.0 * units::G * rho * rho * 390.0 * 390.0, 1e-9 );
+}
+
+TEST( Contact, SphereRestsInAShellAndRidesTheShaker )
+{
+    // A sphere at the bottom of a shell under g sits at the overlap m g / k; when the shell
+    // oscillates gently (peak acceleration A (2 pi f)^2 = 0.4 g < g) the sphere rides along.
+    const double r = 0.1, m = 1.0, k = 2e6, g = 9.81, big_r = 1.0;
+    const double amp = 0.01, freq = std::sqrt( 0.4 * g / amp ) / ( 2 * units::pi );
+    for ( double a : { 0.0, amp } )
+    {
+        HostState h = spheres( 1, r, m );
+        h.x( 0, 2 ) = -( big_r - r ) - m * g / k;                 // pressed into the bottom by m g / k
+        h.v( 0, 2 ) = a * 2 * units::pi * ( a > 0 ? freq : 0.0 ); // moving with the wall at t = 0
+        ContactParams params;
+        params.material.k_n = k;
+        params.walls = { Wall::shell( Vec3(), big_r, a, a > 0 ? freq : 0.0 ) };
+        ContactRig rig( h, params, Vec3( 0, 0, -g ) );
+        const double dt = contactDuration( k, m, 0.55 ) / 50.0;
+        double worst = 0;
+        while ( rig.t < 3.0 / ( a > 0 ? freq : 10.0 ) )
+        {
+            rig.step( dt );
+            const double expected = -( big_r - r ) - m * g / k + params.walls[0].offset( rig.t ).z;
+            worst = std::max( worst, std::abs( rig.host().x( 0, 2 ) - expected ) );
+        }
+        // Static: exact to the spring's ringing (< overlap). Shaking: the spring's extra load
+        // m A (2 pi f)^2 / k = 2e-6 m plus ringing: 2e-5 m, against an amplitude of 1e-2 m.
+        EXPECT_LT( worst, a > 0 ? 2e-5 : 5e-6 ) << "amplitude " << a;
+        EXPECT_EQ( rig.solver.stats().wall_contacts, 1u );
+    }
 }

@@ -130,7 +130,8 @@ TEST( Run, RestartIsBitwiseTheSameAsNoRestart )
     // The diagnostics table continues without duplicate rows.
     Hdf5File fa( straight + "/diagnostics.h5", Hdf5File::Mode::Read ),
         fb( split + "/diagnostics.h5", Hdf5File::Mode::Read );
-    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ), tb = fb.readDataset<double>( "/diagnostics/time_s" );
+    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ),
+               tb = fb.readDataset<double>( "/diagnostics/time_s" );
     const auto ea = fa.readDataset<double>( "/diagnostics/kinetic_energy_J" ),
                eb = fb.readDataset<double>( "/diagnostics/kinetic_energy_J" );
     // The split run has one extra row: the final state of its first part.
@@ -149,7 +150,7 @@ TEST( Run, ContactsSettleAPileAndReportTheirState )
     const auto cn = f.readDataset<double>( "/diagnostics/coordination_number" );
     const auto walls = f.readDataset<double>( "/diagnostics/wall_contacts" );
     EXPECT_EQ( cn.front(), 0.0 ); // a cloud of separated spheres
-    EXPECT_GT( cn.back(), 1.0 ); // a spread heap on the (infinite) floor
+    EXPECT_GT( cn.back(), 1.0 );  // a spread heap on the (infinite) floor
     EXPECT_GT( walls.back(), 10.0 );
 }
 
@@ -194,4 +195,26 @@ TEST( Run, BlowUpStopsWithAMessageAndAState )
     }
     EXPECT_TRUE( fs::exists( dir + "/failed_0000000001.h5" ) );
     EXPECT_TRUE( readSnapshot( dir + "/failed_0000000001.h5", true ).is_checkpoint );
+}
+
+TEST( Run, OverlapBeyondTheLimitStopsWithAMessageAndAState )
+{
+    const auto dir = freshDir( "overlap" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = pileRun( dir );
+    c.set( "contact.k_n_N_m=2e4" ); // far too soft for 13 m/s impacts
+    c.set( "run.dt_s=1e-3" );
+    c.set( "contact.overlap_stop_fraction=0.05" );
+    try
+    {
+        runSimulation( c, o );
+        FAIL() << "no RunError";
+    }
+    catch ( const RunError& e )
+    {
+        const std::string msg = e.what();
+        EXPECT_NE( msg.find( "contact.overlap_stop_fraction" ), std::string::npos ) << msg;
+        EXPECT_NE( msg.find( "failed_" ), std::string::npos ) << msg;
+    }
 }

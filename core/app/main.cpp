@@ -25,7 +25,7 @@ constexpr const char* kDescription =
 constexpr const char* kExamples =
     "\nExamples:\n"
     "  rubble run                          run the embedded default (configs/demo.toml: a 1000-sphere\n"
-                                  "                                      Didymos-mass cloud collapsing, ~2 min)\n"
+    "                                      Didymos-mass cloud collapsing, ~2 min)\n"
     "  rubble run my.toml --set run.t_end_s=5000\n"
     "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
     "  rubble info output/snap_0000000100.h5\n"
@@ -110,9 +110,9 @@ int main( int argc, char* argv[] )
         if ( *run )
         {
             initKokkos();
-            rubble::Config c = run_config.empty()
-                                   ? rubble::Config::fromString( rubble::kDemoConfigToml, "embedded default (configs/demo.toml)" )
-                                   : rubble::Config::fromFile( run_config );
+            rubble::Config c = run_config.empty() ? rubble::Config::fromString( rubble::kDemoConfigToml,
+                                                                                "embedded default (configs/demo.toml)" )
+                                                  : rubble::Config::fromFile( run_config );
             for ( const auto& o : overrides )
                 c.set( o );
             if ( !output_dir.empty() )
