@@ -77,11 +77,9 @@ class ContactSolver
     // The history of one pair (by ids), for tests; false if the pair is not in contact.
     bool findPairHistory( ParticleId a, ParticleId b, ContactHistory& h ) const;
 
-  private:
+  public: // phases (public: nvcc's extended lambdas may not live in private member functions)
     bool needsRebuild( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
-
-  public: // (kernels below need public access for nvcc's extended lambdas)
     void buildCellList( const ExecSpace& space, const ParticleState<MemSpace>& p );
     void buildPairs( const ExecSpace& space, const ParticleState<MemSpace>& p );
     void buildWallSlots( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
