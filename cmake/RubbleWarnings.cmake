@@ -8,8 +8,9 @@ function(rubble_project_warnings target)
   if(Kokkos_ENABLE_CUDA)
     # nvcc_wrapper forwards host flags with -Xcompiler; keep the set small there.
     # 20012: "__host__ __device__ annotation ignored on a defaulted function" (Eigen's headers).
+    # 20011/20014: a host function called from device code: an error, never a warning.
     target_compile_options(${target} ${_scope} -Wall
-                           $<$<COMPILE_LANGUAGE:CXX>:SHELL:-Xcudafe --diag_suppress=20012>)
+                           "SHELL:-Xcudafe --diag_suppress=20012,--diag_error=20011,--diag_error=20014")
   else()
     target_compile_options(${target} ${_scope} -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
   endif()

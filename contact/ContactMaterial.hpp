@@ -16,7 +16,7 @@ struct ContactMaterial
     double mu_r = 1.05;            // rolling friction coefficient (Eq. 12)
     double beta = 0.5;             // shape parameter (Eqs. 11-12)
 
-    double kS() const { return kt_over_kn * k_n; }
+    KOKKOS_INLINE_FUNCTION double kS() const { return kt_over_kn * k_n; }
 };
 
 // Damping coefficient of a linear spring k between reduced mass mu that gives restitution eps:

@@ -587,33 +587,54 @@ std::vector<T> toHost( const View& v, Index n )
 
 void pushVec3( std::vector<double>& out, const Vec3& a ) { out.insert( out.end(), { a.x, a.y, a.z } ); }
 Vec3 readVec3( const std::vector<double>& v, std::size_t k ) { return Vec3( v[3 * k], v[3 * k + 1], v[3 * k + 2] ); }
+
+// The touching slots of a list, on the host, in canonical order (by key: pairs by (id_i, id_j),
+// walls by (wall, id)), independent of when the list was built; f(key, history) for each.
+template <class Keys, class Hist, class Active, class F>
+void forEachTouching( const Keys& keys, const Hist& hists, const Active& actives, Index m, bool wall_order, F&& f )
+{
+    if ( m == 0 )
+        return;
+    const auto key = toHost<ContactKey>( keys, m );
+    const auto hist = toHost<ContactHistory>( hists, m );
+    const auto active = toHost<std::uint8_t>( actives, m );
+    std::vector<Index> order;
+    for ( Index s = 0; s < m; ++s )
+        if ( active[s] )
+            order.push_back( s );
+    std::sort( order.begin(), order.end(),
+               [&]( Index x, Index y )
+               {
+                   const ContactKey &a = key[x], &b = key[y];
+                   if ( wall_order )
+                       return a.b != b.b ? a.b < b.b : a.a < b.a;
+                   return a.a != b.a ? a.a < b.a : a.b < b.b;
+               } );
+    for ( Index s : order )
+        f( key[s], hist[s] );
+}
+
+template <class T>
+void pushHistory( T& table, const ContactHistory& h )
+{
+    pushVec3( table.delta_s, h.delta_s );
+    pushVec3( table.delta_t, h.delta_t );
+    pushVec3( table.delta_r, h.delta_r );
+    pushVec3( table.normal_prev, h.normal_prev );
+}
+
 } // namespace
 
 template <class ExecSpace>
 PairHistoryTable ContactSolver<ExecSpace>::exportPairHistory() const
 {
     PairHistoryTable t;
-    const Index m = _n_pair_slots;
-    if ( m == 0 )
-        return t;
-    const auto key = toHost<ContactKey>( _slot_key, m );
-    const auto hist = toHost<ContactHistory>( _slot_hist, m );
-    const auto active = toHost<std::uint8_t>( _slot_active, m );
-    std::vector<Index> order;
-    for ( Index s = 0; s < m; ++s )
-        if ( active[s] )
-            order.push_back( s );
-    // Canonical order (by id pair), independent of when the list was built.
-    std::sort( order.begin(), order.end(),
-               [&]( Index a, Index b ) { return key[a].a != key[b].a ? key[a].a < key[b].a : key[a].b < key[b].b; } );
-    for ( Index s : order )
-    {
-        t.id_pair.insert( t.id_pair.end(), { key[s].a, key[s].b } );
-        pushVec3( t.delta_s, hist[s].delta_s );
-        pushVec3( t.delta_t, hist[s].delta_t );
-        pushVec3( t.delta_r, hist[s].delta_r );
-        pushVec3( t.normal_prev, hist[s].normal_prev );
-    }
+    forEachTouching( _slot_key, _slot_hist, _slot_active, _n_pair_slots, false,
+                     [&]( const ContactKey& k, const ContactHistory& h )
+                     {
+                         t.id_pair.insert( t.id_pair.end(), { k.a, k.b } );
+                         pushHistory( t, h );
+                     } );
     return t;
 }
 
@@ -621,27 +642,13 @@ template <class ExecSpace>
 WallHistoryTable ContactSolver<ExecSpace>::exportWallHistory() const
 {
     WallHistoryTable t;
-    const Index m = _n_wall_slots;
-    if ( m == 0 )
-        return t;
-    const auto key = toHost<ContactKey>( _wslot_key, m );
-    const auto hist = toHost<ContactHistory>( _wslot_hist, m );
-    const auto active = toHost<std::uint8_t>( _wslot_active, m );
-    std::vector<Index> order;
-    for ( Index s = 0; s < m; ++s )
-        if ( active[s] )
-            order.push_back( s );
-    std::sort( order.begin(), order.end(),
-               [&]( Index a, Index b ) { return key[a].b != key[b].b ? key[a].b < key[b].b : key[a].a < key[b].a; } );
-    for ( Index s : order )
-    {
-        t.wall_index.push_back( key[s].b - kWallKeyTag );
-        t.particle_id.push_back( key[s].a );
-        pushVec3( t.delta_s, hist[s].delta_s );
-        pushVec3( t.delta_t, hist[s].delta_t );
-        pushVec3( t.delta_r, hist[s].delta_r );
-        pushVec3( t.normal_prev, hist[s].normal_prev );
-    }
+    forEachTouching( _wslot_key, _wslot_hist, _wslot_active, _n_wall_slots, true,
+                     [&]( const ContactKey& k, const ContactHistory& h )
+                     {
+                         t.wall_index.push_back( k.b - kWallKeyTag );
+                         t.particle_id.push_back( k.a );
+                         pushHistory( t, h );
+                     } );
     return t;
 }
 
