@@ -62,6 +62,8 @@ void treeGravity( benchmark::State& state )
     state.counters["particles_per_s"] =
         benchmark::Counter( double( n ), benchmark::Counter::kIsIterationInvariantRate );
     state.counters["interactions_per_particle"] = tree.stats().interactions / double( n );
+    state.counters["build_ms"] = 1e3 * tree.stats().build_seconds;
+    state.counters["walk_ms"] = 1e3 * tree.stats().walk_seconds;
     if ( n <= 50000 && !tiny() )
     {
         Kokkos::View<double* [3], Mem> acc_d( "acc_d", n );

@@ -420,3 +420,48 @@ TEST( Contact, SphereRestsInAShellAndRidesTheShaker )
         EXPECT_EQ( rig.solver.stats().wall_contacts, 1u );
     }
 }
+
+TEST( Contact, SmallPileRestsBelowItsFrictionAngleAndSlidesAbove )
+{
+    // A tetrahedral pile (three spheres touching on the plane, one on top) on an incline. Below
+    // the friction angle the springs hold it (it moves microns); above tan a > mu_S it slides off.
+    ContactMaterial mat;
+    mat.mu_s = 0.5; // sliding angle 26.6 deg; the rolling cap (mu_R beta = 0.525) is not the limit for a pile
+    const double r = 0.1, m = 1.0, k = 2e6, g = 9.81;
+    for ( double deg : { 15.0, 40.0 } )
+    {
+        const double a = deg * units::pi / 180.0;
+        const Vec3 n( -std::sin( a ), 0, std::cos( a ) ), t1( std::cos( a ), 0, std::sin( a ) ), t2( 0, 1, 0 );
+        HostState h = spheres( 4, r, m );
+        const double base = r - 1.5 * m * g * std::cos( a ) / k; // roughly pre-loaded
+        for ( int i = 0; i < 3; ++i )
+        {
+            const double phi = 2 * units::pi * i / 3;
+            const Vec3 x = ( 2 * r / std::sqrt( 3.0 ) * std::cos( phi ) ) * t1 +
+                           ( 2 * r / std::sqrt( 3.0 ) * std::sin( phi ) ) * t2 + base * n;
+            store3( h.x, i, x );
+        }
+        store3( h.x, 3, ( base + 2 * r * std::sqrt( 2.0 / 3.0 ) ) * n );
+        ContactParams params;
+        params.material = mat;
+        params.material.k_n = k;
+        params.walls = { Wall::plane( Vec3(), n ) };
+        ContactRig rig( h, params, Vec3( 0, 0, -g ) );
+        const double dt = contactDuration( k, 0.5 * m, mat.eps_n ) / 50.0;
+        const HostState start = rig.host();
+        while ( rig.t < 0.5 )
+            rig.step( dt );
+        const HostState end = rig.host();
+        double moved = 0;
+        for ( Index i = 0; i < 4; ++i )
+            moved = std::max( moved, norm( load3( end.x, i ) - load3( start.x, i ) ) );
+        if ( deg < 26 )
+            EXPECT_LT( moved, 2e-4 ) << deg << " deg"; // settling of the springs only
+        else
+            EXPECT_GT( moved, 0.05 ) << deg << " deg"; // (g sin a - mu g cos a) t^2 / 2 = 0.3 m
+        if ( deg < 26 )
+        {
+            EXPECT_GE( rig.solver.stats().pair_contacts, 2u ); // the top sphere rests in the downhill groove
+        }
+    }
+}

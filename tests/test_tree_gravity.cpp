@@ -119,6 +119,34 @@ TEST( TreeGravity, MatchesDirectSumAndImprovesAsThetaFalls )
     }
 }
 
+TEST( TreeGravity, MatchesDirectSumOnADensePile )
+{
+    // A settled pile's structure: spheres of radius r on a jittered close lattice inside a ball
+    // (every sphere touches its neighbours; the softened near field matters here).
+    const double r = 10.0, big_r = 300.0;
+    Random rng( 8 );
+    HostState h( 0 );
+    std::vector<Vec3> pts;
+    for ( double x = -big_r; x <= big_r; x += 2 * r )
+        for ( double y = -big_r; y <= big_r; y += 2 * r )
+            for ( double z = -big_r; z <= big_r; z += 2 * r )
+                if ( x * x + y * y + z * z < big_r * big_r )
+                    pts.push_back( Vec3( x + rng.uniform( -0.5, 0.5 ), y + rng.uniform( -0.5, 0.5 ),
+                                         z + rng.uniform( -0.5, 0.5 ) ) );
+    h.resize( pts.size() );
+    for ( Index i = 0; i < pts.size(); ++i )
+    {
+        store3( h.x, i, pts[i] );
+        h.radius( i ) = r;
+        h.mass( i ) = 1.2e7;
+        h.id( i ) = i;
+    }
+    ASSERT_GT( pts.size(), 3000u );
+    const Errors e = treeErrors( h, 0.5 );
+    EXPECT_LT( e.rms, 1e-3 );
+    EXPECT_LT( e.p99, 1e-2 );
+}
+
 TEST( TreeGravity, UniformBallInteriorAndExteriorField )
 {
     // N = 20000 equal points in a ball of radius R. Inside, the radial field is G M(<r) / r^2; a

@@ -4,6 +4,7 @@
 
 #include <Kokkos_Sort.hpp>
 
+#include <chrono>
 #include <stdexcept>
 
 namespace rubble
@@ -433,12 +434,19 @@ void TreeGravity<ExecSpace>::compute( const ExecSpace& space, const ParticleStat
 {
     if ( !( _params.theta > 0 ) || _params.leaf_size < 1 )
         throw std::invalid_argument( "TreeGravity: theta must be > 0 and leaf_size >= 1" );
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
     sortByMorton( space, p );
     if ( _n == 0 )
         return;
     buildHierarchy( space );
     upwardPass( space );
+    space.fence();
+    const auto t1 = Clock::now();
     walk( space, p, acc, phi );
+    space.fence();
+    _stats.build_seconds = std::chrono::duration<double>( t1 - t0 ).count();
+    _stats.walk_seconds = std::chrono::duration<double>( Clock::now() - t1 ).count();
 }
 
 #ifdef KOKKOS_ENABLE_SERIAL
