@@ -25,7 +25,7 @@ struct TreeStats
 {
     std::size_t nodes = 0, leaves = 0;
     int depth = 0;
-    double interactions = 0; // particle-particle + particle-cell interactions of the last walk
+    double interactions = 0;  // particle-particle + particle-cell interactions of the last walk
     double build_seconds = 0; // sort + hierarchy + upward pass of the last evaluation (fenced)
     double walk_seconds = 0;
 };
