@@ -445,7 +445,7 @@ template <class ExecSpace>
 void ContactSolver<ExecSpace>::evaluate( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& v,
                                          const Vec3View& w, double t, double dt )
 {
-    const SpringDashpotSlider model{ _params.material };
+    const SpringDashpotSlider model( _params.material );
     auto x = p.x;
     auto r = p.radius;
     auto mass = p.mass;

@@ -6,6 +6,8 @@
 #include "ContactHistory.hpp"
 #include "ContactMaterial.hpp"
 
+#include <cmath>
+
 namespace rubble
 {
 // Geometry and kinematics of one contact, seen from particle i.
@@ -103,6 +105,16 @@ KOKKOS_INLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& delta
 struct SpringDashpotSlider
 {
     ContactMaterial m;
+    // Per-material constants, so that no contact evaluates a logarithm: C = c_hat sqrt(k mu) with
+    // c_hat = -2 ln(eps) / sqrt(pi^2 + ln^2 eps) (the SPEC formula rearranged).
+    double c_hat_n = 0, c_hat_t = 0, sqrt_kt_ratio = 0;
+
+    SpringDashpotSlider() = default;
+    explicit SpringDashpotSlider( const ContactMaterial& mat )
+        : m( mat ), c_hat_n( dampingCoefficient( 1.0, 1.0, mat.eps_n ) ),
+          c_hat_t( dampingCoefficient( 1.0, 1.0, mat.eps_t ) ), sqrt_kt_ratio( std::sqrt( mat.kt_over_kn ) )
+    {
+    }
 
     // Advances the history by dt (0 for an evaluation that does not advance time) and returns the
     // forces and torques. c.overlap must be > 0.
@@ -112,13 +124,14 @@ struct SpringDashpotSlider
         // Normal (Eq. 2): F_N = -k_N x n + C_N u_n.
         const Vec3 u_n = dot( c.v_c, c.n ) * c.n;
         const Vec3 u_t = c.v_c - u_n;
-        const double c_n = dampingCoefficient( m.k_n, c.mu, m.eps_n );
+        const double sqrt_k_mu = Kokkos::Experimental::sqrt( m.k_n * c.mu );
+        const double c_n = c_hat_n * sqrt_k_mu;
         const Vec3 f_n = ( -m.k_n * c.overlap ) * c.n + c_n * u_n;
         const double fn = norm( f_n );
 
         // Tangential (Eq. 2): delta_S rotated with the contact plane, advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
-        const double c_s = dampingCoefficient( k_s, c.mu, m.eps_t );
+        const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
         h.delta_s = rotateIntoPlane( h.delta_s, c.n );
         h.delta_s += dt * u_t;
         const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );

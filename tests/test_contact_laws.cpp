@@ -151,7 +151,7 @@ TEST( Contact, RollingTorqueNeverExceedsItsCap )
     // F_S = 0 and M_T = 0, so the torque on i is M_R, which must never exceed mu_R beta R |F_N|.
     ContactMaterial mat;
     mat.k_n = 2e6;
-    const SpringDashpotSlider model{ mat };
+    const SpringDashpotSlider model( mat );
     ContactHistory h;
     const double r = 0.1, m = 1.0, x = 5e-6, dt = 4e-5;
     double max_ratio = 0;
@@ -177,7 +177,7 @@ TEST( Contact, TangentialSpringTurnsWithARigidlyRotatingPair )
     // spring must turn with the pair; left fixed in space it would end up along the normal.
     ContactMaterial mat;
     mat.k_n = 1e6;
-    const SpringDashpotSlider model{ mat };
+    const SpringDashpotSlider model( mat );
     const double r = 0.5, m = 10.0, x = 1e-3, d = 2 * r - x, big_omega = 0.5;
     const double delta0 = 1e-4; // k_S delta0 = 29 N < mu_S k_N x = 1000 N: sticks
     ContactHistory h;
