@@ -1,5 +1,7 @@
 #include "ContactSolver.hpp"
 
+#include "core/DeviceAlgorithms.hpp"
+
 #include <Kokkos_UnorderedMap.hpp>
 
 #include <algorithm>
@@ -213,14 +215,7 @@ void ContactSolver<ExecSpace>::buildCellList( const ExecSpace& space, const Part
     Kokkos::parallel_for(
         "rubble::ContactSolver::cells::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, nb ),
         KOKKOS_LAMBDA( const Index b ) {
-            for ( Index k = offset( b ) + 1; k < offset( b + 1 ); ++k )
-            {
-                const Index v = particles( k );
-                Index m = k;
-                for ( ; m > offset( b ) && particles( m - 1 ) > v; --m )
-                    particles( m ) = particles( m - 1 );
-                particles( m ) = v;
-            }
+            insertionSort( particles, offset( b ), offset( b + 1 ), []( Index u, Index w ) { return u < w; } );
         } );
 }
 
@@ -265,14 +260,7 @@ void ContactSolver<ExecSpace>::buildPairs( const ExecSpace& space, const Particl
                             } );
             // Canonical order (by partner id): the force sums below then do not depend on when
             // or from which positions the list was built (restart = no restart, bitwise).
-            for ( Index a = own( i ) + 1; a < own( i + 1 ); ++a )
-            {
-                const Index v = sj( a );
-                Index b = a;
-                for ( ; b > own( i ) && id( sj( b - 1 ) ) > id( v ); --b )
-                    sj( b ) = sj( b - 1 );
-                sj( b ) = v;
-            }
+            insertionSort( sj, own( i ), own( i + 1 ), [&]( Index u, Index w ) { return id( u ) < id( w ); } );
             for ( Index a = own( i ); a < own( i + 1 ); ++a )
                 key( a ) = ContactKey{ id( i ), id( sj( a ) ) };
         } );
@@ -303,14 +291,8 @@ void ContactSolver<ExecSpace>::buildPairs( const ExecSpace& space, const Particl
     Kokkos::parallel_for(
         "rubble::ContactSolver::reverse::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index j ) {
-            for ( Index a = rev( j ) + 1; a < rev( j + 1 ); ++a )
-            {
-                const Index v = rslots( a );
-                Index b = a;
-                for ( ; b > rev( j ) && id( si( rslots( b - 1 ) ) ) > id( si( v ) ); --b )
-                    rslots( b ) = rslots( b - 1 );
-                rslots( b ) = v;
-            }
+            insertionSort( rslots, rev( j ), rev( j + 1 ),
+                           [&]( Index u, Index w ) { return id( si( u ) ) < id( si( w ) ); } );
         } );
 }
 

@@ -2,6 +2,8 @@
 
 #include "Morton.hpp"
 
+#include "core/DeviceAlgorithms.hpp"
+
 #include <Kokkos_Sort.hpp>
 
 #include <chrono>
@@ -122,14 +124,7 @@ void TreeGravity<ExecSpace>::sortByMorton( const ExecSpace& space, const Particl
                 Index e = k + 1;
                 while ( e < n && code( e ) == code( k ) )
                     ++e;
-                for ( Index a = k + 1; a < e; ++a )
-                {
-                    const Index v = order( a );
-                    Index b = a;
-                    for ( ; b > k && order( b - 1 ) > v; --b )
-                        order( b ) = order( b - 1 );
-                    order( b ) = v;
-                }
+                insertionSort( order, k, e, []( Index u, Index w ) { return u < w; } );
             } );
     }
     _xs = Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::x" ), n );
