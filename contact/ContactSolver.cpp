@@ -109,10 +109,12 @@ Index exclusiveScan( const ExecSpace& space, const View& counts, const View& off
 }
 
 // New slots take the history of the same key from the carried set, or start from zero.
-template <class ExecSpace, class Map, class Keys, class Hist>
-void lookupHistory( const ExecSpace& space, const Map& map, const Keys& keys, const Hist& hist, const Hist& carried,
-                    Index m, const char* label )
+template <class ExecSpace, class Map, class Slots, class Hist>
+void lookupHistory( const ExecSpace& space, const Map& map, const Slots& slots, const Hist& carried, const char* label )
 {
+    auto keys = slots.key;
+    auto hist = slots.hist;
+    const Index m = slots.size;
     Kokkos::parallel_for(
         label, Kokkos::RangePolicy<ExecSpace>( space, 0, m ), KOKKOS_LAMBDA( const Index s ) {
             const auto f = map.find( keys( s ) );
@@ -238,14 +240,11 @@ void ContactSolver<ExecSpace>::buildPairs( const ExecSpace& space, const Particl
     const Index m = exclusiveScan( space, count, _own_offset, n );
     ensureSize( _slot_i, m, "rubble::ContactSolver::slot_i" );
     ensureSize( _slot_j, m, "rubble::ContactSolver::slot_j" );
-    ensureSize( _slot_key, m, "rubble::ContactSolver::slot_key" );
-    ensureSize( _slot_hist, m, "rubble::ContactSolver::slot_hist" );
-    ensureSize( _slot_active, m, "rubble::ContactSolver::slot_active" );
-    ensureSize( _slot_out, m, "rubble::ContactSolver::slot_out" );
+    _pairs.resize( m );
     auto own = _own_offset;
     auto si = _slot_i;
     auto sj = _slot_j;
-    auto key = _slot_key;
+    auto key = _pairs.key;
     auto id = p.id;
     Kokkos::parallel_for(
         "rubble::ContactSolver::pairs::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
@@ -265,7 +264,6 @@ void ContactSolver<ExecSpace>::buildPairs( const ExecSpace& space, const Particl
                 key( a ) = ContactKey{ id( i ), id( sj( a ) ) };
         } );
     _stats.candidate_pairs = m;
-    _n_pair_slots = m;
 
     // Reverse CSR: for each owned partner j, the slots where it is j (sorted by owner id).
     Kokkos::deep_copy( space, count, Index( 0 ) );
@@ -324,14 +322,10 @@ void ContactSolver<ExecSpace>::buildWallSlots( const ExecSpace& space, const Par
     ensureSize( _wall_offset, n + 1, "rubble::ContactSolver::wall_offset" );
     const Index m = exclusiveScan( space, count, _wall_offset, n );
     ensureSize( _wslot_wall, m, "rubble::ContactSolver::wslot_wall" );
-    ensureSize( _wslot_key, m, "rubble::ContactSolver::wslot_key" );
-    ensureSize( _wslot_hist, m, "rubble::ContactSolver::wslot_hist" );
-    ensureSize( _wslot_active, m, "rubble::ContactSolver::wslot_active" );
-    ensureSize( _wslot_out, m, "rubble::ContactSolver::wslot_out" );
-    _n_wall_slots = m;
+    _wall_slots.resize( m );
     auto off = _wall_offset;
     auto ww = _wslot_wall;
-    auto wk = _wslot_key;
+    auto wk = _wall_slots.key;
     Kokkos::parallel_for(
         "rubble::ContactSolver::walls::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index i ) {
@@ -364,8 +358,8 @@ void ContactSolver<ExecSpace>::carryHistory( const ExecSpace& space )
     space.fence();
     if ( map.failed_insert() )
         throw std::runtime_error( "rubble internal error: contact-history map overflow" );
-    lookupHistory( space, map, _slot_key, _slot_hist, ch, _n_pair_slots, "rubble::ContactSolver::history::pairs" );
-    lookupHistory( space, map, _wslot_key, _wslot_hist, ch, _n_wall_slots, "rubble::ContactSolver::history::walls" );
+    lookupHistory( space, map, _pairs, ch, "rubble::ContactSolver::history::pairs" );
+    lookupHistory( space, map, _wall_slots, ch, "rubble::ContactSolver::history::walls" );
 }
 
 template <class ExecSpace>
@@ -374,10 +368,10 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     // History to carry: an imported checkpoint if one is pending, else the touching contacts now.
     if ( !_import_pending )
     {
-        const Index np = _n_pair_slots, nw = _n_wall_slots;
+        const Index np = _pairs.size, nw = _wall_slots.size;
         Kokkos::View<Index*, MemSpace> flag( "rubble::ContactSolver::carry_flag", np + nw + 1 );
-        auto pa = _slot_active;
-        auto wa = _wslot_active;
+        auto pa = _pairs.active;
+        auto wa = _wall_slots.active;
         Kokkos::parallel_for(
             "rubble::ContactSolver::carry::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
             KOKKOS_LAMBDA( const Index s ) { flag( s ) = s < np ? pa( s ) : wa( s - np ); } );
@@ -387,10 +381,10 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
                                                 c );
         Kokkos::View<ContactHistory*, MemSpace> ch(
             Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::carry_hist" ), c );
-        auto pk = _slot_key;
-        auto ph = _slot_hist;
-        auto wk = _wslot_key;
-        auto wh = _wslot_hist;
+        auto pk = _pairs.key;
+        auto ph = _pairs.hist;
+        auto wk = _wall_slots.key;
+        auto wh = _wall_slots.hist;
         Kokkos::parallel_for(
             "rubble::ContactSolver::carry::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
             KOKKOS_LAMBDA( const Index s ) {
@@ -410,8 +404,9 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     carryHistory( space );
     // Slots start inactive until evaluated.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
-    Kokkos::deep_copy( space, Kokkos::subview( _slot_active, Kokkos::make_pair( Index( 0 ), _n_pair_slots ) ), 0 );
-    Kokkos::deep_copy( space, Kokkos::subview( _wslot_active, Kokkos::make_pair( Index( 0 ), _n_wall_slots ) ), 0 );
+    Kokkos::deep_copy( space, Kokkos::subview( _pairs.active, Kokkos::make_pair( Index( 0 ), _pairs.size ) ), 0 );
+    Kokkos::deep_copy( space, Kokkos::subview( _wall_slots.active, Kokkos::make_pair( Index( 0 ), _wall_slots.size ) ),
+                       0 );
     _x_built =
         Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::x_built" ), p.size() );
     Kokkos::deep_copy( space, _x_built,
@@ -433,14 +428,14 @@ void ContactSolver<ExecSpace>::evaluate( const ExecSpace& space, const ParticleS
     auto mass = p.mass;
     auto si = _slot_i;
     auto sj = _slot_j;
-    auto hist = _slot_hist;
-    auto active = _slot_active;
-    auto out = _slot_out;
+    auto hist = _pairs.hist;
+    auto active = _pairs.active;
+    auto out = _pairs.out;
     double max_overlap = 0.0;
     Index n_touch = 0;
     // The generic kernel: geometry -> model -> per-slot force and torques.
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, _n_pair_slots ),
+        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, _pairs.size ),
         KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
             const Index i = si( s ), j = sj( s );
             const ContactPoint c = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
@@ -462,14 +457,14 @@ void ContactSolver<ExecSpace>::evaluate( const ExecSpace& space, const ParticleS
         Kokkos::Max<double>( max_overlap ), n_touch );
     auto walls = _walls;
     auto wslot_wall = _wslot_wall;
-    auto whist = _wslot_hist;
-    auto wactive = _wslot_active;
-    auto wout = _wslot_out;
+    auto whist = _wall_slots.hist;
+    auto wactive = _wall_slots.active;
+    auto wout = _wall_slots.out;
     auto woff = _wall_offset;
     const Index n = p.numOwned();
     double max_wall_overlap = 0.0;
     Index n_wall_touch = 0;
-    if ( _n_wall_slots > 0 )
+    if ( _wall_slots.size > 0 )
         Kokkos::parallel_reduce(
             "rubble::ContactSolver::forces::walls", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
             KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
@@ -572,14 +567,15 @@ Vec3 readVec3( const std::vector<double>& v, std::size_t k ) { return Vec3( v[3 
 
 // The touching slots of a list, on the host, in canonical order (by key: pairs by (id_i, id_j),
 // walls by (wall, id)), independent of when the list was built; f(key, history) for each.
-template <class Keys, class Hist, class Active, class F>
-void forEachTouching( const Keys& keys, const Hist& hists, const Active& actives, Index m, bool wall_order, F&& f )
+template <class Slots, class F>
+void forEachTouching( const Slots& slots, bool wall_order, F&& f )
 {
+    const Index m = slots.size;
     if ( m == 0 )
         return;
-    const auto key = toHost<ContactKey>( keys, m );
-    const auto hist = toHost<ContactHistory>( hists, m );
-    const auto active = toHost<std::uint8_t>( actives, m );
+    const auto key = toHost<ContactKey>( slots.key, m );
+    const auto hist = toHost<ContactHistory>( slots.hist, m );
+    const auto active = toHost<std::uint8_t>( slots.active, m );
     std::vector<Index> order;
     for ( Index s = 0; s < m; ++s )
         if ( active[s] )
@@ -611,7 +607,7 @@ template <class ExecSpace>
 PairHistoryTable ContactSolver<ExecSpace>::exportPairHistory() const
 {
     PairHistoryTable t;
-    forEachTouching( _slot_key, _slot_hist, _slot_active, _n_pair_slots, false,
+    forEachTouching( _pairs, false,
                      [&]( const ContactKey& k, const ContactHistory& h )
                      {
                          t.id_pair.insert( t.id_pair.end(), { k.a, k.b } );
@@ -624,7 +620,7 @@ template <class ExecSpace>
 WallHistoryTable ContactSolver<ExecSpace>::exportWallHistory() const
 {
     WallHistoryTable t;
-    forEachTouching( _wslot_key, _wslot_hist, _wslot_active, _n_wall_slots, true,
+    forEachTouching( _wall_slots, true,
                      [&]( const ContactKey& k, const ContactHistory& h )
                      {
                          t.wall_index.push_back( k.b - kWallKeyTag );

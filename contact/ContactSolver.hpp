@@ -21,6 +21,8 @@
 #include "core/ParticleState.hpp"
 #include "core/Snapshot.hpp"
 
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace rubble
@@ -42,6 +44,35 @@ struct ContactStats
     std::size_t builds = 0;   // neighbour-list builds so far
 };
 
+// The per-contact arrays every contact list (pairs, walls) has: key, history, whether it touched
+// at the last evaluation, and the evaluated force and torques. Capacity grows, never shrinks.
+template <class MemSpace>
+struct ContactSlots
+{
+    Kokkos::View<ContactKey*, MemSpace> key;
+    Kokkos::View<ContactHistory*, MemSpace> hist;
+    Kokkos::View<std::uint8_t*, MemSpace> active;
+    Kokkos::View<ContactResult*, MemSpace> out;
+    Index size = 0;
+
+    void resize( Index m )
+    {
+        if ( key.extent( 0 ) < m )
+        {
+            const Index cap = m + m / 2 + 16;
+            auto grow = [cap]( auto& v, const char* label ) {
+                v = std::decay_t<decltype( v )>(
+                    Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
+            };
+            grow( key, "rubble::ContactSlots::key" );
+            grow( hist, "rubble::ContactSlots::hist" );
+            grow( active, "rubble::ContactSlots::active" );
+            grow( out, "rubble::ContactSlots::out" );
+        }
+        size = m;
+    }
+};
+
 template <class ExecSpace>
 class ContactSolver
 {
@@ -60,7 +91,6 @@ class ContactSolver
 
     // The particles were reordered or replaced: rebuild (carrying history by id) at the next call.
     void invalidate() { _valid = false; }
-    void forceRebuildNextCall() { _valid = false; }
 
     const ContactStats& stats() const { return _stats; }
     const ContactMaterial& material() const { return _params.material; }
@@ -93,7 +123,6 @@ class ContactSolver
     ContactStats _stats;
     bool _valid = false;
     bool _import_pending = false;
-    Index _n_pair_slots = 0, _n_wall_slots = 0;
     Index _n_built = 0, _n_all_built = 0;
     double _skin = 0.0, _cell = 0.0;
     double _t_built = 0.0;
@@ -105,18 +134,12 @@ class ContactSolver
 
     // Pair slots: CSR by owner; slot -> (i, j); reverse CSR by partner.
     IndexView _own_offset, _slot_i, _slot_j, _rev_offset, _rev_slots;
-    Kokkos::View<ContactKey*, MemSpace> _slot_key;
-    Kokkos::View<ContactHistory*, MemSpace> _slot_hist;
-    Kokkos::View<std::uint8_t*, MemSpace> _slot_active;
-    Kokkos::View<ContactResult*, MemSpace> _slot_out;
+    ContactSlots<MemSpace> _pairs;
 
     // Wall slots: CSR by particle.
     IndexView _wall_offset;
     Kokkos::View<int*, MemSpace> _wslot_wall;
-    Kokkos::View<ContactKey*, MemSpace> _wslot_key;
-    Kokkos::View<ContactHistory*, MemSpace> _wslot_hist;
-    Kokkos::View<std::uint8_t*, MemSpace> _wslot_active;
-    Kokkos::View<ContactResult*, MemSpace> _wslot_out;
+    ContactSlots<MemSpace> _wall_slots;
 
     // History to carry into the next build (the previous lists, or an imported checkpoint).
     Kokkos::View<ContactKey*, MemSpace> _carry_key;

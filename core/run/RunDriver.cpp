@@ -309,7 +309,11 @@ class Simulation
                       static_cast<unsigned long long>( _step ), _time );
     }
 
-    static double timeOf( const std::string& snapshot ) { return readSnapshot( snapshot ).meta.time_s; }
+    // The time of a snapshot from its header alone (not its particle data).
+    static double timeOf( const std::string& snapshot )
+    {
+        return Hdf5File( snapshot, Hdf5File::Mode::Read ).readAttribute<double>( "/header", "time_s" );
+    }
 
     void step( double h )
     {
