@@ -1,5 +1,9 @@
-# rubble_analysis -> core, tree: host-side diagnostics. The only place Eigen and Voro++ appear.
-add_library(rubble_analysis PrincipalAxes.cpp)
+# rubble_analysis -> core, tree: host-side geometry and diagnostics. The only place Eigen and Voro++ appear.
+#   PrincipalAxes: shape of a particle system;  ShapeModel/ShapeIO: meshes, mass properties, readers;
+#   MeshDistance: signed distance and point-inside;  DidymosModel: the embedded default shape;
+#   PolyhedronGravity, SurfaceSlopes: exact gravity of a shape and its slopes (Fig. 2).
+add_library(rubble_analysis PrincipalAxes.cpp ShapeModel.cpp ShapeIO.cpp MeshDistance.cpp DidymosModel.cpp
+            PolyhedronGravity.cpp SurfaceSlopes.cpp)
 target_link_libraries(rubble_analysis PUBLIC rubble_core rubble_tree PRIVATE Eigen3::Eigen)
 target_include_directories(rubble_analysis SYSTEM PRIVATE ${VORO_INCLUDE_DIR})
 rubble_project_warnings(rubble_analysis)

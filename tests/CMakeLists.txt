@@ -73,3 +73,4 @@ set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
 rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp LABELS physics LIBS rubble_contact rubble_kernels)
 rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
+rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
