@@ -44,13 +44,14 @@ endif()
 configure_file(core/Version.hpp.in ${PROJECT_BINARY_DIR}/generated/rubble/Version.hpp @ONLY)
 
 # ---- libraries: one per folder; the arrows below are the only allowed dependencies ------------
-#   core  <-  kernels, tree, contact  <-  analysis (core, tree)  <-  run driver (all)  <-  rubble
+#   core  <-  kernels, tree, contact  <-  analysis (core, tree)  <-  run driver (all)  <-  builder  <-  rubble
 add_subdirectory(core)       # rubble_core: state, config, units, HDF5/XDMF I/O, checkpoints
 add_subdirectory(kernels)    # rubble_kernels -> core: integrators, reductions
 add_subdirectory(tree)       # rubble_tree -> core: gravity (direct sum; octree later)
 add_subdirectory(contact)    # rubble_contact -> core: contact detection and force models
 add_subdirectory(analysis)   # rubble_analysis -> core, tree: host-side diagnostics (Eigen, Voro++)
-add_subdirectory(core/run)   # rubble_run -> everything: the run driver (top floor)
+add_subdirectory(core/run)   # rubble_run -> everything: the run driver
+add_subdirectory(core/build) # rubble_build -> run driver, analysis: the rubble-pile builder (top floor)
 add_subdirectory(core/app)   # bin/rubble
 
 if(RUBBLE_ENABLE_TESTS)

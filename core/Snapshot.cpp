@@ -106,7 +106,7 @@ std::string xdmfCollection( const std::vector<XdmfEntry>& entries )
 }
 
 void writeSnapshot( const std::string& path, const HostState& particles, const RunMetadata& meta,
-                    const CheckpointState* checkpoint )
+                    const CheckpointState* checkpoint, const std::function<void( Hdf5File& )>& extra )
 {
     const std::uint64_t n = particles.numOwned();
     {
@@ -155,6 +155,8 @@ void writeSnapshot( const std::string& path, const HostState& particles, const R
             for ( const auto& [name, values] : c.modules )
                 f.writeDataset( "/checkpoint/modules/" + name, values, { values.size() } );
         }
+        if ( extra )
+            extra( f );
         f.commit();
     }
     writeTextFileAtomic( stripH5( path ) + ".xmf", xdmfForSnapshot( baseName( path ), particles, meta.time_s ) );

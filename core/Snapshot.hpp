@@ -16,6 +16,7 @@
 #include "ParticleState.hpp"
 
 #include <array>
+#include <functional>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -23,6 +24,8 @@
 
 namespace rubble
 {
+class Hdf5File;
+
 inline constexpr std::int64_t kSnapshotSchemaVersion = 1;
 
 struct RunMetadata
@@ -81,9 +84,11 @@ struct SnapshotData
 };
 
 // Writes <path> (HDF5, atomically) and <path without .h5>.xmf (XDMF 3 for ParaView).
-// Pass a CheckpointState to write a checkpoint.
+// Pass a CheckpointState to write a checkpoint; `extra` may add groups of its own (e.g. /pile and
+// /shape of a built rubble pile) before the file is committed.
 void writeSnapshot( const std::string& path, const HostState& particles, const RunMetadata& meta,
-                    const CheckpointState* checkpoint = nullptr );
+                    const CheckpointState* checkpoint = nullptr,
+                    const std::function<void( Hdf5File& )>& extra = {} );
 
 // Reads a snapshot or checkpoint. require_checkpoint: refuse a plain snapshot (for restarts).
 SnapshotData readSnapshot( const std::string& path, bool require_checkpoint = false );

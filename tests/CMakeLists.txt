@@ -56,7 +56,7 @@ add_test(NAME cli_help COMMAND rubble --help)
 add_test(NAME cli_version COMMAND rubble version)
 add_test(NAME cli_unknown_key COMMAND rubble run --set run.dt=1)
 set_tests_properties(cli_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "did you mean 'run.dt_s'")
-add_test(NAME cli_not_yet COMMAND rubble build x.toml)
+add_test(NAME cli_not_yet COMMAND rubble study x.toml)
 set_tests_properties(cli_not_yet PROPERTIES WILL_FAIL TRUE)
 add_test(NAME docs_config_in_sync
          COMMAND ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble> -DDOC=${PROJECT_SOURCE_DIR}/docs/config.md

@@ -1,9 +1,11 @@
 // rubble: soft-sphere DEM for self-gravitating rubble piles. The entry point is thin: parse the
 // command line, validate, call the library; every error is printed as "rubble: error: ...".
 #include "Info.hpp"
+#include "ShapeCommand.hpp"
 
 #include "core/Config.hpp"
 #include "core/Error.hpp"
+#include "core/build/PileBuilder.hpp"
 #include "core/run/RunDriver.hpp"
 
 #include <rubble/DemoConfig.hpp>
@@ -28,6 +30,8 @@ constexpr const char* kExamples =
     "                                      Didymos-mass cloud collapsing, ~2 min)\n"
     "  rubble run my.toml --set run.t_end_s=5000\n"
     "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
+    "  rubble build configs/build-rcp-small.toml   a small Didymos RCP rubble pile (pile file + Table-2 row)\n"
+    "  rubble shape ../shared/data/shapes/Didymos_A_vert_met.csv --period-h 2.26\n"
     "  rubble info output/snap_0000000100.h5\n"
     "  rubble config --defaults > my.toml  every key with its default, unit and range\n";
 
@@ -69,15 +73,33 @@ int main( int argc, char* argv[] )
     run->add_flag( "--overwrite", options.overwrite, "Replace an earlier run's files in output.dir" );
     run->add_flag( "--quiet,-q", options.quiet, "No progress lines" );
 
-    auto* build = app.add_subcommand( "build", "Build a rubble-pile model from a shape model (not yet available)" );
+    auto* build = app.add_subcommand( "build", "Build a rubble-pile model from a shape model (Table 2 configurations)" );
     std::string build_config;
-    build->add_option( "config", build_config, "Builder configuration (TOML)" );
+    std::vector<std::string> build_overrides;
+    bool build_quiet = false;
+    build->add_option( "config", build_config, "Builder configuration (TOML, [build] keys; see configs/build-*.toml)" )
+        ->required();
+    build->add_option( "--set", build_overrides, "Override a key: section.key=value (repeatable)" );
+    build->add_flag( "--quiet,-q", build_quiet, "No progress lines" );
     auto* study = app.add_subcommand( "study", "Run a study: spin limits, sweeps, tables (not yet available)" );
     std::string study_config;
     study->add_option( "study", study_config, "Study file (TOML)" );
-    auto* shape = app.add_subcommand( "shape", "Shape-model statistics and slopes (not yet available)" );
-    std::string shape_file;
-    shape->add_option( "file", shape_file, "Shape model (OBJ or vertex/facet CSV)" );
+    auto* shape = app.add_subcommand( "shape", "Shape-model volume, D_eq, extents, moments and surface slopes" );
+    rubble::ShapeCommandOptions shape_opt;
+    shape->add_option( "file", shape_opt.file, "Shape model (.obj, or vertex .csv); omit for the embedded Didymos-like" )
+        ->check( CLI::ExistingFile );
+    shape->add_option( "--facets", shape_opt.facets, "Facet CSV of a vertex/facet pair (default: found beside it)" );
+    shape->add_option( "--units", shape_opt.units, "Length unit of the file: m, km, auto" )
+        ->check( CLI::IsMember( { "m", "km", "auto" } ) )
+        ->capture_default_str();
+    shape->add_option( "--period-h", shape_opt.period_h, "Spin period for the slopes, h (0 = no spin)" )
+        ->check( CLI::NonNegativeNumber )
+        ->capture_default_str();
+    shape->add_option( "--density", shape_opt.density, "Bulk density for the slopes, kg/m^3" )
+        ->check( CLI::PositiveNumber )
+        ->capture_default_str();
+    shape->add_option( "--output,-o", shape_opt.output, "Write the per-facet slope map (HDF5)" );
+    shape->add_option( "--export-obj", shape_opt.export_obj, "Write the centred, aligned mesh as OBJ (m)" );
 
     auto* info =
         app.add_subcommand( "info", "Print what a rubble HDF5 file (snapshot, checkpoint, diagnostics) holds" );
@@ -161,11 +183,25 @@ int main( int argc, char* argv[] )
             return 0;
         }
         if ( *build )
-            return notYet( "rubble build", "the rubble-pile builder issue" );
+        {
+            initKokkos();
+            rubble::Config c = rubble::Config::fromFile( build_config );
+            for ( const auto& o : build_overrides )
+                c.set( o );
+            const auto r = rubble::buildPile( c, build_quiet );
+            std::cout << rubble::PileSummary::markdownHeader() << r.summary.markdownRow() << "built in " << r.wall_s
+                      << " s wall\n  pile    " << r.output << "   (runs start from it: initial.kind = \"file\")\n"
+                      << "  report  " << r.report << "\n";
+            return 0;
+        }
         if ( *study )
             return notYet( "rubble study", "the critical-limits study issue" );
         if ( *shape )
-            return notYet( "rubble shape", "the rubble-pile builder issue" );
+        {
+            initKokkos();
+            rubble::runShapeCommand( shape_opt, std::cout );
+            return 0;
+        }
     }
     catch ( const rubble::InputError& e )
     {

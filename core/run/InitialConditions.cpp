@@ -3,28 +3,33 @@
 #include "core/Error.hpp"
 #include "core/Units.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
 namespace rubble
 {
-HostState makeCloud( const Config& config, Random& rng )
+std::vector<Vec3> placeInBall( const std::vector<double>& radii, double ball_radius, Random& rng, double max_fill )
 {
-    const auto n = static_cast<Index>( config.getInt( "initial.n_particles" ) );
-    const double r = config.getFloat( "initial.particle_radius_m" );
-    const double big_r = config.getFloat( "initial.cloud_radius_m" );
-    const double m = config.getFloat( "initial.total_mass_kg" ) / double( n );
-    const double period_h = config.getFloat( "initial.spin_period_h" );
-    const double omega_z = period_h > 0 ? 2.0 * units::pi / ( period_h * units::hour_s ) : 0.0;
-    // Random close packing is ~0.64; refuse clouds that rejection sampling cannot fill.
-    const double fill = double( n ) * std::pow( r / big_r, 3 );
-    if ( big_r <= r || fill > 0.3 )
-        throw InputError( "initial cloud: " + std::to_string( n ) + " spheres of radius " + std::to_string( r ) +
-                          " m fill " + std::to_string( fill ) + " of a ball of radius " + std::to_string( big_r ) +
-                          " m; accepted: at most 0.3 (increase initial.cloud_radius_m)" );
-    HostState p( n );
-    // Hash grid of cell size 2r for the non-overlap test.
-    const double cell = 2.0 * r;
+    double r_max = 0, solid = 0;
+    for ( double r : radii )
+    {
+        r_max = std::max( r_max, r );
+        solid += r * r * r;
+    }
+    // Rejection sampling cannot fill much beyond this.
+    const double fill = solid / std::pow( ball_radius, 3 );
+    if ( ball_radius <= r_max || fill > max_fill )
+        throw InputError( "initial cloud: " + std::to_string( radii.size() ) + " spheres (largest radius " +
+                          std::to_string( r_max ) + " m) fill " + std::to_string( fill ) + " of a ball of radius " +
+                          std::to_string( ball_radius ) + " m; accepted: at most " + std::to_string( max_fill ) +
+                          " (use a larger cloud radius)" );
+    std::vector<std::size_t> order( radii.size() );
+    for ( std::size_t i = 0; i < order.size(); ++i )
+        order[i] = i;
+    std::stable_sort( order.begin(), order.end(), [&]( auto a, auto b ) { return radii[a] > radii[b]; } );
+    // Hash grid of cell size 2 r_max: a sphere can only touch spheres in the 27 cells around it.
+    const double cell = 2.0 * r_max;
     auto key = [&]( double x, double y, double z )
     {
         const auto ix = static_cast<std::int64_t>( std::floor( x / cell ) ) & 0x1fffff;
@@ -32,48 +37,60 @@ HostState makeCloud( const Config& config, Random& rng )
         const auto iz = static_cast<std::int64_t>( std::floor( z / cell ) ) & 0x1fffff;
         return ( ix << 42 ) | ( iy << 21 ) | iz;
     };
-    std::unordered_multimap<std::int64_t, Index> grid;
-    const double reach = big_r - r;
-    for ( Index i = 0; i < n; )
+    std::unordered_multimap<std::int64_t, std::size_t> grid;
+    std::vector<Vec3> x( radii.size() );
+    for ( std::size_t i : order )
     {
-        const double x = rng.uniform( -reach, reach ), y = rng.uniform( -reach, reach ),
-                     z = rng.uniform( -reach, reach );
-        if ( x * x + y * y + z * z > reach * reach )
-            continue;
-        bool free = true;
-        for ( int dx = -1; dx <= 1 && free; ++dx )
-            for ( int dy = -1; dy <= 1 && free; ++dy )
-                for ( int dz = -1; dz <= 1 && free; ++dz )
-                {
-                    auto range = grid.equal_range( key( x + dx * cell, y + dy * cell, z + dz * cell ) );
-                    for ( auto it = range.first; it != range.second && free; ++it )
-                    {
-                        const Index j = it->second;
-                        const double ex = p.x( j, 0 ) - x, ey = p.x( j, 1 ) - y, ez = p.x( j, 2 ) - z;
-                        free = ex * ex + ey * ey + ez * ez >= 4.0 * r * r;
-                    }
-                }
-        if ( !free )
-            continue;
-        p.x( i, 0 ) = x;
-        p.x( i, 1 ) = y;
-        p.x( i, 2 ) = z;
-        p.v( i, 0 ) = -omega_z * y;
-        p.v( i, 1 ) = omega_z * x;
-        p.v( i, 2 ) = 0.0;
-        for ( int d = 0; d < 3; ++d )
+        const double r = radii[i], reach = ball_radius - r;
+        for ( ;; )
         {
-            p.omega( i, d ) = d == 2 ? omega_z : 0.0;
-            p.force( i, d ) = 0.0;
-            p.torque( i, d ) = 0.0;
+            const Vec3 c( rng.uniform( -reach, reach ), rng.uniform( -reach, reach ), rng.uniform( -reach, reach ) );
+            if ( norm2( c ) > reach * reach )
+                continue;
+            bool free = true;
+            for ( int dx = -1; dx <= 1 && free; ++dx )
+                for ( int dy = -1; dy <= 1 && free; ++dy )
+                    for ( int dz = -1; dz <= 1 && free; ++dz )
+                    {
+                        auto range = grid.equal_range( key( c.x + dx * cell, c.y + dy * cell, c.z + dz * cell ) );
+                        for ( auto it = range.first; it != range.second && free; ++it )
+                        {
+                            const double s = radii[it->second] + r;
+                            free = norm2( x[it->second] - c ) >= s * s;
+                        }
+                    }
+            if ( !free )
+                continue;
+            x[i] = c;
+            grid.emplace( key( c.x, c.y, c.z ), i );
+            break;
         }
+    }
+    return x;
+}
+
+HostState makeCloud( const Config& config, Random& rng )
+{
+    const auto n = static_cast<Index>( config.getInt( "initial.n_particles" ) );
+    const double r = config.getFloat( "initial.particle_radius_m" );
+    const double m = config.getFloat( "initial.total_mass_kg" ) / double( n );
+    const double period_h = config.getFloat( "initial.spin_period_h" );
+    const double omega_z = period_h > 0 ? 2.0 * units::pi / ( period_h * units::hour_s ) : 0.0;
+    const std::vector<Vec3> x = placeInBall( std::vector<double>( n, r ), config.getFloat( "initial.cloud_radius_m" ),
+                                             rng );
+    HostState p( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        store3( p.x, i, x[i] );
+        store3( p.v, i, Vec3( -omega_z * x[i].y, omega_z * x[i].x, 0.0 ) );
+        store3( p.omega, i, Vec3( 0.0, 0.0, omega_z ) );
+        store3( p.force, i, Vec3() );
+        store3( p.torque, i, Vec3() );
         p.radius( i ) = r;
         p.mass( i ) = m;
         p.inertia( i ) = 0.4 * m * r * r;
         p.id( i ) = i;
         p.group( i ) = 0;
-        grid.emplace( key( x, y, z ), i );
-        ++i;
     }
     return p;
 }

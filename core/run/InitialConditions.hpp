@@ -4,8 +4,16 @@
 #include "core/Random.hpp"
 #include "core/Snapshot.hpp"
 
+#include <vector>
+
 namespace rubble
 {
+// Centres for spheres of the given radii, uniformly at random inside a ball of radius ball_radius
+// (each sphere wholly inside), none overlapping: rejection sampling on a hash grid of cell 2 r_max,
+// largest spheres first. Throws InputError when the spheres fill more than max_fill of the ball.
+std::vector<Vec3> placeInBall( const std::vector<double>& radii, double ball_radius, Random& rng,
+                               double max_fill = 0.3 );
+
 // A uniform random cloud of equal spheres inside a ball (initial.* keys), non-overlapping (centres
 // at least one diameter apart, by rejection), at rest or in rigid rotation about +z.
 HostState makeCloud( const Config& config, Random& rng );

@@ -1,0 +1,293 @@
+#include "PileBuilder.hpp"
+
+#include "HcpLattice.hpp"
+
+#include "analysis/DidymosModel.hpp"
+#include "analysis/MeshDistance.hpp"
+#include "analysis/ShapeIO.hpp"
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Units.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace rubble
+{
+namespace
+{
+std::string num( const char* f, double v )
+{
+    char buf[64];
+    std::snprintf( buf, sizeof buf, f, v );
+    return buf;
+}
+
+// The paper's HCP core radius check and the packing fractions the builder plans with.
+constexpr double kHcpFraction = 0.74048; // pi / (3 sqrt 2)
+constexpr double kRandomFraction = 0.62; // a settled frictionless random pile, interior
+} // namespace
+
+std::string PileSummary::markdownHeader()
+{
+    return "| Rubble-pile model | N | Particle radius (m) | Grain density (g/cc) | Packing fraction | Shape |\n"
+           "|---|---|---|---|---|---|\n";
+}
+
+std::string PileSummary::markdownRow() const
+{
+    const std::string radius =
+        r_max > r_min * ( 1 + 1e-9 ) ? num( "%.3g", r_min ) + "–" + num( "%.3g", r_max ) : num( "%.4g", r_min );
+    const std::string rho = core_grain_density > 0 ? "(" + num( "%.2f", grain_density / 1000 ) + ", " +
+                                                         num( "%.2f", core_grain_density / 1000 ) + ")"
+                                                   : num( "%.2f", grain_density / 1000 );
+    return "| " + name + " | " + std::to_string( n ) + " | " + radius + " | " + rho + " | " +
+           num( "%.4f", packing_fraction ) + " | " + shape_source + " |\n";
+}
+
+TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& notes )
+{
+    TriangleMesh mesh;
+    const std::string& file = config.getString( "build.shape_file" );
+    if ( file.empty() )
+    {
+        mesh = makeDidymosLike();
+        notes.push_back( "shape: " + mesh.source + " (no build.shape_file given)" );
+    }
+    else
+    {
+        ShapeReadResult r =
+            readShapeModel( file, config.getString( "build.shape_units" ), config.getString( "build.shape_facets_file" ) );
+        mesh = std::move( r.mesh );
+        for ( auto& n : r.notes )
+            notes.push_back( "shape '" + file + "': " + n );
+    }
+    centreAndAlign( mesh );
+    return mesh;
+}
+
+SpherePacking carve( const SpherePacking& packing, const TriangleMesh& shape, double depth_radii )
+{
+    const MeshDistance dist( shape );
+    const double reach = circumscribedRadius( shape );
+    SpherePacking out;
+    for ( std::size_t i = 0; i < packing.size(); ++i )
+        if ( norm( packing.centre[i] ) <= reach && dist.depth( packing.centre[i] ) >= depth_radii * packing.radius[i] )
+            out.add( packing.centre[i], packing.radius[i], packing.group[i] );
+    return out;
+}
+
+PileSummary summarise( SpherePacking& carved, const TriangleMesh& shape, const CarveOptions& o,
+                       std::vector<double>& grain_density )
+{
+    PileSummary s;
+    const MassProperties mp = computeMassProperties( shape );
+    s.shape_volume = mp.volume;
+    s.shape_d_eq = mp.equivalentDiameter();
+    s.bulk_density = o.bulk_density;
+    s.total_mass = o.bulk_density * mp.volume; // rho_B = M_a / V_shape
+    double v_shell = 0, v_core = 0;
+    s.r_min = INFINITY;
+    for ( std::size_t i = 0; i < carved.size(); ++i )
+    {
+        if ( o.dense_core )
+            carved.group[i] = norm( carved.centre[i] ) <= o.core_radius ? 1 : 0;
+        const double v = 4.0 / 3.0 * units::pi * std::pow( carved.radius[i], 3 );
+        ( carved.group[i] == 1 ? v_core : v_shell ) += v;
+        s.n_core += carved.group[i] == 1;
+        s.r_min = std::min( s.r_min, carved.radius[i] );
+        s.r_max = std::max( s.r_max, carved.radius[i] );
+    }
+    s.n = carved.size();
+    if ( s.n == 0 )
+        throw InputError( "build: no particle centre lies inside the shape (particles too large for it?)" );
+    const double ratio = o.dense_core ? o.core_density_ratio : 1.0;
+    // M_a = rho_shell (V_shell + ratio V_core): grain density = M_a / sum(4/3 pi r^3) when uniform.
+    const double rho_shell = s.total_mass / ( v_shell + ratio * v_core );
+    grain_density = { rho_shell, ratio * rho_shell };
+    s.grain_density = rho_shell;
+    s.core_grain_density = o.dense_core ? ratio * rho_shell : 0.0;
+    s.packing_fraction = ( v_shell + v_core ) / mp.volume;
+    return s;
+}
+
+TriangleMesh readPileShape( const std::string& pile_file )
+{
+    Hdf5File f( pile_file, Hdf5File::Mode::Read );
+    if ( !f.exists( "/shape/vertices" ) )
+        throw InputError( "'" + pile_file + "' has no /shape group (it is not a pile written by rubble build)" );
+    const auto v = f.readDataset<double>( "/shape/vertices" );
+    const auto t = f.readDataset<std::int32_t>( "/shape/facets" );
+    TriangleMesh m;
+    m.source = pile_file + ":/shape";
+    for ( std::size_t k = 0; k + 2 < v.size(); k += 3 )
+        m.vertices.emplace_back( v[k], v[k + 1], v[k + 2] );
+    for ( std::size_t k = 0; k + 2 < t.size(); k += 3 )
+        m.facets.push_back( { t[k], t[k + 1], t[k + 2] } );
+    return m;
+}
+
+BuildResult buildPile( const Config& c, bool quiet )
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    BuildResult res;
+    std::vector<std::string> notes;
+    const TriangleMesh shape = loadBuildShape( c, notes );
+    const MassProperties mp = computeMassProperties( shape );
+    const bool hcp = c.getString( "build.packing" ) == "hcp";
+    const std::string core = c.getString( "build.core" );
+    RadiusDistribution radii{ c.getFloat( "build.radius_min_m" ), c.getFloat( "build.radius_max_m" ),
+                              c.getFloat( "build.size_exponent" ) };
+    if ( radii.r_max < radii.r_min )
+        throw InputError( c.sourceName() + ": build.radius_max_m = " + std::to_string( radii.r_max ) +
+                          " is below build.radius_min_m = " + std::to_string( radii.r_min ) );
+    if ( ( hcp || core == "hcp" ) && !radii.monodisperse() )
+        throw InputError( c.sourceName() + ": an HCP lattice (build.packing = \"hcp\" or build.core = \"hcp\") needs "
+                                           "equal radii; got build.radius_min_m = " +
+                          std::to_string( radii.r_min ) + ", build.radius_max_m = " + std::to_string( radii.r_max ) );
+    if ( hcp && core != "none" && core != "dense" )
+        throw InputError( c.sourceName() + ": build.core = \"" + core + "\" needs build.packing = \"random\"" );
+    // Resolution knob: the same configuration at any particle count.
+    const auto target = c.getInt( "build.target_particles" );
+    double scale = 1.0;
+    if ( target > 0 )
+    {
+        const double eta = hcp ? kHcpFraction : kRandomFraction;
+        scale = std::cbrt( eta * mp.volume / ( double( target ) * 4.0 / 3.0 * units::pi * radii.mean( 3 ) ) );
+        radii = radii.scaled( scale );
+        notes.push_back( "build.target_particles = " + std::to_string( target ) + ": radii scaled by " +
+                         num( "%.4g", scale ) + " to " + num( "%.4g", radii.r_min ) + "-" + num( "%.4g", radii.r_max ) +
+                         " m" );
+    }
+    const double r_circ = circumscribedRadius( shape );
+    const double core_radius = c.getFloat( "build.core_radius_m" );
+    const double gap = c.getFloat( "build.hcp_gap_fraction" );
+    if ( !quiet )
+        for ( const auto& n : notes )
+            std::fprintf( stderr, "rubble build: %s\n", n.c_str() );
+
+    SpherePacking packing;
+    if ( hcp )
+        packing = hcpBall( radii.r_min, gap, r_circ + radii.r_min );
+    else
+    {
+        RandomPackingParams p;
+        p.radii = radii;
+        const double margin = c.isSet( "build.pile_margin_m" ) ? c.getFloat( "build.pile_margin_m" ) : 0.05 * r_circ;
+        const double r_pile = r_circ + margin + 2.0 * radii.r_max;
+        p.n_particles = static_cast<std::size_t>(
+            std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
+        p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;
+        p.cloud_fill = c.getFloat( "build.cloud_fill" );
+        p.eps = c.getFloat( "build.eps" );
+        p.steps_per_collision = c.getFloat( "build.steps_per_collision" );
+        p.collapse_time_s = c.getFloat( "build.collapse_time_s" );
+        p.shake_g = c.getFloat( "build.shake_gravity_m_s2" );
+        p.shake_gamma = c.getFloat( "build.shake_gamma" );
+        p.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
+        p.shake_cycles = c.getFloat( "build.shake_cycles" );
+        p.settle_time_s = c.getFloat( "build.settle_time_s" );
+        p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
+        p.quiet = quiet;
+        if ( !quiet )
+            std::fprintf( stderr, "rubble build: random pile of %zu spheres (radius %.4g m to hold the shape's "
+                                  "circumscribed radius %.4g m)\n",
+                          p.n_particles, r_pile, r_circ );
+        RandomPackingResult r = buildRandomPacking( p, c.getString( "build.work_dir" ) );
+        packing = std::move( r.packing );
+        res.stages = std::move( r.stages );
+        const double held = radiusHolding( packing, 0.97 );
+        if ( held < r_circ )
+            notes.push_back( "WARNING: the settled pile (97% of its volume within " + num( "%.4g", held ) +
+                             " m) may not cover the shape (circumscribed radius " + num( "%.4g", r_circ ) +
+                             " m): raise build.pile_margin_m" );
+        if ( core == "hcp" )
+        {
+            // RCPC: the random spheres within the core give way to an HCP ball of the same radius.
+            SpherePacking merged = hcpBall( radii.r_min, gap, core_radius - radii.r_min, 1 );
+            for ( std::size_t i = 0; i < packing.size(); ++i )
+                if ( norm( packing.centre[i] ) >= core_radius + packing.radius[i] )
+                    merged.add( packing.centre[i], packing.radius[i], 0 );
+            packing = std::move( merged );
+        }
+    }
+
+    SpherePacking carved = carve( packing, shape, c.getFloat( "build.carve_depth_radii" ) );
+    CarveOptions o;
+    o.bulk_density = c.getFloat( "build.bulk_density_kg_m3" );
+    o.dense_core = core == "dense";
+    o.core_radius = core_radius;
+    o.core_density_ratio = c.getFloat( "build.core_density_ratio" );
+    std::vector<double> rho;
+    res.summary = summarise( carved, shape, o, rho );
+    res.summary.name = c.getString( "build.name" );
+    res.summary.shape_source = c.getString( "build.shape_file" ).empty()
+                                   ? "embedded Didymos-like"
+                                   : fs::path( c.getString( "build.shape_file" ) ).filename().string();
+    res.summary.radius_scale = scale;
+
+    // The pile: a snapshot at rest (runs start from it: initial.kind = "file"), plus /pile and /shape.
+    res.output = c.getString( "build.output" );
+    if ( fs::path( res.output ).has_parent_path() )
+        fs::create_directories( fs::path( res.output ).parent_path() );
+    const PileSummary& s = res.summary;
+    writeSnapshot( res.output, stateFromPacking( carved, rho ), RunMetadata{ 0.0, 0, 0.0, c.resolvedToml() }, nullptr,
+                   [&]( Hdf5File& f )
+                   {
+                       f.createGroup( "/pile" );
+                       f.writeAttribute( "/pile", "name", s.name );
+                       f.writeAttribute( "/pile", "shape_source", s.shape_source );
+                       f.writeAttribute( "/pile", "n_particles", std::uint64_t( s.n ) );
+                       f.writeAttribute( "/pile", "n_core", std::uint64_t( s.n_core ) );
+                       f.writeAttribute( "/pile", "radius_min_m", s.r_min );
+                       f.writeAttribute( "/pile", "radius_max_m", s.r_max );
+                       f.writeAttribute( "/pile", "grain_density_kg_m3", s.grain_density );
+                       f.writeAttribute( "/pile", "core_grain_density_kg_m3", s.core_grain_density );
+                       f.writeAttribute( "/pile", "core_radius_m", core == "none" ? 0.0 : core_radius );
+                       f.writeAttribute( "/pile", "bulk_density_kg_m3", s.bulk_density );
+                       f.writeAttribute( "/pile", "total_mass_kg", s.total_mass );
+                       f.writeAttribute( "/pile", "shape_volume_m3", s.shape_volume );
+                       f.writeAttribute( "/pile", "packing_fraction", s.packing_fraction );
+                       f.createGroup( "/shape" );
+                       std::vector<double> v;
+                       for ( const auto& x : shape.vertices )
+                           v.insert( v.end(), { x.x, x.y, x.z } );
+                       std::vector<std::int32_t> t;
+                       for ( const auto& tri : shape.facets )
+                           t.insert( t.end(), tri.begin(), tri.end() );
+                       f.writeDataset( "/shape/vertices", v, { shape.vertices.size(), 3 } );
+                       f.writeDataset( "/shape/facets", t, { shape.facets.size(), 3 } );
+                   } );
+    res.wall_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
+
+    // A report beside the pile: the Table 2 row, the cost of each step, and the notes.
+    std::ostringstream os;
+    os << "# rubble build: " << s.name << "\n\n" << PileSummary::markdownHeader() << s.markdownRow() << "\n"
+       << "Bulk density " << s.bulk_density << " kg/m^3, shape volume " << num( "%.6g", s.shape_volume / 1e9 )
+       << " km^3 (D_eq " << num( "%.1f", s.shape_d_eq ) << " m), total mass " << num( "%.4g", s.total_mass )
+       << " kg; core particles " << s.n_core << ".\n\n";
+    if ( !res.stages.empty() )
+    {
+        os << "| step | particles | steps | simulated (s) | wall (s) | particle-steps/s |\n|---|---|---|---|---|---|\n";
+        for ( const auto& st : res.stages )
+            os << "| " << st.name << " | " << st.particles << " | " << st.steps << " | " << st.simulated_s << " | "
+               << num( "%.1f", st.wall_s ) << " | "
+               << ( st.skipped ? std::string( "(done earlier)" ) : num( "%.3g", st.particleStepsPerSecond() ) )
+               << " |\n";
+        os << "\n";
+    }
+    os << "Total wall time of this invocation: " << num( "%.1f", res.wall_s ) << " s.\n";
+    for ( const auto& n : notes )
+        os << "\n- " << n;
+    os << "\n";
+    res.report = ( fs::path( res.output ).replace_extension( ".md" ) ).string();
+    writeTextFileAtomic( res.report, os.str() );
+    return res;
+}
+} // namespace rubble
