@@ -4,7 +4,8 @@
 //
 //  static load: the pressure at the centre of the settled body, P_c = (2 pi / 3) G rho^2 R^2 (the
 //    polar column of a uniform sphere; spin only lowers equatorial loads), plus rho |g| 2R for an
-//    external field, carried by a contact of the largest spheres: F = P_c (2 r_max)^2, and
+//    external field, times a dynamic load factor (1 + Gamma when the container shakes with peak
+//    acceleration Gamma g), carried by a contact of the largest spheres: F = P_c (2 r_max)^2, and
 //    k_N >= F / (f r_min);
 //  impact load (optional): a head-on impact at speed v between the lightest spheres,
 //    k_N >= mu_min v^2 / (f r_min)^2 (the peak overlap of an undamped linear spring is v sqrt(mu/k));
@@ -21,6 +22,7 @@ struct StiffnessInput
     double body_radius = 0;         // m (settled body)
     double external_g = 0;          // |g| of a uniform field, m/s^2
     double impact_speed = 0;        // m/s; 0 = static load only
+    double load_factor = 1;         // multiplies the static load (e.g. 1 + Gamma under shaking)
     double overlap_fraction = 0.01; // target largest overlap / r_min
     double steps_per_collision = 40;
 };

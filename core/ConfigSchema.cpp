@@ -100,6 +100,10 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "gravity.external_y_m_s2", 0.0, "m/s^2", "Uniform external field, y component.", -1e308, 1e308 ),
         floatKey( "gravity.external_z_m_s2", 0.0, "m/s^2",
                   "Uniform external field, z component (-9.80665 for the paper's 1 g shaking).", -1e308, 1e308 ),
+        floatKey( "gravity.external_ramp_s", 0.0, "s",
+                  "The uniform field grows linearly from 0 to its value over this time (0 = on at once): loads a "
+                  "loose pile quasi-statically.",
+                  0.0, inf ),
         // [contact]
         boolKey( "contact.enabled", true, "Soft-sphere contacts between particles and with walls." ),
         floatKey( "contact.k_n_N_m", 0.0, "N/m",
@@ -110,6 +114,10 @@ const std::vector<ConfigKey>& configSchema()
                    "Load the automatic k_N must carry: 'static' = central pressure of the settled body (spin-up "
                    "runs); 'impact' = also head-on impacts at the body's escape speed (collapse, shaking).",
                    { "static", "impact" } ),
+        floatKey( "contact.load_factor", 1.0, "",
+                  "Dynamic load factor on the static load of the automatic k_N (1 + Gamma for a container shaken "
+                  "with peak acceleration Gamma g).",
+                  1.0, 1e3 ),
         floatKey( "contact.overlap_target_fraction", 0.01, "",
                   "Largest overlap, as a fraction of the smallest radius, the automatic k_N aims at.", 0.0, 0.5, true ),
         floatKey( "contact.steps_per_collision", 40.0, "",
@@ -147,14 +155,18 @@ const std::vector<ConfigKey>& configSchema()
                    "the embedded Didymos-like shape (docs/builder.md)." ),
         stringKey( "build.shape_facets_file", "",
                    "Facet CSV of a vertex/facet pair (empty = found beside the vertex file)." ),
-        stringKey( "build.shape_units", "auto", "Length unit of the shape file: m, km, or auto (km if the largest "
-                   "extent is below 100).", { "m", "km", "auto" } ),
+        stringKey( "build.shape_units", "auto",
+                   "Length unit of the shape file: m, km, or auto (km if the largest "
+                   "extent is below 100).",
+                   { "m", "km", "auto" } ),
         stringKey( "build.packing", "random",
                    "'hcp' = hexagonal close packing built directly; 'random' = the paper's collapse, shake and settle "
                    "procedure.",
                    { "hcp", "random" } ),
-        floatKey( "build.radius_min_m", 10.0, "m", "Smallest particle radius (equal to build.radius_max_m: "
-                  "monodisperse).", 0.0, inf, true ),
+        floatKey( "build.radius_min_m", 10.0, "m",
+                  "Smallest particle radius (equal to build.radius_max_m: "
+                  "monodisperse).",
+                  0.0, inf, true ),
         floatKey( "build.radius_max_m", 10.0, "m", "Largest particle radius.", 0.0, inf, true ),
         floatKey( "build.size_exponent", -3.0, "", "Exponent q of the differential size distribution dN/dr ~ r^q.",
                   -10.0, 10.0 ),
@@ -184,18 +196,21 @@ const std::vector<ConfigKey>& configSchema()
                   "The random pile is built with a radius of the shape's circumscribed radius plus this plus 2 "
                   "r_max (0 = 5% of the circumscribed radius).",
                   0.0, inf ),
-        floatKey( "build.cloud_fill", 0.15, "", "Solid fraction of the initial random cloud.", 0.01, 0.3 ),
+        floatKey( "build.cloud_fill", 0.25, "", "Solid fraction of the initial random cloud.", 0.01, 0.3 ),
         floatKey( "build.eps", 0.2, "", "Coefficient of restitution of the packing runs (frictionless).", 0.0, 1.0,
                   true ),
         floatKey( "build.steps_per_collision", 20.0, "", "Time-step resolution of the packing runs.", 5.0, 1e6 ),
-        floatKey( "build.collapse_time_s", 0.0, "s", "Duration of the collapse (0 = 1.5 free-fall times of the cloud).",
+        floatKey( "build.collapse_time_s", 0.0, "s", "Duration of the collapse (0 = 1.2 free-fall times of the cloud).",
                   0.0, inf ),
         floatKey( "build.shake_gravity_m_s2", 9.80665, "m/s^2", "Uniform field during shaking (the paper: 1 g).", 0.0,
                   inf, true ),
-        floatKey( "build.shake_gamma", 2.0, "", "Peak acceleration of the oscillating shell over the field.", 0.0, 1e3,
-                  true ),
+        floatKey( "build.shake_gamma", 0.8, "",
+                  "Peak acceleration of the oscillating shell over the field (below 1: the pile never lifts off).", 0.0,
+                  1e3, true ),
         floatKey( "build.shake_frequency_hz", 1.0, "Hz", "Frequency of the shell's oscillation.", 0.0, 1e6, true ),
         floatKey( "build.shake_cycles", 10.0, "", "Number of oscillations.", 0.0, 1e6 ),
+        floatKey( "build.shake_ramp_s", 10.0, "s",
+                  "The shaking field is switched on over this time before the oscillations are counted.", 0.0, inf ),
         floatKey( "build.settle_time_s", 0.0, "s",
                   "Duration of settling under self-gravity (0 = 3 free-fall times of the pile).", 0.0, inf ),
         stringKey( "build.work_dir", "build-work",

@@ -16,8 +16,8 @@
 #include "ParticleState.hpp"
 
 #include <array>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -87,8 +87,7 @@ struct SnapshotData
 // Pass a CheckpointState to write a checkpoint; `extra` may add groups of its own (e.g. /pile and
 // /shape of a built rubble pile) before the file is committed.
 void writeSnapshot( const std::string& path, const HostState& particles, const RunMetadata& meta,
-                    const CheckpointState* checkpoint = nullptr,
-                    const std::function<void( Hdf5File& )>& extra = {} );
+                    const CheckpointState* checkpoint = nullptr, const std::function<void( Hdf5File& )>& extra = {} );
 
 // Reads a snapshot or checkpoint. require_checkpoint: refuse a plain snapshot (for restarts).
 SnapshotData readSnapshot( const std::string& path, bool require_checkpoint = false );

@@ -73,7 +73,8 @@ int main( int argc, char* argv[] )
     run->add_flag( "--overwrite", options.overwrite, "Replace an earlier run's files in output.dir" );
     run->add_flag( "--quiet,-q", options.quiet, "No progress lines" );
 
-    auto* build = app.add_subcommand( "build", "Build a rubble-pile model from a shape model (Table 2 configurations)" );
+    auto* build =
+        app.add_subcommand( "build", "Build a rubble-pile model from a shape model (Table 2 configurations)" );
     std::string build_config;
     std::vector<std::string> build_overrides;
     bool build_quiet = false;
@@ -86,7 +87,8 @@ int main( int argc, char* argv[] )
     study->add_option( "study", study_config, "Study file (TOML)" );
     auto* shape = app.add_subcommand( "shape", "Shape-model volume, D_eq, extents, moments and surface slopes" );
     rubble::ShapeCommandOptions shape_opt;
-    shape->add_option( "file", shape_opt.file, "Shape model (.obj, or vertex .csv); omit for the embedded Didymos-like" )
+    shape
+        ->add_option( "file", shape_opt.file, "Shape model (.obj, or vertex .csv); omit for the embedded Didymos-like" )
         ->check( CLI::ExistingFile );
     shape->add_option( "--facets", shape_opt.facets, "Facet CSV of a vertex/facet pair (default: found beside it)" );
     shape->add_option( "--units", shape_opt.units, "Length unit of the file: m, km, auto" )

@@ -62,8 +62,8 @@ TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& not
     }
     else
     {
-        ShapeReadResult r =
-            readShapeModel( file, config.getString( "build.shape_units" ), config.getString( "build.shape_facets_file" ) );
+        ShapeReadResult r = readShapeModel( file, config.getString( "build.shape_units" ),
+                                            config.getString( "build.shape_facets_file" ) );
         mesh = std::move( r.mesh );
         for ( auto& n : r.notes )
             notes.push_back( "shape '" + file + "': " + n );
@@ -148,8 +148,9 @@ BuildResult buildPile( const Config& c, bool quiet )
         throw InputError( c.sourceName() + ": build.radius_max_m = " + std::to_string( radii.r_max ) +
                           " is below build.radius_min_m = " + std::to_string( radii.r_min ) );
     if ( ( hcp || core == "hcp" ) && !radii.monodisperse() )
-        throw InputError( c.sourceName() + ": an HCP lattice (build.packing = \"hcp\" or build.core = \"hcp\") needs "
-                                           "equal radii; got build.radius_min_m = " +
+        throw InputError( c.sourceName() +
+                          ": an HCP lattice (build.packing = \"hcp\" or build.core = \"hcp\") needs "
+                          "equal radii; got build.radius_min_m = " +
                           std::to_string( radii.r_min ) + ", build.radius_max_m = " + std::to_string( radii.r_max ) );
     if ( hcp && core != "none" && core != "dense" )
         throw InputError( c.sourceName() + ": build.core = \"" + core + "\" needs build.packing = \"random\"" );
@@ -181,8 +182,8 @@ BuildResult buildPile( const Config& c, bool quiet )
         p.radii = radii;
         const double margin = c.isSet( "build.pile_margin_m" ) ? c.getFloat( "build.pile_margin_m" ) : 0.05 * r_circ;
         const double r_pile = r_circ + margin + 2.0 * radii.r_max;
-        p.n_particles = static_cast<std::size_t>(
-            std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
+        p.n_particles =
+            static_cast<std::size_t>( std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
         p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;
         p.cloud_fill = c.getFloat( "build.cloud_fill" );
         p.eps = c.getFloat( "build.eps" );
@@ -192,12 +193,14 @@ BuildResult buildPile( const Config& c, bool quiet )
         p.shake_gamma = c.getFloat( "build.shake_gamma" );
         p.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
         p.shake_cycles = c.getFloat( "build.shake_cycles" );
+        p.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
         p.settle_time_s = c.getFloat( "build.settle_time_s" );
         p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
         p.quiet = quiet;
         if ( !quiet )
-            std::fprintf( stderr, "rubble build: random pile of %zu spheres (radius %.4g m to hold the shape's "
-                                  "circumscribed radius %.4g m)\n",
+            std::fprintf( stderr,
+                          "rubble build: random pile of %zu spheres (radius %.4g m to hold the shape's "
+                          "circumscribed radius %.4g m)\n",
                           p.n_particles, r_pile, r_circ );
         RandomPackingResult r = buildRandomPacking( p, c.getString( "build.work_dir" ) );
         packing = std::move( r.packing );
@@ -268,7 +271,8 @@ BuildResult buildPile( const Config& c, bool quiet )
 
     // A report beside the pile: the Table 2 row, the cost of each step, and the notes.
     std::ostringstream os;
-    os << "# rubble build: " << s.name << "\n\n" << PileSummary::markdownHeader() << s.markdownRow() << "\n"
+    os << "# rubble build: " << s.name << "\n\n"
+       << PileSummary::markdownHeader() << s.markdownRow() << "\n"
        << "Bulk density " << s.bulk_density << " kg/m^3, shape volume " << num( "%.6g", s.shape_volume / 1e9 )
        << " km^3 (D_eq " << num( "%.1f", s.shape_d_eq ) << " m), total mass " << num( "%.4g", s.total_mass )
        << " kg; core particles " << s.n_core << ".\n\n";

@@ -10,7 +10,8 @@ namespace
 // int_a^b r^p dr
 double powerIntegral( double a, double b, double p )
 {
-    return std::abs( p + 1.0 ) < 1e-12 ? std::log( b / a ) : ( std::pow( b, p + 1 ) - std::pow( a, p + 1 ) ) / ( p + 1 );
+    return std::abs( p + 1.0 ) < 1e-12 ? std::log( b / a )
+                                       : ( std::pow( b, p + 1 ) - std::pow( a, p + 1 ) ) / ( p + 1 );
 }
 } // namespace
 

@@ -35,7 +35,8 @@ std::string fmt( double v )
 class Stage
 {
   public:
-    Stage( const std::string& work_dir, const std::string& name ) : _dir( ( fs::path( work_dir ) / name ).string() ), _name( name )
+    Stage( const std::string& work_dir, const std::string& name )
+        : _dir( ( fs::path( work_dir ) / name ).string() ), _name( name )
     {
         fs::create_directories( _dir );
     }
@@ -141,9 +142,9 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
 
     // 2. collapse
     const double rho_cloud = p.grain_density * p.cloud_fill;
-    const double t_collapse = p.collapse_time_s > 0 ? p.collapse_time_s : 1.5 * freeFallTime( rho_cloud );
-    out.stages.push_back( collapse.run( stageToml( ( fs::path( work_dir ) / "1-collapse" ).string(), collapse.input(), p.seed,
-                                                   t_collapse, p, "tree", "impact", "" ),
+    const double t_collapse = p.collapse_time_s > 0 ? p.collapse_time_s : 1.2 * freeFallTime( rho_cloud );
+    out.stages.push_back( collapse.run( stageToml( ( fs::path( work_dir ) / "1-collapse" ).string(), collapse.input(),
+                                                   p.seed, t_collapse, p, "tree", "impact", "" ),
                                         n, p.quiet ) );
 
     // 3. shake: recentre, shell just holding the pile, uniform field, oscillating shell.
@@ -159,14 +160,21 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
     const double w = 2.0 * units::pi * p.shake_frequency_hz;
     const double amplitude = p.shake_gamma * p.shake_g / ( w * w );
     std::string field = "[walls]\nkind = \"shell\"\nshell_radius_m = " + fmt( shell ) +
-                        "\nshake_amplitude_m = " + fmt( amplitude ) + "\nshake_frequency_hz = " +
-                        fmt( p.shake_frequency_hz ) + "\n";
-    std::string shake_toml = stageToml( ( fs::path( work_dir ) / "2-shake" ).string(), shake.input(), p.seed + 1,
-                                        p.shake_cycles / p.shake_frequency_hz, p, "none", "static", field );
+                        "\nshake_amplitude_m = " + fmt( amplitude ) +
+                        "\nshake_frequency_hz = " + fmt( p.shake_frequency_hz ) + "\n";
+    std::string shake_toml =
+        stageToml( ( fs::path( work_dir ) / "2-shake" ).string(), shake.input(), p.seed + 1,
+                   p.shake_ramp_s + p.shake_cycles / p.shake_frequency_hz, p, "none", "static", field );
     // The 1 g field joins the [gravity] table.
     const std::string grav = "[gravity]\nmethod = \"none\"\n";
     shake_toml.replace( shake_toml.find( grav ), grav.size(),
-                        grav + "external_z_m_s2 = " + fmt( -p.shake_g ) + "\n" );
+                        grav + "external_z_m_s2 = " + fmt( -p.shake_g ) +
+                            "\nexternal_ramp_s = " + fmt( p.shake_ramp_s ) + "\n" );
+    // The shell's peak acceleration adds Gamma g to the field's load, and force chains in a
+    // frictionless packing carry ~3x the mean contact force (measured: 3.2% overlap at 1 + Gamma).
+    const std::string load = "stiffness_load = \"static\"\n";
+    shake_toml.replace( shake_toml.find( load ), load.size(),
+                        load + "load_factor = " + fmt( 3.0 * ( 1.0 + p.shake_gamma ) ) + "\n" );
     out.stages.push_back( shake.run( shake_toml, n, p.quiet ) );
 
     // 4. settle under self-gravity alone.
@@ -174,8 +182,8 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
         writeInput( settle.input(), settledResult( shake.result() ), p.grain_density );
     const double rho_pile = 0.6 * p.grain_density;
     const double t_settle = p.settle_time_s > 0 ? p.settle_time_s : 3.0 * freeFallTime( rho_pile );
-    out.stages.push_back( settle.run( stageToml( ( fs::path( work_dir ) / "3-settle" ).string(), settle.input(), p.seed + 2,
-                                                 t_settle, p, "tree", "impact", "" ),
+    out.stages.push_back( settle.run( stageToml( ( fs::path( work_dir ) / "3-settle" ).string(), settle.input(),
+                                                 p.seed + 2, t_settle, p, "tree", "impact", "" ),
                                       n, p.quiet ) );
     out.packing = settledResult( settle.result() );
     return out;

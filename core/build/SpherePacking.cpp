@@ -83,7 +83,8 @@ double radiusHolding( const SpherePacking& p, double fraction )
 {
     std::vector<std::size_t> order( p.size() );
     std::iota( order.begin(), order.end(), 0 );
-    std::sort( order.begin(), order.end(), [&]( auto a, auto b ) { return norm2( p.centre[a] ) < norm2( p.centre[b] ); } );
+    std::sort( order.begin(), order.end(),
+               [&]( auto a, auto b ) { return norm2( p.centre[a] ) < norm2( p.centre[b] ); } );
     const double total = p.solidVolume();
     double v = 0;
     for ( auto i : order )

@@ -76,6 +76,8 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     const double rho_bulk = 0.6 * in.body_mass / grain_volume;
     in.body_radius = std::cbrt( in.body_mass / ( 4.0 / 3.0 * units::pi * rho_bulk ) );
     in.external_g = norm( _g_ext );
+    _g_ramp = config.getFloat( "gravity.external_ramp_s" );
+    in.load_factor = config.getFloat( "contact.load_factor" );
     if ( config.getString( "contact.stiffness_load" ) == "impact" )
     {
         double z_lo = INFINITY, z_hi = -INFINITY;
@@ -155,8 +157,8 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
             evaluateGravity( p );
         addGravityForce( space, p, _acc );
     }
-    if ( norm2( _g_ext ) > 0 )
-        addUniformField( space, p, _g_ext );
+    if ( norm2( _g_ext ) > 0 ) // ramped linearly from 0 over gravity.external_ramp_s (quasi-static loading)
+        addUniformField( space, p, ( _g_ramp > 0 && t < _g_ramp ? t / _g_ramp : 1.0 ) * _g_ext );
     if ( _contacts )
         _contacts->addForces( space, p, _v_pred, _w_pred, t, dt );
 }

@@ -44,6 +44,7 @@ class ForceField
     bool _self_gravity = true;
     int _refresh = 1;
     Vec3 _g_ext;
+    double _g_ramp = 0.0;
     double _k_n = 0.0, _contact_dt = 0.0;
     bool _k_n_auto = true;
     std::unique_ptr<ContactSolver<Exec>> _contacts;

@@ -76,8 +76,8 @@ HostState makeCloud( const Config& config, Random& rng )
     const double m = config.getFloat( "initial.total_mass_kg" ) / double( n );
     const double period_h = config.getFloat( "initial.spin_period_h" );
     const double omega_z = period_h > 0 ? 2.0 * units::pi / ( period_h * units::hour_s ) : 0.0;
-    const std::vector<Vec3> x = placeInBall( std::vector<double>( n, r ), config.getFloat( "initial.cloud_radius_m" ),
-                                             rng );
+    const std::vector<Vec3> x =
+        placeInBall( std::vector<double>( n, r ), config.getFloat( "initial.cloud_radius_m" ), rng );
     HostState p( n );
     for ( Index i = 0; i < n; ++i )
     {
