@@ -149,6 +149,12 @@ int MeshDistance::build( int begin, int end )
 
 double MeshDistance::signedDistance( const Vec3& p ) const
 {
+    Vec3 q, n;
+    return closestPoint( p, q, n );
+}
+
+double MeshDistance::closestPoint( const Vec3& p, Vec3& point, Vec3& normal ) const
+{
     double best = INFINITY;
     Vec3 best_point, best_normal;
     int stack[128];
@@ -185,6 +191,8 @@ double MeshDistance::signedDistance( const Vec3& p ) const
         stack[top++] = left_first ? n.left : n.right;
     }
     const double d = std::sqrt( best );
+    point = best_point;
+    normal = unit( best_normal );
     return dot( p - best_point, best_normal ) < 0 ? -d : d;
 }
 

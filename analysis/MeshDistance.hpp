@@ -17,6 +17,9 @@ class MeshDistance
     explicit MeshDistance( const TriangleMesh& mesh ); // mesh must have passed validateMesh
 
     double signedDistance( const Vec3& p ) const;
+    // Signed distance, with the nearest surface point and the outward unit normal there (the
+    // pseudonormal of the nearest feature, normalised).
+    double closestPoint( const Vec3& p, Vec3& point, Vec3& normal ) const;
     bool contains( const Vec3& p ) const { return signedDistance( p ) < 0.0; }
     // Depth below the surface (positive inside, negative outside).
     double depth( const Vec3& p ) const { return -signedDistance( p ); }

@@ -209,6 +209,37 @@ ShapeReadResult readShapeModel( const std::string& path, const std::string& unit
     return r;
 }
 
+void writeShapeGroup( Hdf5File& f, const std::string& group, const TriangleMesh& mesh )
+{
+    std::vector<double> v;
+    for ( const auto& x : mesh.vertices )
+        v.insert( v.end(), { x.x, x.y, x.z } );
+    std::vector<std::int32_t> t;
+    for ( const auto& tri : mesh.facets )
+        t.insert( t.end(), tri.begin(), tri.end() );
+    f.createGroup( group );
+    f.writeDataset( group + "/vertices", v, { mesh.vertices.size(), 3 } );
+    f.writeDataset( group + "/facets", t, { mesh.facets.size(), 3 } );
+}
+
+TriangleMesh readShapeGroup( const std::string& file, const std::string& group )
+{
+    Hdf5File f( file, Hdf5File::Mode::Read );
+    if ( !f.exists( group + "/vertices" ) )
+        throw InputError( "'" + file + "' has no " + group +
+                          " group (no shape model stored; a pile written by "
+                          "rubble build has one)" );
+    const auto v = f.readDataset<double>( group + "/vertices" );
+    const auto t = f.readDataset<std::int32_t>( group + "/facets" );
+    TriangleMesh m;
+    m.source = file + ":" + group;
+    for ( std::size_t k = 0; k + 2 < v.size(); k += 3 )
+        m.vertices.emplace_back( v[k], v[k + 1], v[k + 2] );
+    for ( std::size_t k = 0; k + 2 < t.size(); k += 3 )
+        m.facets.push_back( { t[k], t[k + 1], t[k + 2] } );
+    return m;
+}
+
 void writeObj( const std::string& path, const TriangleMesh& mesh, const std::string& comment )
 {
     std::ostringstream os;

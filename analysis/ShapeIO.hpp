@@ -24,6 +24,12 @@ struct ShapeReadResult
 ShapeReadResult readShapeModel( const std::string& path, const std::string& units = "auto",
                                 const std::string& facet_file = "" );
 
+// A mesh stored in an HDF5 file: <group>/vertices (float64 V x 3, m), <group>/facets (int32 F x 3,
+// 0-based). Used by pile files (/shape) and slope maps.
+class Hdf5File;
+void writeShapeGroup( Hdf5File& f, const std::string& group, const TriangleMesh& mesh );
+TriangleMesh readShapeGroup( const std::string& file, const std::string& group );
+
 // Writes an OBJ (metres) atomically.
 void writeObj( const std::string& path, const TriangleMesh& mesh, const std::string& comment );
 } // namespace rubble

@@ -617,6 +617,33 @@ PairHistoryTable ContactSolver<ExecSpace>::exportPairHistory() const
 }
 
 template <class ExecSpace>
+typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::exportPairForces() const
+{
+    PairForceTable t;
+    const Index m = _pairs.size;
+    if ( m == 0 )
+        return t;
+    const auto key = toHost<ContactKey>( _pairs.key, m );
+    const auto active = toHost<std::uint8_t>( _pairs.active, m );
+    const auto out = toHost<ContactResult>( _pairs.out, m );
+    const auto si = toHost<Index>( _slot_i, m );
+    const auto sj = toHost<Index>( _slot_j, m );
+    std::vector<Index> order;
+    for ( Index s = 0; s < m; ++s )
+        if ( active[s] )
+            order.push_back( s );
+    std::sort( order.begin(), order.end(),
+               [&]( Index x, Index y ) { return key[x].a != key[y].a ? key[x].a < key[y].a : key[x].b < key[y].b; } );
+    for ( Index s : order )
+    {
+        t.i.push_back( si[s] );
+        t.j.push_back( sj[s] );
+        t.force_i.insert( t.force_i.end(), { out[s].force_i.x, out[s].force_i.y, out[s].force_i.z } );
+    }
+    return t;
+}
+
+template <class ExecSpace>
 WallHistoryTable ContactSolver<ExecSpace>::exportWallHistory() const
 {
     WallHistoryTable t;

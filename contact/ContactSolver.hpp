@@ -104,6 +104,15 @@ class ContactSolver
     WallHistoryTable exportWallHistory() const;
     void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );
 
+    // Touching pairs at the last evaluation: local indices (i, j) and the contact force on i, in a
+    // fixed order (by id pair), for stress analysis.
+    struct PairForceTable
+    {
+        std::vector<Index> i, j;
+        std::vector<double> force_i; // 3 per pair
+    };
+    PairForceTable exportPairForces() const;
+
     // The history of one pair (by ids), for tests; false if the pair is not in contact.
     bool findPairHistory( ParticleId a, ParticleId b, ContactHistory& h ) const;
 

@@ -69,9 +69,10 @@ const std::vector<ConfigKey>& configSchema()
         intKey( "run.seed", 20170101, "Seed of the random number generator (initial conditions).", 0, 9.2e18 ),
         // [initial]
         stringKey( "initial.kind", "cloud",
-                   "Initial condition: 'cloud' = uniform random cloud of equal spheres at rest (the embedded "
-                   "default); 'file' = particles of an HDF5 snapshot (initial.file).",
-                   { "cloud", "file" } ),
+                   "Initial condition: 'cloud' = uniform random cloud of equal spheres at rest; 'file' = particles "
+                   "of an HDF5 snapshot or pile (initial.file); 'build' = build the pile of the [build] keys first "
+                   "(reused when build.output already holds a pile built from the same keys).",
+                   { "cloud", "file", "build" } ),
         stringKey( "initial.file", "", "HDF5 snapshot to start from when initial.kind = 'file'." ),
         intKey( "initial.n_particles", 2000, "Number of spheres in the cloud.", 1, 1e9 ),
         floatKey( "initial.particle_radius_m", 10.0, "m", "Radius of each sphere of the cloud.", 0.0, inf, true ),
@@ -148,6 +149,44 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "walls.shell_radius_m", 1000.0, "m", "Inner radius of the spherical shell.", 0.0, inf, true ),
         floatKey( "walls.shake_amplitude_m", 0.0, "m", "Amplitude of the shell's oscillation along z.", 0.0, inf ),
         floatKey( "walls.shake_frequency_hz", 0.0, "Hz", "Frequency of the shell's oscillation.", 0.0, inf ),
+        // [spin]
+        boolKey( "spin.enabled", false,
+                 "Hold the main body's spin on the path below (a spin-up run) with the spin controller." ),
+        floatKey( "spin.period_start_h", 5.0, "h", "T_start: period while settling (Table 5, path 1).", 0.0, inf,
+                  true ),
+        floatKey( "spin.period_inter_h", 3.0, "h", "T_inter: period at the end of the fast spin-up.", 0.0, inf, true ),
+        floatKey( "spin.period_final_h", 2.26, "h", "T_final: period at the end of the slow spin-up, then held.", 0.0,
+                  inf, true ),
+        floatKey( "spin.time_start_s", 700.0, "s", "t_start: settling time at T_start.", 0.0, inf ),
+        floatKey( "spin.time_inter_s", 7000.0, "s", "t_inter: duration of the fast spin-up to T_inter.", 0.0, inf ),
+        floatKey( "spin.time_final_s", 320000.0, "s",
+                  "t_final: duration of the slow spin-up to T_final, rests included.", 0.0, inf, true ),
+        intKey( "spin.rests", 5, "Number of rests (settle-down times) between the slow spin-up stages.", 0, 1e6 ),
+        floatKey( "spin.rest_s", 7000.0, "s", "Duration of each rest.", 0.0, inf ),
+        stringKey( "spin.table_file", "",
+                   "A CSV of 't_s, T_h' rows to use instead of the three-phase path (linear in T between rows)." ),
+        floatKey( "spin.shed_distance_factor", 1.5, "",
+                  "A particle farther from the main body's centre of mass than this times the body's initial radius "
+                  "has been shed: it is left alone from then on.",
+                  1.0, inf, true ),
+        floatKey( "spin.disruption_axis_drop", 0.1, "",
+                  "Global disruption: b/a or c/a falls this far below its value at the first diagnostics row.", 0.0,
+                  1.0, true ),
+        floatKey( "spin.disruption_packing_drop", 0.02, "",
+                  "Global disruption: eta_B falls this far below its value at the first diagnostics row.", 0.0, 1.0,
+                  true ),
+        floatKey( "spin.stop_after_disruption_s", 0.0, "s",
+                  "End the run this long after global disruption was detected (0 = run to run.t_end_s).", 0.0, inf ),
+        // [analysis]
+        boolKey( "analysis.enabled", true,
+                 "Voronoi packing, coordination and stress diagnostics (Eqs. 13-21) at every diagnostics row and "
+                 "per-particle fields in snapshots (needs contacts)." ),
+        floatKey( "analysis.internal_depth_m", 0.0, "m",
+                  "A particle is internal (counts in eta_B) when its centre is deeper than this below the shape's "
+                  "surface. 0 = 2 r_max.",
+                  0.0, inf ),
+        intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
+                1e9 ),
         // [build]
         stringKey( "build.name", "RCP", "Name of the configuration (a Table 2 label: HCP, RCP, RCPC, PP1, PP2, PPC)." ),
         stringKey( "build.shape_file", "",

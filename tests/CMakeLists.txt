@@ -75,3 +75,4 @@ rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_build)
+rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_build)

@@ -19,7 +19,7 @@ rubble, scratch = sys.argv[1], sys.argv[2]
 shutil.rmtree(scratch, ignore_errors=True)
 cmd = [rubble, "run", "-q", "--output-dir", scratch, "--set", "initial.n_particles=64", "--set",
        "initial.cloud_radius_m=200", "--set", "initial.particle_radius_m=5", "--set", "run.t_end_s=100", "--set", "output.snapshot_interval_s=50",
-       "--set", "contact.enabled=false"]
+       "--set", "contact.enabled=false", "--set", "initial.kind=\"cloud\"", "--set", "spin.enabled=false"]
 subprocess.run(cmd, check=True)
 
 snaps = sorted(f for f in os.listdir(scratch) if f.startswith("snap_") and f.endswith(".h5"))

@@ -82,17 +82,10 @@ void runShapeCommand( const ShapeCommandOptions& o, std::ostream& os )
         f.writeAttribute( "/", "source", mesh.source );
         f.writeAttribute( "/", "period_h", o.period_h );
         f.writeAttribute( "/", "bulk_density_kg_m3", o.density );
-        std::vector<double> v, c;
-        for ( const auto& x : mesh.vertices )
-            v.insert( v.end(), { x.x, x.y, x.z } );
+        std::vector<double> c;
         for ( const auto& x : s.centroid )
             c.insert( c.end(), { x.x, x.y, x.z } );
-        std::vector<std::int32_t> t;
-        for ( const auto& tri : mesh.facets )
-            t.insert( t.end(), tri.begin(), tri.end() );
-        f.createGroup( "/shape" );
-        f.writeDataset( "/shape/vertices", v, { mesh.vertices.size(), 3 } );
-        f.writeDataset( "/shape/facets", t, { mesh.facets.size(), 3 } );
+        writeShapeGroup( f, "/shape", mesh );
         f.createGroup( "/slopes" );
         f.writeDataset( "/slopes/slope_deg", s.slope_deg, { s.slope_deg.size() } );
         f.writeDataset( "/slopes/g_eff_m_s2", s.g_eff_m_s2, { s.g_eff_m_s2.size() } );

@@ -7,6 +7,7 @@
 #include "core/Error.hpp"
 #include "core/build/PileBuilder.hpp"
 #include "core/run/RunDriver.hpp"
+#include "core/run/SpinLimits.hpp"
 
 #include <rubble/DemoConfig.hpp>
 #include <rubble/Version.hpp>
@@ -145,6 +146,18 @@ int main( int argc, char* argv[] )
                       << "): " << ( run_config.empty() ? "embedded default configuration" : run_config ) << ", Kokkos "
                       << Kokkos::DefaultExecutionSpace::name() << " with "
                       << Kokkos::DefaultExecutionSpace::concurrency() << " thread(s)\n";
+            if ( c.getString( "initial.kind" ) == "build" && !options.resume_latest && options.restart_path.empty() )
+            {
+                if ( rubble::pileIsCurrent( c ) )
+                    std::cerr << "rubble: using the pile " << c.getString( "build.output" )
+                              << " (built earlier from the same [build] keys)\n";
+                else
+                {
+                    const auto b = rubble::buildPile( c, options.quiet );
+                    std::cerr << "rubble: built the pile " << b.output << " in " << b.wall_s << " s:\n"
+                              << rubble::PileSummary::markdownHeader() << b.summary.markdownRow();
+                }
+            }
             const auto s = rubble::runSimulation( c, options );
             std::cout << ( s.interrupted ? "interrupted" : "finished" ) << ": " << s.steps << " steps in " << s.wall_s
                       << " s wall; t = " << s.final_time_s << " s (step " << s.final_step << ")\n"
@@ -153,6 +166,8 @@ int main( int argc, char* argv[] )
                       << "  snapshots     " << s.collection << "   (open in ParaView: all snapshots as a time series)\n"
                       << "  last snapshot " << s.last_snapshot << "\n"
                       << "  checkpoint    " << s.last_checkpoint << "   (rubble run CONFIG --resume)\n";
+            if ( c.getBool( "spin.enabled" ) )
+                std::cout << rubble::spinLimitsReport( s.diagnostics, c );
             return s.interrupted ? 130 : 0;
         }
         if ( *info )

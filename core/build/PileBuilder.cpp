@@ -117,20 +117,33 @@ PileSummary summarise( SpherePacking& carved, const TriangleMesh& shape, const C
     return s;
 }
 
-TriangleMesh readPileShape( const std::string& pile_file )
+TriangleMesh readPileShape( const std::string& pile_file ) { return readShapeGroup( pile_file, "/shape" ); }
+
+namespace
 {
-    Hdf5File f( pile_file, Hdf5File::Mode::Read );
-    if ( !f.exists( "/shape/vertices" ) )
-        throw InputError( "'" + pile_file + "' has no /shape group (it is not a pile written by rubble build)" );
-    const auto v = f.readDataset<double>( "/shape/vertices" );
-    const auto t = f.readDataset<std::int32_t>( "/shape/facets" );
-    TriangleMesh m;
-    m.source = pile_file + ":/shape";
-    for ( std::size_t k = 0; k + 2 < v.size(); k += 3 )
-        m.vertices.emplace_back( v[k], v[k + 1], v[k + 2] );
-    for ( std::size_t k = 0; k + 2 < t.size(); k += 3 )
-        m.facets.push_back( { t[k], t[k + 1], t[k + 2] } );
-    return m;
+// The [build] table and the seed of a resolved configuration: what decides a pile.
+std::string buildKeys( const std::string& toml )
+{
+    std::istringstream in( toml );
+    std::string line, section, out;
+    while ( std::getline( in, line ) )
+    {
+        if ( !line.empty() && line[0] == '[' )
+            section = line;
+        else if ( section == "[build]" || ( section == "[run]" && line.rfind( "seed", 0 ) == 0 ) )
+            out += line + "\n";
+    }
+    return out;
+}
+} // namespace
+
+bool pileIsCurrent( const Config& c )
+{
+    const std::string& path = c.getString( "build.output" );
+    if ( !fs::exists( path ) )
+        return false;
+    const SnapshotData pile = readSnapshot( path );
+    return buildKeys( pile.meta.config_toml ) == buildKeys( c.resolvedToml() );
 }
 
 BuildResult buildPile( const Config& c, bool quiet )
@@ -212,11 +225,26 @@ BuildResult buildPile( const Config& c, bool quiet )
                              " m): raise build.pile_margin_m" );
         if ( core == "hcp" )
         {
-            // RCPC: the random spheres within the core give way to an HCP ball of the same radius.
+            // RCPC: the random spheres that would overlap an HCP ball of the core's radius give way
+            // to it (a true overlap test, so that random spheres stay in the lattice's dimples).
             SpherePacking merged = hcpBall( radii.r_min, gap, core_radius - radii.r_min, 1 );
+            const std::size_t n_core = merged.size();
             for ( std::size_t i = 0; i < packing.size(); ++i )
-                if ( norm( packing.centre[i] ) >= core_radius + packing.radius[i] )
-                    merged.add( packing.centre[i], packing.radius[i], 0 );
+            {
+                const double ri = packing.radius[i], di = norm( packing.centre[i] );
+                bool free = di >= core_radius + ri;
+                if ( !free && di > core_radius - ri )
+                {
+                    free = true;
+                    for ( std::size_t k = 0; k < n_core && free; ++k )
+                    {
+                        const double s = ri + merged.radius[k];
+                        free = norm2( packing.centre[i] - merged.centre[k] ) >= s * s;
+                    }
+                }
+                if ( free )
+                    merged.add( packing.centre[i], ri, 0 );
+            }
             packing = std::move( merged );
         }
     }
@@ -257,15 +285,7 @@ BuildResult buildPile( const Config& c, bool quiet )
                        f.writeAttribute( "/pile", "total_mass_kg", s.total_mass );
                        f.writeAttribute( "/pile", "shape_volume_m3", s.shape_volume );
                        f.writeAttribute( "/pile", "packing_fraction", s.packing_fraction );
-                       f.createGroup( "/shape" );
-                       std::vector<double> v;
-                       for ( const auto& x : shape.vertices )
-                           v.insert( v.end(), { x.x, x.y, x.z } );
-                       std::vector<std::int32_t> t;
-                       for ( const auto& tri : shape.facets )
-                           t.insert( t.end(), tri.begin(), tri.end() );
-                       f.writeDataset( "/shape/vertices", v, { shape.vertices.size(), 3 } );
-                       f.writeDataset( "/shape/facets", t, { shape.facets.size(), 3 } );
+                       writeShapeGroup( f, "/shape", shape );
                    } );
     res.wall_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
 

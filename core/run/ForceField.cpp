@@ -212,4 +212,15 @@ void ForceField::restoreFrom( const CheckpointState& c, const State& p )
         Kokkos::deep_copy( _acc, h );
     }
 }
+std::vector<PairForce> ForceField::pairForces() const
+{
+    std::vector<PairForce> out;
+    if ( !_contacts )
+        return out;
+    const auto t = _contacts->exportPairForces();
+    out.reserve( t.i.size() );
+    for ( std::size_t k = 0; k < t.i.size(); ++k )
+        out.push_back( { t.i[k], t.j[k], Vec3( t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] ) } );
+    return out;
+}
 } // namespace rubble

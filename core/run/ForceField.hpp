@@ -2,6 +2,7 @@
 // Everything that makes forces in a run: self-gravity (optionally refreshed every k steps), a
 // uniform external field, and contacts with particles and walls, assembled from the configuration.
 // Owns their state, exports it to checkpoints and restores it, so a resumed run is bitwise the same.
+#include "analysis/GranularStress.hpp"
 #include "contact/ContactSolver.hpp"
 #include "contact/StiffnessAdvisor.hpp"
 #include "core/Config.hpp"
@@ -34,6 +35,8 @@ class ForceField
     bool hasContacts() const { return static_cast<bool>( _contacts ); }
     const ContactStats* contactStats() const { return _contacts ? &_contacts->stats() : nullptr; }
     Kokkos::View<int*, Mem> contactCount() const;
+    // Touching pairs of the last evaluation with the contact force on i (host copy).
+    std::vector<PairForce> pairForces() const;
     double kN() const { return _k_n; }
 
     void saveTo( CheckpointState& c ) const;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <unordered_map>
 
 namespace rubble
@@ -97,6 +98,14 @@ HostState makeCloud( const Config& config, Random& rng )
 
 HostState makeInitialState( const Config& config, Random& rng )
 {
+    if ( config.getString( "initial.kind" ) == "build" )
+    {
+        const std::string& path = config.getString( "build.output" );
+        if ( !std::filesystem::exists( path ) )
+            throw InputError( config.sourceName() + ": initial.kind = \"build\" but the pile build.output = '" + path +
+                              "' does not exist (rubble run builds it first; or run rubble build)" );
+        return readSnapshot( path ).particles;
+    }
     if ( config.getString( "initial.kind" ) == "file" )
     {
         const std::string& path = config.getString( "initial.file" );

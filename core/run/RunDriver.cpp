@@ -1,7 +1,9 @@
 #include "RunDriver.hpp"
 
 #include "ForceField.hpp"
+#include "GranularDiagnostics.hpp"
 #include "InitialConditions.hpp"
+#include "SpinController.hpp"
 
 #include "analysis/PrincipalAxes.hpp"
 #include "core/Error.hpp"
@@ -115,7 +117,64 @@ std::vector<TimeSeriesColumn> diagnosticColumns()
         { "wall_contacts", "", "touching particle-wall pairs" },
         { "coordination_number", "", "mean number of particle contacts per particle (2 pairs / N)" },
         { "max_overlap_over_rmin", "", "largest overlap divided by the smallest radius" },
+        // Spin-up (spin.enabled; NaN otherwise).
+        { "spin_period_target_h", "h", "period prescribed by the spin path" },
+        { "spin_period_h", "h", "measured spin period of the main body about its largest-moment axis" },
+        { "main_body_particles", "", "particles of the main body (not shed)" },
+        { "disrupted", "", "1 once global disruption has been detected (the spin is no longer held)" },
+        // Granular analysis (analysis.enabled; Eqs. 13-21).
+        { "eta_b", "", "internal packing fraction: mean Voronoi packing of internal particles (Eq. 14)" },
+        { "internal_particles", "", "particles deeper than analysis.internal_depth_m below the surface" },
+        { "zero_contact_fraction", "", "fraction of main-body particles with no contact" },
+        { "one_contact_fraction", "", "fraction of main-body particles with one contact" },
+        { "s_max_Pa", "Pa", "largest RVE shear stress s = (s1 - s3)/2" },
+        { "p_max_Pa", "Pa", "largest RVE pressure p = -(s1 + s3)/2" },
+        { "theta_max_deg", "deg", "largest mobilized friction angle asin(s/p) over the RVEs (Eq. 20)" },
+        { "antisymmetry_max", "", "largest |antisymmetric| / |symmetric| part of an RVE stress" },
+        { "rve_s_max", "", "index of the RVE with s_max" },
+        { "rve_p_max", "", "index of the RVE with p_max" },
+        { "rve_theta_max", "", "index of the RVE with theta_max" },
+        { "rves", "", "number of RVEs" },
+        { "voronoi_wall_s", "s", "wall time of the Voronoi tessellation of this row" },
+        { "analysis_wall_s", "s", "wall time of the whole analysis pass of this row" },
     };
+}
+
+// Per-particle and per-RVE analysis fields in a snapshot (/analysis; docs/file-formats.md).
+void writeGranularFields( Hdf5File& f, const GranularFields& g )
+{
+    const std::uint64_t n = g.volume.size();
+    f.createGroup( "/analysis" );
+    f.writeDataset( "/analysis/voronoi_volume", g.volume, { n } );
+    f.writeDataset( "/analysis/depth", g.depth, { n } );
+    std::vector<double> stress;
+    for ( const auto& t : g.stress.particle )
+        stress.insert( stress.end(), t.begin(), t.end() );
+    f.writeDataset( "/analysis/stress", stress, { n, 9 } );
+    std::vector<std::int32_t> rve( g.stress.rve.begin(), g.stress.rve.end() );
+    f.writeDataset( "/analysis/rve", rve, { n } );
+    const std::uint64_t m = g.stress.rves.size();
+    std::vector<double> centre, sigma, principal, p, s, theta, volume, count;
+    for ( const auto& r : g.stress.rves )
+    {
+        centre.insert( centre.end(), { r.centre.x, r.centre.y, r.centre.z } );
+        sigma.insert( sigma.end(), r.sigma.begin(), r.sigma.end() );
+        principal.insert( principal.end(), r.principal.begin(), r.principal.end() );
+        p.push_back( r.p );
+        s.push_back( r.s );
+        theta.push_back( r.theta_deg );
+        volume.push_back( r.volume );
+        count.push_back( double( r.particles ) );
+    }
+    f.createGroup( "/analysis/rves" );
+    f.writeDataset( "/analysis/rves/centre", centre, { m, 3 } );
+    f.writeDataset( "/analysis/rves/stress", sigma, { m, 9 } );
+    f.writeDataset( "/analysis/rves/principal", principal, { m, 3 } );
+    f.writeDataset( "/analysis/rves/pressure", p, { m } );
+    f.writeDataset( "/analysis/rves/shear", s, { m } );
+    f.writeDataset( "/analysis/rves/theta_deg", theta, { m } );
+    f.writeDataset( "/analysis/rves/volume", volume, { m } );
+    f.writeDataset( "/analysis/rves/particles", count, { m } );
 }
 
 class Simulation
@@ -199,6 +258,14 @@ class Simulation
                     summary.interrupted = true;
                     break;
                 }
+                const double after = _config.getFloat( "spin.stop_after_disruption_s" );
+                if ( _spin && _spin->disrupted() && after > 0 && _time >= _spin->disruptionTime() + after - eps )
+                {
+                    std::fprintf( stderr,
+                                  "rubble: ending the run %.6g s after the disruption (spin.stop_after_disruption_s)\n",
+                                  after );
+                    break;
+                }
             }
         }
         catch ( ... )
@@ -211,7 +278,7 @@ class Simulation
         std::signal( SIGTERM, old_term );
         // Close with a complete set: diagnostics, snapshot and checkpoint of the final state.
         if ( _table.rows() == 0 || _table.row( _table.rows() - 1 )[1] != double( _step ) )
-            writeDiagnostics();
+            writeDiagnostics( /*scheduled=*/false );
         if ( _last_snapshot_step != _step )
             writeSnapshotFile();
         if ( _last_checkpoint_step != _step )
@@ -240,6 +307,9 @@ class Simulation
         std::string reason = "run.dt_s";
         _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
         std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
+        makeModules( host );
+        if ( _spin )
+            _spin->apply( _state, _time, 0.0 ); // on the path from the first step
         _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
         // Never overwrite an earlier run silently.
@@ -262,6 +332,14 @@ class Simulation
             std::fprintf( stderr, "rubble: %s\n", log.c_str() );
         if ( _forces->contactStats() )
             _r_min = minRadius( host );
+    }
+
+    void makeModules( const HostState& host )
+    {
+        if ( _config.getBool( "spin.enabled" ) )
+            _spin = std::make_unique<SpinController>( _config, host );
+        if ( _config.getBool( "analysis.enabled" ) && _forces->hasContacts() )
+            _granular = std::make_unique<GranularDiagnostics>( _config, pileShapeOf( _config ), host );
     }
 
     static double minRadius( const HostState& h )
@@ -295,6 +373,9 @@ class Simulation
         // Forces and torques of the last step come from the file (not recomputed), and the contact
         // history and kept gravity from /checkpoint: bitwise resume.
         _forces->restoreFrom( data.checkpoint, _state );
+        makeModules( data.particles );
+        if ( _spin )
+            _spin->restoreFrom( data.checkpoint, data.particles );
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
@@ -324,6 +405,8 @@ class Simulation
                           _forces->compute( _state, _time, h, _step + 1 );
                       } );
         ++_step;
+        if ( _spin )
+            _spin->apply( _state, _time, h );
     }
 
     void checkHealth()
@@ -346,8 +429,9 @@ class Simulation
         if ( h.non_finite == 0 && h.max_distance <= _max_distance && overlap <= stop )
             return;
         const std::string failed = stepName( _dir, "failed", _step );
-        _forces->saveTo( _checkpoint_extra );
-        writeSnapshot( failed, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
+        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        saveModules( host );
+        writeSnapshot( failed, host, metadata(), &_checkpoint_extra );
         std::ostringstream os;
         os << "step " << _step << ", t = " << _time << " s: ";
         if ( h.non_finite )
@@ -367,12 +451,18 @@ class Simulation
 
     RunMetadata metadata() const { return { _time, _step, _dt, _config.resolvedToml() }; }
 
-    void writeDiagnostics()
+    // scheduled: a row of the diagnostics interval (the disruption test looks at these only, so a
+    // run split by a restart decides as an uninterrupted one does).
+    void writeDiagnostics( bool scheduled = true )
     {
         const Moments mom = computeMoments( Exec(), _state );
         const double pe = _forces->potentialEnergy( _state );
         const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
-        const PrincipalAxes ax = computePrincipalAxes( copyState<Kokkos::HostSpace>( _state ) );
+        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        const PrincipalAxes ax = computePrincipalAxes( host );
+        const GranularRow g = _granular ? _granular->compute( host, *_forces, _spin.get() ) : GranularRow();
+        if ( _spin && scheduled )
+            _spin->observe( _time, ax.ratioBA(), ax.ratioCA(), g.eta_b );
         const Vec3 p = mom.momentum(), l = mom.angularMomentum();
         const ContactStats* cs = _forces->contactStats();
         _table.append( { _time,
@@ -397,25 +487,60 @@ class Simulation
                          double( cs ? cs->pair_contacts : 0 ),
                          double( cs ? cs->wall_contacts : 0 ),
                          cs ? 2.0 * double( cs->pair_contacts ) / double( _state.numOwned() ) : 0.0,
-                         cs ? cs->max_overlap / _r_min : 0.0 } );
+                         cs ? cs->max_overlap / _r_min : 0.0,
+                         _spin ? _spin->targetPeriodHours( _time ) : NAN,
+                         _spin ? _spin->measuredPeriodHours() : NAN,
+                         _spin ? double( _spin->mainBodyParticles() ) : NAN,
+                         _spin ? double( _spin->disrupted() ) : NAN,
+                         g.eta_b,
+                         g.internal,
+                         g.zero_contact_fraction,
+                         g.one_contact_fraction,
+                         g.s_max,
+                         g.p_max,
+                         g.theta_max_deg,
+                         g.antisymmetry_max,
+                         g.rve_s_max,
+                         g.rve_p_max,
+                         g.rve_theta_max,
+                         g.rves,
+                         g.voronoi_s,
+                         g.pass_s } );
         _table.flush();
     }
 
     void writeSnapshotFile()
     {
         const std::string path = stepName( _dir, "snap", _step );
-        writeSnapshot( path, copyState<Kokkos::HostSpace>( _state ), metadata() );
+        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        GranularFields fields;
+        if ( _granular )
+            _granular->compute( host, *_forces, _spin.get(), &fields );
+        writeSnapshot( path, host, metadata(), nullptr,
+                       [&]( Hdf5File& f )
+                       {
+                           if ( _granular )
+                               writeGranularFields( f, fields );
+                       } );
         _snapshots.push_back( { fs::path( path ).filename().string(), _time, _state.numOwned() } );
         writeTextFileAtomic( ( fs::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
         _last_snapshot_step = _step;
     }
 
-    void writeCheckpoint()
+    void saveModules( const HostState& host )
     {
         _checkpoint_extra.rng_state = _rng.state();
         _forces->saveTo( _checkpoint_extra );
+        if ( _spin )
+            _spin->saveTo( _checkpoint_extra, host );
+    }
+
+    void writeCheckpoint()
+    {
+        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        saveModules( host );
         const std::string path = stepName( _dir, "checkpoint", _step );
-        writeSnapshot( path, copyState<Kokkos::HostSpace>( _state ), metadata(), &_checkpoint_extra );
+        writeSnapshot( path, host, metadata(), &_checkpoint_extra );
         _last_checkpoint_step = _step;
         // Keep the two newest checkpoints.
         auto files = stepFiles( _dir, "checkpoint" );
@@ -423,6 +548,8 @@ class Simulation
             fs::remove( files[k].second );
     }
 
+    std::unique_ptr<SpinController> _spin;
+    std::unique_ptr<GranularDiagnostics> _granular;
     const Config& _config;
     RunOptions _options;
     std::string _dir;

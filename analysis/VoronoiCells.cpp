@@ -1,0 +1,152 @@
+#include "VoronoiCells.hpp"
+
+#include "MeshDistance.hpp"
+
+#include "core/Units.hpp"
+
+#include <Kokkos_Core.hpp>
+#include <voro++/voro++.hh>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+namespace rubble
+{
+namespace
+{
+// A Voro++ wall: the tangent plane of the boundary at the point nearest to the particle.
+class BoundaryWall : public voro::wall
+{
+  public:
+    BoundaryWall( const MeshDistance* mesh, double sphere_radius ) : _mesh( mesh ), _sphere( sphere_radius ) {}
+    bool point_inside( double x, double y, double z ) override { return depth( Vec3( x, y, z ), nullptr ) > 0; }
+    bool cut_cell( voro::voronoicell& c, double x, double y, double z ) override { return cut( c, x, y, z ); }
+    bool cut_cell( voro::voronoicell_neighbor& c, double x, double y, double z ) override { return cut( c, x, y, z ); }
+
+    // Depth below the boundary and the outward normal of the tangent plane.
+    double depth( const Vec3& p, Vec3* normal ) const
+    {
+        if ( _mesh )
+        {
+            Vec3 q, n;
+            const double d = _mesh->closestPoint( p, q, n );
+            if ( normal )
+                *normal = n;
+            return -d;
+        }
+        const double r = norm( p );
+        if ( normal )
+            *normal = r > 0 ? ( 1.0 / r ) * p : Vec3( 0, 0, 1 );
+        return _sphere - r;
+    }
+
+  private:
+    template <class Cell>
+    bool cut( Cell& c, double x, double y, double z )
+    {
+        Vec3 n;
+        const double d = depth( Vec3( x, y, z ), &n );
+        if ( d <= 0 )
+            return false;
+        // Voro++ keeps the part of the cell with n.X < rsq / 2 (X relative to the particle).
+        return c.plane( n.x, n.y, n.z, 2.0 * d );
+    }
+    const MeshDistance* _mesh;
+    double _sphere;
+};
+} // namespace
+
+VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape )
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = x.size();
+    VoronoiResult out;
+    out.volume.assign( n, 0.0 );
+    out.depth.assign( n, 0.0 );
+    if ( n == 0 )
+        return out;
+    std::unique_ptr<MeshDistance> mesh;
+    Vec3 lo( INFINITY, INFINITY, INFINITY ), hi( -INFINITY, -INFINITY, -INFINITY );
+    double r_max = 0, sphere = 0;
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        r_max = std::max( r_max, radius[i] );
+        sphere = std::max( sphere, norm( x[i] ) + radius[i] );
+        for ( int d = 0; d < 3; ++d )
+        {
+            lo[d] = std::min( lo[d], x[i][d] );
+            hi[d] = std::max( hi[d], x[i][d] );
+        }
+    }
+    if ( shape )
+    {
+        mesh = std::make_unique<MeshDistance>( *shape );
+        for ( const auto& v : shape->vertices )
+            for ( int d = 0; d < 3; ++d )
+            {
+                lo[d] = std::min( lo[d], v[d] );
+                hi[d] = std::max( hi[d], v[d] );
+            }
+    }
+    else
+        for ( int d = 0; d < 3; ++d )
+        {
+            lo[d] = std::min( lo[d], -sphere );
+            hi[d] = std::max( hi[d], sphere );
+        }
+    for ( int d = 0; d < 3; ++d )
+    {
+        lo[d] -= r_max;
+        hi[d] += r_max;
+    }
+    // About 5 particles per block (Voro++'s advice).
+    const Vec3 span = hi - lo;
+    const double block = std::cbrt( span.x * span.y * span.z * 5.0 / double( n ) );
+    const int nx = std::max( 1, int( span.x / block ) ), ny = std::max( 1, int( span.y / block ) ),
+              nz = std::max( 1, int( span.z / block ) );
+    const int chunks = std::max( 1, Kokkos::DefaultHostExecutionSpace::concurrency() );
+    const BoundaryWall probe( mesh.get(), sphere );
+    Kokkos::parallel_for( "rubble::voronoi_cells", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>( 0, chunks ),
+                          [&]( int chunk )
+                          {
+                              voro::container con( lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, nx, ny, nz, false, false, false,
+                                                   8 );
+                              BoundaryWall wall( mesh.get(), sphere );
+                              con.add_wall( wall );
+                              for ( std::size_t i = 0; i < n; ++i )
+                                  con.put( static_cast<int>( i ), x[i].x, x[i].y, x[i].z );
+                              voro::voronoicell cell;
+                              voro::c_loop_all loop( con );
+                              if ( loop.start() )
+                                  do
+                                  {
+                                      const int id = loop.pid();
+                                      if ( id % chunks != chunk )
+                                          continue;
+                                      if ( con.compute_cell( cell, loop ) )
+                                          out.volume[id] = cell.volume();
+                                  } while ( loop.inc() );
+                          } );
+    for ( std::size_t i = 0; i < n; ++i )
+        out.depth[i] = probe.depth( x[i], nullptr );
+    out.seconds = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
+    return out;
+}
+
+double internalPackingFraction( const VoronoiResult& v, const std::vector<double>& radius, double min_depth,
+                                std::size_t& count, const std::vector<std::uint8_t>& selected )
+{
+    double sum = 0;
+    count = 0;
+    for ( std::size_t i = 0; i < radius.size(); ++i )
+    {
+        if ( v.volume[i] <= 0 || v.depth[i] < min_depth || ( !selected.empty() && !selected[i] ) )
+            continue;
+        sum += 4.0 / 3.0 * units::pi * std::pow( radius[i], 3 ) / v.volume[i];
+        ++count;
+    }
+    return count ? sum / double( count ) : NAN;
+}
+} // namespace rubble

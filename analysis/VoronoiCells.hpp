@@ -1,0 +1,30 @@
+#pragma once
+// Voronoi cells of the particles with the shape model as the outer boundary (Voro++; paper Sec.
+// 3.2, Eqs. 13-14), and each particle's depth below the surface.
+//
+// Positions are in the body frame (the frame of the shape). A cell is cut by the tangent plane of
+// the shape at the point of the surface nearest to its particle (the boundary seen locally); a
+// particle whose centre is outside the shape gets no cell (volume 0). Internal cells, far from the
+// surface, are bounded by their neighbours only, so eta_B (internal particles only) does not
+// depend on this choice. Without a shape, the boundary is the sphere that holds all particles.
+// Cells are computed on all host threads, each with its own container over all particles.
+#include "ShapeModel.hpp"
+
+#include <vector>
+
+namespace rubble
+{
+struct VoronoiResult
+{
+    std::vector<double> volume; // m^3 per particle; 0 = no cell
+    std::vector<double> depth;  // m below the boundary (positive inside)
+    double seconds = 0;         // wall time of the tessellation
+};
+
+VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape );
+
+// eta_B (Eq. 14): mean of eta_i = 4/3 pi r_i^3 / V_i (Eq. 13) over the particles with a cell deeper
+// than min_depth (and selected, when `selected` is not empty); also returns their count.
+double internalPackingFraction( const VoronoiResult& v, const std::vector<double>& radius, double min_depth,
+                                std::size_t& count, const std::vector<std::uint8_t>& selected = {} );
+} // namespace rubble

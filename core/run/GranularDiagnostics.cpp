@@ -1,0 +1,118 @@
+#include "GranularDiagnostics.hpp"
+
+#include "analysis/ShapeIO.hpp"
+#include "analysis/VoronoiCells.hpp"
+#include "core/Hdf5File.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace rubble
+{
+std::optional<TriangleMesh> pileShapeOf( const Config& c )
+{
+    const std::string kind = c.getString( "initial.kind" );
+    const std::string file = kind == "build" ? c.getString( "build.output" ) : c.getString( "initial.file" );
+    if ( kind == "cloud" || file.empty() )
+        return std::nullopt;
+    if ( !Hdf5File( file, Hdf5File::Mode::Read ).exists( "/shape/vertices" ) )
+        return std::nullopt;
+    return readShapeGroup( file, "/shape" );
+}
+
+GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<TriangleMesh> shape, const HostState& h )
+    : _shape( std::move( shape ) ), _rve_particles( static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) ) )
+{
+    double r_max = 0;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        r_max = std::max( r_max, h.radius( i ) );
+    _internal_depth =
+        c.getFloat( "analysis.internal_depth_m" ) > 0 ? c.getFloat( "analysis.internal_depth_m" ) : 2.0 * r_max;
+}
+
+GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& forces, const SpinController* spin,
+                                          GranularFields* fields ) const
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    GranularRow row;
+    const Index n = h.numOwned();
+    // Body frame: x_body = R^T (x - c), with the controller's centre and rotation (or the centre of
+    // mass and no rotation).
+    Vec3 c;
+    std::array<double, 9> R{ 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    std::vector<std::uint8_t> member( n, 1 );
+    if ( spin )
+    {
+        c = spin->centre();
+        R = spin->bodyRotation();
+        auto m = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), spin->members() );
+        for ( Index i = 0; i < n; ++i )
+            member[i] = m( i );
+    }
+    else
+    {
+        double mass = 0;
+        for ( Index i = 0; i < n; ++i )
+        {
+            mass += h.mass( i );
+            c += h.mass( i ) * Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
+        }
+        c *= 1.0 / mass;
+    }
+    std::vector<Vec3> xb( n );
+    std::vector<double> radius( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        const Vec3 d = Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) ) - c;
+        xb[i] = Vec3( R[0] * d.x + R[3] * d.y + R[6] * d.z, R[1] * d.x + R[4] * d.y + R[7] * d.z,
+                      R[2] * d.x + R[5] * d.y + R[8] * d.z );
+        radius[i] = h.radius( i );
+    }
+    const VoronoiResult vor = voronoiCells( xb, radius, _shape ? &*_shape : nullptr );
+    std::size_t internal = 0;
+    row.eta_b = internalPackingFraction( vor, radius, _internal_depth, internal, member );
+    row.internal = double( internal );
+    row.voronoi_s = vor.seconds;
+
+    // Coordination over the main body.
+    if ( forces.hasContacts() )
+    {
+        auto count = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), forces.contactCount() );
+        double members = 0, zero = 0, one = 0;
+        for ( Index i = 0; i < n; ++i )
+            if ( member[i] )
+            {
+                members += 1;
+                zero += count( i ) == 0;
+                one += count( i ) == 1;
+            }
+        row.zero_contact_fraction = members > 0 ? zero / members : NAN;
+        row.one_contact_fraction = members > 0 ? one / members : NAN;
+    }
+    // Stresses (in the lab frame: the tensor's frame does not change s, p, theta).
+    std::vector<PairForce> contacts = forces.pairForces();
+    std::vector<Vec3> xl( n );
+    for ( Index i = 0; i < n; ++i )
+        xl[i] = Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
+    StressField st = granularStress( xl, radius, vor.volume, contacts, _rve_particles, member );
+    row.rves = double( st.rves.size() );
+    if ( !st.rves.empty() )
+    {
+        row.s_max = st.s_max;
+        row.p_max = st.p_max;
+        row.theta_max_deg = st.rve_theta_max >= 0 ? st.theta_max_deg : NAN;
+        row.antisymmetry_max = st.antisymmetry_max;
+        row.rve_s_max = st.rve_s_max;
+        row.rve_p_max = st.rve_p_max;
+        row.rve_theta_max = st.rve_theta_max;
+    }
+    if ( fields )
+    {
+        fields->volume = vor.volume;
+        fields->depth = vor.depth;
+        fields->stress = std::move( st );
+    }
+    row.pass_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
+    return row;
+}
+} // namespace rubble

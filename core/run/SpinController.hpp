@@ -1,0 +1,70 @@
+#pragma once
+// Holds a rubble pile's spin on its prescribed path (SPEC "Spin-up path"; paper Sec. 2.3.4).
+//
+// Main body: every particle at the start; a particle farther from the main body's centre of mass
+// than spin.shed_distance_factor x the initial radius of the body has been shed and stays shed
+// (it is then left alone: no correction).
+// Every step (after the kick-drift-kick): the main body's angular velocity w = I^-1 L about its
+// centre of mass is replaced by Omega(t) e3, e3 the principal axis of largest moment (sign kept
+// continuous), by adding the rigid rotation dw = Omega e3 - w to its particles' velocities and
+// spins. This holds the period on the path and the spin axis on the principal axis.
+// The body frame (the shape model's orientation, for the Voronoi boundary and the depth of
+// particles) turns with the imposed rotation: R <- Rot(Omega e3 dt) R.
+// Disruption (paper's footnote 6: packing and axis ratios collapse): at a diagnostics pass, b/a or
+// c/a more than spin.disruption_axis_drop below, or eta_B more than spin.disruption_packing_drop
+// below, their values at the start of the run. From then on the controller stops correcting and
+// the body evolves freely. All of this state is in the checkpoint (module "spin_controller").
+#include "SpinPath.hpp"
+
+#include "core/Config.hpp"
+#include "core/Snapshot.hpp"
+
+#include <array>
+#include <string>
+
+namespace rubble
+{
+class SpinController
+{
+  public:
+    using Exec = Kokkos::DefaultExecutionSpace;
+    using Mem = Exec::memory_space;
+    using State = ParticleState<Mem>;
+
+    SpinController( const Config& config, const HostState& initial );
+
+    // Sets the main body on the path at time t (after a step of length dt; dt = 0 at the start).
+    void apply( const State& p, double t, double dt );
+
+    // Disruption test at a diagnostics pass (NaN values are ignored).
+    void observe( double t, double b_over_a, double c_over_a, double eta_b );
+
+    const SpinPath& path() const { return _path; }
+    double targetPeriodHours( double t ) const { return _path.periodHours( t ); }
+    double measuredPeriodHours() const { return _measured_period_h; }
+    Vec3 centre() const { return _centre; }
+    Vec3 spinAxis() const { return _axis; }
+    const std::array<double, 9>& bodyRotation() const { return _rotation; } // x_lab = c + R x_body
+    Kokkos::View<const std::uint8_t*, Mem> members() const { return _member; }
+    Index mainBodyParticles() const { return _n_members; }
+    bool disrupted() const { return _disrupted; }
+    double disruptionTime() const { return _t_disrupted; }
+    const std::string& disruptionReason() const { return _reason; }
+
+    void saveTo( CheckpointState& c, const HostState& h ) const;
+    void restoreFrom( const CheckpointState& c, const HostState& h );
+
+  private:
+    void measure( const State& p );
+    SpinPath _path;
+    double _shed_radius = 0, _axis_drop = 0.1, _packing_drop = 0.02;
+    Kokkos::View<std::uint8_t*, Mem> _member;
+    Index _n_members = 0;
+    Vec3 _centre, _axis{ 0, 0, 1 }, _omega_measured;
+    std::array<double, 9> _rotation{ 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    double _measured_period_h = 0;
+    bool _disrupted = false, _have_reference = false;
+    double _t_disrupted = -1, _ref_ba = 0, _ref_ca = 0, _ref_eta = 0;
+    std::string _reason;
+};
+} // namespace rubble

@@ -1,0 +1,68 @@
+#include "SpinLimits.hpp"
+
+#include "core/Hdf5File.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace rubble
+{
+SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<double>& period_h,
+                           const std::vector<double>& ba, const std::vector<double>& ca, const std::vector<double>& eta,
+                           double t_reference, double axis_tol, double packing_tol )
+{
+    SpinLimits out;
+    std::size_t k0 = 0;
+    while ( k0 + 1 < t.size() && t[k0] < t_reference - 1e-9 )
+        ++k0;
+    if ( t.empty() )
+        return out;
+    out.reference_time_s = t[k0];
+    auto mark = [&]( SpinLimit& l, std::size_t k, const char* q, double v, double ref )
+    {
+        l.reached = true;
+        l.time_s = t[k];
+        l.period_h = period_h[k];
+        l.quantity = q;
+        l.value = v;
+        l.reference = ref;
+    };
+    for ( std::size_t k = k0; k < t.size(); ++k )
+    {
+        if ( !out.c1.reached )
+        {
+            if ( std::abs( ba[k] - ba[k0] ) > axis_tol )
+                mark( out.c1, k, "b_over_a", ba[k], ba[k0] );
+            else if ( std::abs( ca[k] - ca[k0] ) > axis_tol )
+                mark( out.c1, k, "c_over_a", ca[k], ca[k0] );
+        }
+        if ( !out.c2.reached && std::isfinite( eta[k0] ) && std::isfinite( eta[k] ) &&
+             std::abs( eta[k] - eta[k0] ) > packing_tol )
+            mark( out.c2, k, "eta_b", eta[k], eta[k0] );
+    }
+    return out;
+}
+
+std::string spinLimitsReport( const std::string& file, const Config& config )
+{
+    Hdf5File f( file, Hdf5File::Mode::Read );
+    auto col = [&]( const char* name ) { return f.readDataset<double>( std::string( "/diagnostics/" ) + name ); };
+    const SpinLimits l = findSpinLimits( col( "time_s" ), col( "spin_period_target_h" ), col( "b_over_a" ),
+                                         col( "c_over_a" ), col( "eta_b" ), config.getFloat( "spin.time_start_s" ) );
+    std::string out;
+    char buf[300];
+    auto line = [&]( const char* name, const SpinLimit& s, const char* what )
+    {
+        if ( s.reached )
+            std::snprintf( buf, sizeof buf, "  %s = %.4f h at t = %.6g s (%s %.5f -> %.5f)\n", name, s.period_h,
+                           s.time_s, s.quantity.c_str(), s.reference, s.value );
+        else
+            std::snprintf( buf, sizeof buf, "  %s not reached (%s)\n", name, what );
+        out += buf;
+    };
+    out += "critical spin limits (reference at t = " + std::to_string( l.reference_time_s ) + " s):\n";
+    line( "T_c1", l.c1, "|d(b/a)|, |d(c/a)| <= 0.01" );
+    line( "T_c2", l.c2, "|d eta_B| <= 0.001" );
+    return out;
+}
+} // namespace rubble

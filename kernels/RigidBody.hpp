@@ -1,0 +1,108 @@
+#pragma once
+// Rigid-body sums over a subset of particles (the main body of a spinning pile) and the rigid
+// rotation correction the spin controller applies to it (SPEC "Spin-up path").
+//
+// Sums (one reduction): mass, sum m x, momentum, angular momentum about the origin (orbital plus
+// spin I_i w_i), second moments sum m x x^T (xx, yy, zz, xy, xz, yz) and the spheres' own
+// moments sum I_i. The host turns them into the centre of mass, the angular momentum and the
+// inertia tensor about it (analysis/BodyFrame).
+#include "core/ParticleState.hpp"
+
+namespace rubble
+{
+struct BodySums
+{
+    double v[17] = {}; // m, mx[3], p[3], l[3], s[6], sum I_i
+    KOKKOS_INLINE_FUNCTION BodySums() = default;
+    KOKKOS_INLINE_FUNCTION BodySums& operator+=( const BodySums& o )
+    {
+        for ( int k = 0; k < 17; ++k )
+            v[k] += o.v[k];
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION void operator+=( const volatile BodySums& o ) volatile
+    {
+        for ( int k = 0; k < 17; ++k )
+            v[k] += o.v[k];
+    }
+};
+
+// Sums over the particles i < numOwned with member(i) != 0.
+template <class ExecSpace, class MemSpace>
+BodySums sumBody( const ExecSpace& space, const ParticleState<MemSpace>& s,
+                  const Kokkos::View<const std::uint8_t*, MemSpace>& member )
+{
+    auto x = s.x;
+    auto vel = s.v;
+    auto w = s.omega;
+    auto m = s.mass;
+    auto inertia = s.inertia;
+    BodySums total;
+    Kokkos::parallel_reduce(
+        "rubble::RigidBody::sums", Kokkos::RangePolicy<ExecSpace>( space, 0, s.numOwned() ),
+        KOKKOS_LAMBDA( const Index i, BodySums& acc ) {
+            if ( !member( i ) )
+                return;
+            const Vec3 xi = load3( x, i ), pi = m( i ) * load3( vel, i );
+            const Vec3 li = cross( xi, pi ) + inertia( i ) * load3( w, i );
+            acc.v[0] += m( i );
+            for ( int d = 0; d < 3; ++d )
+            {
+                acc.v[1 + d] += m( i ) * xi[d];
+                acc.v[4 + d] += pi[d];
+                acc.v[7 + d] += li[d];
+            }
+            acc.v[10] += m( i ) * xi.x * xi.x;
+            acc.v[11] += m( i ) * xi.y * xi.y;
+            acc.v[12] += m( i ) * xi.z * xi.z;
+            acc.v[13] += m( i ) * xi.x * xi.y;
+            acc.v[14] += m( i ) * xi.x * xi.z;
+            acc.v[15] += m( i ) * xi.y * xi.z;
+            acc.v[16] += inertia( i );
+        },
+        total );
+    return total;
+}
+
+// v_i += dw x (x_i - c), w_i += dw for the members: a rigid rotation about c added to the body
+// (relative velocities at contacts unchanged, so no spurious friction).
+template <class ExecSpace, class MemSpace>
+void addRigidRotation( const ExecSpace& space, const ParticleState<MemSpace>& s,
+                       const Kokkos::View<const std::uint8_t*, MemSpace>& member, const Vec3& c, const Vec3& dw )
+{
+    auto x = s.x;
+    auto vel = s.v;
+    auto w = s.omega;
+    Kokkos::parallel_for(
+        "rubble::RigidBody::add_rotation", Kokkos::RangePolicy<ExecSpace>( space, 0, s.numOwned() ),
+        KOKKOS_LAMBDA( const Index i ) {
+            if ( !member( i ) )
+                return;
+            const Vec3 dv = cross( dw, load3( x, i ) - c );
+            for ( int d = 0; d < 3; ++d )
+            {
+                vel( i, d ) += dv[d];
+                w( i, d ) += dw[d];
+            }
+        } );
+}
+
+// Members farther than r_shed from c leave the body for good (member(i) = 0); returns how many
+// members remain.
+template <class ExecSpace, class MemSpace>
+Index updateMembership( const ExecSpace& space, const ParticleState<MemSpace>& s,
+                        const Kokkos::View<std::uint8_t*, MemSpace>& member, const Vec3& c, double r_shed )
+{
+    auto x = s.x;
+    Index remaining = 0;
+    Kokkos::parallel_reduce(
+        "rubble::RigidBody::membership", Kokkos::RangePolicy<ExecSpace>( space, 0, s.numOwned() ),
+        KOKKOS_LAMBDA( const Index i, Index& count ) {
+            if ( member( i ) && norm2( load3( x, i ) - c ) > r_shed * r_shed )
+                member( i ) = 0;
+            count += member( i ) ? 1 : 0;
+        },
+        remaining );
+    return remaining;
+}
+} // namespace rubble

@@ -1,0 +1,367 @@
+// Spin-up runs and their diagnostics: the spin path, the spin controller (period held, disruption
+// detected, restart bitwise), Voronoi packing of lattices, principal axes, and the tensor virial
+// theorem for the granular stress of a settled pile, at rest and spinning.
+#include "analysis/GranularStress.hpp"
+#include "analysis/PrincipalAxes.hpp"
+#include "analysis/VoronoiCells.hpp"
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/Units.hpp"
+#include "core/build/HcpLattice.hpp"
+#include "core/build/PileBuilder.hpp"
+#include "core/run/RunDriver.hpp"
+#include "core/run/SpinLimits.hpp"
+#include "core/run/SpinPath.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace rubble;
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string freshDir( const std::string& name )
+{
+    const std::string dir = std::string( RUBBLE_BINARY_DIR ) + "/test-scratch/spin_" + name;
+    fs::remove_all( dir );
+    fs::create_directories( dir );
+    return dir;
+}
+
+// A small HCP pile of the embedded Didymos-like shape (~400 spheres), built once.
+std::string smallPile()
+{
+    static std::string path;
+    if ( path.empty() )
+    {
+        const std::string dir = freshDir( "pile" );
+        Config c;
+        c.set( "build.packing=hcp" );
+        c.set( "build.target_particles=400" );
+        c.set( "build.output=" + dir + "/pile.h5" );
+        path = buildPile( c, true ).output;
+    }
+    return path;
+}
+
+Config spinRun( const std::string& dir, const std::string& pile )
+{
+    Config c;
+    c.set( "initial.kind=file" );
+    c.set( "initial.file=" + pile );
+    c.set( "gravity.method=direct" );
+    c.set( "contact.stiffness_load=static" );
+    c.set( "spin.enabled=true" );
+    c.set( "output.dir=" + dir );
+    c.set( "output.snapshot_interval_s=0" );
+    c.set( "output.checkpoint_interval_s=0" );
+    c.set( "output.diagnostics_interval_s=200" );
+    return c;
+}
+
+std::vector<double> column( const std::string& dir, const char* name )
+{
+    return Hdf5File( dir + "/diagnostics.h5", Hdf5File::Mode::Read )
+        .readDataset<double>( std::string( "/diagnostics/" ) + name );
+}
+
+// Independent of the controller: w = I^-1 L of all particles about their centre of mass.
+Vec3 bodyOmega( const HostState& h )
+{
+    double m = 0;
+    Vec3 c, p;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+    {
+        m += h.mass( i );
+        c += h.mass( i ) * Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
+        p += h.mass( i ) * Vec3( h.v( i, 0 ), h.v( i, 1 ), h.v( i, 2 ) );
+    }
+    c *= 1.0 / m;
+    const Vec3 vc = ( 1.0 / m ) * p;
+    double I[3][3] = {};
+    Vec3 L;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+    {
+        const Vec3 r = Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) ) - c;
+        const Vec3 v = Vec3( h.v( i, 0 ), h.v( i, 1 ), h.v( i, 2 ) ) - vc;
+        L += h.mass( i ) * cross( r, v ) + h.inertia( i ) * Vec3( h.omega( i, 0 ), h.omega( i, 1 ), h.omega( i, 2 ) );
+        for ( int a = 0; a < 3; ++a )
+            for ( int b = 0; b < 3; ++b )
+                I[a][b] +=
+                    h.mass( i ) * ( ( a == b ? norm2( r ) : 0.0 ) - r[a] * r[b] ) + ( a == b ? h.inertia( i ) : 0.0 );
+    }
+    // Solve I w = L by Cramer's rule.
+    auto det = []( double M[3][3] )
+    {
+        return M[0][0] * ( M[1][1] * M[2][2] - M[1][2] * M[2][1] ) -
+               M[0][1] * ( M[1][0] * M[2][2] - M[1][2] * M[2][0] ) +
+               M[0][2] * ( M[1][0] * M[2][1] - M[1][1] * M[2][0] );
+    };
+    const double d = det( I );
+    Vec3 w;
+    for ( int k = 0; k < 3; ++k )
+    {
+        double M[3][3];
+        for ( int a = 0; a < 3; ++a )
+            for ( int b = 0; b < 3; ++b )
+                M[a][b] = b == k ? L[a] : I[a][b];
+        w[k] = det( M ) / d;
+    }
+    return w;
+}
+} // namespace
+
+TEST( SpinPath, Table5PathOne )
+{
+    const SpinPath p( SpinPath::ThreePhase{} );
+    EXPECT_DOUBLE_EQ( p.periodHours( 0 ), 5.0 );
+    EXPECT_DOUBLE_EQ( p.periodHours( 700 ), 5.0 );
+    EXPECT_DOUBLE_EQ( p.periodHours( 700 + 3500 ), 4.0 ); // linear in T
+    EXPECT_DOUBLE_EQ( p.periodHours( 7700 ), 3.0 );
+    // Six stages of 47500 s, five rests of 7000 s; T falls by 0.74/6 h per stage.
+    const double step = ( 3.0 - 2.26 ) / 6.0;
+    EXPECT_NEAR( p.periodHours( 7700 + 47500 ), 3.0 - step, 1e-12 );
+    EXPECT_NEAR( p.periodHours( 7700 + 47500 + 7000 ), 3.0 - step, 1e-12 ); // a rest
+    EXPECT_NEAR( p.periodHours( 7700 + 2 * 47500 + 7000 ), 3.0 - 2 * step, 1e-12 );
+    EXPECT_NEAR( p.endOfSpinUp(), 7700 + 320000, 1e-9 );
+    EXPECT_NEAR( p.periodHours( 1e6 ), 2.26, 1e-12 );
+    const SpinPath t( { 0, 100, 200 }, { 4, 3, 3 }, "test" );
+    EXPECT_DOUBLE_EQ( t.periodHours( 50 ), 3.5 );
+    EXPECT_DOUBLE_EQ( t.omega( 300 ), 2 * units::pi / ( 3 * 3600 ) );
+    EXPECT_THROW( SpinPath( { 0, 0 }, { 4, 3 }, "bad" ), InputError );
+}
+
+TEST( VoronoiCells, LatticePackingFractionsAreExact )
+{
+    // HCP: each interior cell is a trapezo-rhombic dodecahedron of volume 4 sqrt(2) r^3.
+    const SpherePacking hcp = hcpBall( 1.0, 0.0, 12.0 );
+    const VoronoiResult v = voronoiCells( hcp.centre, hcp.radius, nullptr );
+    std::size_t n = 0;
+    const double eta = internalPackingFraction( v, hcp.radius, 4.0, n );
+    EXPECT_GT( n, 500u );
+    EXPECT_NEAR( eta, units::pi / ( 3 * std::sqrt( 2.0 ) ), 1e-6 );
+    // Simple cubic: cubes of side 2 r, pi/6.
+    std::vector<Vec3> sc;
+    for ( int i = -8; i <= 8; ++i )
+        for ( int j = -8; j <= 8; ++j )
+            for ( int k = -8; k <= 8; ++k )
+                if ( i * i + j * j + k * k <= 64 )
+                    sc.emplace_back( 2.0 * i, 2.0 * j, 2.0 * k );
+    const std::vector<double> r( sc.size(), 1.0 );
+    const VoronoiResult vs = voronoiCells( sc, r, nullptr );
+    EXPECT_NEAR( internalPackingFraction( vs, r, 4.0, n ), units::pi / 6, 1e-6 );
+    EXPECT_GT( n, 500u );
+}
+
+TEST( PrincipalAxes, RotatedParticleEllipsoid )
+{
+    const double a = 300, b = 200, c = 100, r = 5;
+    // An ellipsoid of spheres on a cubic grid, rotated by 30 deg about z then 20 deg about x.
+    const double cz = std::cos( 0.5236 ), sz = std::sin( 0.5236 ), cx = std::cos( 0.349 ), sx = std::sin( 0.349 );
+    std::vector<Vec3> pts;
+    for ( double x = -a; x <= a; x += 2 * r )
+        for ( double y = -b; y <= b; y += 2 * r )
+            for ( double z = -c; z <= c; z += 2 * r )
+                if ( x * x / ( a * a ) + y * y / ( b * b ) + z * z / ( c * c ) <= 1.0 )
+                {
+                    const Vec3 p1( cz * x - sz * y, sz * x + cz * y, z );
+                    pts.emplace_back( p1.x, cx * p1.y - sx * p1.z, sx * p1.y + cx * p1.z );
+                }
+    HostState h( pts.size() );
+    for ( Index i = 0; i < pts.size(); ++i )
+    {
+        store3( h.x, i, pts[i] + Vec3( 1000, -50, 20 ) );
+        h.radius( i ) = r;
+        h.mass( i ) = 1.0;
+        h.inertia( i ) = 0.4 * r * r;
+    }
+    const PrincipalAxes ax = computePrincipalAxes( h );
+    EXPECT_NEAR( ax.extent[0], 2 * a + 2 * r, 2 * r );
+    EXPECT_NEAR( ax.ratioBA(), b / a, 0.02 );
+    EXPECT_NEAR( ax.ratioCA(), c / a, 0.02 );
+    // The long axis is the rotated x axis.
+    const Vec3 ex( cz, sz * cx, sz * sx );
+    const Vec3 found( ax.axes[0][0], ax.axes[0][1], ax.axes[0][2] );
+    EXPECT_NEAR( std::abs( dot( ex, found ) ), 1.0, 1e-6 );
+}
+
+TEST( SpinController, HoldsThePeriodOnThePathAndRestartsBitwise )
+{
+    const std::string pile = smallPile();
+    const auto straight = freshDir( "straight" ), split = freshDir( "split" );
+    auto config = [&]( const std::string& dir )
+    {
+        Config c = spinRun( dir, pile );
+        c.set( "spin.period_start_h=5" );
+        c.set( "spin.period_inter_h=3.5" );
+        c.set( "spin.period_final_h=3" );
+        c.set( "spin.time_start_s=500" );
+        c.set( "spin.time_inter_s=1500" );
+        c.set( "spin.time_final_s=3000" );
+        c.set( "spin.rests=1" );
+        c.set( "spin.rest_s=500" );
+        c.set( "run.t_end_s=4000" );
+        c.set( "output.checkpoint_interval_s=1000" );
+        return c;
+    };
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary full = runSimulation( config( straight ), o );
+    // Held on the path: the body's own w = I^-1 L (computed here from the particles) against the
+    // path, at the end of the run (mid-stage, T changing).
+    const SnapshotData end = readSnapshot( full.last_snapshot );
+    const SpinPath path = SpinPath::fromConfig( config( straight ) );
+    const Vec3 w = bodyOmega( end.particles );
+    EXPECT_NEAR( norm( w ) / path.omega( end.meta.time_s ), 1.0, 1e-4 );
+    EXPECT_GT( w.z / norm( w ), 0.999 ); // about the largest-moment axis (z)
+    const auto disrupted = column( straight, "disrupted" );
+    EXPECT_EQ( disrupted.back(), 0.0 );
+    const auto eta = column( straight, "eta_b" );
+    EXPECT_GT( eta.back(), 0.6 );
+
+    Config first = config( split );
+    first.set( "run.max_steps=2345" );
+    runSimulation( first, o );
+    RunOptions resume = o;
+    resume.resume_latest = true;
+    const RunSummary rest = runSimulation( config( split ), resume );
+    ASSERT_EQ( rest.final_step, full.final_step );
+    const SnapshotData a = readSnapshot( full.last_checkpoint, true ), b = readSnapshot( rest.last_checkpoint, true );
+    for ( Index i = 0; i < a.particles.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            ASSERT_EQ( a.particles.x( i, d ), b.particles.x( i, d ) );
+            ASSERT_EQ( a.particles.v( i, d ), b.particles.v( i, d ) );
+            ASSERT_EQ( a.particles.omega( i, d ), b.particles.omega( i, d ) );
+        }
+    EXPECT_TRUE( a.checkpoint == b.checkpoint );
+}
+
+TEST( SpinController, FrictionlessPileSpunTooFastIsDetectedAsDisrupted )
+{
+    const std::string dir = freshDir( "disrupt" );
+    Config c = spinRun( dir, smallPile() );
+    c.set( "contact.mu_s=0" );
+    c.set( "contact.mu_t=0" );
+    c.set( "contact.mu_r=0" );
+    c.set( "spin.period_start_h=4" );
+    c.set( "spin.period_inter_h=2" );
+    c.set( "spin.period_final_h=1.2" ); // far beyond the 2.3 h at which a fluid body of 2100 kg/m^3 sheds
+    c.set( "spin.time_start_s=200" );
+    c.set( "spin.time_inter_s=1000" );
+    c.set( "spin.time_final_s=2000" );
+    c.set( "spin.rests=0" );
+    c.set( "spin.stop_after_disruption_s=400" );
+    c.set( "run.t_end_s=8000" );
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary s = runSimulation( c, o );
+    const auto disrupted = column( dir, "disrupted" );
+    EXPECT_EQ( disrupted.back(), 1.0 );
+    EXPECT_LT( s.final_time_s, 8000.0 ); // stopped after the disruption
+    // Once free, the body spins down as it spreads: its period is above the path's.
+    const auto measured = column( dir, "spin_period_h" ), target = column( dir, "spin_period_target_h" );
+    EXPECT_GT( measured.back(), target.back() );
+}
+
+TEST( GranularStress, TensorVirialOfASettledPileAtRestAndSpinning )
+{
+    const std::string pile = smallPile();
+    for ( double period_h : { 0.0, 3.0 } )
+    {
+        const std::string dir = freshDir( period_h > 0 ? "virial_spin" : "virial_rest" );
+        Config c = spinRun( dir, pile );
+        c.set( "spin.enabled=" + std::string( period_h > 0 ? "true" : "false" ) );
+        if ( period_h > 0 )
+        {
+            c.set( "spin.period_start_h=3" );
+            c.set( "spin.period_inter_h=3" );
+            c.set( "spin.period_final_h=3" );
+        }
+        c.set( "run.t_end_s=12000" ); // ~4.5 dynamical times: settled
+        c.set( "output.snapshot_interval_s=0" );
+        RunOptions o;
+        o.quiet = true;
+        const RunSummary s = runSimulation( c, o );
+        const SnapshotData snap = readSnapshot( s.last_checkpoint, true );
+        const HostState& h = snap.particles;
+        const Index n = h.numOwned();
+        // Contact forces of the last step: total force minus gravity (direct sum, as in the run).
+        std::vector<Vec3> x( n );
+        Vec3 com;
+        double mass = 0;
+        for ( Index i = 0; i < n; ++i )
+        {
+            x[i] = Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
+            com += h.mass( i ) * x[i];
+            mass += h.mass( i );
+        }
+        com *= 1.0 / mass;
+        double W_grav[9] = {}, W_cf[9] = {}, W_contact[9] = {}, W_kin[9] = {};
+        const double w = period_h > 0 ? 2 * units::pi / ( period_h * 3600 ) : 0.0;
+        for ( Index i = 0; i < n; ++i )
+        {
+            Vec3 g;
+            for ( Index j = 0; j < n; ++j )
+            {
+                if ( j == i )
+                    continue;
+                const Vec3 d = x[j] - x[i];
+                const double r = norm( d );
+                const double soft = std::min( h.radius( i ), h.radius( j ) );
+                const double rr = std::max( r, soft ); // SPEC softening of overlapping pairs
+                g += ( units::G * h.mass( j ) / ( rr * rr * rr ) ) * d;
+            }
+            const Vec3 F = Vec3( h.force( i, 0 ), h.force( i, 1 ), h.force( i, 2 ) );
+            const Vec3 Fg = h.mass( i ) * g, Fc = F - Fg;
+            const Vec3 ri = x[i] - com;
+            const Vec3 acf = w * w * Vec3( ri.x, ri.y, 0.0 ); // centrifugal, spin about z
+            const Vec3 v = Vec3( h.v( i, 0 ), h.v( i, 1 ), h.v( i, 2 ) );
+            const Vec3 vrel = v - cross( Vec3( 0, 0, w ), ri );
+            for ( int a = 0; a < 3; ++a )
+                for ( int b = 0; b < 3; ++b )
+                {
+                    W_grav[3 * a + b] += ri[a] * Fg[b];
+                    W_cf[3 * a + b] += ri[a] * h.mass( i ) * acf[b];
+                    W_contact[3 * a + b] += -ri[a] * Fc[b]; // = sum_i V_i sigma_i (Eqs. 15-16 summed)
+                    W_kin[3 * a + b] += h.mass( i ) * vrel[a] * vrel[b];
+                }
+        }
+        // The stress code's own sum, sum_i V_i sigma_i (Eqs. 15-16 over all particles), from the
+        // per-particle fields of the last snapshot (written at the same step).
+        Hdf5File f( s.last_snapshot, Hdf5File::Mode::Read );
+        const auto sigma = f.readDataset<double>( "/analysis/stress" );
+        const auto volume = f.readDataset<double>( "/analysis/voronoi_volume" );
+        double W_stress[9] = {};
+        std::size_t without_cell = 0;
+        for ( Index i = 0; i < n; ++i )
+        {
+            without_cell += volume[i] <= 0;
+            for ( int k = 0; k < 9; ++k )
+                W_stress[k] += volume[i] * sigma[9 * i + k];
+        }
+        EXPECT_EQ( without_cell, 0u );
+        double scale = 0, diff = 0, resid = 0, kin = 0;
+        for ( int k = 0; k < 9; ++k )
+        {
+            scale = std::max( scale, std::abs( W_grav[k] ) );
+            diff = std::max( diff, std::abs( W_stress[k] - W_grav[k] - W_cf[k] ) );
+            // The residual: sum r_i (x) m_i a_i (what is not in equilibrium), from the forces.
+            resid = std::max( resid, std::abs( W_contact[k] - W_grav[k] - W_cf[k] ) );
+            kin = std::max( kin, std::abs( W_kin[k] ) );
+        }
+        std::printf( "T = %g h: |sum V sigma - (W_grav + W_centrifugal)| / |W_grav| = %.3g; measured residual "
+                     "|sum x (x) m a| / |W_grav| = %.3g, kinetic |sum m v v| / |W_grav| = %.3g\n",
+                     period_h, diff / scale, resid / scale, kin / scale );
+        EXPECT_LT( diff / scale, 2.0 * resid / scale + 1e-6 );
+        EXPECT_LT( resid / scale, 1e-3 ); // the pile has settled
+        // Compression is negative: the trace of the contact virial is negative.
+        EXPECT_LT( W_stress[0] + W_stress[4] + W_stress[8], 0.0 );
+        const auto theta = column( dir, "theta_max_deg" );
+        EXPECT_GT( theta.back(), 0.0 );
+        EXPECT_LT( theta.back(), 90.0 );
+    }
+}
