@@ -16,45 +16,38 @@ namespace rubble
 {
 namespace
 {
-// A Voro++ wall: the tangent plane of the boundary at the point nearest to the particle.
+// A Voro++ wall: the tangent plane of the boundary at the point nearest to the particle, from
+// depths and normals computed once per pass (the loop names the particle before each cell).
+// Cells of particles deeper than `reach` cannot meet the boundary and are not cut.
 class BoundaryWall : public voro::wall
 {
   public:
-    BoundaryWall( const MeshDistance* mesh, double sphere_radius ) : _mesh( mesh ), _sphere( sphere_radius ) {}
-    bool point_inside( double x, double y, double z ) override { return depth( Vec3( x, y, z ), nullptr ) > 0; }
-    bool cut_cell( voro::voronoicell& c, double x, double y, double z ) override { return cut( c, x, y, z ); }
-    bool cut_cell( voro::voronoicell_neighbor& c, double x, double y, double z ) override { return cut( c, x, y, z ); }
-
-    // Depth below the boundary and the outward normal of the tangent plane.
-    double depth( const Vec3& p, Vec3* normal ) const
+    BoundaryWall( const std::vector<double>& depth, const std::vector<Vec3>& normal, double reach )
+        : _depth( depth ), _normal( normal ), _reach( reach )
     {
-        if ( _mesh )
-        {
-            Vec3 q, n;
-            const double d = _mesh->closestPoint( p, q, n );
-            if ( normal )
-                *normal = n;
-            return -d;
-        }
-        const double r = norm( p );
-        if ( normal )
-            *normal = r > 0 ? ( 1.0 / r ) * p : Vec3( 0, 0, 1 );
-        return _sphere - r;
     }
+    void setParticle( int id ) { _id = id; }
+    bool point_inside( double, double, double ) override { return _depth[_id] > 0; }
+    bool cut_cell( voro::voronoicell& c, double, double, double ) override { return cut( c ); }
+    bool cut_cell( voro::voronoicell_neighbor& c, double, double, double ) override { return cut( c ); }
 
   private:
     template <class Cell>
-    bool cut( Cell& c, double x, double y, double z )
+    bool cut( Cell& c )
     {
-        Vec3 n;
-        const double d = depth( Vec3( x, y, z ), &n );
+        const double d = _depth[_id];
         if ( d <= 0 )
             return false;
+        if ( d > _reach )
+            return true;
+        const Vec3& n = _normal[_id];
         // Voro++ keeps the part of the cell with n.X < rsq / 2 (X relative to the particle).
         return c.plane( n.x, n.y, n.z, 2.0 * d );
     }
-    const MeshDistance* _mesh;
-    double _sphere;
+    const std::vector<double>& _depth;
+    const std::vector<Vec3>& _normal;
+    double _reach;
+    int _id = 0;
 };
 } // namespace
 
@@ -106,14 +99,32 @@ VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double
     const double block = std::cbrt( span.x * span.y * span.z * 5.0 / double( n ) );
     const int nx = std::max( 1, int( span.x / block ) ), ny = std::max( 1, int( span.y / block ) ),
               nz = std::max( 1, int( span.z / block ) );
+    // Depth below the boundary and its outward normal, per particle.
+    std::vector<Vec3> normal( n );
+    Kokkos::parallel_for( "rubble::voronoi_depth", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>( 0, n ),
+                          [&]( std::size_t i )
+                          {
+                              if ( mesh )
+                              {
+                                  Vec3 q;
+                                  out.depth[i] = -mesh->closestPoint( x[i], q, normal[i] );
+                              }
+                              else
+                              {
+                                  const double r = norm( x[i] );
+                                  out.depth[i] = sphere - r;
+                                  normal[i] = r > 0 ? ( 1.0 / r ) * x[i] : Vec3( 0, 0, 1 );
+                              }
+                          } );
+    // A cell lies within a few particle spacings of its particle; deeper cells are not cut.
+    const double reach = 8.0 * r_max;
     const int chunks = std::max( 1, Kokkos::DefaultHostExecutionSpace::concurrency() );
-    const BoundaryWall probe( mesh.get(), sphere );
     Kokkos::parallel_for( "rubble::voronoi_cells", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>( 0, chunks ),
                           [&]( int chunk )
                           {
                               voro::container con( lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, nx, ny, nz, false, false, false,
                                                    8 );
-                              BoundaryWall wall( mesh.get(), sphere );
+                              BoundaryWall wall( out.depth, normal, reach );
                               con.add_wall( wall );
                               for ( std::size_t i = 0; i < n; ++i )
                                   con.put( static_cast<int>( i ), x[i].x, x[i].y, x[i].z );
@@ -125,12 +136,11 @@ VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double
                                       const int id = loop.pid();
                                       if ( id % chunks != chunk )
                                           continue;
+                                      wall.setParticle( id );
                                       if ( con.compute_cell( cell, loop ) )
                                           out.volume[id] = cell.volume();
                                   } while ( loop.inc() );
                           } );
-    for ( std::size_t i = 0; i < n; ++i )
-        out.depth[i] = probe.depth( x[i], nullptr );
     out.seconds = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
     return out;
 }

@@ -185,6 +185,10 @@ const std::vector<ConfigKey>& configSchema()
                   "A particle is internal (counts in eta_B) when its centre is deeper than this below the shape's "
                   "surface. 0 = 2 r_max.",
                   0.0, inf ),
+        floatKey( "analysis.interval_s", 0.0, "s",
+                  "Simulated time between analysis passes (they fill the analysis columns of the diagnostics "
+                  "rows at or after each multiple; other rows hold NaN). 0 = every diagnostics row.",
+                  0.0, inf ),
         intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
                 1e9 ),
         // [build]
@@ -232,7 +236,7 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "build.hcp_gap_fraction", 0.0, "",
                   "HCP nearest-neighbour distance is 2 r (1 + gap): 0 = touching spheres.", 0.0, 1.0 ),
         floatKey( "build.pile_margin_m", 0.0, "m",
-                  "The random pile is built with a radius of the shape's circumscribed radius plus this plus 2 "
+                  "The random pile is built with a radius of the shape's circumscribed radius plus this plus "
                   "r_max (0 = 5% of the circumscribed radius).",
                   0.0, inf ),
         floatKey( "build.cloud_fill", 0.25, "", "Solid fraction of the initial random cloud.", 0.01, 0.3 ),

@@ -63,6 +63,7 @@ std::size_t bytesPerParticle()
 void registerCoreBenchmarks();
 void registerGravityBenchmarks();
 void registerContactBenchmarks();
+void registerAnalysisBenchmarks();
 } // namespace rubble::bench
 
 int main( int argc, char* argv[] )
@@ -79,6 +80,7 @@ int main( int argc, char* argv[] )
     rubble::bench::registerCoreBenchmarks();
     rubble::bench::registerGravityBenchmarks();
     rubble::bench::registerContactBenchmarks();
+    rubble::bench::registerAnalysisBenchmarks();
     benchmark::AddCustomContext( "kokkos_execution_space", Kokkos::DefaultExecutionSpace::name() );
     benchmark::AddCustomContext( "kokkos_concurrency", std::to_string( Kokkos::DefaultExecutionSpace::concurrency() ) );
     benchmark::RunSpecifiedBenchmarks();

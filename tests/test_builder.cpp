@@ -207,4 +207,8 @@ TEST( RandomPacking, SettledFrictionlessPileIsRandomClosePackedAndResumable )
     ASSERT_EQ( again.packing.size(), r.packing.size() );
     for ( std::size_t i = 0; i < r.packing.size(); ++i )
         EXPECT_EQ( norm( again.packing.centre[i] - r.packing.centre[i] ), 0.0 );
+    // Other parameters refuse the folder instead of resuming another pile's steps.
+    RandomPackingParams other = p;
+    other.n_particles = 701;
+    EXPECT_THROW( buildRandomPacking( other, dir ), InputError );
 }

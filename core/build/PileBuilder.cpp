@@ -194,7 +194,7 @@ BuildResult buildPile( const Config& c, bool quiet )
         RandomPackingParams p;
         p.radii = radii;
         const double margin = c.isSet( "build.pile_margin_m" ) ? c.getFloat( "build.pile_margin_m" ) : 0.05 * r_circ;
-        const double r_pile = r_circ + margin + 2.0 * radii.r_max;
+        const double r_pile = r_circ + margin + radii.r_max;
         p.n_particles =
             static_cast<std::size_t>( std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
         p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;

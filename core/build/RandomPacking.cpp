@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -118,6 +119,31 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
     if ( p.n_particles < 2 )
         throw InputError( "random packing: needs at least 2 particles" );
     RandomPackingResult out;
+    // The parameters that made the steps in work_dir: a later invocation with other parameters
+    // must not reuse them (it would resume someone else's pile).
+    {
+        std::ostringstream os;
+        os << "radii " << fmt( p.radii.r_min ) << " " << fmt( p.radii.r_max ) << " " << fmt( p.radii.exponent )
+           << "\nn " << p.n_particles << "\ngrain_density " << fmt( p.grain_density ) << "\ncloud_fill "
+           << fmt( p.cloud_fill ) << "\neps " << fmt( p.eps ) << "\nsteps_per_collision "
+           << fmt( p.steps_per_collision ) << "\ncollapse " << fmt( p.collapse_time_s ) << "\nshake "
+           << fmt( p.shake_g ) << " " << fmt( p.shake_gamma ) << " " << fmt( p.shake_frequency_hz ) << " "
+           << fmt( p.shake_cycles ) << " " << fmt( p.shake_ramp_s ) << "\nsettle " << fmt( p.settle_time_s )
+           << "\nseed " << p.seed << "\n";
+        const std::string mine = os.str(), file = ( fs::path( work_dir ) / "packing-parameters.txt" ).string();
+        fs::create_directories( work_dir );
+        if ( fs::exists( file ) )
+        {
+            std::ifstream in( file );
+            const std::string theirs( ( std::istreambuf_iterator<char>( in ) ), std::istreambuf_iterator<char>() );
+            if ( theirs != mine )
+                throw InputError( "build.work_dir '" + work_dir +
+                                  "' holds the steps of a random packing with other parameters (" + file +
+                                  "); remove it or choose another build.work_dir" );
+        }
+        else
+            writeTextFileAtomic( file, mine );
+    }
     Random rng( p.seed );
     Stage collapse( work_dir, "1-collapse" ), shake( work_dir, "2-shake" ), settle( work_dir, "3-settle" );
     const std::size_t n = p.n_particles;

@@ -379,6 +379,8 @@ class Simulation
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
+        const double every = _config.getFloat( "analysis.interval_s" );
+        _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
         for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
         {
             if ( s > _step )
@@ -460,9 +462,15 @@ class Simulation
         const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         const PrincipalAxes ax = computePrincipalAxes( host );
-        const GranularRow g = _granular ? _granular->compute( host, *_forces, _spin.get() ) : GranularRow();
+        // Analysis passes at multiples of analysis.interval_s (a function of time: a restart keeps the schedule).
+        const double every = _config.getFloat( "analysis.interval_s" );
+        const double slot = every > 0 ? std::floor( _time / every + 1e-9 ) : double( _table.rows() );
+        const bool analyse = _granular && ( every <= 0 || _table.rows() == 0 || slot > _last_analysis_slot );
+        const GranularRow g = analyse ? _granular->compute( host, *_forces, _spin.get() ) : GranularRow();
+        if ( analyse )
+            _last_analysis_slot = slot;
         if ( _spin && scheduled )
-            _spin->observe( _time, ax.ratioBA(), ax.ratioCA(), g.eta_b );
+            _spin->observe( _time, ax.ratioBA(), ax.ratioCA(), g.eta_b, analyse );
         const Vec3 p = mom.momentum(), l = mom.angularMomentum();
         const ContactStats* cs = _forces->contactStats();
         _table.append( { _time,
@@ -545,7 +553,10 @@ class Simulation
         // Keep the two newest checkpoints.
         auto files = stepFiles( _dir, "checkpoint" );
         for ( std::size_t k = 0; k + 2 < files.size(); ++k )
+        {
             fs::remove( files[k].second );
+            fs::remove( fs::path( files[k].second ).replace_extension( ".xmf" ) );
+        }
     }
 
     std::unique_ptr<SpinController> _spin;
@@ -559,6 +570,7 @@ class Simulation
     std::unique_ptr<ForceField> _forces;
     double _r_min = 1.0;
     double _last_overlap_warning = 0.0;
+    double _last_analysis_slot = -1.0;
     CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
     std::vector<XdmfEntry> _snapshots;
     double _time = 0.0, _dt = 0.0, _initial_extent = 0.0, _max_distance = 0.0;

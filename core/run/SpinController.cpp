@@ -70,13 +70,17 @@ void SpinController::apply( const State& p, double t, double dt )
     _rotation = matmul( rotationMatrix( dt * target ), _rotation );
 }
 
-void SpinController::observe( double t, double ba, double ca, double eta )
+void SpinController::observe( double t, double ba, double ca, double eta, bool has_packing )
 {
+    if ( has_packing && !_have_eta_reference && std::isfinite( eta ) )
+    {
+        _ref_eta = eta;
+        _have_eta_reference = true;
+    }
     if ( !_have_reference )
     {
         _ref_ba = ba;
         _ref_ca = ca;
-        _ref_eta = eta;
         _have_reference = true;
         return;
     }
@@ -87,7 +91,7 @@ void SpinController::observe( double t, double ba, double ca, double eta )
         std::snprintf( buf, sizeof buf, "b/a fell from %.4f to %.4f", _ref_ba, ba );
     else if ( ca < _ref_ca - _axis_drop )
         std::snprintf( buf, sizeof buf, "c/a fell from %.4f to %.4f", _ref_ca, ca );
-    else if ( std::isfinite( eta ) && std::isfinite( _ref_eta ) && eta < _ref_eta - _packing_drop )
+    else if ( _have_eta_reference && std::isfinite( eta ) && eta < _ref_eta - _packing_drop )
         std::snprintf( buf, sizeof buf, "eta_B fell from %.4f to %.4f", _ref_eta, eta );
     if ( buf[0] )
     {
@@ -103,7 +107,7 @@ void SpinController::saveTo( CheckpointState& c, const HostState& h ) const
 {
     std::vector<double> s = { double( _disrupted ),
                               _t_disrupted,
-                              double( _have_reference ),
+                              double( _have_reference ) + 2.0 * double( _have_eta_reference ),
                               _ref_ba,
                               _ref_ca,
                               _ref_eta,
@@ -134,7 +138,8 @@ void SpinController::restoreFrom( const CheckpointState& c, const HostState& h )
     const auto& s = it->second;
     _disrupted = s[0] != 0;
     _t_disrupted = s[1];
-    _have_reference = s[2] != 0;
+    _have_reference = ( int( s[2] ) & 1 ) != 0;
+    _have_eta_reference = ( int( s[2] ) & 2 ) != 0;
     _ref_ba = s[3];
     _ref_ca = s[4];
     _ref_eta = s[5];

@@ -36,8 +36,9 @@ class SpinController
     // Sets the main body on the path at time t (after a step of length dt; dt = 0 at the start).
     void apply( const State& p, double t, double dt );
 
-    // Disruption test at a diagnostics pass (NaN values are ignored).
-    void observe( double t, double b_over_a, double c_over_a, double eta_b );
+    // Disruption test at a diagnostics row (NaN values are ignored); has_packing: eta_b was
+    // measured at this row (the first such row sets the packing reference).
+    void observe( double t, double b_over_a, double c_over_a, double eta_b, bool has_packing );
 
     const SpinPath& path() const { return _path; }
     double targetPeriodHours( double t ) const { return _path.periodHours( t ); }
@@ -63,7 +64,7 @@ class SpinController
     Vec3 _centre, _axis{ 0, 0, 1 }, _omega_measured;
     std::array<double, 9> _rotation{ 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     double _measured_period_h = 0;
-    bool _disrupted = false, _have_reference = false;
+    bool _disrupted = false, _have_reference = false, _have_eta_reference = false;
     double _t_disrupted = -1, _ref_ba = 0, _ref_ca = 0, _ref_eta = 0;
     std::string _reason;
 };

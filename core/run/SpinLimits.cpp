@@ -18,6 +18,11 @@ SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<doubl
     if ( t.empty() )
         return out;
     out.reference_time_s = t[k0];
+    // The packing reference: the first measured eta_B at or after the reference time (analysis
+    // passes may be sparser than the rows).
+    std::size_t e0 = k0;
+    while ( e0 + 1 < t.size() && !std::isfinite( eta[e0] ) )
+        ++e0;
     auto mark = [&]( SpinLimit& l, std::size_t k, const char* q, double v, double ref )
     {
         l.reached = true;
@@ -36,9 +41,9 @@ SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<doubl
             else if ( std::abs( ca[k] - ca[k0] ) > axis_tol )
                 mark( out.c1, k, "c_over_a", ca[k], ca[k0] );
         }
-        if ( !out.c2.reached && std::isfinite( eta[k0] ) && std::isfinite( eta[k] ) &&
-             std::abs( eta[k] - eta[k0] ) > packing_tol )
-            mark( out.c2, k, "eta_b", eta[k], eta[k0] );
+        if ( !out.c2.reached && k >= e0 && std::isfinite( eta[e0] ) && std::isfinite( eta[k] ) &&
+             std::abs( eta[k] - eta[e0] ) > packing_tol )
+            mark( out.c2, k, "eta_b", eta[k], eta[e0] );
     }
     return out;
 }
