@@ -185,9 +185,10 @@ const std::vector<ConfigKey>& configSchema()
                   "A particle is internal (counts in eta_B) when its centre is deeper than this below the shape's "
                   "surface. 0 = 2 r_max.",
                   0.0, inf ),
-        floatKey( "analysis.interval_s", 0.0, "s",
+        floatKey( "analysis.interval_s", 600.0, "s",
                   "Simulated time between analysis passes (they fill the analysis columns of the diagnostics "
-                  "rows at or after each multiple; other rows hold NaN). 0 = every diagnostics row.",
+                  "rows at or after each multiple, and of the first and last rows; other rows hold NaN). 0 = every "
+                  "diagnostics row. 600 s keeps a 50,000-particle pass (~0.8 s) below 10% of a run at dt ~0.5 s.",
                   0.0, inf ),
         intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
                 1e9 ),

@@ -1,8 +1,10 @@
 // Spin-up runs and their diagnostics: the spin path, the spin controller (period held, disruption
 // detected, restart bitwise), Voronoi packing of lattices, principal axes, and the tensor virial
 // theorem for the granular stress of a settled pile, at rest and spinning.
+#include "analysis/DidymosModel.hpp"
 #include "analysis/GranularStress.hpp"
 #include "analysis/PrincipalAxes.hpp"
+#include "analysis/ShapeIO.hpp"
 #include "analysis/VoronoiCells.hpp"
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
@@ -59,6 +61,7 @@ Config spinRun( const std::string& dir, const std::string& pile )
     c.set( "output.snapshot_interval_s=0" );
     c.set( "output.checkpoint_interval_s=0" );
     c.set( "output.diagnostics_interval_s=200" );
+    c.set( "analysis.interval_s=0" ); // every row
     return c;
 }
 
@@ -364,4 +367,67 @@ TEST( GranularStress, TensorVirialOfASettledPileAtRestAndSpinning )
         EXPECT_GT( theta.back(), 0.0 );
         EXPECT_LT( theta.back(), 90.0 );
     }
+}
+
+TEST( GranularStress, InteriorPressureOfASettledSphereAgainstContinuumSolutions )
+{
+    // A sphere of R = 400 m at 2100 kg/m^3, HCP, settled at rest with the nominal material.
+    const std::string dir = freshDir( "sphere" );
+    const double R = 400.0, rho = 2100.0, nu = 0.25;
+    writeObj( dir + "/sphere.obj", makeSuperellipsoidMesh( R, R, R, 2.0, 96, 48 ), "sphere for test_spin" );
+    Config b;
+    b.set( "build.packing=hcp" );
+    b.set( "build.shape_file=" + dir + "/sphere.obj" );
+    b.set( "build.shape_units=m" );
+    b.set( "build.target_particles=2000" );
+    b.set( "build.output=" + dir + "/pile.h5" );
+    const std::string pile = buildPile( b, true ).output;
+    Config c = spinRun( dir + "/run", pile );
+    c.set( "spin.enabled=false" );
+    c.set( "gravity.method=tree" ); // 2000 particles: O(N^2) every step would dominate the test
+    c.set( "gravity.refresh_steps=5" );
+    c.set( "run.t_end_s=8000" ); // 3 dynamical times 1/sqrt(G rho)
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary s = runSimulation( c, o );
+    Hdf5File f( s.last_snapshot, Hdf5File::Mode::Read );
+    const auto sigma = f.readDataset<double>( "/analysis/stress" );
+    const auto volume = f.readDataset<double>( "/analysis/voronoi_volume" );
+    const auto x = f.readDataset<double>( "/particles/position" );
+    const auto m = f.readDataset<double>( "/particles/mass" );
+    // Volume-weighted mean pressure -tr(sigma)/3 in shells, against
+    //   hydrostatic  p = (2 pi / 3) G rho^2 (R^2 - r^2)
+    //   elastic      p = rho g R [(9 - 3 nu) - (5 + 5 nu) r^2/R^2] / (30 (1 - nu)), g = (4 pi / 3) G rho R
+    // (uniform self-gravitating elastic sphere; Love 1944, Sec. 176).
+    Vec3 com;
+    double mass = 0;
+    for ( std::size_t i = 0; i < m.size(); ++i )
+    {
+        com += m[i] * Vec3( x[3 * i], x[3 * i + 1], x[3 * i + 2] );
+        mass += m[i];
+    }
+    com *= 1.0 / mass;
+    const double g = 4.0 / 3.0 * units::pi * units::G * rho * R;
+    double inner_p = 0, inner_v = 0, inner_h = 0, inner_e = 0;
+    for ( std::size_t i = 0; i < m.size(); ++i )
+    {
+        const double r = norm( Vec3( x[3 * i], x[3 * i + 1], x[3 * i + 2] ) - com );
+        if ( r > 0.5 * R || volume[i] <= 0 )
+            continue;
+        const double p = -( sigma[9 * i] + sigma[9 * i + 4] + sigma[9 * i + 8] ) / 3.0;
+        inner_p += volume[i] * p;
+        inner_h += volume[i] * 2.0 * units::pi / 3.0 * units::G * rho * rho * ( R * R - r * r );
+        inner_e +=
+            volume[i] * rho * g * R * ( ( 9 - 3 * nu ) - ( 5 + 5 * nu ) * r * r / ( R * R ) ) / ( 30 * ( 1 - nu ) );
+        inner_v += volume[i];
+    }
+    const double measured = inner_p / inner_v, hydro = inner_h / inner_v, elastic = inner_e / inner_v;
+    std::printf( "settled HCP sphere, r < R/2: mean pressure %.4g Pa; hydrostatic %.4g Pa (ratio %.3f), elastic "
+                 "(nu = 0.25) %.4g Pa (ratio %.3f)\n",
+                 measured, hydro, measured / hydro, elastic, measured / hydro * hydro / elastic );
+    // A frictional pile carries part of its weight by shear (arching), so it sits between the
+    // fluid (no shear strength) and the elastic solid. Measured: 0.84 x hydrostatic, 1.09 x
+    // elastic (docs/spinup.md). Margins: 10% for the discreteness of 2000 spheres.
+    EXPECT_GT( measured, 0.9 * elastic );
+    EXPECT_LT( measured, 1.1 * hydro );
 }

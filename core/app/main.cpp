@@ -27,8 +27,8 @@ constexpr const char* kDescription =
 
 constexpr const char* kExamples =
     "\nExamples:\n"
-    "  rubble run                          run the embedded default (configs/demo.toml: a 1000-sphere\n"
-    "                                      Didymos-mass cloud collapsing, ~2 min)\n"
+    "  rubble run                          run the embedded default (configs/demo.toml: a small Didymos\n"
+    "                                      rubble pile built, then spun up to disruption, ~2 min)\n"
     "  rubble run my.toml --set run.t_end_s=5000\n"
     "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
     "  rubble build configs/build-rcp-small.toml   a small Didymos RCP rubble pile (pile file + Table-2 row)\n"

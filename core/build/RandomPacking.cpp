@@ -95,9 +95,9 @@ std::string stageToml( const std::string& dir, const std::string& input, std::ui
        << "[gravity]\nmethod = \"" << gravity << "\"\nrefresh_steps = 10\n"
        << "[contact]\nstiffness_load = \"" << load << "\"\nsteps_per_collision = " << fmt( p.steps_per_collision )
        << "\neps_n = " << fmt( p.eps ) << "\neps_t = " << fmt( p.eps ) << "\nmu_s = 0.0\nmu_t = 0.0\nmu_r = 0.0\n"
-       << walls_and_field << "[output]\ndir = \"" << dir << "\"\nsnapshot_interval_s = " << fmt( t_end / 10 )
-       << "\ncheckpoint_interval_s = " << fmt( t_end / 4 ) << "\ndiagnostics_interval_s = " << fmt( t_end / 200 )
-       << "\nprogress_interval_wall_s = 10.0\n";
+       << walls_and_field << "[analysis]\nenabled = false\n[output]\ndir = \"" << dir
+       << "\"\nsnapshot_interval_s = " << fmt( t_end / 10 ) << "\ncheckpoint_interval_s = " << fmt( t_end / 4 )
+       << "\ndiagnostics_interval_s = " << fmt( t_end / 200 ) << "\nprogress_interval_wall_s = 10.0\n";
     return os.str();
 }
 

@@ -465,7 +465,8 @@ class Simulation
         // Analysis passes at multiples of analysis.interval_s (a function of time: a restart keeps the schedule).
         const double every = _config.getFloat( "analysis.interval_s" );
         const double slot = every > 0 ? std::floor( _time / every + 1e-9 ) : double( _table.rows() );
-        const bool analyse = _granular && ( every <= 0 || _table.rows() == 0 || slot > _last_analysis_slot );
+        const bool analyse =
+            _granular && ( every <= 0 || !scheduled || _table.rows() == 0 || slot > _last_analysis_slot );
         const GranularRow g = analyse ? _granular->compute( host, *_forces, _spin.get() ) : GranularRow();
         if ( analyse )
             _last_analysis_slot = slot;
