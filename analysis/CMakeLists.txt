@@ -5,7 +5,8 @@
 #   BodyFrame: rigid-body state from sums; VoronoiCells (Voro++): cells bounded by the shape, eta_B;
 #   GranularStress: particle and RVE stress, principal values, mobilized friction angle.
 add_library(rubble_analysis PrincipalAxes.cpp ShapeModel.cpp ShapeIO.cpp MeshDistance.cpp DidymosModel.cpp
-            PolyhedronGravity.cpp SurfaceSlopes.cpp BodyFrame.cpp VoronoiCells.cpp GranularStress.cpp)
+            PolyhedronGravity.cpp SurfaceSlopes.cpp BodyFrame.cpp VoronoiCells.cpp GranularStress.cpp
+            CriticalLimits.cpp ContinuumTheory.cpp)
 target_link_libraries(rubble_analysis PUBLIC rubble_core rubble_tree PRIVATE Eigen3::Eigen)
 target_include_directories(rubble_analysis SYSTEM PRIVATE ${VORO_INCLUDE_DIR})
 target_link_libraries(rubble_analysis PRIVATE ${VORO_LIBRARY})

@@ -76,3 +76,4 @@ rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics L
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_build)
 rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_build)
+rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)

@@ -1,0 +1,53 @@
+#pragma once
+// Study-level analysis of spin-up runs (SPEC "Critical spin limits"; paper Secs. 3.3.3, 4.2):
+//  - the creep test on the hold phase of a run held at T_final: does the body still creep?
+//  - the kappa fit of critical spin rates over bulk densities, Omega_c = kappa sqrt(4 pi G rho/3)
+//    (Eq. 22), and the critical bulk density at a given period.
+#include <string>
+#include <vector>
+
+namespace rubble
+{
+// One quantity's trend over the hold, from block means (robust to oscillations faster than a block,
+// like theta_max's): the series is cut into `blocks` equal-time blocks; the least-squares slope of
+// the block means against time, its standard error from the residuals (blocks - 2 degrees of
+// freedom), t = slope / se, and the change over the analysed interval (slope x duration).
+struct Trend
+{
+    double slope = 0, stderr_slope = 0, t = 0, change = 0;
+    bool significant = false; // |t| above the two-sided 1% critical value and |change| above the floor
+};
+
+struct CreepVerdict
+{
+    Trend theta_max, eta_b, coordination;
+    bool creeping = false; // a significant trend in a failure direction (theta up, eta_B or CN down)
+    std::string reason;    // which quantity, with its change and t
+};
+
+struct CreepTestOptions
+{
+    int blocks = 8;
+    double skip_fraction = 1.0 / 3.0; // the first third of the hold is the response to the last spin-up
+    double theta_floor_deg = 0.5;     // smallest change over the interval that counts as creep
+    double eta_floor = 2e-4;          // (a fifth of T_c2's 1e-3)
+    double coordination_floor = 0.02;
+};
+
+Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
+
+// t: times of the hold-phase rows (from the start of the hold); NaN entries are skipped.
+CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>& theta_max_deg,
+                        const std::vector<double>& eta_b, const std::vector<double>& coordination,
+                        const CreepTestOptions& o = CreepTestOptions() );
+
+struct KappaFit
+{
+    double kappa = 0, stderr_kappa = 0;
+    double critical_density = 0; // kg/m^3 at which the critical period is `period_h`
+    double period_h = 2.26;
+};
+
+// Least squares through the origin of omega_c (rad/s) against sqrt(4 pi G rho / 3).
+KappaFit fitKappa( const std::vector<double>& rho, const std::vector<double>& omega_c, double period_h = 2.26 );
+} // namespace rubble

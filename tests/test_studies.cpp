@@ -1,0 +1,158 @@
+// Study analysis on synthetic data: the T_c1/T_c2 detectors, the creep test, the kappa fit, and the
+// Drucker-Prager upper spin limit against an independent numerical solution.
+#include "analysis/ContinuumTheory.hpp"
+#include "analysis/CriticalLimits.hpp"
+#include "core/Random.hpp"
+#include "core/Units.hpp"
+#include "core/run/SpinLimits.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace rubble;
+
+namespace
+{
+double gauss( Random& r )
+{
+    return std::sqrt( -2.0 * std::log( 1.0 - r.uniform() ) ) * std::cos( 2.0 * units::pi * r.uniform() );
+}
+
+struct Hold
+{
+    std::vector<double> t, theta, eta, cn;
+};
+
+// A hold of 20,000 s sampled every 50 s: theta_max oscillating by +-4 deg (period 600 s) with
+// noise, eta_B and CN noisy; trends added by the caller.
+Hold hold( std::uint64_t seed, double theta_trend, double eta_trend, double cn_trend, double eta_step = 0.0 )
+{
+    Random r( seed );
+    Hold h;
+    for ( double t = 0; t <= 20000; t += 50 )
+    {
+        const double f = t / 20000.0;
+        h.t.push_back( t );
+        h.theta.push_back( 40 + 4 * std::sin( 2 * units::pi * t / 600 ) + 1.0 * gauss( r ) + theta_trend * f );
+        h.eta.push_back( 0.64 + 1e-4 * gauss( r ) + eta_trend * f + ( t > 14000 ? eta_step : 0.0 ) );
+        h.cn.push_back( 5.5 + 0.02 * gauss( r ) + cn_trend * f );
+    }
+    return h;
+}
+} // namespace
+
+TEST( SpinLimits, DetectorsFindTheCrossingRow )
+{
+    std::vector<double> t, T, ba, ca, eta;
+    Random r( 3 );
+    for ( int k = 0; k <= 200; ++k )
+    {
+        t.push_back( 100.0 * k );
+        T.push_back( 5.0 - 0.01 * k );
+        ba.push_back( 0.95 + 0.002 * gauss( r ) );                      // noise below the tolerance
+        ca.push_back( 0.90 - ( k >= 120 ? 0.02 : 0.0 ) );               // a step at row 120
+        eta.push_back( 0.64 - ( k > 50 ? 2.1e-5 * ( k - 50 ) : 0.0 ) ); // dilation from row 50
+    }
+    const SpinLimits l = findSpinLimits( t, T, ba, ca, eta, 1000.0 );
+    ASSERT_TRUE( l.c1.reached );
+    EXPECT_EQ( l.c1.quantity, "c_over_a" );
+    EXPECT_DOUBLE_EQ( l.c1.time_s, 12000.0 );
+    EXPECT_NEAR( l.c1.period_h, 5.0 - 1.2, 1e-12 );
+    ASSERT_TRUE( l.c2.reached );
+    // |d eta| = 2.1e-5 (k - 50) > 1e-3 first at k = 98 (1.008e-3; at k = 97, 9.87e-4).
+    EXPECT_DOUBLE_EQ( l.c2.time_s, 9800.0 );
+    std::vector<double> flat( t.size(), 0.9 );
+    const SpinLimits none = findSpinLimits( t, T, flat, flat, std::vector<double>( t.size(), 0.64 ), 0.0 );
+    EXPECT_FALSE( none.c1.reached );
+    EXPECT_FALSE( none.c2.reached );
+}
+
+TEST( CreepTest, StableHoldsAreStableAndCreepIsCaught )
+{
+    // No trend (20 noise realisations, theta_max oscillating): never "creeping".
+    for ( std::uint64_t seed = 1; seed <= 20; ++seed )
+    {
+        const Hold h = hold( seed, 0, 0, 0 );
+        const CreepVerdict v = creepTest( h.t, h.theta, h.eta, h.cn );
+        EXPECT_FALSE( v.creeping ) << "seed " << seed << ": " << v.reason;
+    }
+    // Shear stress still rising: +3 deg over the hold.
+    const Hold up = hold( 7, 3.0, 0, 0 );
+    CreepVerdict v = creepTest( up.t, up.theta, up.eta, up.cn );
+    EXPECT_TRUE( v.creeping );
+    EXPECT_NE( v.reason.find( "theta_max" ), std::string::npos ) << v.reason;
+    // Dilation: eta_B falling by 1e-3; contacts lost: CN falling by 0.2.
+    const Hold dil = hold( 8, 0, -1e-3, 0 );
+    v = creepTest( dil.t, dil.theta, dil.eta, dil.cn );
+    EXPECT_TRUE( v.creeping );
+    EXPECT_NE( v.reason.find( "eta_B" ), std::string::npos ) << v.reason;
+    const Hold loss = hold( 9, 0, 0, -0.2 );
+    EXPECT_TRUE( creepTest( loss.t, loss.theta, loss.eta, loss.cn ).creeping );
+    // Compaction (eta_B rising) is not a failure direction.
+    const Hold comp = hold( 10, 0, +1e-3, 0 );
+    EXPECT_FALSE( creepTest( comp.t, comp.theta, comp.eta, comp.cn ).creeping );
+    // A step (a late rearrangement, -5e-4 in eta_B at 70% of the hold) counts as creep.
+    const Hold step = hold( 11, 0, 0, 0, -5e-4 );
+    EXPECT_TRUE( creepTest( step.t, step.theta, step.eta, step.cn ).creeping );
+    // A trend below the floor (0.2 deg) is not creep, however clean.
+    const Hold tiny = hold( 12, 0.2, 0, 0 );
+    EXPECT_FALSE( creepTest( tiny.t, tiny.theta, tiny.eta, tiny.cn ).creeping );
+}
+
+TEST( KappaFit, RecoversKappaAndTheCriticalDensity )
+{
+    const double kappa = 0.78;
+    std::vector<double> rho, omega;
+    Random r( 4 );
+    for ( double d : { 1800.0, 2100.0, 2400.0, 2730.0, 3000.0 } )
+    {
+        rho.push_back( d );
+        omega.push_back( kappa * std::sqrt( 4 * units::pi * units::G * d / 3 ) * ( 1 + 0.005 * gauss( r ) ) );
+    }
+    const KappaFit f = fitKappa( rho, omega, 2.26 );
+    EXPECT_NEAR( f.kappa / kappa, 1.0, 0.01 );
+    EXPECT_GT( f.stderr_kappa, 0.0 );
+    // Independently: bisection for the density at which the fitted law gives a 2.26 h period.
+    double lo = 100, hi = 1e5;
+    for ( int it = 0; it < 200; ++it )
+    {
+        const double mid = 0.5 * ( lo + hi );
+        const double T = 2 * units::pi / ( f.kappa * std::sqrt( 4 * units::pi * units::G * mid / 3 ) ) / 3600;
+        ( T > 2.26 ? lo : hi ) = mid;
+    }
+    EXPECT_NEAR( f.critical_density / lo, 1.0, 1e-9 );
+}
+
+TEST( ContinuumTheory, DruckerPragerUpperLimitAgainstItsDefinition )
+{
+    const double rho = 2000, a = 400;
+    for ( double phi_deg : { 10.0, 20.0, 30.0, 40.0, 50.0, 70.0 } )
+    {
+        const double phi = phi_deg * units::pi / 180;
+        const double s = druckerPragerSlope( phi );
+        const double closed = kappaUpperDruckerPrager( phi );
+        // SPEC's form 3s / (1/sqrt 3 + 2 s).
+        EXPECT_NEAR( closed * closed, 3 * s / ( 1 / std::sqrt( 3.0 ) + 2 * s ), 1e-14 );
+        // Independent: bisection on w for sqrt(J2) = -s I1 with the volume-averaged stresses.
+        auto excess = [&]( double w )
+        {
+            const auto sg = volumeAveragedStress( rho, a, w );
+            const double i1 = sg[0] + sg[1] + sg[2], m = i1 / 3;
+            const double j2 =
+                0.5 * ( ( sg[0] - m ) * ( sg[0] - m ) + ( sg[1] - m ) * ( sg[1] - m ) + ( sg[2] - m ) * ( sg[2] - m ) );
+            return std::sqrt( j2 ) + s * i1; // > 0: beyond the yield surface
+        };
+        const double w_ref = std::sqrt( 4 * units::pi * units::G * rho / 3 );
+        double lo = 0, hi = w_ref;
+        for ( int it = 0; it < 200; ++it )
+        {
+            const double mid = 0.5 * ( lo + hi );
+            ( excess( mid ) > 0 ? hi : lo ) = mid;
+        }
+        EXPECT_NEAR( lo / w_ref, closed, 1e-9 ) << phi_deg;
+    }
+    // Limits: no strength, no spin; the orbital rate at 90 degrees.
+    EXPECT_NEAR( kappaUpperDruckerPrager( 0.0 ), 0.0, 1e-15 );
+    EXPECT_NEAR( kappaUpperDruckerPrager( units::pi / 2 ), 1.0, 1e-15 );
+}
