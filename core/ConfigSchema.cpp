@@ -175,6 +175,17 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "spin.disruption_packing_drop", 0.02, "",
                   "Global disruption: eta_B falls this far below its value at the first diagnostics row.", 0.0, 1.0,
                   true ),
+        floatKey( "spin.hold_from_s", -1.0, "s",
+                  "From this time on the period stays at its value then: a hold run branched from a spin-up's "
+                  "branch checkpoint (-1 = follow the path).",
+                  -1.0, inf ),
+        floatKey( "spin.branch_period_max_h", 0.0, "h",
+                  "Write a branch checkpoint (branch_T<T>h.h5, listed in branches.csv) each time the prescribed "
+                  "period crosses a multiple of spin.branch_step_h between spin.branch_period_min_h and this (0 = "
+                  "none): hold runs for the T_c3 search start from them.",
+                  0.0, inf ),
+        floatKey( "spin.branch_period_min_h", 0.0, "h", "Shortest period of the branch window.", 0.0, inf ),
+        floatKey( "spin.branch_step_h", 0.01, "h", "Grid of the branch checkpoints (SPEC: 0.01 h).", 0.0, inf, true ),
         floatKey( "spin.stop_after_disruption_s", 0.0, "s",
                   "End the run this long after global disruption was detected (0 = run to run.t_end_s).", 0.0, inf ),
         // [analysis]

@@ -431,3 +431,58 @@ TEST( GranularStress, InteriorPressureOfASettledSphereAgainstContinuumSolutions 
     EXPECT_GT( measured, 0.9 * elastic );
     EXPECT_LT( measured, 1.1 * hydro );
 }
+
+TEST( SpinController, BranchCheckpointsStartHoldRuns )
+{
+    const std::string pile = smallPile();
+    const auto spin = freshDir( "branch" ), hold = freshDir( "hold" );
+    Config c = spinRun( spin, pile );
+    c.set( "spin.period_start_h=4" );
+    c.set( "spin.period_inter_h=3" );
+    c.set( "spin.period_final_h=2.9" );
+    c.set( "spin.time_start_s=200" );
+    c.set( "spin.time_inter_s=800" );
+    c.set( "spin.time_final_s=1000" );
+    c.set( "spin.rests=0" );
+    c.set( "spin.branch_period_min_h=2.9" );
+    c.set( "spin.branch_period_max_h=2.98" );
+    c.set( "run.t_end_s=2200" );
+    RunOptions o;
+    o.quiet = true;
+    runSimulation( c, o );
+    // One branch per 0.01 h mark in the window, each at the step where the path crossed it.
+    const SpinPath path = SpinPath::fromConfig( c );
+    for ( const char* mark : { "2.9800", "2.9500", "2.9000" } )
+    {
+        const std::string f = spin + "/branch_T" + mark + "h.h5";
+        ASSERT_TRUE( fs::exists( f ) ) << f;
+        const SnapshotData b = readSnapshot( f, true );
+        const double T = path.periodHours( b.meta.time_s );
+        EXPECT_LE( T, std::stod( mark ) + 1e-12 );
+        EXPECT_GT( T, std::stod( mark ) - 2e-4 ); // within one step's change (1.65 s x 1e-4 h/s)
+    }
+    EXPECT_FALSE( fs::exists( spin + "/branch_T3.0000h.h5" ) ); // outside the window
+    // A hold run from the 2.95 h branch: the period stays there.
+    const SnapshotData b = readSnapshot( spin + "/branch_T2.9500h.h5", true );
+    Config h = c;
+    h.set( "output.dir=" + hold );
+    h.set( "spin.branch_period_max_h=0" );
+    char t_hold[64];
+    std::snprintf( t_hold, sizeof t_hold, "%.17g", b.meta.time_s );
+    h.set( std::string( "spin.hold_from_s=" ) + t_hold );
+    h.set( "run.t_end_s=" + std::to_string( b.meta.time_s + 1000 ) );
+    RunOptions r = o;
+    r.restart_path = spin + "/branch_T2.9500h.h5";
+    const RunSummary s = runSimulation( h, r );
+    EXPECT_GT( s.steps, 0u );
+    const auto t = column( hold, "time_s" ), T = column( hold, "spin_period_target_h" );
+    const double T_hold = path.periodHours( b.meta.time_s );
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        if ( t[k] > b.meta.time_s )
+        {
+            EXPECT_DOUBLE_EQ( T[k], T_hold );
+        }
+    const SnapshotData end = readSnapshot( s.last_snapshot );
+    EXPECT_NEAR( norm( bodyOmega( end.particles ) ) / ( 2 * units::pi / ( T_hold * 3600 ) ), 1.0, 1e-4 );
+    EXPECT_NE( spinLimitsReport( hold + "/diagnostics.h5", h ).find( "creep test over the hold" ), std::string::npos );
+}

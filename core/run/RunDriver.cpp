@@ -21,6 +21,8 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -408,7 +410,10 @@ class Simulation
                       } );
         ++_step;
         if ( _spin )
+        {
             _spin->apply( _state, _time, h );
+            writeBranchCheckpoints( _time - h );
+        }
     }
 
     void checkHealth()
@@ -534,6 +539,46 @@ class Simulation
         _snapshots.push_back( { fs::path( path ).filename().string(), _time, _state.numOwned() } );
         writeTextFileAtomic( ( fs::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
         _last_snapshot_step = _step;
+    }
+
+    // A checkpoint each time the prescribed period crosses a grid mark of the branch window, so that
+    // hold runs of a T_c3 search branch from the spin-up instead of redoing it.
+    void writeBranchCheckpoints( double t_before )
+    {
+        const double hi = _config.getFloat( "spin.branch_period_max_h" );
+        if ( hi <= 0 )
+            return;
+        const double lo = _config.getFloat( "spin.branch_period_min_h" ),
+                     grid = _config.getFloat( "spin.branch_step_h" );
+        const double before = _spin->targetPeriodHours( t_before ), now = _spin->targetPeriodHours( _time );
+        // Marks m with now <= m < before (the period falls during spin-up).
+        const double m = std::ceil( now / grid - 1e-9 ) * grid;
+        if ( !( m < before - 1e-12 && m >= lo - 1e-12 && m <= hi + 1e-12 ) )
+            return;
+        char name[64];
+        std::snprintf( name, sizeof name, "branch_T%.4fh.h5", m );
+        const std::string path = ( fs::path( _dir ) / name ).string();
+        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        saveModules( host );
+        writeSnapshot( path, host, metadata(), &_checkpoint_extra );
+        const std::string index = ( fs::path( _dir ) / "branches.csv" ).string();
+        std::string text;
+        if ( fs::exists( index ) )
+        {
+            std::ifstream in( index );
+            text.assign( std::istreambuf_iterator<char>( in ), std::istreambuf_iterator<char>() );
+        }
+        else
+            text = "# period_mark_h, time_s, step, period_at_checkpoint_h, file\n";
+        char row[256];
+        std::snprintf( row, sizeof row, "%.4f, %.17g, %llu, %.10f, %s\n", m, _time,
+                       static_cast<unsigned long long>( _step ), now, name );
+        writeTextFileAtomic( index, text + row );
+        if ( !_options.quiet )
+            std::fprintf( stderr,
+                          "rubble: branch checkpoint %s (T = %.6f h at t = %.9g s; hold runs: --restart it "
+                          "with --set spin.hold_from_s=%.17g)\n",
+                          path.c_str(), now, _time, _time );
     }
 
     void saveModules( const HostState& host )

@@ -1,5 +1,6 @@
 #include "SpinLimits.hpp"
 
+#include "analysis/CriticalLimits.hpp"
 #include "core/Hdf5File.hpp"
 
 #include <cmath>
@@ -68,6 +69,27 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
     out += "critical spin limits (reference at t = " + std::to_string( l.reference_time_s ) + " s):\n";
     line( "T_c1", l.c1, "|d(b/a)|, |d(c/a)| <= 0.01" );
     line( "T_c2", l.c2, "|d eta_B| <= 0.001" );
+    const double hold = config.getFloat( "spin.hold_from_s" );
+    if ( hold >= 0 )
+    {
+        const auto t = col( "time_s" ), th = col( "theta_max_deg" ), eta = col( "eta_b" ),
+                   cn = col( "coordination_number" ), T = col( "spin_period_target_h" );
+        std::vector<double> ht, hth, heta, hcn;
+        double T_hold = 0;
+        for ( std::size_t k = 0; k < t.size(); ++k )
+            if ( t[k] >= hold )
+            {
+                ht.push_back( t[k] - hold );
+                hth.push_back( th[k] );
+                heta.push_back( eta[k] );
+                hcn.push_back( cn[k] );
+                T_hold = T[k];
+            }
+        const CreepVerdict v = creepTest( ht, hth, heta, hcn );
+        std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: %s\n", T_hold,
+                       ht.empty() ? 0.0 : ht.back(), v.creeping ? "CREEPING" : "stable", v.reason.c_str() );
+        out += buf;
+    }
     return out;
 }
 } // namespace rubble

@@ -29,6 +29,7 @@ SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<doubl
                            const std::vector<double>& ba, const std::vector<double>& ca, const std::vector<double>& eta,
                            double t_reference, double axis_tol = 0.01, double packing_tol = 0.001 );
 
-// Reads the table and prints "T_c1 = ... h at t = ... s (b/a ...)" lines (or "not reached").
+// Reads the table and prints "T_c1 = ... h at t = ... s (b/a ...)" lines (or "not reached"); for a
+// hold run (spin.hold_from_s >= 0) also the creep test over the hold (analysis/CriticalLimits).
 std::string spinLimitsReport( const std::string& diagnostics_file, const Config& config );
 } // namespace rubble

@@ -79,7 +79,9 @@ SpinPath SpinPath::fromConfig( const Config& c )
             t.push_back( a );
             T.push_back( b );
         }
-        return SpinPath( t, T, table );
+        SpinPath path( t, T, table );
+        path.holdFrom( c.getFloat( "spin.hold_from_s" ) );
+        return path;
     }
     ThreePhase p;
     p.T_start_h = c.getFloat( "spin.period_start_h" );
@@ -90,10 +92,14 @@ SpinPath SpinPath::fromConfig( const Config& c )
     p.t_final_s = c.getFloat( "spin.time_final_s" );
     p.n_rest = static_cast<int>( c.getInt( "spin.rests" ) );
     p.t_rest_s = c.getFloat( "spin.rest_s" );
-    return SpinPath( p );
+    SpinPath path( p );
+    path.holdFrom( c.getFloat( "spin.hold_from_s" ) );
+    return path;
 }
 
-double SpinPath::periodHours( double t ) const
+double SpinPath::periodHours( double t ) const { return rawPeriodHours( _t_hold >= 0 && t > _t_hold ? _t_hold : t ); }
+
+double SpinPath::rawPeriodHours( double t ) const
 {
     if ( t <= _t.front() )
         return _T.front();

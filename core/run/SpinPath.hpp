@@ -29,6 +29,10 @@ class SpinPath
     SpinPath( std::vector<double> t_s, std::vector<double> T_h, const std::string& source );
     static SpinPath fromConfig( const Config& c );
 
+    // From t_hold on, the period stays at T(t_hold) (a hold run branched from a spin-up; < 0: never).
+    void holdFrom( double t_hold ) { _t_hold = t_hold; }
+    double holdTime() const { return _t_hold; }
+
     double periodHours( double t ) const;
     double omega( double t ) const;                  // 2 pi / T, rad/s
     double endOfSpinUp() const { return _t.back(); } // time at which the hold begins, s
@@ -37,6 +41,8 @@ class SpinPath
     const std::vector<double>& knotPeriods() const { return _T; }
 
   private:
+    double rawPeriodHours( double t ) const;
     std::vector<double> _t, _T; // piecewise-linear knots
+    double _t_hold = -1.0;
 };
 } // namespace rubble
