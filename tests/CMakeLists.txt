@@ -58,6 +58,16 @@ add_test(NAME cli_unknown_key COMMAND rubble run --set run.dt=1)
 set_tests_properties(cli_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "did you mean 'run.dt_s'")
 add_test(NAME cli_not_yet COMMAND rubble study x.toml)
 set_tests_properties(cli_not_yet PROPERTIES WILL_FAIL TRUE)
+# The builder's and the shape tool's command lines (embedded shape: no data file needed).
+add_test(NAME cli_shape COMMAND rubble shape --period-h 2.26)
+set_tests_properties(cli_shape PROPERTIES PASS_REGULAR_EXPRESSION "D_eq +780")
+add_test(NAME cli_build_hcp COMMAND rubble build ${PROJECT_SOURCE_DIR}/configs/build-hcp-small.toml
+                                    --set build.output=${PROJECT_BINARY_DIR}/test-scratch/cli_build/pile.h5)
+set_tests_properties(cli_build_hcp PROPERTIES PASS_REGULAR_EXPRESSION "\\| HCP \\| [0-9]+ \\|")
+add_test(NAME cli_build_bad_key COMMAND rubble build ${PROJECT_SOURCE_DIR}/configs/build-hcp-small.toml
+                                        --set build.radius_m=3)
+set_tests_properties(cli_build_bad_key PROPERTIES PASS_REGULAR_EXPRESSION "build.radius_m")
+set_tests_properties(cli_shape cli_build_hcp cli_build_bad_key PROPERTIES LABELS unit)
 add_test(NAME docs_config_in_sync
          COMMAND ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble> -DDOC=${PROJECT_SOURCE_DIR}/docs/config.md
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigDoc.cmake)
