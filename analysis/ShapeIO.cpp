@@ -125,6 +125,10 @@ std::string siblingFacetFile( const std::string& vert_path )
 {
     const fs::path p( vert_path );
     const std::string name = p.filename().string();
+    if ( name.find( "facet" ) != std::string::npos && name.find( "vert" ) == std::string::npos )
+        throw InputError( "shape model '" + vert_path +
+                          "' looks like the facet file of a vertex/facet CSV pair; give the vertex file (e.g. "
+                          "'<prefix>_vert*.csv'), its facet file is found beside it" );
     const auto at = name.find( "vert" );
     if ( at != std::string::npos )
     {

@@ -71,6 +71,9 @@ std::string errorOf( F&& f )
 TEST( ShapeModel, DidymosRadarModelVolumeDiameterExtents )
 {
     REQUIRE_SHAPES();
+    EXPECT_NE(
+        errorOf( [&] { readShapeModel( kShapes + "/Didymos_A_facet.csv", "m" ); } ).find( "looks like the facet" ),
+        std::string::npos );
     auto r = readShapeModel( kShapes + "/Didymos_A_vert_met.csv", "m" );
     EXPECT_EQ( r.mesh.vertices.size(), 1000u );
     EXPECT_EQ( r.mesh.facets.size(), 1996u );
