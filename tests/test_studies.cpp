@@ -156,3 +156,86 @@ TEST( ContinuumTheory, DruckerPragerUpperLimitAgainstItsDefinition )
     EXPECT_NEAR( kappaUpperDruckerPrager( 0.0 ), 0.0, 1e-15 );
     EXPECT_NEAR( kappaUpperDruckerPrager( units::pi / 2 ), 1.0, 1e-15 );
 }
+
+TEST( ContinuumTheory, ElasticSpinningSphereSolvesNavierAndIsTractionFree )
+{
+    ElasticSphere e;
+    e.rho = 2100;
+    e.R = 400;
+    e.nu = 0.25;
+    e.E = 1e7;
+    e.w = 0.8 * std::sqrt( 4 * units::pi * units::G * e.rho / 3 );
+    const double lam = e.E * e.nu / ( ( 1 + e.nu ) * ( 1 - 2 * e.nu ) ), mu = e.E / ( 2 * ( 1 + e.nu ) );
+    // Stress by central differences of the displacement (independent of the closed forms).
+    const double h = 1e-2;
+    auto stress = [&]( const Vec3& x )
+    {
+        double grad[3][3];
+        for ( int j = 0; j < 3; ++j )
+        {
+            Vec3 p = x, m = x;
+            p[j] += h;
+            m[j] -= h;
+            const Vec3 d = ( 1.0 / ( 2 * h ) ) * ( e.displacement( p ) - e.displacement( m ) );
+            for ( int i = 0; i < 3; ++i )
+                grad[i][j] = d[i];
+        }
+        const double div = grad[0][0] + grad[1][1] + grad[2][2];
+        std::array<double, 9> s{};
+        for ( int i = 0; i < 3; ++i )
+            for ( int j = 0; j < 3; ++j )
+                s[3 * i + j] = ( i == j ? lam * div : 0.0 ) + mu * ( grad[i][j] + grad[j][i] );
+        return s;
+    };
+    const double scale = e.rho * 4 * units::pi / 3 * units::G * e.rho * e.R * e.R; // rho g R
+    // Centre: the closed forms (and Love's value without spin).
+    const auto c = e.centreStress();
+    const auto s0 = stress( Vec3() );
+    EXPECT_NEAR( s0[0] / scale, c[0] / scale, 1e-6 );
+    EXPECT_NEAR( s0[8] / scale, c[1] / scale, 1e-6 );
+    ElasticSphere still = e;
+    still.w = 0;
+    EXPECT_NEAR( still.centreStress()[0] / scale, -( 3 - e.nu ) / ( 10 * ( 1 - e.nu ) ), 1e-12 );
+    EXPECT_NEAR( still.centreStress()[1] / scale, -( 3 - e.nu ) / ( 10 * ( 1 - e.nu ) ), 1e-12 );
+    // Traction-free surface and equilibrium div(sigma) + b = 0 inside, at random points.
+    Random r( 21 );
+    const double A = 2 * units::pi / 3 * units::G * e.rho - 0.5 * e.w * e.w, B = 2 * units::pi / 3 * units::G * e.rho;
+    for ( int k = 0; k < 50; ++k )
+    {
+        Vec3 n( gauss( r ), gauss( r ), gauss( r ) );
+        n *= 1.0 / norm( n );
+        const auto s = stress( e.R * n );
+        for ( int i = 0; i < 3; ++i )
+            EXPECT_NEAR( ( s[3 * i] * n.x + s[3 * i + 1] * n.y + s[3 * i + 2] * n.z ) / scale, 0.0, 1e-6 );
+        const Vec3 x = ( 0.8 * e.R * r.uniform() ) * n;
+        const double hh = 1.0;
+        for ( int i = 0; i < 3; ++i )
+        {
+            double div = 0;
+            for ( int j = 0; j < 3; ++j )
+            {
+                Vec3 p = x, m = x;
+                p[j] += hh;
+                m[j] -= hh;
+                div += ( stress( p )[3 * i + j] - stress( m )[3 * i + j] ) / ( 2 * hh );
+            }
+            const double b = -e.rho * 2 * ( i < 2 ? A : B ) * x[i];
+            EXPECT_NEAR( ( div + b ) / ( scale / e.R ), 0.0, 1e-4 ) << i;
+        }
+    }
+}
+
+TEST( ContinuumTheory, LowerLimitLiesBelowTheUpperLimit )
+{
+    for ( double phi_deg : { 20.0, 30.0, 40.0 } )
+    {
+        const double phi = phi_deg * units::pi / 180;
+        const double lo = kappaLowerCentreYield( phi ), hi = kappaUpperDruckerPrager( phi );
+        std::printf( "phi = %.0f deg: kappa lower (centre, elastic, nu = 0.25) %.4f, upper (volume average) %.4f\n",
+                     phi_deg, lo, hi );
+        EXPECT_GT( lo, 0.0 );
+        EXPECT_LT( lo, hi );
+    }
+    // Stronger material, later yield.
+    EXPECT_LT( kappaLowerCentreYield( 0.4 ), kappaLowerCentreYield( 0.6 ) );
+}
