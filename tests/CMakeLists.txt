@@ -67,7 +67,9 @@ set_tests_properties(cli_build_hcp PROPERTIES PASS_REGULAR_EXPRESSION "\\| HCP \
 add_test(NAME cli_build_bad_key COMMAND rubble build ${PROJECT_SOURCE_DIR}/configs/build-hcp-small.toml
                                         --set build.radius_m=3)
 set_tests_properties(cli_build_bad_key PROPERTIES PASS_REGULAR_EXPRESSION "build.radius_m")
-set_tests_properties(cli_shape cli_build_hcp cli_build_bad_key PROPERTIES LABELS unit)
+add_test(NAME cli_theory COMMAND rubble theory --phi-min 30 --phi-max 30)
+set_tests_properties(cli_theory PROPERTIES PASS_REGULAR_EXPRESSION "30.00 +0.816497") # sqrt(2/3)
+set_tests_properties(cli_shape cli_build_hcp cli_build_bad_key cli_theory PROPERTIES LABELS unit)
 add_test(NAME docs_config_in_sync
          COMMAND ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble> -DDOC=${PROJECT_SOURCE_DIR}/docs/config.md
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigDoc.cmake)

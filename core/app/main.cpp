@@ -3,8 +3,10 @@
 #include "Info.hpp"
 #include "ShapeCommand.hpp"
 
+#include "analysis/ContinuumTheory.hpp"
 #include "core/Config.hpp"
 #include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
 #include "core/build/PileBuilder.hpp"
 #include "core/run/RunDriver.hpp"
 #include "core/run/SpinLimits.hpp"
@@ -15,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -103,6 +106,18 @@ int main( int argc, char* argv[] )
         ->capture_default_str();
     shape->add_option( "--output,-o", shape_opt.output, "Write the per-facet slope map (HDF5)" );
     shape->add_option( "--export-obj", shape_opt.export_obj, "Write the centred, aligned mesh as OBJ (m)" );
+
+    auto* theory = app.add_subcommand(
+        "theory", "Continuum spin limits kappa(phi) of a cohesionless sphere: Drucker-Prager upper and lower limits" );
+    double phi_min = 5, phi_max = 60, phi_step = 5, theory_nu = 0.25;
+    std::string theory_csv;
+    theory->add_option( "--phi-min", phi_min, "Smallest friction angle, deg" )->capture_default_str();
+    theory->add_option( "--phi-max", phi_max, "Largest friction angle, deg" )->capture_default_str();
+    theory->add_option( "--phi-step", phi_step, "Step, deg" )->check( CLI::PositiveNumber )->capture_default_str();
+    theory->add_option( "--nu", theory_nu, "Poisson's ratio of the elastic lower limit" )
+        ->check( CLI::Range( 0.0, 0.4999 ) )
+        ->capture_default_str();
+    theory->add_option( "--csv", theory_csv, "Also write the table as CSV (scripts/plot-theory.py plots it)" );
 
     auto* info =
         app.add_subcommand( "info", "Print what a rubble HDF5 file (snapshot, checkpoint, diagnostics) holds" );
@@ -209,6 +224,29 @@ int main( int argc, char* argv[] )
             std::cout << rubble::PileSummary::markdownHeader() << r.summary.markdownRow() << "built in " << r.wall_s
                       << " s wall\n  pile    " << r.output << "   (runs start from it: initial.kind = \"file\")\n"
                       << "  report  " << r.report << "\n";
+            return 0;
+        }
+        if ( *theory )
+        {
+            std::string csv = "phi_deg,kappa_upper,kappa_lower\n";
+            std::cout << "phi (deg)  kappa_upper (Drucker-Prager, volume average)  kappa_lower (elastic centre, nu = "
+                      << theory_nu << ")\n";
+            for ( double phi = phi_min; phi <= phi_max + 1e-9; phi += phi_step )
+            {
+                const double rad = phi * 3.14159265358979323846 / 180.0;
+                const double up = rubble::kappaUpperDruckerPrager( rad ),
+                             lo = rubble::kappaLowerCentreYield( rad, theory_nu );
+                char row[160];
+                std::snprintf( row, sizeof row, "%9.2f  %10.6f  %10.6f\n", phi, up, lo );
+                std::cout << row;
+                std::snprintf( row, sizeof row, "%.6g,%.10g,%.10g\n", phi, up, lo );
+                csv += row;
+            }
+            if ( !theory_csv.empty() )
+            {
+                rubble::writeTextFileAtomic( theory_csv, csv );
+                std::cout << "written " << theory_csv << "\n";
+            }
             return 0;
         }
         if ( *study )
