@@ -565,18 +565,17 @@ std::vector<T> toHost( const View& v, Index n )
 void pushVec3( std::vector<double>& out, const Vec3& a ) { out.insert( out.end(), { a.x, a.y, a.z } ); }
 Vec3 readVec3( const std::vector<double>& v, std::size_t k ) { return Vec3( v[3 * k], v[3 * k + 1], v[3 * k + 2] ); }
 
-// The touching slots of a list, on the host, in canonical order (by key: pairs by (id_i, id_j),
-// walls by (wall, id)), independent of when the list was built; f(key, history) for each.
-template <class Slots, class F>
-void forEachTouching( const Slots& slots, bool wall_order, F&& f )
+// The touching slots of a list (host copies of its keys in `key`), in canonical order (by key:
+// pairs by (id_i, id_j), walls by (wall, id)), independent of when the list was built.
+template <class Slots>
+std::vector<Index> touchingOrder( const Slots& slots, bool wall_order, std::vector<ContactKey>& key )
 {
     const Index m = slots.size;
-    if ( m == 0 )
-        return;
-    const auto key = toHost<ContactKey>( slots.key, m );
-    const auto hist = toHost<ContactHistory>( slots.hist, m );
-    const auto active = toHost<std::uint8_t>( slots.active, m );
     std::vector<Index> order;
+    if ( m == 0 )
+        return order;
+    key = toHost<ContactKey>( slots.key, m );
+    const auto active = toHost<std::uint8_t>( slots.active, m );
     for ( Index s = 0; s < m; ++s )
         if ( active[s] )
             order.push_back( s );
@@ -588,6 +587,18 @@ void forEachTouching( const Slots& slots, bool wall_order, F&& f )
                        return a.b != b.b ? a.b < b.b : a.a < b.a;
                    return a.a != b.a ? a.a < b.a : a.b < b.b;
                } );
+    return order;
+}
+
+// f(key, history) for each touching slot, in canonical order.
+template <class Slots, class F>
+void forEachTouching( const Slots& slots, bool wall_order, F&& f )
+{
+    std::vector<ContactKey> key;
+    const auto order = touchingOrder( slots, wall_order, key );
+    if ( order.empty() )
+        return;
+    const auto hist = toHost<ContactHistory>( slots.hist, slots.size );
     for ( Index s : order )
         f( key[s], hist[s] );
 }
@@ -620,20 +631,14 @@ template <class ExecSpace>
 typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::exportPairForces() const
 {
     PairForceTable t;
-    const Index m = _pairs.size;
-    if ( m == 0 )
+    std::vector<ContactKey> key;
+    const auto order = touchingOrder( _pairs, false, key );
+    if ( order.empty() )
         return t;
-    const auto key = toHost<ContactKey>( _pairs.key, m );
-    const auto active = toHost<std::uint8_t>( _pairs.active, m );
+    const Index m = _pairs.size;
     const auto out = toHost<ContactResult>( _pairs.out, m );
     const auto si = toHost<Index>( _slot_i, m );
     const auto sj = toHost<Index>( _slot_j, m );
-    std::vector<Index> order;
-    for ( Index s = 0; s < m; ++s )
-        if ( active[s] )
-            order.push_back( s );
-    std::sort( order.begin(), order.end(),
-               [&]( Index x, Index y ) { return key[x].a != key[y].a ? key[x].a < key[y].a : key[x].b < key[y].b; } );
     for ( Index s : order )
     {
         t.i.push_back( si[s] );

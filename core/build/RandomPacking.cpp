@@ -174,12 +174,9 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
                                         n, p.quiet ) );
 
     // 3. shake: recentre, shell just holding the pile, uniform field, oscillating shell.
+    const SpherePacking collapsed = settledResult( collapse.result() );
     if ( !shake.done() )
-    {
-        SpherePacking pile = settledResult( collapse.result() );
-        writeInput( shake.input(), pile, p.grain_density );
-    }
-    SpherePacking collapsed = settledResult( collapse.result() );
+        writeInput( shake.input(), collapsed, p.grain_density );
     double shell = 0;
     for ( std::size_t i = 0; i < collapsed.size(); ++i )
         shell = std::max( shell, norm( collapsed.centre[i] ) + collapsed.radius[i] );

@@ -200,6 +200,9 @@ class Simulation
         else
             startFresh();
         _max_distance = config.getFloat( "safety.max_distance_m" );
+        _branch_max_h = config.getFloat( "spin.branch_period_max_h" );
+        _branch_min_h = config.getFloat( "spin.branch_period_min_h" );
+        _branch_step_h = config.getFloat( "spin.branch_step_h" );
         if ( _max_distance == 0.0 )
             _max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
     }
@@ -212,6 +215,7 @@ class Simulation
         const double ckpt_dt = _config.getFloat( "output.checkpoint_interval_s" );
         const double ckpt_wall = _config.getFloat( "output.checkpoint_wall_interval_s" );
         const double diag_dt = _config.getFloat( "output.diagnostics_interval_s" );
+        const double after_disruption = _config.getFloat( "spin.stop_after_disruption_s" );
         Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
         auto next = [&]( double interval )
         { return interval > 0 ? ( std::floor( _time / interval + 1e-9 ) + 1 ) * interval : INFINITY; };
@@ -260,12 +264,12 @@ class Simulation
                     summary.interrupted = true;
                     break;
                 }
-                const double after = _config.getFloat( "spin.stop_after_disruption_s" );
-                if ( _spin && _spin->disrupted() && after > 0 && _time >= _spin->disruptionTime() + after - eps )
+                if ( _spin && _spin->disrupted() && after_disruption > 0 &&
+                     _time >= _spin->disruptionTime() + after_disruption - eps )
                 {
                     std::fprintf( stderr,
                                   "rubble: ending the run %.6g s after the disruption (spin.stop_after_disruption_s)\n",
-                                  after );
+                                  after_disruption );
                     break;
                 }
             }
@@ -472,7 +476,9 @@ class Simulation
         const double slot = every > 0 ? std::floor( _time / every + 1e-9 ) : double( _table.rows() );
         const bool analyse =
             _granular && ( every <= 0 || !scheduled || _table.rows() == 0 || slot > _last_analysis_slot );
-        const GranularRow g = analyse ? _granular->compute( host, *_forces, _spin.get() ) : GranularRow();
+        GranularRow g;
+        if ( analyse )
+            granularPass( host, g );
         if ( analyse )
             _last_analysis_slot = slot;
         if ( _spin && scheduled )
@@ -523,18 +529,30 @@ class Simulation
         _table.flush();
     }
 
+    // The analysis pass of the current step, run once and shared by the diagnostics row and the
+    // snapshot of that step (the state, the contacts and the controller change only with the step).
+    const GranularFields& granularPass( const HostState& host, GranularRow& row )
+    {
+        if ( _granular_step != _step )
+        {
+            _granular_row = _granular->compute( host, *_forces, _spin.get(), &_granular_fields );
+            _granular_step = _step;
+        }
+        row = _granular_row;
+        return _granular_fields;
+    }
+
     void writeSnapshotFile()
     {
         const std::string path = stepName( _dir, "snap", _step );
         const HostState host = copyState<Kokkos::HostSpace>( _state );
-        GranularFields fields;
-        if ( _granular )
-            _granular->compute( host, *_forces, _spin.get(), &fields );
+        GranularRow row;
+        const GranularFields* fields = _granular ? &granularPass( host, row ) : nullptr;
         writeSnapshot( path, host, metadata(), nullptr,
                        [&]( Hdf5File& f )
                        {
-                           if ( _granular )
-                               writeGranularFields( f, fields );
+                           if ( fields )
+                               writeGranularFields( f, *fields );
                        } );
         _snapshots.push_back( { fs::path( path ).filename().string(), _time, _state.numOwned() } );
         writeTextFileAtomic( ( fs::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
@@ -545,11 +563,9 @@ class Simulation
     // hold runs of a T_c3 search branch from the spin-up instead of redoing it.
     void writeBranchCheckpoints( double t_before )
     {
-        const double hi = _config.getFloat( "spin.branch_period_max_h" );
+        const double hi = _branch_max_h, lo = _branch_min_h, grid = _branch_step_h;
         if ( hi <= 0 )
             return;
-        const double lo = _config.getFloat( "spin.branch_period_min_h" ),
-                     grid = _config.getFloat( "spin.branch_step_h" );
         const double before = _spin->targetPeriodHours( t_before ), now = _spin->targetPeriodHours( _time );
         // Marks m with now <= m < before (the period falls during spin-up).
         const double m = std::ceil( now / grid - 1e-9 ) * grid;
@@ -617,6 +633,10 @@ class Simulation
     double _r_min = 1.0;
     double _last_overlap_warning = 0.0;
     double _last_analysis_slot = -1.0;
+    double _branch_max_h = 0.0, _branch_min_h = 0.0, _branch_step_h = 0.01;
+    GranularRow _granular_row;
+    GranularFields _granular_fields;
+    std::uint64_t _granular_step = ~std::uint64_t( 0 );
     CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
     std::vector<XdmfEntry> _snapshots;
     double _time = 0.0, _dt = 0.0, _initial_extent = 0.0, _max_distance = 0.0;
