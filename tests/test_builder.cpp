@@ -9,6 +9,8 @@
 #include "core/build/RadiusDistribution.hpp"
 #include "core/build/RandomPacking.hpp"
 
+#include "TestHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,15 +22,9 @@ using namespace rubble;
 
 namespace
 {
-const std::string kShapes = std::string( RUBBLE_SOURCE_DIR ) + "/../shared/data/shapes";
+const std::string kShapes = test::kShapeDataDir;
 
-std::string scratch( const std::string& name )
-{
-    const fs::path d = fs::path( RUBBLE_BINARY_DIR ) / "test-scratch" / "builder" / name;
-    fs::remove_all( d );
-    fs::create_directories( d );
-    return d.string();
-}
+std::string scratch( const std::string& name ) { return test::freshDir( "builder/" + name ); }
 constexpr double kHcp = 0.74048049; // pi / (3 sqrt 2)
 } // namespace
 

@@ -2,6 +2,8 @@
 #include "core/Config.hpp"
 #include "core/Error.hpp"
 
+#include "TestHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,21 +12,7 @@ using namespace rubble;
 
 namespace
 {
-// Runs f, expects InputError, returns its message.
-template <class F>
-std::string errorOf( F&& f )
-{
-    try
-    {
-        f();
-    }
-    catch ( const InputError& e )
-    {
-        return e.what();
-    }
-    ADD_FAILURE() << "no InputError was thrown";
-    return "";
-}
+using test::errorOf;
 } // namespace
 
 TEST( Config, DefaultsCoverEverySchemaKey )

@@ -5,6 +5,8 @@
 #include "core/Snapshot.hpp"
 #include "core/run/RunDriver.hpp"
 
+#include "TestHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -15,12 +17,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-std::string freshDir( const std::string& name )
-{
-    const std::string dir = std::string( RUBBLE_BINARY_DIR ) + "/test-scratch/run_" + name;
-    fs::remove_all( dir );
-    return dir;
-}
+std::string freshDir( const std::string& name ) { return test::freshDir( "run_" + name ); }
 
 // A cold self-gravitating cloud, gravity only (energy is conserved).
 Config smallRun( const std::string& dir )

@@ -10,6 +10,8 @@
 #include "core/Random.hpp"
 #include "core/Units.hpp"
 
+#include "TestHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +23,7 @@ using namespace rubble;
 
 namespace
 {
-const std::string kShapes = std::string( RUBBLE_SOURCE_DIR ) + "/../shared/data/shapes";
+const std::string kShapes = test::kShapeDataDir;
 
 #define REQUIRE_SHAPES()                                                                                               \
     if ( !fs::exists( kShapes + "/Didymos_A_vert_met.csv" ) )                                                          \
@@ -29,9 +31,8 @@ const std::string kShapes = std::string( RUBBLE_SOURCE_DIR ) + "/../shared/data/
 
 std::string scratch( const std::string& name )
 {
-    const fs::path d = fs::path( RUBBLE_BINARY_DIR ) / "test-scratch" / "shape";
-    fs::create_directories( d );
-    return ( d / name ).string();
+    static const std::string dir = test::freshDir( "shape" );
+    return ( fs::path( dir ) / name ).string();
 }
 
 void writeText( const std::string& path, const std::string& text ) { std::ofstream( path ) << text; }
@@ -53,19 +54,7 @@ std::string cubeObj( bool flip_one = false, bool drop_one = false, bool inward =
     return s;
 }
 
-template <class F>
-std::string errorOf( F&& f )
-{
-    try
-    {
-        f();
-    }
-    catch ( const InputError& e )
-    {
-        return e.what();
-    }
-    return "";
-}
+using test::errorOf;
 } // namespace
 
 TEST( ShapeModel, DidymosRadarModelVolumeDiameterExtents )

@@ -15,6 +15,8 @@
 #include "core/run/SpinLimits.hpp"
 #include "core/run/SpinPath.hpp"
 
+#include "TestHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,13 +27,7 @@ namespace fs = std::filesystem;
 
 namespace
 {
-std::string freshDir( const std::string& name )
-{
-    const std::string dir = std::string( RUBBLE_BINARY_DIR ) + "/test-scratch/spin_" + name;
-    fs::remove_all( dir );
-    fs::create_directories( dir );
-    return dir;
-}
+std::string freshDir( const std::string& name ) { return test::freshDir( "spin_" + name ); }
 
 // A small HCP pile of the embedded Didymos-like shape (~400 spheres), built once.
 std::string smallPile()
