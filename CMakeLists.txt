@@ -52,6 +52,7 @@ add_subdirectory(contact)    # rubble_contact -> core: contact detection and for
 add_subdirectory(analysis)   # rubble_analysis -> core, tree: host-side diagnostics (Eigen, Voro++)
 add_subdirectory(core/run)   # rubble_run -> everything: the run driver
 add_subdirectory(core/build) # rubble_build -> run driver, analysis: the rubble-pile builder (top floor)
+add_subdirectory(core/study) # rubble_study -> builder, run driver: `rubble study` (job graph, tables)
 add_subdirectory(core/app)   # bin/rubble
 
 if(RUBBLE_ENABLE_TESTS)

@@ -56,8 +56,8 @@ add_test(NAME cli_help COMMAND rubble --help)
 add_test(NAME cli_version COMMAND rubble version)
 add_test(NAME cli_unknown_key COMMAND rubble run --set run.dt=1)
 set_tests_properties(cli_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "did you mean 'run.dt_s'")
-add_test(NAME cli_not_yet COMMAND rubble study x.toml)
-set_tests_properties(cli_not_yet PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_study_missing COMMAND rubble study x.toml)
+set_tests_properties(cli_study_missing PROPERTIES PASS_REGULAR_EXPRESSION "x.toml")
 # The builder's and the shape tool's command lines (embedded shape: no data file needed).
 add_test(NAME cli_shape COMMAND rubble shape --period-h 2.26)
 set_tests_properties(cli_shape PROPERTIES PASS_REGULAR_EXPRESSION "D_eq +780")
@@ -73,7 +73,7 @@ set_tests_properties(cli_shape cli_build_hcp cli_build_bad_key cli_theory PROPER
 add_test(NAME docs_config_in_sync
          COMMAND ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble> -DDOC=${PROJECT_SOURCE_DIR}/docs/config.md
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigDoc.cmake)
-set_tests_properties(cli_help cli_version cli_unknown_key cli_not_yet docs_config_in_sync PROPERTIES LABELS unit)
+set_tests_properties(cli_help cli_version cli_unknown_key cli_study_missing docs_config_in_sync PROPERTIES LABELS unit)
 
 # The files as a user reads them: h5py and a real XML parser (skipped without python3-h5py).
 add_test(NAME files_h5py_xdmf
@@ -89,3 +89,9 @@ rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rub
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_build)
 rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_build)
 rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)
+rubble_add_test(test_study_plan SINGLE SOURCES test_study_plan.cpp LABELS unit LIBS rubble_study)
+# The tiny end-to-end study: a complete Table-3 row, and the same table after two hard kills (~25 s).
+add_test(NAME study_tiny_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_study_resume.sh $<TARGET_FILE:rubble> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/test-scratch/study_tiny)
+set_tests_properties(study_tiny_resume PROPERTIES LABELS physics PROCESSORS 2 TIMEOUT 600)

@@ -3,6 +3,6 @@
 file(READ ${PROJECT_SOURCE_DIR}/configs/demo.toml RUBBLE_DEMO_TOML)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/demo.toml)
 configure_file(DemoConfig.hpp.in ${PROJECT_BINARY_DIR}/generated/rubble/DemoConfig.hpp @ONLY)
-add_executable(rubble main.cpp Info.cpp ShapeCommand.cpp)
-target_link_libraries(rubble PRIVATE rubble_build CLI11::CLI11)
+add_executable(rubble main.cpp Info.cpp ShapeCommand.cpp StudyCommand.cpp)
+target_link_libraries(rubble PRIVATE rubble_study rubble_build CLI11::CLI11)
 rubble_project_warnings(rubble)

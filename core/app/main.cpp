@@ -2,6 +2,7 @@
 // command line, validate, call the library; every error is printed as "rubble: error: ...".
 #include "Info.hpp"
 #include "ShapeCommand.hpp"
+#include "StudyCommand.hpp"
 
 #include "analysis/ContinuumTheory.hpp"
 #include "core/Config.hpp"
@@ -36,15 +37,10 @@ constexpr const char* kExamples =
     "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
     "  rubble build configs/build-rcp-small.toml   a small Didymos RCP rubble pile (pile file + Table-2 row)\n"
     "  rubble shape ../shared/data/shapes/Didymos_A_vert_met.csv --period-h 2.26\n"
+    "  rubble study configs/studies/table3-small.toml -j 2   Table 3 (T_c1, T_c2, T_c3, phi) at a size that runs here\n"
     "  rubble info output/snap_0000000100.h5\n"
     "  rubble config --defaults > my.toml  every key with its default, unit and range\n";
 
-int notYet( const std::string& what, const std::string& issue )
-{
-    std::cerr << "rubble: '" << what << "' is not yet available in rubble " << rubble::kVersion << " (it arrives with "
-              << issue << ").\n";
-    return 3;
-}
 } // namespace
 
 int main( int argc, char* argv[] )
@@ -86,9 +82,25 @@ int main( int argc, char* argv[] )
         ->required();
     build->add_option( "--set", build_overrides, "Override a key: section.key=value (repeatable)" );
     build->add_flag( "--quiet,-q", build_quiet, "No progress lines" );
-    auto* study = app.add_subcommand( "study", "Run a study: spin limits, sweeps, tables (not yet available)" );
-    std::string study_config;
-    study->add_option( "study", study_config, "Study file (TOML)" );
+    auto* study = app.add_subcommand(
+        "study",
+        "A study: piles, spin-ups and T_c3 hold runs side by side, then the tables (T_c1-3, phi, kappa fits)" );
+    rubble::StudyCommandOptions study_opt;
+    study->add_option( "study", study_opt.file, "Study file (TOML; see configs/studies/)" )
+        ->required()
+        ->check( CLI::ExistingFile );
+    study->add_option( "--parallel-jobs,-j", study_opt.parallel_jobs, "Jobs side by side (default: the study file's)" )
+        ->check( CLI::PositiveNumber );
+    study
+        ->add_option( "--threads-per-job", study_opt.threads_per_job,
+                      "Threads of each job (default: the study file's)" )
+        ->check( CLI::PositiveNumber );
+    study->add_option( "--case", study_opt.cases, "Only this case (repeatable)" );
+    study->add_flag( "--piles-only", study_opt.piles_only, "Build the piles only (a batch script's first stage)" );
+    study->add_flag( "--dry-run", study_opt.dry_run, "Print the jobs that would start now; run nothing" );
+    study->add_flag( "--tabulate", study_opt.tabulate, "Write the tables from the jobs finished so far; run nothing" );
+    study->add_flag( "--emit-batch", study_opt.emit_batch,
+                     "Write Slurm scripts (piles, one array task per case, tables) instead of running" );
     auto* shape = app.add_subcommand( "shape", "Shape-model volume, D_eq, extents, moments and surface slopes" );
     rubble::ShapeCommandOptions shape_opt;
     shape
@@ -161,7 +173,11 @@ int main( int argc, char* argv[] )
                       << "): " << ( run_config.empty() ? "embedded default configuration" : run_config ) << ", Kokkos "
                       << Kokkos::DefaultExecutionSpace::name() << " with "
                       << Kokkos::DefaultExecutionSpace::concurrency() << " thread(s)\n";
-            if ( c.getString( "initial.kind" ) == "build" && !options.resume_latest && options.restart_path.empty() )
+            // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
+            const bool fresh =
+                options.restart_path.empty() &&
+                ( !options.resume_latest || rubble::latestCheckpoint( c.getString( "output.dir" ) ).empty() );
+            if ( c.getString( "initial.kind" ) == "build" && fresh )
             {
                 if ( rubble::pileIsCurrent( c ) )
                     std::cerr << "rubble: using the pile " << c.getString( "build.output" )
@@ -250,7 +266,7 @@ int main( int argc, char* argv[] )
             return 0;
         }
         if ( *study )
-            return notYet( "rubble study", "the critical-limits study issue" );
+            return rubble::runStudyCommand( study_opt, std::cout );
         if ( *shape )
         {
             initKokkos();

@@ -119,9 +119,6 @@ PileSummary summarise( SpherePacking& carved, const TriangleMesh& shape, const C
 
 TriangleMesh readPileShape( const std::string& pile_file ) { return readShapeGroup( pile_file, "/shape" ); }
 
-namespace
-{
-// The [build] table and the seed of a resolved configuration: what decides a pile.
 std::string buildKeys( const std::string& toml )
 {
     std::istringstream in( toml );
@@ -135,7 +132,6 @@ std::string buildKeys( const std::string& toml )
     }
     return out;
 }
-} // namespace
 
 bool pileIsCurrent( const Config& c )
 {

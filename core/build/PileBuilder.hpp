@@ -55,6 +55,9 @@ BuildResult buildPile( const Config& config, bool quiet = false );
 // Reads the /shape group of a pile file (the aligned mesh it was carved from).
 TriangleMesh readPileShape( const std::string& pile_file );
 
+// The [build] table and run.seed of a resolved configuration (TOML text): what decides a pile.
+std::string buildKeys( const std::string& resolved_toml );
+
 // Whether build.output holds a pile built from these [build] keys and seed (initial.kind = "build"
 // reuses it instead of building again).
 bool pileIsCurrent( const Config& config );

@@ -234,7 +234,13 @@ class Simulation
                 writeDiagnostics();
                 writeSnapshotFile();
             }
-            while ( _time < t_end - eps && ( max_steps == 0 || _step - first_step < max_steps ) )
+            // (A run resumed after its disruption stop ends where it stopped.)
+            auto disruptionStop = [&]
+            {
+                return _spin && _spin->disrupted() && after_disruption > 0 &&
+                       _time >= _spin->disruptionTime() + after_disruption - eps;
+            };
+            while ( _time < t_end - eps && ( max_steps == 0 || _step - first_step < max_steps ) && !disruptionStop() )
             {
                 // The last step is shortened to end exactly at t_end (KDK with a variable step stays
                 // second order); the nominal dt is what checkpoints store.
@@ -264,8 +270,7 @@ class Simulation
                     summary.interrupted = true;
                     break;
                 }
-                if ( _spin && _spin->disrupted() && after_disruption > 0 &&
-                     _time >= _spin->disruptionTime() + after_disruption - eps )
+                if ( disruptionStop() )
                 {
                     std::fprintf( stderr,
                                   "rubble: ending the run %.6g s after the disruption (spin.stop_after_disruption_s)\n",
@@ -385,6 +390,7 @@ class Simulation
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
+        dropBranchesAfter( _time );
         const double every = _config.getFloat( "analysis.interval_s" );
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
         for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
@@ -595,6 +601,25 @@ class Simulation
                           "rubble: branch checkpoint %s (T = %.6f h at t = %.9g s; hold runs: --restart it "
                           "with --set spin.hold_from_s=%.17g)\n",
                           path.c_str(), now, _time, _time );
+    }
+
+    // A resumed spin-up passes the marks after its checkpoint again: their rows (and files) are rewritten.
+    void dropBranchesAfter( double t )
+    {
+        const std::string index = ( fs::path( _dir ) / "branches.csv" ).string();
+        if ( !fs::exists( index ) )
+            return;
+        std::ifstream in( index );
+        std::string line, kept;
+        while ( std::getline( in, line ) )
+        {
+            double mark = 0, time = 0;
+            if ( line.empty() || line[0] == '#' || std::sscanf( line.c_str(), "%lf, %lf", &mark, &time ) != 2 ||
+                 time <= t + 1e-9 * std::max( 1.0, std::abs( t ) ) )
+                kept += line + "\n";
+        }
+        in.close();
+        writeTextFileAtomic( index, kept );
     }
 
     void saveModules( const HostState& host )

@@ -1,0 +1,254 @@
+#include "StudyFile.hpp"
+
+#include "core/Error.hpp"
+
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace rubble
+{
+namespace
+{
+const std::set<std::string> kStudyKeys = {
+    "name",   "base",         "dir",          "parallel_jobs", "threads_per_job", "set",         "search_tc3",
+    "hold_s", "search_min_h", "search_max_h", "search_step_h", "fit_period_h",    "batch_header" };
+const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "set" };
+
+std::string listOf( const std::set<std::string>& keys )
+{
+    std::string s;
+    for ( const auto& k : keys )
+        s += ( s.empty() ? "" : ", " ) + k;
+    return s;
+}
+
+std::string where( const std::string& source, const toml::node& n )
+{
+    std::ostringstream os;
+    os << source << ":" << n.source().begin.line;
+    return os.str();
+}
+
+class Reader
+{
+  public:
+    Reader( const toml::table& t, std::string source, std::string section )
+        : _t( t ), _source( std::move( source ) ), _section( std::move( section ) )
+    {
+    }
+
+    void checkKeys( const std::set<std::string>& known ) const
+    {
+        for ( const auto& [k, v] : _t )
+            if ( !known.count( std::string( k.str() ) ) )
+                throw InputError( where( _source, v ) + ": unknown key '" + std::string( k.str() ) + "' in " +
+                                  _section + "; accepted: " + listOf( known ) );
+    }
+
+    std::string str( const char* key, const std::string& fallback, bool required = false ) const
+    {
+        const toml::node* n = _t.get( key );
+        if ( !n )
+        {
+            if ( required )
+                throw InputError( _source + ": " + _section + " needs '" + key + "'" );
+            return fallback;
+        }
+        if ( !n->is_string() )
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key + " must be a string" );
+        return n->as_string()->get();
+    }
+
+    double num( const char* key, double fallback, double min, bool exclusive ) const
+    {
+        const toml::node* n = _t.get( key );
+        if ( !n )
+            return fallback;
+        double v = 0;
+        if ( n->is_floating_point() )
+            v = n->as_floating_point()->get();
+        else if ( n->is_integer() )
+            v = double( n->as_integer()->get() );
+        else
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key + " must be a number" );
+        if ( exclusive ? !( v > min ) : !( v >= min ) )
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key + " = " + std::to_string( v ) +
+                              "; accepted: " + ( exclusive ? "> " : ">= " ) + std::to_string( min ) );
+        return v;
+    }
+
+    int integer( const char* key, int fallback, int min ) const
+    {
+        const toml::node* n = _t.get( key );
+        if ( !n )
+            return fallback;
+        if ( !n->is_integer() || n->as_integer()->get() < min )
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key +
+                              " must be an integer >= " + std::to_string( min ) );
+        return int( n->as_integer()->get() );
+    }
+
+    bool boolean( const char* key, bool fallback ) const
+    {
+        const toml::node* n = _t.get( key );
+        if ( !n )
+            return fallback;
+        if ( !n->is_boolean() )
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key + " must be true or false" );
+        return n->as_boolean()->get();
+    }
+
+    std::vector<std::string> strings( const char* key ) const
+    {
+        std::vector<std::string> out;
+        const toml::node* n = _t.get( key );
+        if ( !n )
+            return out;
+        const toml::array* a = n->as_array();
+        if ( !a )
+            throw InputError( where( _source, *n ) + ": " + _section + "." + key +
+                              " must be an array of strings, e.g. [\"spin.period_final_h=2.2\"]" );
+        for ( const auto& e : *a )
+        {
+            if ( !e.is_string() )
+                throw InputError( where( _source, e ) + ": " + _section + "." + key + " must hold strings only" );
+            out.push_back( e.as_string()->get() );
+        }
+        return out;
+    }
+
+  private:
+    const toml::table& _t;
+    std::string _source, _section;
+};
+
+bool safeName( const std::string& s )
+{
+    if ( s.empty() || s == "." || s == ".." || s == "piles" )
+        return false;
+    for ( char c : s )
+        if ( !( std::isalnum( static_cast<unsigned char>( c ) ) || c == '-' || c == '_' || c == '.' ) )
+            return false;
+    return true;
+}
+} // namespace
+
+StudySpec parseStudy( const std::string& text, const std::string& source, const std::string& base_dir )
+{
+    toml::table root;
+    try
+    {
+        root = toml::parse( text, source );
+    }
+    catch ( const toml::parse_error& e )
+    {
+        std::ostringstream os;
+        os << source << ":" << e.source().begin.line << ": " << e.description();
+        throw InputError( os.str() );
+    }
+    for ( const auto& [k, v] : root )
+        if ( k.str() != "study" && k.str() != "case" )
+            throw InputError( where( source, v ) + ": unknown table '" + std::string( k.str() ) +
+                              "'; a study file has [study] and [[case]] tables" );
+    const toml::table* st = root["study"].as_table();
+    if ( !st )
+        throw InputError( source + ": needs a [study] table (keys: " + listOf( kStudyKeys ) + ")" );
+    Reader r( *st, source, "[study]" );
+    r.checkKeys( kStudyKeys );
+    StudySpec s;
+    s.source = source;
+    s.name = r.str( "name", fs::path( source ).stem().string() );
+    if ( !safeName( s.name ) )
+        throw InputError( source + ": [study] name = '" + s.name + "'; accepted: letters, digits, '-', '_', '.'" );
+    s.dir = r.str( "dir", "output/studies/" + s.name );
+    const std::string base = r.str( "base", "", true );
+    s.base_config = fs::path( base ).is_absolute() ? base : ( fs::path( base_dir ) / base ).lexically_normal().string();
+    if ( !fs::exists( s.base_config ) )
+        throw InputError( source + ": [study] base = '" + base + "' (looked for '" + s.base_config +
+                          "'): no such file; a relative path is read from the study file's folder" );
+    s.parallel_jobs = r.integer( "parallel_jobs", 1, 1 );
+    s.threads_per_job = r.integer( "threads_per_job", 1, 1 );
+    s.sets = r.strings( "set" );
+    s.search_tc3 = r.boolean( "search_tc3", true );
+    s.hold_s = r.num( "hold_s", s.hold_s, 0.0, true );
+    s.search_min_h = r.num( "search_min_h", 0.0, 0.0, false );
+    s.search_max_h = r.num( "search_max_h", 0.0, 0.0, false );
+    s.search_step_h = r.num( "search_step_h", 0.01, 0.0, true );
+    s.fit_period_h = r.num( "fit_period_h", 2.26, 0.0, true );
+    s.batch_header = r.strings( "batch_header" );
+    if ( s.search_max_h > 0 && s.search_max_h <= s.search_min_h )
+        throw InputError( source + ": [study] search_max_h = " + std::to_string( s.search_max_h ) +
+                          " must exceed search_min_h = " + std::to_string( s.search_min_h ) );
+
+    const toml::array* cases = root["case"].as_array();
+    if ( !cases || cases->empty() )
+        throw InputError( source + ": needs at least one [[case]] (keys: " + listOf( kCaseKeys ) + ")" );
+    std::set<std::string> names;
+    for ( const auto& node : *cases )
+    {
+        const toml::table* ct = node.as_table();
+        if ( !ct )
+            throw InputError( where( source, node ) + ": [[case]] entries must be tables" );
+        const std::string section = "[[case]] " + std::to_string( s.cases.size() + 1 );
+        Reader cr( *ct, source, section );
+        cr.checkKeys( kCaseKeys );
+        StudyCase c;
+        c.name = cr.str( "name", "", true );
+        if ( !safeName( c.name ) )
+            throw InputError( where( source, node ) + ": " + section + " name = '" + c.name +
+                              "'; accepted: letters, digits, '-', '_', '.' (it names a folder; not 'piles')" );
+        if ( !names.insert( c.name ).second )
+            throw InputError( where( source, node ) + ": case name '" + c.name + "' is used twice" );
+        c.configuration = cr.str( "configuration", c.name );
+        c.label = cr.str( "label", "" );
+        c.sets = cr.strings( "set" );
+        s.cases.push_back( std::move( c ) );
+    }
+    // Every case's configuration must be valid now, not hours into the study.
+    for ( const auto& c : s.cases )
+        caseConfig( s, c );
+    return s;
+}
+
+StudySpec readStudyFile( const std::string& path )
+{
+    std::ifstream in( path );
+    if ( !in )
+        throw InputError( "study file '" + path + "' cannot be opened" );
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parseStudy( ss.str(), path, fs::path( path ).parent_path().string() );
+}
+
+Config caseConfig( const StudySpec& spec, const StudyCase& c )
+{
+    Config cfg = Config::fromFile( spec.base_config );
+    auto apply = [&]( const std::string& a, const std::string& whose )
+    {
+        try
+        {
+            cfg.set( a );
+        }
+        catch ( const InputError& e )
+        {
+            throw InputError( spec.source + ": " + whose + " set \"" + a + "\": " + e.what() );
+        }
+    };
+    for ( const auto& a : spec.sets )
+        apply( a, "[study]" );
+    for ( const auto& a : c.sets )
+        apply( a, "case '" + c.name + "'" );
+    if ( !cfg.getBool( "spin.enabled" ) )
+        throw InputError( spec.source + ": case '" + c.name +
+                          "': spin.enabled is false in its configuration; a study "
+                          "runs spin-ups (set spin.enabled = true in " +
+                          spec.base_config + ")" );
+    return cfg;
+}
+} // namespace rubble

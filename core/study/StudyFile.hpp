@@ -1,0 +1,43 @@
+#pragma once
+// A study file (`rubble study STUDY.toml`): one base run configuration, the cases that vary it (a
+// configuration, a density, a spin-up path, a material set) and how to search T_c3. Parsed and
+// checked here (host only: toml++); every error names the file, the key or case, the value and what
+// is accepted. Documented in docs/studies.md.
+#include "core/Config.hpp"
+
+#include <string>
+#include <vector>
+
+namespace rubble
+{
+struct StudyCase
+{
+    std::string name;              // unique; names the case's folder
+    std::string configuration;     // the table's first column (default: name); kappa fits group by it
+    std::string label;             // what varies in this case (free text, e.g. "path 2", "mu_S = 0.5")
+    std::vector<std::string> sets; // "section.key=value" overrides of the base configuration
+};
+
+struct StudySpec
+{
+    std::string source;      // the study file
+    std::string name, dir;   // dir: where every job's folder goes
+    std::string base_config; // run configuration every case starts from (path as resolved)
+    int parallel_jobs = 1, threads_per_job = 1;
+    std::vector<std::string> sets; // overrides applied to every case before its own
+    bool search_tc3 = true;
+    double hold_s = 40000.0;                   // hold duration of each T_c3 candidate, s
+    double search_min_h = 0, search_max_h = 0; // branch window (0: from spin.period_final_h, +0.5 h)
+    double search_step_h = 0.01;               // the grid of T_final candidates
+    double fit_period_h = 2.26;                // critical densities are solved at this period
+    std::vector<std::string> batch_header;     // extra lines for the emitted batch scripts
+    std::vector<StudyCase> cases;
+};
+
+StudySpec readStudyFile( const std::string& path );
+StudySpec parseStudy( const std::string& toml_text, const std::string& source, const std::string& base_dir );
+
+// The case's run configuration: the base file, then the study's sets, then the case's (each
+// validated as a --set on the command line, with the case named in the message).
+Config caseConfig( const StudySpec& spec, const StudyCase& c );
+} // namespace rubble

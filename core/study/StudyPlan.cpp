@@ -1,0 +1,438 @@
+#include "StudyPlan.hpp"
+
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+#include "core/build/PileBuilder.hpp"
+#include "core/run/RunDriver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace rubble
+{
+namespace
+{
+std::string readText( const std::string& path )
+{
+    std::ifstream in( path );
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// FNV-1a, 64 bit: a stable name for a pile from the keys that decide it.
+std::string stableHash( const std::string& text )
+{
+    std::uint64_t h = 1469598103934665603ull;
+    for ( unsigned char c : text )
+    {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    char buf[24];
+    std::snprintf( buf, sizeof buf, "%016llx", static_cast<unsigned long long>( h ) );
+    return std::string( buf ).substr( 0, 10 );
+}
+
+std::string markName( double mark_h )
+{
+    char buf[48];
+    std::snprintf( buf, sizeof buf, "hold_T%.4fh", mark_h );
+    return buf;
+}
+
+struct Branch
+{
+    double mark_h = 0, time_s = 0;
+    std::string file;
+};
+
+// branches.csv of a spin-up (RunDriver::writeBranchCheckpoints), sorted by mark (shortest first).
+std::vector<Branch> readBranches( const std::string& dir )
+{
+    std::vector<Branch> out;
+    std::ifstream in( ( fs::path( dir ) / "branches.csv" ).string() );
+    std::string line;
+    while ( std::getline( in, line ) )
+    {
+        if ( line.empty() || line[0] == '#' )
+            continue;
+        std::replace( line.begin(), line.end(), ',', ' ' );
+        std::istringstream is( line );
+        Branch b;
+        unsigned long long step = 0;
+        double period = 0;
+        if ( is >> b.mark_h >> b.time_s >> step >> period >> b.file )
+        {
+            b.file = ( fs::path( dir ) / b.file ).string();
+            out.push_back( b );
+        }
+    }
+    std::sort( out.begin(), out.end(), []( const Branch& a, const Branch& b ) { return a.mark_h < b.mark_h; } );
+    // A resumed spin-up may list a mark twice (the same checkpoint rewritten): keep one.
+    out.erase( std::unique( out.begin(), out.end(),
+                            []( const Branch& a, const Branch& b ) { return std::abs( a.mark_h - b.mark_h ) < 1e-9; } ),
+               out.end() );
+    return out;
+}
+
+struct SpinupSeries
+{
+    std::vector<double> t, T, ba, ca, eta, theta, main, disrupted;
+};
+
+SpinupSeries readSeries( const std::string& file )
+{
+    Hdf5File f( file, Hdf5File::Mode::Read );
+    auto col = [&]( const char* name ) { return f.readDataset<double>( std::string( "/diagnostics/" ) + name ); };
+    SpinupSeries s;
+    s.t = col( "time_s" );
+    s.T = col( "spin_period_target_h" );
+    s.ba = col( "b_over_a" );
+    s.ca = col( "c_over_a" );
+    s.eta = col( "eta_b" );
+    s.theta = col( "theta_max_deg" );
+    s.main = col( "main_body_particles" );
+    s.disrupted = col( "disrupted" );
+    return s;
+}
+
+double pileDensity( const Config& cfg )
+{
+    const std::string& file = cfg.getString( "initial.file" );
+    if ( cfg.getString( "initial.kind" ) != "file" || !fs::exists( file ) )
+        return CaseResult::nan;
+    Hdf5File f( file, Hdf5File::Mode::Read );
+    return f.hasAttribute( "/pile", "bulk_density_kg_m3" ) ? f.readAttribute<double>( "/pile", "bulk_density_kg_m3" )
+                                                           : CaseResult::nan;
+}
+} // namespace
+
+const char* jobKindName( JobKind k )
+{
+    switch ( k )
+    {
+    case JobKind::Pile:
+        return "pile";
+    case JobKind::SpinUp:
+        return "spin-up";
+    case JobKind::Hold:
+        return "hold";
+    }
+    return "?";
+}
+
+bool jobDone( const StudyJob& job ) { return fs::exists( fs::path( job.dir ) / "job.done" ); }
+
+void prepareJob( const StudyJob& job )
+{
+    fs::create_directories( job.dir );
+    const std::string conf = ( fs::path( job.dir ) / "job.toml" ).string();
+    if ( fs::exists( conf ) && readText( conf ) != job.config_toml )
+    {
+        if ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() )
+            throw InputError( "study job " + job.id + " in '" + job.dir +
+                              "' ran with another configuration than the study file now gives (the study file or "
+                              "its base changed since): remove that folder to rerun the job, or restore the study" );
+    }
+    writeTextFileAtomic( conf, job.config_toml );
+}
+
+void markJobDone( const StudyJob& job )
+{
+    writeTextFileAtomic( ( fs::path( job.dir ) / "job.done" ).string(), job.id + "\n" );
+}
+
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s )
+{
+    const SpinupSeries s = readSeries( diagnostics_file );
+    Hdf5File f( diagnostics_file, Hdf5File::Mode::Read );
+    const auto cn = f.readDataset<double>( "/diagnostics/coordination_number" );
+    std::vector<double> ht, hth, heta, hcn;
+    HoldResult r;
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+        if ( s.t[k] >= hold_from_s - 1e-9 )
+        {
+            ht.push_back( s.t[k] - hold_from_s );
+            hth.push_back( s.theta[k] );
+            heta.push_back( s.eta[k] );
+            hcn.push_back( cn[k] );
+            if ( s.disrupted[k] > 0.5 && !r.creeping )
+            {
+                r.creeping = true;
+                r.reason = "disrupted during the hold";
+            }
+        }
+    if ( r.creeping )
+        return r;
+    const CreepVerdict v = creepTest( ht, hth, heta, hcn );
+    r.creeping = v.creeping;
+    r.reason = v.reason;
+    return r;
+}
+
+std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width )
+{
+    const int K = static_cast<int>( verdict.size() );
+    if ( K == 0 )
+        return {};
+    int hi = K;
+    for ( int k = 0; k < K; ++k )
+        if ( verdict[k] == 0 )
+        {
+            hi = k;
+            break;
+        }
+    int lo = -1;
+    for ( int k = 0; k < hi; ++k )
+        if ( verdict[k] == 1 )
+            lo = k;
+    bool any = false;
+    for ( int v : verdict )
+        any = any || v >= 0;
+    if ( !any )
+        return { std::clamp( start, 0, K - 1 ) };
+    std::vector<int> out;
+    const int gap = hi - lo - 1;
+    const int k = std::min( std::max( width, 1 ), gap );
+    for ( int j = 1; j <= k; ++j )
+    {
+        const int idx = lo + static_cast<int>( std::lround( double( hi - lo ) * j / ( k + 1 ) ) );
+        if ( idx > lo && idx < hi && verdict[idx] < 0 && ( out.empty() || out.back() != idx ) )
+            out.push_back( idx );
+    }
+    return out;
+}
+
+StudyPlan::StudyPlan( StudySpec spec ) : _spec( std::move( spec ) ) {}
+
+bool StudyPlan::complete() const
+{
+    return std::all_of( _results.begin(), _results.end(), []( const CaseResult& r ) { return r.complete; } );
+}
+
+void StudyPlan::refresh( const std::vector<std::string>& only )
+{
+    _ready.clear();
+    _results.clear();
+    for ( const auto& c : _spec.cases )
+        if ( only.empty() || std::find( only.begin(), only.end(), c.name ) != only.end() )
+            planCase( c );
+    // Two cases sharing a pile ask for it twice.
+    std::vector<StudyJob> unique;
+    for ( auto& j : _ready )
+        if ( std::none_of( unique.begin(), unique.end(), [&]( const StudyJob& u ) { return u.id == j.id; } ) )
+            unique.push_back( std::move( j ) );
+    _ready = std::move( unique );
+}
+
+std::vector<StudyJob> StudyPlan::firstJobs() const
+{
+    StudyPlan copy( _spec );
+    copy.refresh();
+    return copy._ready;
+}
+
+void StudyPlan::planCase( const StudyCase& c )
+{
+    CaseResult res;
+    res.name = c.name;
+    res.configuration = c.configuration;
+    res.label = c.label;
+    Config cfg = caseConfig( _spec, c );
+    const fs::path root( _spec.dir );
+    const fs::path case_dir = root / c.name;
+
+    // 1. The pile (shared by the cases with the same [build] keys and seed).
+    if ( cfg.getString( "initial.kind" ) == "build" )
+    {
+        std::string keys;
+        std::istringstream in( buildKeys( cfg.resolvedToml() ) );
+        for ( std::string line; std::getline( in, line ); )
+            if ( line.rfind( "output", 0 ) != 0 && line.rfind( "work_dir", 0 ) != 0 )
+                keys += line + "\n";
+        StudyJob pile;
+        pile.kind = JobKind::Pile;
+        pile.id = "piles/" + cfg.getString( "build.name" ) + "-" + stableHash( keys );
+        pile.dir = ( root / pile.id ).string();
+        const std::string pile_file = ( fs::path( pile.dir ) / "pile.h5" ).string();
+        Config pc = cfg;
+        pc.set( "build.output=\"" + pile_file + "\"" );
+        pc.set( "build.work_dir=\"" + ( fs::path( pile.dir ) / "work" ).string() + "\"" );
+        pile.config_toml = pc.resolvedToml();
+        pile.args = { "build", ( fs::path( pile.dir ) / "job.toml" ).string(), "--quiet" };
+        if ( !jobDone( pile ) )
+        {
+            _ready.push_back( pile );
+            _results.push_back( res );
+            return;
+        }
+        cfg.set( "initial.kind=\"file\"" );
+        cfg.set( "initial.file=\"" + pile_file + "\"" );
+    }
+
+    // 2. The spin-up, with branch checkpoints over the search window.
+    const double lo_h = _spec.search_min_h > 0 ? _spec.search_min_h : cfg.getFloat( "spin.period_final_h" );
+    const double hi_h = _spec.search_max_h > 0 ? _spec.search_max_h : lo_h + 0.5;
+    StudyJob spin;
+    spin.kind = JobKind::SpinUp;
+    spin.id = c.name + "/spinup";
+    spin.dir = ( case_dir / "spinup" ).string();
+    Config sc = cfg;
+    sc.set( "output.dir=\"" + spin.dir + "\"" );
+    sc.set( "spin.hold_from_s=-1" );
+    if ( _spec.search_tc3 )
+    {
+        sc.set( "spin.branch_period_min_h=" + std::to_string( lo_h ) );
+        sc.set( "spin.branch_period_max_h=" + std::to_string( hi_h ) );
+        sc.set( "spin.branch_step_h=" + std::to_string( _spec.search_step_h ) );
+    }
+    spin.config_toml = sc.resolvedToml();
+    spin.args = { "run", ( fs::path( spin.dir ) / "job.toml" ).string(), "--resume", "--quiet" };
+    res.bulk_density = pileDensity( cfg );
+    if ( !jobDone( spin ) )
+    {
+        _ready.push_back( spin );
+        _results.push_back( res );
+        return;
+    }
+    res.spinup_done = true;
+    const std::string diag = ( fs::path( spin.dir ) / "diagnostics.h5" ).string();
+    const SpinupSeries s = readSeries( diag );
+    res.limits = findSpinLimits( s.t, s.T, s.ba, s.ca, s.eta, cfg.getFloat( "spin.time_start_s" ) );
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+        if ( s.t[k] >= res.limits.reference_time_s - 1e-9 && std::isfinite( s.eta[k] ) )
+        {
+            res.eta_b0 = s.eta[k];
+            break;
+        }
+    const double n0 = s.main.empty() ? 0.0 : s.main.front();
+    res.n_particles = static_cast<std::size_t>( n0 );
+    const double shed_min = std::max( 1.0, std::ceil( n0 / 1000.0 ) );
+    double shed_time = NAN;
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+    {
+        if ( std::isnan( shed_time ) && n0 - s.main[k] >= shed_min )
+        {
+            shed_time = s.t[k];
+            res.shed_period_h = s.T[k];
+        }
+        if ( !res.disrupted && s.disrupted[k] > 0.5 )
+        {
+            res.disrupted = true;
+            res.disruption_period_h = s.T[k];
+        }
+    }
+    res.shed_fraction_end = s.main.empty() || n0 <= 0 ? NAN : 1.0 - s.main.back() / n0;
+    const bool c2 = res.limits.c2.reached;
+    if ( !std::isnan( shed_time ) && ( !c2 || shed_time < res.limits.c2.time_s ) )
+        res.failure_mode = "surface shedding";
+    else if ( c2 )
+        res.failure_mode = "interior dilation";
+
+    if ( !_spec.search_tc3 )
+    {
+        res.complete = true;
+        _results.push_back( res );
+        return;
+    }
+
+    // 3. The T_c3 search: rounds of hold runs branched from the spin-up (StudyPlan.hpp).
+    const std::vector<Branch> br = readBranches( spin.dir );
+    if ( br.empty() )
+    {
+        res.tc3_status = "no branches";
+        res.complete = true;
+        _results.push_back( res );
+        return;
+    }
+    const int K = static_cast<int>( br.size() );
+    int start = 0;
+    if ( c2 )
+    {
+        start = K - 1;
+        for ( int k = 0; k < K; ++k )
+            if ( br[k].mark_h >= res.limits.c2.period_h - 1e-9 )
+            {
+                start = k;
+                break;
+            }
+    }
+    std::vector<int> verdict( K, -1 );
+    for ( ;; )
+    {
+        const std::vector<int> round = nextSearchRound( verdict, start, _spec.parallel_jobs );
+        if ( round.empty() )
+            break;
+        std::vector<StudyJob> pending;
+        for ( int idx : round )
+        {
+            StudyJob h;
+            h.kind = JobKind::Hold;
+            h.id = c.name + "/" + markName( br[idx].mark_h );
+            h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
+            Config hc = sc;
+            hc.set( "output.dir=\"" + h.dir + "\"" );
+            hc.set( "spin.hold_from_s=" + std::to_string( br[idx].time_s ) );
+            hc.set( "run.t_end_s=" + std::to_string( br[idx].time_s + _spec.hold_s ) );
+            hc.set( "spin.branch_period_max_h=0" );
+            h.config_toml = hc.resolvedToml();
+            const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
+            if ( jobDone( h ) )
+            {
+                HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+                r.mark_h = br[idx].mark_h;
+                r.branch_time_s = br[idx].time_s;
+                verdict[idx] = r.creeping ? 1 : 0;
+                res.holds.push_back( r );
+                continue;
+            }
+            if ( latestCheckpoint( h.dir ).empty() )
+                h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
+            else
+                h.args = { "run", conf, "--resume", "--quiet" };
+            pending.push_back( h );
+        }
+        if ( !pending.empty() )
+        {
+            res.tc3_status = "searching";
+            _ready.insert( _ready.end(), pending.begin(), pending.end() );
+            _results.push_back( res );
+            return;
+        }
+    }
+    int hi = K;
+    for ( int k = 0; k < K; ++k )
+        if ( verdict[k] == 0 )
+        {
+            hi = k;
+            break;
+        }
+    if ( hi == K )
+    {
+        res.tc3_status = "above";
+        res.tc3_h = br.back().mark_h;
+    }
+    else
+    {
+        res.tc3_status = hi == 0 ? "at most" : "found";
+        res.tc3_h = br[hi].mark_h;
+        // phi = max theta_max while T is within one grid step of T_c3 (SPEC), before any disruption.
+        const double w = std::max( 0.01, _spec.search_step_h ) + 1e-9;
+        double phi = -INFINITY;
+        for ( std::size_t k = 0; k < s.t.size(); ++k )
+            if ( s.disrupted[k] < 0.5 && std::abs( s.T[k] - res.tc3_h ) <= w && std::isfinite( s.theta[k] ) )
+                phi = std::max( phi, s.theta[k] );
+        res.phi_deg = std::isfinite( phi ) ? phi : NAN;
+    }
+    res.complete = true;
+    _results.push_back( res );
+}
+} // namespace rubble

@@ -1,0 +1,102 @@
+#pragma once
+// The job graph of a study, recomputed from what is on disk each time it is asked (so a killed
+// study resumes exactly where it stopped): per case a pile (when the base builds one; cases with
+// the same [build] keys share it), a spin-up with branch checkpoints over the search window, then
+// the hold runs of the T_c3 search, chosen round by round from the verdicts of the rounds before.
+// A job is done when its folder holds `job.done`; its configuration is `job.toml` there.
+#include "StudyFile.hpp"
+
+#include "analysis/CriticalLimits.hpp"
+#include "core/run/SpinLimits.hpp"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace rubble
+{
+enum class JobKind
+{
+    Pile,
+    SpinUp,
+    Hold
+};
+const char* jobKindName( JobKind k );
+
+struct StudyJob
+{
+    std::string id; // "piles/p0123abcd", "HCP/spinup", "HCP/hold_T2.3100h"
+    JobKind kind = JobKind::SpinUp;
+    std::string dir; // the job's folder (job.toml, log.txt, job.done, its outputs)
+    std::string config_toml;
+    std::vector<std::string> args; // rubble's arguments (subcommand first), without threads
+};
+
+struct HoldResult
+{
+    double mark_h = 0, branch_time_s = 0;
+    bool creeping = false;
+    std::string reason;
+};
+
+// One row of the study's table (Table 3 / 4 / 6 / 7 columns), from a case's finished jobs.
+struct CaseResult
+{
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    std::string name, configuration, label;
+    bool spinup_done = false, complete = false;
+    std::size_t n_particles = 0;
+    double bulk_density = nan, eta_b0 = nan;
+    SpinLimits limits;
+    // T_c3: "found" (stable there, creeping 1 step shorter), "at most" (stable at every mark down to
+    // the window's shortest), "above" (creeping at every mark up to the window's longest),
+    // "not searched", "no branches" (the spin-up wrote none), "searching".
+    std::string tc3_status = "not searched";
+    double tc3_h = nan, phi_deg = nan;
+    std::vector<HoldResult> holds; // in the order they were decided
+    // Failure mode from direct observables: which came first in the spin-up, surface shedding
+    // (main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).
+    std::string failure_mode = "none";
+    double shed_period_h = nan, shed_fraction_end = nan;
+    bool disrupted = false;
+    double disruption_period_h = nan;
+};
+
+class StudyPlan
+{
+  public:
+    explicit StudyPlan( StudySpec spec );
+
+    // Re-reads the study folder: jobs ready to run now (inputs done, not done themselves), in a fixed
+    // order, and every case's result so far. `only`: restrict to these case names (empty: all).
+    void refresh( const std::vector<std::string>& only = {} );
+    const std::vector<StudyJob>& ready() const { return _ready; }
+    const std::vector<CaseResult>& results() const { return _results; }
+    bool complete() const;
+
+    const StudySpec& spec() const { return _spec; }
+    // Every job the study can name before running anything (piles, spin-ups): for dry runs.
+    std::vector<StudyJob> firstJobs() const;
+
+  private:
+    void planCase( const StudyCase& c );
+    StudySpec _spec;
+    std::vector<StudyJob> _ready;
+    std::vector<CaseResult> _results;
+};
+
+bool jobDone( const StudyJob& job );
+// Creates the job's folder and job.toml; refuses when a finished job there ran another configuration.
+void prepareJob( const StudyJob& job );
+void markJobDone( const StudyJob& job );
+
+// The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
+// disrupts counts as creeping.
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s );
+
+// The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
+// (-1 unknown, 0 stable, 1 creeping, per mark), or empty when the search is decided. The first round
+// is the mark at or just above T_c2 (`start`); later rounds split the bracket between the longest
+// creeping and the shortest stable mark into up to `width` + 1 parts (bisection for width 1).
+std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
+} // namespace rubble

@@ -1,0 +1,259 @@
+#include "StudyRunner.hpp"
+
+#include "StudyTable.hpp"
+
+#include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace rubble
+{
+namespace
+{
+volatile sig_atomic_t g_study_stop = 0;
+void onStudySignal( int ) { g_study_stop = 1; }
+
+struct Running
+{
+    StudyJob job;
+    std::chrono::steady_clock::time_point start;
+};
+
+pid_t spawnJob( const StudyJob& job, const std::string& exe, int threads )
+{
+    std::vector<std::string> args = { exe };
+    args.insert( args.end(), job.args.begin(), job.args.end() );
+    args.push_back( "--kokkos-threads=" + std::to_string( threads ) );
+    const std::string log = ( fs::path( job.dir ) / "log.txt" ).string();
+    const pid_t pid = fork();
+    if ( pid < 0 )
+        throw IoError( std::string( "study: cannot start a job process: " ) + std::strerror( errno ) );
+    if ( pid == 0 )
+    {
+        const int fd = open( log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644 );
+        if ( fd >= 0 )
+        {
+            dup2( fd, 1 );
+            dup2( fd, 2 );
+            close( fd );
+        }
+        // Each job its own threads, unpinned (two pinned jobs would share the first cores).
+        setenv( "OMP_NUM_THREADS", std::to_string( threads ).c_str(), 1 );
+        setenv( "OMP_PROC_BIND", "false", 1 );
+        std::vector<char*> argv;
+        for ( auto& a : args )
+            argv.push_back( const_cast<char*>( a.c_str() ) );
+        argv.push_back( nullptr );
+        std::fprintf( stderr, "rubble study: %s\n", job.id.c_str() );
+        execv( exe.c_str(), argv.data() );
+        std::fprintf( stderr, "rubble study: cannot execute '%s': %s\n", exe.c_str(), std::strerror( errno ) );
+        _exit( 127 );
+    }
+    return pid;
+}
+
+std::string commandLine( const StudyJob& job, const std::string& exe, int threads )
+{
+    std::string s = exe;
+    for ( const auto& a : job.args )
+        s += " " + a;
+    return s + " --kokkos-threads=" + std::to_string( threads );
+}
+} // namespace
+
+int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out )
+{
+    const int slots = o.parallel_jobs > 0 ? o.parallel_jobs : spec.parallel_jobs;
+    const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
+    StudyPlan plan( spec );
+    fs::create_directories( spec.dir );
+    auto selectable = [&]( const StudyJob& j ) { return !o.piles_only || j.kind == JobKind::Pile; };
+    if ( o.dry_run || o.tabulate_only )
+    {
+        plan.refresh( o.only );
+        if ( o.dry_run )
+        {
+            out << "study " << spec.name << " (" << spec.cases.size() << " cases, " << slots << " job(s) of " << threads
+                << " thread(s) side by side): jobs that would start now:\n";
+            for ( const auto& j : plan.ready() )
+                if ( selectable( j ) )
+                    out << "  " << j.id << " (" << jobKindName( j.kind )
+                        << "): " << commandLine( j, o.executable, threads ) << "\n";
+            return 0;
+        }
+        out << writeStudyTables( spec, plan.results() );
+        return 0;
+    }
+
+    struct sigaction sa
+    {
+    };
+    sa.sa_handler = onStudySignal;
+    sigemptyset( &sa.sa_mask );
+    sa.sa_flags = 0; // no SA_RESTART: waitpid returns on a signal
+    struct sigaction old_int, old_term;
+    sigaction( SIGINT, &sa, &old_int );
+    sigaction( SIGTERM, &sa, &old_term );
+    g_study_stop = 0;
+
+    std::map<pid_t, Running> running;
+    std::set<std::string> failed;
+    int finished = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&]( std::chrono::steady_clock::time_point a )
+    { return std::chrono::duration<double>( std::chrono::steady_clock::now() - a ).count(); };
+    out << "study " << spec.name << ": " << spec.cases.size() << " case(s) in " << spec.dir << "/, up to " << slots
+        << " job(s) of " << threads << " thread(s) side by side\n";
+    out.flush();
+    int status = 0;
+    for ( ;; )
+    {
+        if ( !g_study_stop )
+        {
+            plan.refresh( o.only );
+            for ( const auto& j : plan.ready() )
+            {
+                if ( int( running.size() ) >= slots )
+                    break;
+                if ( !selectable( j ) || failed.count( j.id ) ||
+                     std::any_of( running.begin(), running.end(),
+                                  [&]( const auto& r ) { return r.second.job.id == j.id; } ) )
+                    continue;
+                prepareJob( j );
+                const pid_t pid = spawnJob( j, o.executable, threads );
+                running[pid] = { j, std::chrono::steady_clock::now() };
+                out << "[" << static_cast<long>( elapsed( t0 ) ) << " s] start " << j.id << " ("
+                    << jobKindName( j.kind ) << ")   log: " << ( fs::path( j.dir ) / "log.txt" ).string() << "\n";
+                out.flush();
+            }
+        }
+        if ( running.empty() )
+            break;
+        int ws = 0;
+        const pid_t pid = waitpid( -1, &ws, 0 );
+        if ( pid < 0 )
+        {
+            if ( errno == EINTR )
+            {
+                if ( g_study_stop )
+                    for ( const auto& r : running )
+                        kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
+                continue;
+            }
+            break;
+        }
+        auto it = running.find( pid );
+        if ( it == running.end() )
+            continue;
+        const Running r = it->second;
+        running.erase( it );
+        const bool ok = WIFEXITED( ws ) && WEXITSTATUS( ws ) == 0;
+        const double wall = elapsed( r.start );
+        char line[160];
+        if ( ok ) // (also while stopping: a run that exits 0 has finished)
+        {
+            markJobDone( r.job );
+            ++finished;
+            std::snprintf( line, sizeof line, "done in %.1f s", wall );
+        }
+        else if ( g_study_stop )
+            std::snprintf( line, sizeof line, "interrupted after %.1f s (resumes from its checkpoint)", wall );
+        else
+        {
+            failed.insert( r.job.id );
+            if ( WIFEXITED( ws ) )
+                std::snprintf( line, sizeof line, "FAILED (exit %d) after %.1f s", WEXITSTATUS( ws ), wall );
+            else
+                std::snprintf( line, sizeof line, "FAILED (signal %d) after %.1f s", WTERMSIG( ws ), wall );
+        }
+        out << "[" << static_cast<long>( elapsed( t0 ) ) << " s] " << r.job.id << ": " << line;
+        if ( !ok )
+            out << "   see " << ( fs::path( r.job.dir ) / "log.txt" ).string();
+        out << "\n";
+        out.flush();
+    }
+    sigaction( SIGINT, &old_int, nullptr );
+    sigaction( SIGTERM, &old_term, nullptr );
+    if ( g_study_stop )
+    {
+        out << "study interrupted after " << static_cast<long>( elapsed( t0 ) ) << " s (" << finished
+            << " job(s) finished): run the same command again to resume\n";
+        return 130;
+    }
+    plan.refresh( o.only );
+    if ( !failed.empty() )
+    {
+        out << "study stopped: " << failed.size() << " job(s) failed (their logs name the reason); rerun the same "
+            << "command after fixing them to resume, finished jobs are kept\n";
+        status = 4;
+    }
+    if ( o.piles_only )
+    {
+        out << "piles done (" << finished << " job(s) run now)\n";
+        return status;
+    }
+    out << writeStudyTables( spec, plan.results() );
+    if ( status == 0 && !plan.complete() )
+        status = 4;
+    return status;
+}
+
+std::string emitBatchScripts( const StudySpec& spec, const StudyRunOptions& o )
+{
+    const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
+    const fs::path dir = fs::path( spec.dir ) / "batch";
+    fs::create_directories( dir );
+    const std::string exe = fs::absolute( o.executable ).string(), study = fs::absolute( o.study_file ).string(),
+                      cwd = fs::current_path().string();
+    auto header = [&]( const std::string& job, const std::string& extra )
+    {
+        std::string h = "#!/bin/bash\n#SBATCH --job-name=rubble-" + spec.name + "-" + job +
+                        "\n#SBATCH --cpus-per-task=" + std::to_string( threads ) +
+                        "\n#SBATCH --output=" + ( dir / ( job + "-%A_%a.out" ) ).string() + "\n" + extra;
+        for ( const auto& l : spec.batch_header )
+            h += l + "\n";
+        return h + "# written by `rubble study " + o.study_file + " --emit-batch`; relative paths are read from:\ncd " +
+               cwd + "\n";
+    };
+    std::string names;
+    for ( const auto& c : spec.cases )
+        names += " " + c.name;
+    const std::string run =
+        exe + " study " + study + " --threads-per-job \"${SLURM_CPUS_PER_TASK:-" + std::to_string( threads ) + "}\"";
+    writeTextFileAtomic( ( dir / "piles.sbatch" ).string(),
+                         header( "piles", "" ) +
+                             "# 1. every pile of the study (cases that share [build] keys share one)\n" + run +
+                             " --piles-only --parallel-jobs 1\n" );
+    writeTextFileAtomic( ( dir / "cases.sbatch" ).string(),
+                         header( "cases", "#SBATCH --array=0-" + std::to_string( spec.cases.size() - 1 ) + "\n" ) +
+                             "# 2. one array task per case: its spin-up, then its T_c3 holds one after another\n"
+                             "cases=(" +
+                             names + " )\n" + run + " --parallel-jobs 1 --case \"${cases[$SLURM_ARRAY_TASK_ID]}\"\n" );
+    writeTextFileAtomic( ( dir / "tables.sbatch" ).string(), header( "tables", "" ) +
+                                                                 "# 3. the tables and fits from the finished jobs\n" +
+                                                                 exe + " study " + study + " --tabulate\n" );
+    const std::string submit = ( dir / "submit.sh" ).string();
+    writeTextFileAtomic( submit, "#!/bin/bash\n# Submits the study as three dependent Slurm jobs.\nset -e\ncd " +
+                                     dir.string() +
+                                     "\np=$(sbatch --parsable piles.sbatch)\n"
+                                     "c=$(sbatch --parsable --dependency=afterok:$p cases.sbatch)\n"
+                                     "sbatch --dependency=afterany:$c tables.sbatch\n" );
+    fs::permissions( submit, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add );
+    return submit;
+}
+} // namespace rubble

@@ -1,0 +1,150 @@
+// `rubble study` pieces without running jobs: the T_c3 search rounds on monotone and non-monotone
+// verdicts, the study file's checks and messages, and the table's kappa values against Eq. 22.
+#include "TestHelpers.hpp"
+
+#include "core/Error.hpp"
+#include "core/Units.hpp"
+#include "core/study/StudyFile.hpp"
+#include "core/study/StudyPlan.hpp"
+#include "core/study/StudyTable.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace rubble;
+
+namespace
+{
+// Runs the search against a stability oracle (creeping below index `first_stable`) and returns the
+// decided boundary (first stable index; K when none) and the number of holds it took.
+std::pair<int, int> search( int K, int first_stable, int start, int width )
+{
+    std::vector<int> verdict( K, -1 );
+    int holds = 0;
+    for ( int round = 0; round < 100; ++round )
+    {
+        const auto r = nextSearchRound( verdict, start, width );
+        if ( r.empty() )
+            break;
+        EXPECT_LE( int( r.size() ), std::max( width, 1 ) );
+        for ( int i : r )
+        {
+            EXPECT_EQ( verdict[i], -1 ) << "a mark is held twice";
+            verdict[i] = i >= first_stable ? 0 : 1;
+            ++holds;
+        }
+    }
+    int hi = K;
+    for ( int k = 0; k < K; ++k )
+        if ( verdict[k] == 0 )
+        {
+            hi = k;
+            break;
+        }
+    // Decided means: the boundary is bracketed by known verdicts.
+    if ( hi < K && hi > 0 )
+    {
+        EXPECT_EQ( verdict[hi - 1], 1 );
+    }
+    return { hi, holds };
+}
+
+std::string writeFile( const std::string& dir, const std::string& name, const std::string& text )
+{
+    const std::string p = dir + "/" + name;
+    std::ofstream( p ) << text;
+    return p;
+}
+} // namespace
+
+TEST( StudySearch, FindsEveryBoundaryWithLogarithmicHolds )
+{
+    const int K = 40; // e.g. 2.20 .. 2.59 h at 0.01 h
+    for ( int width : { 1, 2, 3 } )
+        for ( int start : { 0, 7, 20, 39 } )
+            for ( int b = 0; b <= K; ++b )
+            {
+                const auto [hi, holds] = search( K, b, start, width );
+                EXPECT_EQ( hi, b ) << "width " << width << " start " << start;
+                // Bisection: 1 + ceil(log2(K + 1)) holds at most (fewer per round with width > 1).
+                EXPECT_LE( holds, 1 + width * int( std::ceil( std::log2( K + 1.0 ) ) ) );
+            }
+    // Starting next to the boundary (T_c2 close to T_c3) costs few holds with width 1.
+    EXPECT_LE( search( K, 21, 20, 1 ).second, 8 );
+}
+
+TEST( StudySearch, NonMonotoneVerdictsStillTerminate )
+{
+    // Stable at 10, creeping at 12 (above it): the shortest stable mark with a creeping one just below.
+    std::vector<int> v( 20, -1 );
+    v[10] = 0;
+    v[12] = 1;
+    v[9] = 1;
+    EXPECT_TRUE( nextSearchRound( v, 0, 1 ).empty() );
+    EXPECT_EQ( nextSearchRound( std::vector<int>( 5, -1 ), 9, 1 ), std::vector<int>{ 4 } ); // start clamped
+    EXPECT_TRUE( nextSearchRound( {}, 0, 1 ).empty() );
+}
+
+TEST( StudyFile, ParsesCasesAndAppliesSetsInOrder )
+{
+    const std::string dir = rubble::test::freshDir( "study_file" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\nperiod_final_h = 2.0\n[run]\nt_end_s = 100.0\n" );
+    const std::string text = "[study]\nbase = \"base.toml\"\nparallel_jobs = 3\nset = [\"run.t_end_s=200\"]\n"
+                             "[[case]]\nname = \"a\"\n[[case]]\nname = \"b\"\nconfiguration = \"PP1\"\n"
+                             "set = [\"run.t_end_s=300\", \"spin.period_final_h=2.1\"]\n";
+    const StudySpec s = parseStudy( text, dir + "/s.toml", dir );
+    ASSERT_EQ( s.cases.size(), 2u );
+    EXPECT_EQ( s.name, "s" );
+    EXPECT_EQ( s.parallel_jobs, 3 );
+    EXPECT_EQ( s.cases[0].configuration, "a" );
+    EXPECT_EQ( s.cases[1].configuration, "PP1" );
+    EXPECT_DOUBLE_EQ( caseConfig( s, s.cases[0] ).getFloat( "run.t_end_s" ), 200.0 );
+    const Config b = caseConfig( s, s.cases[1] );
+    EXPECT_DOUBLE_EQ( b.getFloat( "run.t_end_s" ), 300.0 );
+    EXPECT_DOUBLE_EQ( b.getFloat( "spin.period_final_h" ), 2.1 );
+}
+
+TEST( StudyFile, BadInputNamesTheFileKeyAndWhatIsAccepted )
+{
+    const std::string dir = rubble::test::freshDir( "study_file_bad" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\n" );
+    writeFile( dir, "nospin.toml", "[run]\nt_end_s = 1.0\n" );
+    auto err = [&]( const std::string& text )
+    { return rubble::test::errorOf( [&] { parseStudy( text, dir + "/s.toml", dir ); } ); };
+    const std::string head = "[study]\nbase = \"base.toml\"\n";
+    EXPECT_NE(
+        err( head + "hold = 5\n[[case]]\nname = \"a\"\n" ).find( "s.toml:3: unknown key 'hold' in [study]; accepted:" ),
+        std::string::npos );
+    EXPECT_NE( err( head + "[[case]]\nname = \"a b\"\n" ).find( "name = 'a b'" ), std::string::npos );
+    EXPECT_NE( err( head + "[[case]]\nname = \"a\"\n[[case]]\nname = \"a\"\n" ).find( "used twice" ),
+               std::string::npos );
+    EXPECT_NE( err( head ).find( "at least one [[case]]" ), std::string::npos );
+    EXPECT_NE( err( "[study]\nbase = \"missing.toml\"\n[[case]]\nname = \"a\"\n" ).find( "missing.toml" ),
+               std::string::npos );
+    EXPECT_NE( err( head + "hold_s = -3\n[[case]]\nname = \"a\"\n" ).find( "hold_s = -3" ), std::string::npos );
+    // A bad override is caught when the study is read, with the case and the key named.
+    const std::string e = err( head + "[[case]]\nname = \"a\"\nset = [\"spin.period_final=2\"]\n" );
+    EXPECT_NE( e.find( "case 'a'" ), std::string::npos ) << e;
+    EXPECT_NE( e.find( "spin.period_final_h" ), std::string::npos ) << e; // did you mean
+    EXPECT_NE( err( "[study]\nbase = \"nospin.toml\"\n[[case]]\nname = \"a\"\n" ).find( "spin.enabled" ),
+               std::string::npos );
+    EXPECT_NE( err( head + "[cases]\n" ).find( "unknown table 'cases'" ), std::string::npos );
+}
+
+TEST( StudyTable, KappaOfAPeriodIsEq22 )
+{
+    // kappa = (2 pi / T) / sqrt(4 pi G rho / 3): T = 2.26 h -> 7.7227e-4 rad/s; rho = 2100 kg/m^3 ->
+    // sqrt(5.8703e-7 s^-2) = 7.6618e-4 rad/s; kappa = 1.0079 (by hand).
+    const double omega = 2 * units::pi / ( 2.26 * 3600 );
+    EXPECT_NEAR( kappaOf( 2.26, 2100 ), omega / std::sqrt( 4 * units::pi * units::G * 2100 / 3 ), 1e-15 );
+    EXPECT_NEAR( kappaOf( 2.26, 2100 ), 1.0079, 1e-4 );
+    CaseResult r;
+    r.spinup_done = true;
+    r.tc3_status = "at most";
+    r.tc3_h = 2.2;
+    EXPECT_EQ( formatTc3( r ), "<= 2.2000" );
+    r.tc3_status = "above";
+    EXPECT_EQ( formatTc3( r ), "> 2.2000" );
+}
