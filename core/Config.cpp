@@ -317,7 +317,7 @@ void Config::set( const std::string& assignment )
     const std::string key = assignment.substr( 0, eq );
     std::string value = assignment.substr( eq + 1 );
     const ConfigKey* k = findKey( key );
-    if ( k && k->type == ConfigType::String && ( value.empty() || value.front() != '"' ) )
+    if ( k && k->type == ConfigType::String && ( value.empty() || ( value.front() != '"' && value.front() != '\'' ) ) )
         value = formatConfigValue( ConfigValue( value ) );
     // Reuse the file path: "a.b=v" is valid TOML with a dotted key.
     Config parsed = fromString( key + " = " + value, "command line '" + assignment + "'" );

@@ -18,7 +18,7 @@ namespace
 const std::set<std::string> kStudyKeys = {
     "name",   "base",         "dir",          "parallel_jobs", "threads_per_job", "set",         "search_tc3",
     "hold_s", "search_min_h", "search_max_h", "search_step_h", "fit_period_h",    "batch_header" };
-const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "set" };
+const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 
 std::string listOf( const std::set<std::string>& keys )
 {
@@ -208,6 +208,15 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         c.configuration = cr.str( "configuration", c.name );
         c.label = cr.str( "label", "" );
         c.sets = cr.strings( "set" );
+        const std::string bf = cr.str( "build_file", "" );
+        if ( !bf.empty() )
+        {
+            c.build_file = fs::path( bf ).is_absolute() ? bf : ( fs::path( base_dir ) / bf ).lexically_normal().string();
+            if ( !fs::exists( c.build_file ) )
+                throw InputError( where( source, node ) + ": case '" + c.name + "': build_file = '" + bf +
+                                  "' (looked for '" + c.build_file +
+                                  "'): no such file; a relative path is read from the study file's folder" );
+        }
         s.cases.push_back( std::move( c ) );
     }
     // Every case's configuration must be valid now, not hours into the study.
@@ -242,6 +251,33 @@ Config caseConfig( const StudySpec& spec, const StudyCase& c )
     };
     for ( const auto& a : spec.sets )
         apply( a, "[study]" );
+    if ( !c.build_file.empty() )
+    {
+        const Config b = Config::fromFile( c.build_file );
+        for ( const auto& k : configSchema() )
+        {
+            if ( k.name.rfind( "build.", 0 ) != 0 || k.name == "build.output" || k.name == "build.work_dir" ||
+                 !b.isSet( k.name ) )
+                continue;
+            ConfigValue v;
+            switch ( k.type )
+            {
+            case ConfigType::Float:
+                v = b.getFloat( k.name );
+                break;
+            case ConfigType::Integer:
+                v = b.getInt( k.name );
+                break;
+            case ConfigType::Boolean:
+                v = b.getBool( k.name );
+                break;
+            case ConfigType::String:
+                v = b.getString( k.name );
+                break;
+            }
+            apply( k.name + "=" + formatConfigValue( v ), "case '" + c.name + "' (build_file " + c.build_file + ")" );
+        }
+    }
     for ( const auto& a : c.sets )
         apply( a, "case '" + c.name + "'" );
     if ( !cfg.getBool( "spin.enabled" ) )

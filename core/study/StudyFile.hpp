@@ -15,6 +15,7 @@ struct StudyCase
     std::string name;              // unique; names the case's folder
     std::string configuration;     // the table's first column (default: name); kappa fits group by it
     std::string label;             // what varies in this case (free text, e.g. "path 2", "mu_S = 0.5")
+    std::string build_file;        // a builder file (configs/build-*.toml) whose [build] keys apply first
     std::vector<std::string> sets; // "section.key=value" overrides of the base configuration
 };
 
@@ -37,7 +38,8 @@ struct StudySpec
 StudySpec readStudyFile( const std::string& path );
 StudySpec parseStudy( const std::string& toml_text, const std::string& source, const std::string& base_dir );
 
-// The case's run configuration: the base file, then the study's sets, then the case's (each
-// validated as a --set on the command line, with the case named in the message).
+// The case's run configuration: the base file, then the study's sets, then the [build] keys given in
+// the case's build_file (all but build.output and build.work_dir, which the study sets), then the
+// case's sets (each validated as a --set on the command line, with the case named in the message).
 Config caseConfig( const StudySpec& spec, const StudyCase& c );
 } // namespace rubble

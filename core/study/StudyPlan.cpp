@@ -41,6 +41,15 @@ std::string stableHash( const std::string& text )
     return std::string( buf ).substr( 0, 10 );
 }
 
+// A number as TOML text that reads back to the same double.
+std::string exact( double v )
+{
+    char buf[40];
+    std::snprintf( buf, sizeof buf, "%.17g", v );
+    std::string s = buf;
+    return s.find_first_of( ".eEn" ) == std::string::npos ? s + ".0" : s;
+}
+
 std::string markName( double mark_h )
 {
     char buf[48];
@@ -264,8 +273,8 @@ void StudyPlan::planCase( const StudyCase& c )
         pile.dir = ( root / pile.id ).string();
         const std::string pile_file = ( fs::path( pile.dir ) / "pile.h5" ).string();
         Config pc = cfg;
-        pc.set( "build.output=\"" + pile_file + "\"" );
-        pc.set( "build.work_dir=\"" + ( fs::path( pile.dir ) / "work" ).string() + "\"" );
+        pc.set( "build.output=" + pile_file );
+        pc.set( "build.work_dir=" + ( fs::path( pile.dir ) / "work" ).string() );
         pile.config_toml = pc.resolvedToml();
         pile.args = { "build", ( fs::path( pile.dir ) / "job.toml" ).string(), "--quiet" };
         if ( !jobDone( pile ) )
@@ -274,8 +283,8 @@ void StudyPlan::planCase( const StudyCase& c )
             _results.push_back( res );
             return;
         }
-        cfg.set( "initial.kind=\"file\"" );
-        cfg.set( "initial.file=\"" + pile_file + "\"" );
+        cfg.set( "initial.kind=file" );
+        cfg.set( "initial.file=" + pile_file );
     }
 
     // 2. The spin-up, with branch checkpoints over the search window.
@@ -286,13 +295,13 @@ void StudyPlan::planCase( const StudyCase& c )
     spin.id = c.name + "/spinup";
     spin.dir = ( case_dir / "spinup" ).string();
     Config sc = cfg;
-    sc.set( "output.dir=\"" + spin.dir + "\"" );
+    sc.set( "output.dir=" + spin.dir );
     sc.set( "spin.hold_from_s=-1" );
     if ( _spec.search_tc3 )
     {
-        sc.set( "spin.branch_period_min_h=" + std::to_string( lo_h ) );
-        sc.set( "spin.branch_period_max_h=" + std::to_string( hi_h ) );
-        sc.set( "spin.branch_step_h=" + std::to_string( _spec.search_step_h ) );
+        sc.set( "spin.branch_period_min_h=" + exact( lo_h ) );
+        sc.set( "spin.branch_period_max_h=" + exact( hi_h ) );
+        sc.set( "spin.branch_step_h=" + exact( _spec.search_step_h ) );
     }
     spin.config_toml = sc.resolvedToml();
     spin.args = { "run", ( fs::path( spin.dir ) / "job.toml" ).string(), "--resume", "--quiet" };
@@ -379,9 +388,9 @@ void StudyPlan::planCase( const StudyCase& c )
             h.id = c.name + "/" + markName( br[idx].mark_h );
             h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
             Config hc = sc;
-            hc.set( "output.dir=\"" + h.dir + "\"" );
-            hc.set( "spin.hold_from_s=" + std::to_string( br[idx].time_s ) );
-            hc.set( "run.t_end_s=" + std::to_string( br[idx].time_s + _spec.hold_s ) );
+            hc.set( "output.dir=" + h.dir );
+            hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
+            hc.set( "run.t_end_s=" + exact( br[idx].time_s + _spec.hold_s ) );
             hc.set( "spin.branch_period_max_h=0" );
             h.config_toml = hc.resolvedToml();
             const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
