@@ -112,13 +112,13 @@ TEST( StudyFile, BuildFileKeysApplyBeforeTheCaseSets )
     writeFile( dir, "base.toml", "[spin]\nenabled = true\n[initial]\nkind = \"build\"\n" );
     writeFile( dir, "b.toml",
                "[build]\nname = \"PP1\"\nradius_min_m = 4.0\nradius_max_m = 32.0\noutput = \"elsewhere.h5\"\n" );
-    const StudySpec s = parseStudy(
-        "[study]\nbase = \"base.toml\"\n[[case]]\nname = \"a\"\nbuild_file = \"b.toml\"\nset = [\"build.radius_max_m=20\"]\n",
-        dir + "/s.toml", dir );
+    const StudySpec s = parseStudy( "[study]\nbase = \"base.toml\"\n[[case]]\nname = \"a\"\nbuild_file = "
+                                    "\"b.toml\"\nset = [\"build.radius_max_m=20\"]\n",
+                                    dir + "/s.toml", dir );
     const Config c = caseConfig( s, s.cases[0] );
     EXPECT_EQ( c.getString( "build.name" ), "PP1" );
     EXPECT_DOUBLE_EQ( c.getFloat( "build.radius_min_m" ), 4.0 );
-    EXPECT_DOUBLE_EQ( c.getFloat( "build.radius_max_m" ), 20.0 ); // the case's set wins
+    EXPECT_DOUBLE_EQ( c.getFloat( "build.radius_max_m" ), 20.0 );                     // the case's set wins
     EXPECT_EQ( c.getString( "build.output" ), Config().getString( "build.output" ) ); // the study sets it
 }
 

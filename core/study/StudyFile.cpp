@@ -211,7 +211,8 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         const std::string bf = cr.str( "build_file", "" );
         if ( !bf.empty() )
         {
-            c.build_file = fs::path( bf ).is_absolute() ? bf : ( fs::path( base_dir ) / bf ).lexically_normal().string();
+            c.build_file =
+                fs::path( bf ).is_absolute() ? bf : ( fs::path( base_dir ) / bf ).lexically_normal().string();
             if ( !fs::exists( c.build_file ) )
                 throw InputError( where( source, node ) + ": case '" + c.name + "': build_file = '" + bf +
                                   "' (looked for '" + c.build_file +

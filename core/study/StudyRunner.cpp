@@ -96,7 +96,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
                         << "): " << commandLine( j, o.executable, threads ) << "\n";
             return 0;
         }
-        out << writeStudyTables( spec, plan.results() );
+        out << writeStudyTables( spec, plan.results(), o.only.empty() );
         return 0;
     }
 
@@ -117,8 +117,8 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]( std::chrono::steady_clock::time_point a )
     { return std::chrono::duration<double>( std::chrono::steady_clock::now() - a ).count(); };
-    out << "study " << spec.name << ": " << spec.cases.size() << " case(s) in " << spec.dir << "/, up to " << slots
-        << " job(s) of " << threads << " thread(s) side by side\n";
+    out << "study " << spec.name << ": " << ( o.only.empty() ? spec.cases.size() : o.only.size() ) << " case(s) in "
+        << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side\n";
     out.flush();
     int status = 0;
     for ( ;; )
@@ -207,7 +207,8 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
         out << "piles done (" << finished << " job(s) run now)\n";
         return status;
     }
-    out << writeStudyTables( spec, plan.results() );
+    // (A --case run prints its rows only: the study's files hold every case, written by a full run.)
+    out << writeStudyTables( spec, plan.results(), o.only.empty() );
     if ( status == 0 && !plan.complete() )
         status = 4;
     return status;
@@ -216,7 +217,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
 std::string emitBatchScripts( const StudySpec& spec, const StudyRunOptions& o )
 {
     const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
-    const fs::path dir = fs::path( spec.dir ) / "batch";
+    const fs::path dir = fs::absolute( fs::path( spec.dir ) / "batch" );
     fs::create_directories( dir );
     const std::string exe = fs::absolute( o.executable ).string(), study = fs::absolute( o.study_file ).string(),
                       cwd = fs::current_path().string();

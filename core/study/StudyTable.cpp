@@ -56,7 +56,7 @@ std::string formatTc3( const CaseResult& r )
     return r.spinup_done ? r.tc3_status : "...";
 }
 
-std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results )
+std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results, bool write )
 {
     const fs::path dir( spec.dir );
     std::string md = "## Study " + spec.name + " (" + spec.source +
@@ -150,7 +150,16 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         kmd += mrow + "\n";
         kcsv += crow + "," + fmt( "%.4g", spec.fit_period_h ) + "\n";
     }
-    writeTextFileAtomic( ( dir / "table.md" ).string(), md );
+    if ( !kmd.empty() )
+        kmd =
+            "\n### Critical spin rates against bulk density (Eq. 22; critical densities at T = " +
+            fmt( "%.4g", spec.fit_period_h ) +
+            " h)\n\n| configuration | densities | kappa_1 | rho_c,1 (kg/m^3) | kappa_2 | rho_c,2 (kg/m^3) | kappa_3 | "
+            "rho_c,3 (kg/m^3) |\n|---|---|---|---|---|---|---|---|\n" +
+            kmd;
+    if ( !write )
+        return md + kmd;
+    writeTextFileAtomic( ( dir / "table.md" ).string(), md + kmd );
     writeTextFileAtomic( ( dir / "table.csv" ).string(), csv );
     writeTextFileAtomic( ( dir / "holds.csv" ).string(), holds );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), fig19 );
@@ -161,12 +170,6 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
     writeTextFileAtomic( ( dir / "theory.csv" ).string(), theory );
     if ( !kmd.empty() )
     {
-        kmd =
-            "\n### Critical spin rates against bulk density (Eq. 22; critical densities at T = " +
-            fmt( "%.4g", spec.fit_period_h ) +
-            " h)\n\n| configuration | densities | kappa_1 | rho_c,1 (kg/m^3) | kappa_2 | rho_c,2 (kg/m^3) | kappa_3 | "
-            "rho_c,3 (kg/m^3) |\n|---|---|---|---|---|---|---|---|\n" +
-            kmd;
         writeTextFileAtomic( ( dir / "kappa.md" ).string(), kmd );
         writeTextFileAtomic( ( dir / "kappa.csv" ).string(), kcsv );
         md += kmd;

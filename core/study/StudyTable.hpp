@@ -14,8 +14,8 @@
 
 namespace rubble
 {
-// Writes the files; returns table.md's text (and kappa.md's when there is a fit).
-std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results );
+// Writes the files (when `write`); returns table.md's text (and kappa.md's when there is a fit).
+std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results, bool write = true );
 
 // "2.3100", "<= 2.2000", "> 2.6000", "searching", ... as in the table.
 std::string formatTc3( const CaseResult& r );
