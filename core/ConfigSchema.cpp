@@ -93,6 +93,10 @@ const std::vector<ConfigKey>& configSchema()
                   "Opening angle of the tree walk (rms relative force error ~6e-4 at 0.5, ~2.4e-3 at 0.7).", 0.0, 1.5,
                   true ),
         intKey( "gravity.leaf_size", 16, "Particles per tree leaf (bucket).", 1, 4096 ),
+        intKey( "gravity.group_size", 64,
+                "Particles per walk group of the tree (they share one traversal and its interaction lists; at "
+                "least gravity.leaf_size).",
+                1, 4096 ),
         intKey( "gravity.refresh_steps", 1,
                 "Evaluate self-gravity every this many steps and keep the accelerations in between (1 = every "
                 "step). Rubble piles are quasi-static: larger values trade accuracy for speed.",

@@ -45,7 +45,7 @@ void treeGravity( benchmark::State& state )
     auto s = copyState<Mem>( randomCloud( n, 1000.0, 5 ) );
     Kokkos::View<double* [3], Mem> acc( "acc", n );
     Kokkos::View<double*, Mem> phi( "phi", n );
-    TreeGravity<Exec> tree( TreeParams{ theta, 16 } );
+    TreeGravity<Exec> tree( TreeParams{ theta, 16, 64 } );
     Exec space;
     double t_sum = 0;
     for ( auto _ : state )

@@ -30,22 +30,48 @@ Index scanCounts( const ExecSpace& space, const View& counts, const View& offset
     return total;
 }
 
-// Acceleration and potential at displacement R = x - com of a cell (mass m, traceless quadrupole
-// Q = sum m (3 d d - d^2 I) about its centre of mass):
+// A cell's pull at a point x: R = x - com, mass m, traceless quadrupole Q = sum m (3 d d - d^2 I)
+// about its centre of mass:
 //   phi = -G m / |R| - G (R.Q.R) / (2 |R|^5)
 //   a   = -G m R / |R|^3 + G [Q R / |R|^5 - 5/2 (R.Q.R) R / |R|^7]
-KOKKOS_INLINE_FUNCTION void multipole( const Vec3& R, double m, const double q[6], double G, Vec3& a, double& phi )
+// From the walk's structure-of-arrays list l (fields x, y, z, m, qxx, qyy, qzz, qxy, qxz, qyz, each
+// `stride` long), entry c, at the point (x, y, z).
+template <class List>
+KOKKOS_INLINE_FUNCTION void cellTerm( const List& l, Index c, Index stride, double G, double x, double y, double z,
+                                      double& ax, double& ay, double& az, double& ph )
 {
-    const double r2 = norm2( R );
+    const double Rx = x - l( c ), Ry = y - l( stride + c ), Rz = z - l( 2 * stride + c );
+    const double m = l( 3 * stride + c );
+    const double qxx = l( 4 * stride + c ), qyy = l( 5 * stride + c ), qzz = l( 6 * stride + c ),
+                 qxy = l( 7 * stride + c ), qxz = l( 8 * stride + c ), qyz = l( 9 * stride + c );
+    const double r2 = Rx * Rx + Ry * Ry + Rz * Rz;
     const double inv_r = 1.0 / Kokkos::Experimental::sqrt( r2 );
-    const double inv_r2 = inv_r * inv_r;
-    const double inv_r3 = inv_r * inv_r2;
-    const double inv_r5 = inv_r3 * inv_r2;
-    const Vec3 qr( q[0] * R.x + q[3] * R.y + q[4] * R.z, q[3] * R.x + q[1] * R.y + q[5] * R.z,
-                   q[4] * R.x + q[5] * R.y + q[2] * R.z );
-    const double rqr = dot( R, qr );
-    a += ( -G * m * inv_r3 - 2.5 * G * rqr * inv_r5 * inv_r2 ) * R + ( G * inv_r5 ) * qr;
-    phi -= G * m * inv_r + 0.5 * G * rqr * inv_r5;
+    const double inv_r2 = inv_r * inv_r, inv_r3 = inv_r * inv_r2, inv_r5 = inv_r3 * inv_r2;
+    const double qrx = qxx * Rx + qxy * Ry + qxz * Rz, qry = qxy * Rx + qyy * Ry + qyz * Rz,
+                 qrz = qxz * Rx + qyz * Ry + qzz * Rz;
+    const double rqr = Rx * qrx + Ry * qry + Rz * qrz;
+    const double radial = -G * m * inv_r3 - 2.5 * G * rqr * inv_r5 * inv_r2, gq = G * inv_r5;
+    ax += radial * Rx + gq * qrx;
+    ay += radial * Ry + gq * qry;
+    az += radial * Rz + gq * qrz;
+    ph -= G * m * inv_r + 0.5 * G * rqr * inv_r5;
+}
+
+// The softened pair law of GravityLaw in branch-free form (so that it vectorises): with
+// D = max(d, s), a = G m d_vec / D^3 and phi = -G m (3 D^2 - d^2) / (2 D^3) give both of its
+// branches (d >= s: G m d_vec / d^3 and -G m / d). `self` masks the particle out of its own sum.
+KOKKOS_INLINE_FUNCTION void pairTerm( double dx, double dy, double dz, double s, double gm, bool self, double& ax,
+                                      double& ay, double& az, double& ph )
+{
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double D2 = self ? 1.0 : ( d2 > s * s ? d2 : s * s );
+    const double g = self ? 0.0 : gm;
+    const double inv_D = 1.0 / Kokkos::Experimental::sqrt( D2 );
+    const double gm_D3 = g * inv_D * inv_D * inv_D;
+    ax += gm_D3 * dx;
+    ay += gm_D3 * dy;
+    az += gm_D3 * dz;
+    ph -= 0.5 * gm_D3 * ( 3.0 * D2 - d2 );
 }
 
 // m (3 d d - d^2 I) added to q.
@@ -245,6 +271,34 @@ void TreeGravity<ExecSpace>::buildHierarchy( const ExecSpace& space )
                 leaves( leaf_pos( k ) ) = k;
         } );
     _stats.leaves = n_leaves;
+    // Walk groups: the children of nodes holding more than group_size particles that hold at most
+    // that many, or are leaves (and the root when it is one of those): every particle in one group.
+    const Index group_size = static_cast<Index>( std::max( _params.group_size, _params.leaf_size ) );
+    IndexView is_group( "rubble::tree::is_group", total ), group_pos( "rubble::tree::group_pos", total );
+    auto begin = _begin;
+    auto end = _end;
+    auto first_child = _first_child;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::groups::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
+        KOKKOS_LAMBDA( const Index k ) {
+            if ( k == 0 && ( end( 0 ) - begin( 0 ) <= group_size || n_children( 0 ) == 0 ) )
+                is_group( 0 ) = 1;
+            if ( end( k ) - begin( k ) <= group_size || n_children( k ) == 0 )
+                return;
+            for ( Index c = first_child( k ); c < first_child( k ) + n_children( k ); ++c )
+                if ( end( c ) - begin( c ) <= group_size || n_children( c ) == 0 )
+                    is_group( c ) = 1;
+        } );
+    const Index n_groups = scanCounts( space, is_group, group_pos, total );
+    _groups = IndexView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::groups" ), n_groups );
+    auto groups = _groups;
+    Kokkos::parallel_for(
+        "rubble::TreeGravity::groups::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
+        KOKKOS_LAMBDA( const Index k ) {
+            if ( is_group( k ) )
+                groups( group_pos( k ) ) = k;
+        } );
+    _stats.groups = n_groups;
 }
 
 template <class ExecSpace>
@@ -321,7 +375,7 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
     const Index n = _n;
     Vec3View acc_s( "rubble::tree::acc_sorted", n );
     ScalarView phi_s( "rubble::tree::phi_sorted", n );
-    auto leaves = _leaves;
+    auto groups = _groups;
     auto begin = _begin;
     auto end = _end;
     auto first_child = _first_child;
@@ -334,15 +388,40 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
     auto xs = _xs;
     auto ms = _ms;
     auto rs = _rs;
-    const double side = _side, inv_theta = 1.0 / _params.theta;
-    const GravityLaw law = _law;
-    constexpr int kStack = 256;
+    const double side = _side, inv_theta = 1.0 / _params.theta, G = _law.G;
+
+    // One team per walk group (a node of at most group_size particles). The team's lists live in scratch memory, as
+    // structure-of-arrays copies: accepted cells (com, mass, quadrupole: 10 doubles) and the particles of opened leaves
+    // (position, radius, G m, sorted index as a double: 6 values). The traversal (one thread) fills them until
+    // one is full; then each particle of the group (the team's threads share them) sums both lists
+    // in kLanes independent partial sums, added in a fixed order at the end, so that the loops
+    // vectorise on CPUs without reordering anything non-deterministically; then the traversal goes
+    // on from its saved stack. A cell's data is read from the tree once per group. Leaves larger
+    // than kLeafCopy (coincident particles at the deepest level) go to a range list, summed directly.
+    using Policy = Kokkos::TeamPolicy<ExecSpace>;
+    using Member = typename Policy::member_type;
+    using Scratch = typename ExecSpace::scratch_memory_space;
+    using ScratchD = Kokkos::View<double*, Scratch, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
+    using ScratchI = Kokkos::View<Index*, Scratch, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
+    constexpr bool kHost = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible;
+    // (~47 KB of lists per team on the host, ~24 KB on GPUs, within the 48 KB of shared memory.)
+    constexpr Index kCells = kHost ? 256 : 128, kParts = kHost ? 512 : 256, kLeafCopy = 64, kRanges = 32, kStack = 256;
+    constexpr int kLanes = kHost ? 8 : 1;
+    const std::size_t bytes = ScratchD::shmem_size( 10 * kCells ) + ScratchD::shmem_size( 6 * kParts ) +
+                              ScratchI::shmem_size( 2 * kRanges ) + ScratchI::shmem_size( kStack ) +
+                              ScratchI::shmem_size( 4 );
+    Policy policy( space, static_cast<int>( groups.extent( 0 ) ), kHost ? 1 : 32 );
     double interactions = 0;
     Kokkos::parallel_reduce(
-        "rubble::TreeGravity::walk", Kokkos::RangePolicy<ExecSpace>( space, 0, leaves.extent( 0 ) ),
-        KOKKOS_LAMBDA( const Index l, double& count ) {
-            const Index leaf = leaves( l );
-            const Index b = begin( leaf ), e = end( leaf );
+        "rubble::TreeGravity::walk", policy.set_scratch_size( 0, Kokkos::PerTeam( bytes ) ),
+        KOKKOS_LAMBDA( const Member& team, double& count ) {
+            const Index group = groups( team.league_rank() );
+            const Index b = begin( group ), e = end( group );
+            ScratchD cell( team.team_scratch( 0 ), 10 * kCells );
+            ScratchD part( team.team_scratch( 0 ), 6 * kParts );
+            ScratchI range( team.team_scratch( 0 ), 2 * kRanges );
+            ScratchI stack( team.team_scratch( 0 ), kStack );
+            ScratchI state( team.team_scratch( 0 ), 4 ); // stack top, cells, particles, ranges
             Vec3 lo = load3( xs, b ), hi = lo;
             for ( Index k = b + 1; k < e; ++k )
                 for ( int d = 0; d < 3; ++d )
@@ -350,61 +429,142 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
                     lo[d] = xs( k, d ) < lo[d] ? xs( k, d ) : lo[d];
                     hi[d] = xs( k, d ) > hi[d] ? xs( k, d ) : hi[d];
                 }
-            Index stack[kStack];
-            int top = 0;
-            stack[top++] = 0;
-            while ( top > 0 )
+            Kokkos::single( Kokkos::PerTeam( team ),
+                            [&]()
+                            {
+                                stack( 0 ) = 0;
+                                state( 0 ) = 1;
+                            } );
+            team.team_barrier();
+            for ( ;; )
             {
-                const Index node = stack[--top];
-                if ( mass( node ) == 0.0 )
-                    continue;
-                const Vec3 c = load3( com, node );
-                Vec3 gap;
-                for ( int d = 0; d < 3; ++d )
-                    gap[d] = c[d] < lo[d] ? lo[d] - c[d] : ( c[d] > hi[d] ? c[d] - hi[d] : 0.0 );
-                const double size = side / double( std::uint64_t( 1 ) << lvl( node ) );
-                const double open = size * inv_theta + delta( node );
-                if ( node != leaf && norm2( gap ) > open * open )
-                {
-                    double q[6];
-                    for ( int k = 0; k < 6; ++k )
-                        q[k] = quad( node, k );
-                    for ( Index k = b; k < e; ++k )
+                Kokkos::single( Kokkos::PerTeam( team ),
+                                [&]()
+                                {
+                                    Index top = state( 0 ), nc = 0, np = 0, nr = 0;
+                                    while ( top > 0 )
+                                    {
+                                        const Index node = stack( --top );
+                                        if ( mass( node ) == 0.0 )
+                                            continue;
+                                        const Vec3 c = load3( com, node );
+                                        Vec3 gap;
+                                        for ( int d = 0; d < 3; ++d )
+                                            gap[d] =
+                                                c[d] < lo[d] ? lo[d] - c[d] : ( c[d] > hi[d] ? c[d] - hi[d] : 0.0 );
+                                        const double size = side / double( std::uint64_t( 1 ) << lvl( node ) );
+                                        const double open = size * inv_theta + delta( node );
+                                        const Index count_in = end( node ) - begin( node );
+                                        // (The group's own nodes overlap its box, gap 0: they are always opened.)
+                                        if ( norm2( gap ) > open * open )
+                                        {
+                                            if ( nc == kCells )
+                                            {
+                                                ++top; // full: this node starts the next round
+                                                break;
+                                            }
+                                            for ( int d = 0; d < 3; ++d )
+                                                cell( d * kCells + nc ) = c[d];
+                                            cell( 3 * kCells + nc ) = mass( node );
+                                            for ( int q = 0; q < 6; ++q )
+                                                cell( ( 4 + q ) * kCells + nc ) = quad( node, q );
+                                            ++nc;
+                                        }
+                                        else if ( n_children( node ) == 0 && count_in <= kLeafCopy )
+                                        {
+                                            if ( np + count_in > kParts )
+                                            {
+                                                ++top;
+                                                break;
+                                            }
+                                            for ( Index j = begin( node ); j < end( node ); ++j, ++np )
+                                            {
+                                                for ( int d = 0; d < 3; ++d )
+                                                    part( d * kParts + np ) = xs( j, d );
+                                                part( 3 * kParts + np ) = rs( j );
+                                                part( 4 * kParts + np ) = G * ms( j );
+                                                part( 5 * kParts + np ) =
+                                                    double( j ); // (a double: compared in the vector loop)
+                                            }
+                                        }
+                                        else if ( n_children( node ) == 0 )
+                                        {
+                                            if ( nr == kRanges )
+                                            {
+                                                ++top;
+                                                break;
+                                            }
+                                            range( 2 * nr ) = begin( node );
+                                            range( 2 * nr + 1 ) = end( node );
+                                            ++nr;
+                                        }
+                                        else // children in reverse so that they are visited in Morton order
+                                            for ( Index ch = first_child( node ) + n_children( node );
+                                                  ch > first_child( node ); --ch )
+                                                if ( top < kStack )
+                                                    stack( top++ ) = ch - 1;
+                                    }
+                                    state( 0 ) = top;
+                                    state( 1 ) = nc;
+                                    state( 2 ) = np;
+                                    state( 3 ) = nr;
+                                } );
+                team.team_barrier();
+                const Index top = state( 0 ), nc = state( 1 ), np = state( 2 ), nr = state( 3 );
+                double partners = double( nc + np );
+                for ( Index r = 0; r < nr; ++r )
+                    partners += double( range( 2 * r + 1 ) - range( 2 * r ) );
+                Kokkos::parallel_for(
+                    Kokkos::TeamThreadRange( team, b, e ),
+                    [&]( const Index k )
                     {
-                        Vec3 a = load3( acc_s, k );
-                        double ph = phi_s( k );
-                        multipole( load3( xs, k ) - c, mass( node ), q, law.G, a, ph );
-                        store3( acc_s, k, a );
-                        phi_s( k ) = ph;
-                    }
-                    count += double( e - b );
-                }
-                else if ( n_children( node ) == 0 )
-                {
-                    for ( Index k = b; k < e; ++k )
-                    {
-                        const Vec3 xk = load3( xs, k );
-                        Vec3 a = load3( acc_s, k );
-                        double ph = phi_s( k );
-                        for ( Index j = begin( node ); j < end( node ); ++j )
+                        const double xk = xs( k, 0 ), yk = xs( k, 1 ), zk = xs( k, 2 ), rk = rs( k ), kd = double( k );
+                        double ax[kLanes], ay[kLanes], az[kLanes], ph[kLanes];
+                        for ( int u = 0; u < kLanes; ++u )
+                            ax[u] = ay[u] = az[u] = ph[u] = 0.0;
+                        // Cells, kLanes at a time, then the rest in lane 0.
+                        const Index nc_main = nc - nc % kLanes;
+                        for ( Index c = 0; c < nc_main; c += kLanes )
+                            for ( int u = 0; u < kLanes; ++u )
+                                cellTerm( cell, c + u, kCells, G, xk, yk, zk, ax[u], ay[u], az[u], ph[u] );
+                        for ( Index c = nc_main; c < nc; ++c )
+                            cellTerm( cell, c, kCells, G, xk, yk, zk, ax[0], ay[0], az[0], ph[0] );
+                        const Index np_main = np - np % kLanes;
+                        for ( Index j = 0; j < np_main; j += kLanes )
+                            for ( int u = 0; u < kLanes; ++u )
+                            {
+                                const Index q = j + u;
+                                pairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
+                                          part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
+                                          part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[u], ay[u], az[u],
+                                          ph[u] );
+                            }
+                        for ( Index q = np_main; q < np; ++q )
+                            pairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
+                                      part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk, part( 4 * kParts + q ),
+                                      part( 5 * kParts + q ) == kd, ax[0], ay[0], az[0], ph[0] );
+                        for ( Index r = 0; r < nr; ++r )
+                            for ( Index j = range( 2 * r ); j < range( 2 * r + 1 ); ++j )
+                                pairTerm( xs( j, 0 ) - xk, xs( j, 1 ) - yk, xs( j, 2 ) - zk,
+                                          rs( j ) < rk ? rs( j ) : rk, G * ms( j ), j == k, ax[0], ay[0], az[0],
+                                          ph[0] );
+                        double sx = 0, sy = 0, sz = 0, sp = 0;
+                        for ( int u = 0; u < kLanes; ++u )
                         {
-                            if ( j == k )
-                                continue;
-                            const double s = rs( k ) < rs( j ) ? rs( k ) : rs( j );
-                            law.accumulate( load3( xs, j ) - xk, ms( j ), s, a, ph );
+                            sx += ax[u];
+                            sy += ay[u];
+                            sz += az[u];
+                            sp += ph[u];
                         }
-                        store3( acc_s, k, a );
-                        phi_s( k ) = ph;
-                    }
-                    count += double( e - b ) * double( end( node ) - begin( node ) );
-                }
-                else
-                {
-                    // Children in reverse so that they are visited in Morton order.
-                    for ( Index ch = first_child( node ) + n_children( node ); ch > first_child( node ); --ch )
-                        if ( top < kStack )
-                            stack[top++] = ch - 1;
-                }
+                        acc_s( k, 0 ) += sx;
+                        acc_s( k, 1 ) += sy;
+                        acc_s( k, 2 ) += sz;
+                        phi_s( k ) += sp;
+                    } );
+                Kokkos::single( Kokkos::PerTeam( team ), [&]() { count += double( e - b ) * partners; } );
+                team.team_barrier();
+                if ( top == 0 )
+                    break;
             }
         },
         interactions );

@@ -2,8 +2,8 @@
 // Self-gravity with a linear octree and a Barnes-Hut walk (SPEC "Gravity"), in named phases:
 //   bounds -> Morton codes -> sort -> hierarchy (level by level: count -> scan -> fill) ->
 //   upward pass (mass, centre of mass, traceless quadrupole about it) -> walk.
-// The walk runs per leaf: the particles of a bucket share one traversal, accepting a cell when
-// the distance d from the bucket's bounding box to the cell's centre of mass satisfies
+// The walk runs per group (a node of at most group_size particles): its particles share one
+// traversal, accepting a cell when the distance d from the group's bounding box to the cell's centre of mass satisfies
 // d > s/theta + delta (s: cell side, delta: distance of the centre of mass from the cell's
 // geometric centre), which stays safe when the centre of mass sits near an edge. Opened leaves
 // are summed directly with the same softened law as the direct path (GravityLaw).
@@ -17,13 +17,14 @@ namespace rubble
 {
 struct TreeParams
 {
-    double theta = 0.5; // opening angle
-    int leaf_size = 16; // particles per bucket (at most, except at the deepest level)
+    double theta = 0.5;  // opening angle
+    int leaf_size = 16;  // particles per bucket (at most, except at the deepest level)
+    int group_size = 64; // particles per walk group (at most; at least leaf_size): they share one traversal
 };
 
 struct TreeStats
 {
-    std::size_t nodes = 0, leaves = 0;
+    std::size_t nodes = 0, leaves = 0, groups = 0;
     int depth = 0;
     double interactions = 0;  // particle-particle + particle-cell interactions of the last walk
     double build_seconds = 0; // sort + hierarchy + upward pass of the last evaluation (fenced)
@@ -76,6 +77,6 @@ class TreeGravity
     ScalarView _mass, _delta;
     Vec3View _com;
     Kokkos::View<double* [6], MemSpace> _quad; // xx, yy, zz, xy, xz, yz
-    IndexView _leaves;
+    IndexView _leaves, _groups;
 };
 } // namespace rubble

@@ -43,8 +43,9 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     _self_gravity = config.getString( "gravity.method" ) != "none";
     _refresh = static_cast<int>( config.getInt( "gravity.refresh_steps" ) );
     if ( config.getString( "gravity.method" ) == "tree" )
-        _tree = std::make_unique<TreeGravity<Exec>>( TreeParams{
-            config.getFloat( "gravity.theta" ), static_cast<int>( config.getInt( "gravity.leaf_size" ) ) } );
+        _tree = std::make_unique<TreeGravity<Exec>>(
+            TreeParams{ config.getFloat( "gravity.theta" ), static_cast<int>( config.getInt( "gravity.leaf_size" ) ),
+                        static_cast<int>( config.getInt( "gravity.group_size" ) ) } );
     _g_ext = Vec3( config.getFloat( "gravity.external_x_m_s2" ), config.getFloat( "gravity.external_y_m_s2" ),
                    config.getFloat( "gravity.external_z_m_s2" ) );
     const Index n = h.numOwned();
