@@ -64,6 +64,8 @@ void treeGravity( benchmark::State& state )
     state.counters["interactions_per_particle"] = tree.stats().interactions / double( n );
     state.counters["build_ms"] = 1e3 * tree.stats().build_seconds;
     state.counters["walk_ms"] = 1e3 * tree.stats().walk_seconds;
+    state.counters["particles_per_leaf"] = double( n ) / double( tree.stats().leaves );
+    state.counters["particles_per_group"] = double( n ) / double( tree.stats().groups );
     if ( n <= 50000 && !tiny() )
     {
         Kokkos::View<double* [3], Mem> acc_d( "acc_d", n );
