@@ -255,21 +255,11 @@ void TreeGravity<ExecSpace>::buildHierarchy( const ExecSpace& space )
     const Index total = _level_offset.back();
     _stats.nodes = total;
     _stats.depth = static_cast<int>( _level_offset.size() ) - 2;
-    // Leaves, in node order.
-    IndexView is_leaf( "rubble::tree::is_leaf", total ), leaf_pos( "rubble::tree::leaf_pos", total );
     auto n_children = _n_children;
-    Kokkos::parallel_for(
-        "rubble::TreeGravity::leaves::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
-        KOKKOS_LAMBDA( const Index k ) { is_leaf( k ) = n_children( k ) == 0; } );
-    const Index n_leaves = scanCounts( space, is_leaf, leaf_pos, total );
-    _leaves = IndexView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::leaves" ), n_leaves );
-    auto leaves = _leaves;
-    Kokkos::parallel_for(
-        "rubble::TreeGravity::leaves::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
-        KOKKOS_LAMBDA( const Index k ) {
-            if ( is_leaf( k ) )
-                leaves( leaf_pos( k ) ) = k;
-        } );
+    Index n_leaves = 0;
+    Kokkos::parallel_reduce(
+        "rubble::TreeGravity::leaves::count", Kokkos::RangePolicy<ExecSpace>( space, 0, total ),
+        KOKKOS_LAMBDA( const Index k, Index& c ) { c += n_children( k ) == 0; }, n_leaves );
     _stats.leaves = n_leaves;
     // Walk groups: the children of nodes holding more than group_size particles that hold at most
     // that many, or are leaves (and the root when it is one of those): every particle in one group.

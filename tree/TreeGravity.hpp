@@ -77,6 +77,6 @@ class TreeGravity
     ScalarView _mass, _delta;
     Vec3View _com;
     Kokkos::View<double* [6], MemSpace> _quad; // xx, yy, zz, xy, xz, yz
-    IndexView _leaves, _groups;
+    IndexView _groups;                         // walk groups (nodes), in node order
 };
 } // namespace rubble
