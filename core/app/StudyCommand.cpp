@@ -48,6 +48,7 @@ int runStudyCommand( const StudyCommandOptions& o, std::ostream& out )
     ro.piles_only = o.piles_only;
     ro.dry_run = o.dry_run;
     ro.tabulate_only = o.tabulate;
+    ro.status_interval_s = o.status_interval_s;
     if ( o.emit_batch )
     {
         const std::string submit = emitBatchScripts( spec, ro );

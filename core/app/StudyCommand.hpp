@@ -10,6 +10,7 @@ struct StudyCommandOptions
 {
     std::string file;
     int parallel_jobs = 0, threads_per_job = 0; // 0: the study file's
+    double status_interval_s = 60;
     std::vector<std::string> cases;
     bool piles_only = false, dry_run = false, tabulate = false, emit_batch = false;
 };

@@ -96,6 +96,11 @@ int main( int argc, char* argv[] )
                       "Threads of each job (default: the study file's)" )
         ->check( CLI::PositiveNumber );
     study->add_option( "--case", study_opt.cases, "Only this case (repeatable)" );
+    study
+        ->add_option( "--status-interval", study_opt.status_interval_s,
+                      "Wall seconds between progress reports (simulated time, ETA) of the running jobs; 0: none" )
+        ->check( CLI::NonNegativeNumber )
+        ->capture_default_str();
     study->add_flag( "--piles-only", study_opt.piles_only, "Build the piles only (a batch script's first stage)" );
     study->add_flag( "--dry-run", study_opt.dry_run, "Print the jobs that would start now; run nothing" );
     study->add_flag( "--tabulate", study_opt.tabulate, "Write the tables from the jobs finished so far; run nothing" );

@@ -32,7 +32,55 @@ struct Running
 {
     StudyJob job;
     std::chrono::steady_clock::time_point start;
+    double t_end = 0;                    // the run's run.t_end_s (0: a pile)
+    double first_t = -1, first_wall = 0; // first progress sample: simulated time, wall seconds
 };
+
+// "HCP/spinup 38% (t = 125000 of 331000 s), ETA 9 min" from the run's diagnostics table (written
+// atomically by the job, so it can be read while the job runs).
+std::string progressLine( Running& r, double wall_now )
+{
+    std::string line = "  " + r.job.id;
+    const std::string diag = ( fs::path( r.job.dir ) / "diagnostics.h5" ).string();
+    if ( r.t_end <= 0 || !fs::exists( diag ) )
+        return line + ": running\n";
+    double t = 0;
+    try
+    {
+        Hdf5File f( diag, Hdf5File::Mode::Read );
+        const auto ts = f.readDataset<double>( "/diagnostics/time_s" );
+        if ( ts.empty() )
+            return line + ": starting\n";
+        t = ts.back();
+    }
+    catch ( const IoError& )
+    {
+        return line + ": running\n";
+    }
+    if ( r.first_t < 0 || t < r.first_t )
+    {
+        r.first_t = t;
+        r.first_wall = wall_now;
+    }
+    char buf[200];
+    std::snprintf( buf, sizeof buf, ": t = %.6g of %.6g s", t, r.t_end );
+    line += buf;
+    const double rate = wall_now > r.first_wall ? ( t - r.first_t ) / ( wall_now - r.first_wall ) : 0.0;
+    if ( rate > 0 && t < r.t_end )
+    {
+        const double eta = ( r.t_end - t ) / rate;
+        if ( eta < 120 )
+            std::snprintf( buf, sizeof buf, ", ETA %.0f s", eta );
+        else if ( eta < 7200 )
+            std::snprintf( buf, sizeof buf, ", ETA %.1f min", eta / 60 );
+        else
+            std::snprintf( buf, sizeof buf, ", ETA %.1f h", eta / 3600 );
+        line += buf;
+        if ( r.job.kind == JobKind::SpinUp )
+            line += " (sooner if it disrupts)";
+    }
+    return line + "\n";
+}
 
 pid_t spawnJob( const StudyJob& job, const std::string& exe, int threads )
 {
@@ -105,7 +153,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     };
     sa.sa_handler = onStudySignal;
     sigemptyset( &sa.sa_mask );
-    sa.sa_flags = 0; // no SA_RESTART: waitpid returns on a signal
+    sa.sa_flags = 0;
     struct sigaction old_int, old_term;
     sigaction( SIGINT, &sa, &old_int );
     sigaction( SIGTERM, &sa, &old_term );
@@ -114,6 +162,8 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     std::map<pid_t, Running> running;
     std::set<std::string> failed;
     int finished = 0;
+    bool stop_sent = false, replan = true; // replan: look for ready jobs (at the start, after each job)
+    double last_status = 0;
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&]( std::chrono::steady_clock::time_point a )
     { return std::chrono::duration<double>( std::chrono::steady_clock::now() - a ).count(); };
@@ -123,8 +173,9 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     int status = 0;
     for ( ;; )
     {
-        if ( !g_study_stop )
+        if ( !g_study_stop && replan )
         {
+            replan = false;
             plan.refresh( o.only );
             for ( const auto& j : plan.ready() )
             {
@@ -136,7 +187,10 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
                     continue;
                 prepareJob( j );
                 const pid_t pid = spawnJob( j, o.executable, threads );
-                running[pid] = { j, std::chrono::steady_clock::now() };
+                Running run{ j, std::chrono::steady_clock::now() };
+                if ( j.kind != JobKind::Pile )
+                    run.t_end = Config::fromString( j.config_toml, j.id ).getFloat( "run.t_end_s" );
+                running[pid] = run;
                 out << "[" << static_cast<long>( elapsed( t0 ) ) << " s] start " << j.id << " ("
                     << jobKindName( j.kind ) << ")   log: " << ( fs::path( j.dir ) / "log.txt" ).string() << "\n";
                 out.flush();
@@ -145,21 +199,34 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
         if ( running.empty() )
             break;
         int ws = 0;
-        const pid_t pid = waitpid( -1, &ws, 0 );
-        if ( pid < 0 )
+        const pid_t pid = waitpid( -1, &ws, WNOHANG );
+        if ( g_study_stop && !stop_sent )
         {
-            if ( errno == EINTR )
-            {
-                if ( g_study_stop )
-                    for ( const auto& r : running )
-                        kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
-                continue;
-            }
-            break;
+            for ( const auto& r : running )
+                kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
+            stop_sent = true;
         }
+        if ( pid == 0 || ( pid < 0 && errno == EINTR ) )
+        {
+            // Nothing finished: a progress report of the running jobs every status_interval_s.
+            const double now = elapsed( t0 );
+            if ( o.status_interval_s > 0 && now - last_status >= o.status_interval_s && !g_study_stop )
+            {
+                out << "[" << static_cast<long>( now ) << " s] " << finished << " job(s) done; running:\n";
+                for ( auto& r : running )
+                    out << progressLine( r.second, now );
+                out.flush();
+                last_status = now;
+            }
+            usleep( 200000 );
+            continue;
+        }
+        if ( pid < 0 )
+            break;
         auto it = running.find( pid );
         if ( it == running.end() )
             continue;
+        replan = true;
         const Running r = it->second;
         running.erase( it );
         const bool ok = WIFEXITED( ws ) && WEXITSTATUS( ws ) == 0;
