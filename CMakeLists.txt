@@ -27,15 +27,14 @@ find_package(tomlplusplus 3 REQUIRED)
 # Host code generation (not for nvcc builds):
 #  -fno-math-errno: no code reads errno after a math call, and the errno branch of sqrt keeps GCC
 #    from vectorising the gravity loops. Values are unchanged (IEEE sqrt either way).
-#  RUBBLE_NATIVE (default ON): -march=native, the vector units of the build machine (AVX2/AVX-512:
-#    the tree walk 1.4x faster here); OFF for a binary that must run on other CPUs.
 #  -ffp-contract=off: no fused multiply-adds, so vectorised and scalar code give the same bits.
-option(RUBBLE_NATIVE "Compile host code for this machine's CPU (-march=native)" ON)
+#  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt) is compiled with -march=native,
+#    the vector units of the build machine: 2.5x faster here. Only there: the contact step and the
+#    neighbour build gained nothing from it (interleaved A/B runs, 8.4 M particle-steps/s and 0.97 M
+#    particles/s either way). OFF for a binary that must run on other CPUs.
+option(RUBBLE_NATIVE "Compile the tree walk for this machine's CPU (-march=native)" ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
   add_compile_options(-fno-math-errno -ffp-contract=off)
-  if(RUBBLE_NATIVE)
-    add_compile_options(-march=native)
-  endif()
 endif()
 find_package(CLI11 2 REQUIRED)
 find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
