@@ -122,6 +122,173 @@ double pileDensity( const Config& cfg )
     return f.hasAttribute( "/pile", "bulk_density_kg_m3" ) ? f.readAttribute<double>( "/pile", "bulk_density_kg_m3" )
                                                            : CaseResult::nan;
 }
+
+// The pile job of a case whose configuration builds one; pile_file receives where it is written.
+StudyJob pileJob( const StudySpec& spec, const Config& cfg, std::string& pile_file )
+{
+    std::string keys;
+    std::istringstream in( buildKeys( cfg.resolvedToml() ) );
+    for ( std::string line; std::getline( in, line ); )
+        if ( line.rfind( "output", 0 ) != 0 && line.rfind( "work_dir", 0 ) != 0 )
+            keys += line + "\n";
+    StudyJob pile;
+    pile.kind = JobKind::Pile;
+    pile.id = "piles/" + cfg.getString( "build.name" ) + "-" + stableHash( keys );
+    pile.dir = ( fs::path( spec.dir ) / pile.id ).string();
+    pile_file = ( fs::path( pile.dir ) / "pile.h5" ).string();
+    Config pc = cfg;
+    pc.set( "build.output=" + pile_file );
+    pc.set( "build.work_dir=" + ( fs::path( pile.dir ) / "work" ).string() );
+    pile.config_toml = pc.resolvedToml();
+    pile.args = { "build", ( fs::path( pile.dir ) / "job.toml" ).string(), "--quiet" };
+    return pile;
+}
+
+// The spin-up job; sc (the case's configuration) becomes the spin-up's, which the holds start from.
+StudyJob spinupJob( const StudySpec& spec, const StudyCase& c, const fs::path& case_dir, Config& sc )
+{
+    const double lo_h = spec.search_min_h > 0 ? spec.search_min_h : sc.getFloat( "spin.period_final_h" );
+    const double hi_h = spec.search_max_h > 0 ? spec.search_max_h : lo_h + 0.5;
+    StudyJob spin;
+    spin.kind = JobKind::SpinUp;
+    spin.id = c.name + "/spinup";
+    spin.dir = ( case_dir / "spinup" ).string();
+    sc.set( "output.dir=" + spin.dir );
+    sc.set( "spin.hold_from_s=-1" );
+    if ( spec.search_tc3 )
+    {
+        sc.set( "spin.branch_period_min_h=" + exact( lo_h ) );
+        sc.set( "spin.branch_period_max_h=" + exact( hi_h ) );
+        sc.set( "spin.branch_step_h=" + exact( spec.search_step_h ) );
+    }
+    spin.config_toml = sc.resolvedToml();
+    spin.args = { "run", ( fs::path( spin.dir ) / "job.toml" ).string(), "--resume", "--quiet" };
+    return spin;
+}
+
+// T_c1, T_c2, eta_B,0, N, shedding, disruption and the failure mode from a finished spin-up.
+void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& res )
+{
+    res.spinup_done = true;
+    res.limits = findSpinLimits( s.t, s.T, s.ba, s.ca, s.eta, time_start_s );
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+        if ( s.t[k] >= res.limits.reference_time_s - 1e-9 && std::isfinite( s.eta[k] ) )
+        {
+            res.eta_b0 = s.eta[k];
+            break;
+        }
+    const double n0 = s.main.empty() ? 0.0 : s.main.front();
+    res.n_particles = static_cast<std::size_t>( n0 );
+    const double shed_min = std::max( 1.0, std::ceil( n0 / 1000.0 ) );
+    double shed_time = NAN;
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+    {
+        if ( std::isnan( shed_time ) && n0 - s.main[k] >= shed_min )
+        {
+            shed_time = s.t[k];
+            res.shed_period_h = s.T[k];
+        }
+        if ( !res.disrupted && s.disrupted[k] > 0.5 )
+        {
+            res.disrupted = true;
+            res.disruption_period_h = s.T[k];
+        }
+    }
+    res.shed_fraction_end = s.main.empty() || n0 <= 0 ? NAN : 1.0 - s.main.back() / n0;
+    const bool c2 = res.limits.c2.reached;
+    if ( !std::isnan( shed_time ) && ( !c2 || shed_time < res.limits.c2.time_s ) )
+        res.failure_mode = "surface shedding";
+    else if ( c2 )
+        res.failure_mode = "interior dilation";
+}
+
+// Replays the search rounds over the branch marks: returns the holds of the first round that is not
+// finished (to run now), or none when the search is decided (then T_c3, its status and phi are in res).
+std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, const fs::path& case_dir, const Config& sc,
+                                 const std::vector<Branch>& br, const SpinupSeries& s, CaseResult& res )
+{
+    if ( br.empty() )
+    {
+        res.tc3_status = "no branches";
+        return {};
+    }
+    const int K = static_cast<int>( br.size() );
+    int start = 0; // the mark at or just above T_c2 (the lowest when T_c2 was not reached)
+    if ( res.limits.c2.reached )
+    {
+        start = K - 1;
+        for ( int k = 0; k < K; ++k )
+            if ( br[k].mark_h >= res.limits.c2.period_h - 1e-9 )
+            {
+                start = k;
+                break;
+            }
+    }
+    std::vector<int> verdict( K, -1 );
+    for ( ;; )
+    {
+        const std::vector<int> round = nextSearchRound( verdict, start, spec.parallel_jobs );
+        if ( round.empty() )
+            break;
+        std::vector<StudyJob> pending;
+        for ( int idx : round )
+        {
+            StudyJob h;
+            h.kind = JobKind::Hold;
+            h.id = c.name + "/" + markName( br[idx].mark_h );
+            h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
+            Config hc = sc;
+            hc.set( "output.dir=" + h.dir );
+            hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
+            hc.set( "run.t_end_s=" + exact( br[idx].time_s + spec.hold_s ) );
+            hc.set( "spin.branch_period_max_h=0" );
+            h.config_toml = hc.resolvedToml();
+            const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
+            if ( jobDone( h ) )
+            {
+                HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+                r.mark_h = br[idx].mark_h;
+                r.branch_time_s = br[idx].time_s;
+                verdict[idx] = r.creeping ? 1 : 0;
+                res.holds.push_back( r );
+                continue;
+            }
+            if ( latestCheckpoint( h.dir ).empty() )
+                h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
+            else
+                h.args = { "run", conf, "--resume", "--quiet" };
+            pending.push_back( h );
+        }
+        if ( !pending.empty() )
+        {
+            res.tc3_status = "searching";
+            return pending;
+        }
+    }
+    int hi = K;
+    for ( int k = 0; k < K; ++k )
+        if ( verdict[k] == 0 )
+        {
+            hi = k;
+            break;
+        }
+    if ( hi == K )
+    {
+        res.tc3_status = "above";
+        res.tc3_h = br.back().mark_h;
+        return {};
+    }
+    res.tc3_status = hi == 0 ? "at most" : "found";
+    res.tc3_h = br[hi].mark_h;
+    // phi = max theta_max while T is within one grid step of T_c3 (SPEC), before any disruption.
+    const double w = std::max( 0.01, spec.search_step_h ) + 1e-9;
+    double phi = -INFINITY;
+    for ( std::size_t k = 0; k < s.t.size(); ++k )
+        if ( s.disrupted[k] < 0.5 && std::abs( s.T[k] - res.tc3_h ) <= w && std::isfinite( s.theta[k] ) )
+            phi = std::max( phi, s.theta[k] );
+    res.phi_deg = std::isfinite( phi ) ? phi : NAN;
+    return {};
+}
 } // namespace
 
 const char* jobKindName( JobKind k )
@@ -256,96 +423,32 @@ void StudyPlan::planCase( const StudyCase& c )
     res.configuration = c.configuration;
     res.label = c.label;
     Config cfg = caseConfig( _spec, c );
-    const fs::path root( _spec.dir );
-    const fs::path case_dir = root / c.name;
+    const fs::path case_dir = fs::path( _spec.dir ) / c.name;
+    auto wait = [&]( std::vector<StudyJob> jobs )
+    {
+        _ready.insert( _ready.end(), jobs.begin(), jobs.end() );
+        _results.push_back( res );
+    };
 
     // 1. The pile (shared by the cases with the same [build] keys and seed).
     if ( cfg.getString( "initial.kind" ) == "build" )
     {
-        std::string keys;
-        std::istringstream in( buildKeys( cfg.resolvedToml() ) );
-        for ( std::string line; std::getline( in, line ); )
-            if ( line.rfind( "output", 0 ) != 0 && line.rfind( "work_dir", 0 ) != 0 )
-                keys += line + "\n";
-        StudyJob pile;
-        pile.kind = JobKind::Pile;
-        pile.id = "piles/" + cfg.getString( "build.name" ) + "-" + stableHash( keys );
-        pile.dir = ( root / pile.id ).string();
-        const std::string pile_file = ( fs::path( pile.dir ) / "pile.h5" ).string();
-        Config pc = cfg;
-        pc.set( "build.output=" + pile_file );
-        pc.set( "build.work_dir=" + ( fs::path( pile.dir ) / "work" ).string() );
-        pile.config_toml = pc.resolvedToml();
-        pile.args = { "build", ( fs::path( pile.dir ) / "job.toml" ).string(), "--quiet" };
+        std::string pile_file;
+        const StudyJob pile = pileJob( _spec, cfg, pile_file );
         if ( !jobDone( pile ) )
-        {
-            _ready.push_back( pile );
-            _results.push_back( res );
-            return;
-        }
+            return wait( { pile } );
         cfg.set( "initial.kind=file" );
         cfg.set( "initial.file=" + pile_file );
     }
 
     // 2. The spin-up, with branch checkpoints over the search window.
-    const double lo_h = _spec.search_min_h > 0 ? _spec.search_min_h : cfg.getFloat( "spin.period_final_h" );
-    const double hi_h = _spec.search_max_h > 0 ? _spec.search_max_h : lo_h + 0.5;
-    StudyJob spin;
-    spin.kind = JobKind::SpinUp;
-    spin.id = c.name + "/spinup";
-    spin.dir = ( case_dir / "spinup" ).string();
     Config sc = cfg;
-    sc.set( "output.dir=" + spin.dir );
-    sc.set( "spin.hold_from_s=-1" );
-    if ( _spec.search_tc3 )
-    {
-        sc.set( "spin.branch_period_min_h=" + exact( lo_h ) );
-        sc.set( "spin.branch_period_max_h=" + exact( hi_h ) );
-        sc.set( "spin.branch_step_h=" + exact( _spec.search_step_h ) );
-    }
-    spin.config_toml = sc.resolvedToml();
-    spin.args = { "run", ( fs::path( spin.dir ) / "job.toml" ).string(), "--resume", "--quiet" };
+    const StudyJob spin = spinupJob( _spec, c, case_dir, sc );
     res.bulk_density = pileDensity( cfg );
     if ( !jobDone( spin ) )
-    {
-        _ready.push_back( spin );
-        _results.push_back( res );
-        return;
-    }
-    res.spinup_done = true;
-    const std::string diag = ( fs::path( spin.dir ) / "diagnostics.h5" ).string();
-    const SpinupSeries s = readSeries( diag );
-    res.limits = findSpinLimits( s.t, s.T, s.ba, s.ca, s.eta, cfg.getFloat( "spin.time_start_s" ) );
-    for ( std::size_t k = 0; k < s.t.size(); ++k )
-        if ( s.t[k] >= res.limits.reference_time_s - 1e-9 && std::isfinite( s.eta[k] ) )
-        {
-            res.eta_b0 = s.eta[k];
-            break;
-        }
-    const double n0 = s.main.empty() ? 0.0 : s.main.front();
-    res.n_particles = static_cast<std::size_t>( n0 );
-    const double shed_min = std::max( 1.0, std::ceil( n0 / 1000.0 ) );
-    double shed_time = NAN;
-    for ( std::size_t k = 0; k < s.t.size(); ++k )
-    {
-        if ( std::isnan( shed_time ) && n0 - s.main[k] >= shed_min )
-        {
-            shed_time = s.t[k];
-            res.shed_period_h = s.T[k];
-        }
-        if ( !res.disrupted && s.disrupted[k] > 0.5 )
-        {
-            res.disrupted = true;
-            res.disruption_period_h = s.T[k];
-        }
-    }
-    res.shed_fraction_end = s.main.empty() || n0 <= 0 ? NAN : 1.0 - s.main.back() / n0;
-    const bool c2 = res.limits.c2.reached;
-    if ( !std::isnan( shed_time ) && ( !c2 || shed_time < res.limits.c2.time_s ) )
-        res.failure_mode = "surface shedding";
-    else if ( c2 )
-        res.failure_mode = "interior dilation";
-
+        return wait( { spin } );
+    const SpinupSeries s = readSeries( ( fs::path( spin.dir ) / "diagnostics.h5" ).string() );
+    spinupObservables( s, cfg.getFloat( "spin.time_start_s" ), res );
     if ( !_spec.search_tc3 )
     {
         res.complete = true;
@@ -354,93 +457,9 @@ void StudyPlan::planCase( const StudyCase& c )
     }
 
     // 3. The T_c3 search: rounds of hold runs branched from the spin-up (StudyPlan.hpp).
-    const std::vector<Branch> br = readBranches( spin.dir );
-    if ( br.empty() )
-    {
-        res.tc3_status = "no branches";
-        res.complete = true;
-        _results.push_back( res );
-        return;
-    }
-    const int K = static_cast<int>( br.size() );
-    int start = 0;
-    if ( c2 )
-    {
-        start = K - 1;
-        for ( int k = 0; k < K; ++k )
-            if ( br[k].mark_h >= res.limits.c2.period_h - 1e-9 )
-            {
-                start = k;
-                break;
-            }
-    }
-    std::vector<int> verdict( K, -1 );
-    for ( ;; )
-    {
-        const std::vector<int> round = nextSearchRound( verdict, start, _spec.parallel_jobs );
-        if ( round.empty() )
-            break;
-        std::vector<StudyJob> pending;
-        for ( int idx : round )
-        {
-            StudyJob h;
-            h.kind = JobKind::Hold;
-            h.id = c.name + "/" + markName( br[idx].mark_h );
-            h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
-            Config hc = sc;
-            hc.set( "output.dir=" + h.dir );
-            hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
-            hc.set( "run.t_end_s=" + exact( br[idx].time_s + _spec.hold_s ) );
-            hc.set( "spin.branch_period_max_h=0" );
-            h.config_toml = hc.resolvedToml();
-            const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
-            if ( jobDone( h ) )
-            {
-                HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
-                r.mark_h = br[idx].mark_h;
-                r.branch_time_s = br[idx].time_s;
-                verdict[idx] = r.creeping ? 1 : 0;
-                res.holds.push_back( r );
-                continue;
-            }
-            if ( latestCheckpoint( h.dir ).empty() )
-                h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
-            else
-                h.args = { "run", conf, "--resume", "--quiet" };
-            pending.push_back( h );
-        }
-        if ( !pending.empty() )
-        {
-            res.tc3_status = "searching";
-            _ready.insert( _ready.end(), pending.begin(), pending.end() );
-            _results.push_back( res );
-            return;
-        }
-    }
-    int hi = K;
-    for ( int k = 0; k < K; ++k )
-        if ( verdict[k] == 0 )
-        {
-            hi = k;
-            break;
-        }
-    if ( hi == K )
-    {
-        res.tc3_status = "above";
-        res.tc3_h = br.back().mark_h;
-    }
-    else
-    {
-        res.tc3_status = hi == 0 ? "at most" : "found";
-        res.tc3_h = br[hi].mark_h;
-        // phi = max theta_max while T is within one grid step of T_c3 (SPEC), before any disruption.
-        const double w = std::max( 0.01, _spec.search_step_h ) + 1e-9;
-        double phi = -INFINITY;
-        for ( std::size_t k = 0; k < s.t.size(); ++k )
-            if ( s.disrupted[k] < 0.5 && std::abs( s.T[k] - res.tc3_h ) <= w && std::isfinite( s.theta[k] ) )
-                phi = std::max( phi, s.theta[k] );
-        res.phi_deg = std::isfinite( phi ) ? phi : NAN;
-    }
+    std::vector<StudyJob> pending = searchTc3( _spec, c, case_dir, sc, readBranches( spin.dir ), s, res );
+    if ( !pending.empty() )
+        return wait( pending );
     res.complete = true;
     _results.push_back( res );
 }
