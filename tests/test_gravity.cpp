@@ -82,6 +82,31 @@ TEST( DirectGravity, PairFollowsNewtonAndSofteningIsContinuous )
     EXPECT_NEAR( phi0, -1.5 * units::G * 1e9 / 10.0, 1e-14 );
 }
 
+TEST( GravityLaw, BranchFreeFormIsTheSameLaw )
+{
+    // softenedPairTerm (the tree's vector loops) against accumulate (direct sum) inside the
+    // softening length, at it and outside, to round-off; and the self mask adds nothing.
+    const GravityLaw law;
+    const double m = 3e9, s = 10.0;
+    for ( double d : { 0.5, 3.0, 9.999, 10.0, 10.001, 25.0, 1e4 } )
+    {
+        const Vec3 dx( 0.6 * d, -0.48 * d, 0.64 * d ); // |dx| = d
+        Vec3 a;
+        double ph = 0;
+        law.accumulate( dx, m, s, a, ph );
+        double ax = 0, ay = 0, az = 0, pb = 0;
+        softenedPairTerm( dx.x, dx.y, dx.z, s, law.G * m, false, ax, ay, az, pb );
+        EXPECT_NEAR( ax, a.x, 1e-13 * std::abs( a.x ) ) << "d = " << d;
+        EXPECT_NEAR( ay, a.y, 1e-13 * std::abs( a.y ) ) << "d = " << d;
+        EXPECT_NEAR( az, a.z, 1e-13 * std::abs( a.z ) ) << "d = " << d;
+        EXPECT_NEAR( pb, ph, 1e-13 * std::abs( ph ) ) << "d = " << d;
+    }
+    double ax = 0, ay = 0, az = 0, pb = 0;
+    softenedPairTerm( 0, 0, 0, s, law.G * m, true, ax, ay, az, pb );
+    EXPECT_EQ( ax, 0.0 );
+    EXPECT_EQ( pb, 0.0 );
+}
+
 TEST( DirectGravity, NetForceVanishesAndShellTheoremHoldsOutside )
 {
     const Index n = 2000;

@@ -57,23 +57,6 @@ KOKKOS_INLINE_FUNCTION void cellTerm( const List& l, Index c, Index stride, doub
     ph -= G * m * inv_r + 0.5 * G * rqr * inv_r5;
 }
 
-// The softened pair law of GravityLaw in branch-free form (so that it vectorises): with
-// D = max(d, s), a = G m d_vec / D^3 and phi = -G m (3 D^2 - d^2) / (2 D^3) give both of its
-// branches (d >= s: G m d_vec / d^3 and -G m / d). `self` masks the particle out of its own sum.
-KOKKOS_INLINE_FUNCTION void pairTerm( double dx, double dy, double dz, double s, double gm, bool self, double& ax,
-                                      double& ay, double& az, double& ph )
-{
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double D2 = self ? 1.0 : ( d2 > s * s ? d2 : s * s );
-    const double g = self ? 0.0 : gm;
-    const double inv_D = 1.0 / Kokkos::Experimental::sqrt( D2 );
-    const double gm_D3 = g * inv_D * inv_D * inv_D;
-    ax += gm_D3 * dx;
-    ay += gm_D3 * dy;
-    az += gm_D3 * dz;
-    ph -= 0.5 * gm_D3 * ( 3.0 * D2 - d2 );
-}
-
 // m (3 d d - d^2 I) added to q.
 KOKKOS_INLINE_FUNCTION void addQuadrupole( double q[6], double m, const Vec3& d )
 {
@@ -524,20 +507,21 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
                             for ( int u = 0; u < kLanes; ++u )
                             {
                                 const Index q = j + u;
-                                pairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
-                                          part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
-                                          part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[u], ay[u], az[u],
-                                          ph[u] );
+                                softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
+                                                  part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
+                                                  part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[u], ay[u],
+                                                  az[u], ph[u] );
                             }
                         for ( Index q = np_main; q < np; ++q )
-                            pairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
-                                      part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk, part( 4 * kParts + q ),
-                                      part( 5 * kParts + q ) == kd, ax[0], ay[0], az[0], ph[0] );
+                            softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
+                                              part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
+                                              part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[0], ay[0], az[0],
+                                              ph[0] );
                         for ( Index r = 0; r < nr; ++r )
                             for ( Index j = range( 2 * r ); j < range( 2 * r + 1 ); ++j )
-                                pairTerm( xs( j, 0 ) - xk, xs( j, 1 ) - yk, xs( j, 2 ) - zk,
-                                          rs( j ) < rk ? rs( j ) : rk, G * ms( j ), j == k, ax[0], ay[0], az[0],
-                                          ph[0] );
+                                softenedPairTerm( xs( j, 0 ) - xk, xs( j, 1 ) - yk, xs( j, 2 ) - zk,
+                                                  rs( j ) < rk ? rs( j ) : rk, G * ms( j ), j == k, ax[0], ay[0], az[0],
+                                                  ph[0] );
                         double sx = 0, sy = 0, sz = 0, sp = 0;
                         for ( int u = 0; u < kLanes; ++u )
                         {
