@@ -49,6 +49,29 @@ SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<doubl
     return out;
 }
 
+HoldCreep holdCreepTest( const std::string& file, double hold )
+{
+    Hdf5File f( file, Hdf5File::Mode::Read );
+    auto col = [&]( const char* name ) { return f.readDataset<double>( std::string( "/diagnostics/" ) + name ); };
+    const auto t = col( "time_s" ), th = col( "theta_max_deg" ), eta = col( "eta_b" ),
+               cn = col( "coordination_number" ), T = col( "spin_period_target_h" ), dis = col( "disrupted" );
+    std::vector<double> ht, hth, heta, hcn;
+    HoldCreep h;
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        if ( t[k] >= hold - 1e-9 )
+        {
+            ht.push_back( t[k] - hold );
+            hth.push_back( th[k] );
+            heta.push_back( eta[k] );
+            hcn.push_back( cn[k] );
+            h.period_h = T[k];
+            h.disrupted = h.disrupted || dis[k] > 0.5;
+        }
+    h.duration_s = ht.empty() ? 0.0 : ht.back();
+    h.verdict = creepTest( ht, hth, heta, hcn );
+    return h;
+}
+
 std::string spinLimitsReport( const std::string& file, const Config& config )
 {
     Hdf5File f( file, Hdf5File::Mode::Read );
@@ -72,22 +95,9 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
     const double hold = config.getFloat( "spin.hold_from_s" );
     if ( hold >= 0 )
     {
-        const auto t = col( "time_s" ), th = col( "theta_max_deg" ), eta = col( "eta_b" ),
-                   cn = col( "coordination_number" ), T = col( "spin_period_target_h" );
-        std::vector<double> ht, hth, heta, hcn;
-        double T_hold = 0;
-        for ( std::size_t k = 0; k < t.size(); ++k )
-            if ( t[k] >= hold )
-            {
-                ht.push_back( t[k] - hold );
-                hth.push_back( th[k] );
-                heta.push_back( eta[k] );
-                hcn.push_back( cn[k] );
-                T_hold = T[k];
-            }
-        const CreepVerdict v = creepTest( ht, hth, heta, hcn );
-        std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: %s\n", T_hold,
-                       ht.empty() ? 0.0 : ht.back(), v.creeping ? "CREEPING" : "stable", v.reason.c_str() );
+        const HoldCreep h = holdCreepTest( file, hold );
+        std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: %s\n",
+                       h.period_h, h.duration_s, h.verdict.creeping ? "CREEPING" : "stable", h.verdict.reason.c_str() );
         out += buf;
     }
     return out;

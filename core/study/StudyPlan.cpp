@@ -328,29 +328,10 @@ void markJobDone( const StudyJob& job )
 
 HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s )
 {
-    const SpinupSeries s = readSeries( diagnostics_file );
-    Hdf5File f( diagnostics_file, Hdf5File::Mode::Read );
-    const auto cn = f.readDataset<double>( "/diagnostics/coordination_number" );
-    std::vector<double> ht, hth, heta, hcn;
+    const HoldCreep c = holdCreepTest( diagnostics_file, hold_from_s );
     HoldResult r;
-    for ( std::size_t k = 0; k < s.t.size(); ++k )
-        if ( s.t[k] >= hold_from_s - 1e-9 )
-        {
-            ht.push_back( s.t[k] - hold_from_s );
-            hth.push_back( s.theta[k] );
-            heta.push_back( s.eta[k] );
-            hcn.push_back( cn[k] );
-            if ( s.disrupted[k] > 0.5 && !r.creeping )
-            {
-                r.creeping = true;
-                r.reason = "disrupted during the hold";
-            }
-        }
-    if ( r.creeping )
-        return r;
-    const CreepVerdict v = creepTest( ht, hth, heta, hcn );
-    r.creeping = v.creeping;
-    r.reason = v.reason;
+    r.creeping = c.disrupted || c.verdict.creeping;
+    r.reason = c.disrupted ? "disrupted during the hold" : c.verdict.reason;
     return r;
 }
 
