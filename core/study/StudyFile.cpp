@@ -128,6 +128,37 @@ class Reader
     std::string _source, _section;
 };
 
+// The [build] keys a builder file sets (not build.output and build.work_dir, which the study sets),
+// as "build.key=value" assignments.
+std::vector<std::string> buildAssignments( const Config& b )
+{
+    std::vector<std::string> out;
+    for ( const auto& k : configSchema() )
+    {
+        if ( k.name.rfind( "build.", 0 ) != 0 || k.name == "build.output" || k.name == "build.work_dir" ||
+             !b.isSet( k.name ) )
+            continue;
+        ConfigValue v;
+        switch ( k.type )
+        {
+        case ConfigType::Float:
+            v = b.getFloat( k.name );
+            break;
+        case ConfigType::Integer:
+            v = b.getInt( k.name );
+            break;
+        case ConfigType::Boolean:
+            v = b.getBool( k.name );
+            break;
+        case ConfigType::String:
+            v = b.getString( k.name );
+            break;
+        }
+        out.push_back( k.name + "=" + formatConfigValue( v ) );
+    }
+    return out;
+}
+
 bool safeName( const std::string& s )
 {
     if ( s.empty() || s == "." || s == ".." || s == "piles" )
@@ -172,6 +203,7 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     if ( !fs::exists( s.base_config ) )
         throw InputError( source + ": [study] base = '" + base + "' (looked for '" + s.base_config +
                           "'): no such file; a relative path is read from the study file's folder" );
+    s.base = Config::fromFile( s.base_config );
     s.parallel_jobs = r.integer( "parallel_jobs", 1, 1 );
     s.threads_per_job = r.integer( "threads_per_job", 1, 1 );
     s.sets = r.strings( "set" );
@@ -218,6 +250,8 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
                                   "' (looked for '" + c.build_file +
                                   "'): no such file; a relative path is read from the study file's folder" );
         }
+        if ( !c.build_file.empty() )
+            c.build_sets = buildAssignments( Config::fromFile( c.build_file ) );
         s.cases.push_back( std::move( c ) );
     }
     // Every case's configuration must be valid now, not hours into the study.
@@ -238,7 +272,7 @@ StudySpec readStudyFile( const std::string& path )
 
 Config caseConfig( const StudySpec& spec, const StudyCase& c )
 {
-    Config cfg = Config::fromFile( spec.base_config );
+    Config cfg = spec.base;
     auto apply = [&]( const std::string& a, const std::string& whose )
     {
         try
@@ -252,33 +286,8 @@ Config caseConfig( const StudySpec& spec, const StudyCase& c )
     };
     for ( const auto& a : spec.sets )
         apply( a, "[study]" );
-    if ( !c.build_file.empty() )
-    {
-        const Config b = Config::fromFile( c.build_file );
-        for ( const auto& k : configSchema() )
-        {
-            if ( k.name.rfind( "build.", 0 ) != 0 || k.name == "build.output" || k.name == "build.work_dir" ||
-                 !b.isSet( k.name ) )
-                continue;
-            ConfigValue v;
-            switch ( k.type )
-            {
-            case ConfigType::Float:
-                v = b.getFloat( k.name );
-                break;
-            case ConfigType::Integer:
-                v = b.getInt( k.name );
-                break;
-            case ConfigType::Boolean:
-                v = b.getBool( k.name );
-                break;
-            case ConfigType::String:
-                v = b.getString( k.name );
-                break;
-            }
-            apply( k.name + "=" + formatConfigValue( v ), "case '" + c.name + "' (build_file " + c.build_file + ")" );
-        }
-    }
+    for ( const auto& a : c.build_sets )
+        apply( a, "case '" + c.name + "' (build_file " + c.build_file + ")" );
     for ( const auto& a : c.sets )
         apply( a, "case '" + c.name + "'" );
     if ( !cfg.getBool( "spin.enabled" ) )

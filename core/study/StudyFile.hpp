@@ -12,11 +12,12 @@ namespace rubble
 {
 struct StudyCase
 {
-    std::string name;              // unique; names the case's folder
-    std::string configuration;     // the table's first column (default: name); kappa fits group by it
-    std::string label;             // what varies in this case (free text, e.g. "path 2", "mu_S = 0.5")
-    std::string build_file;        // a builder file (configs/build-*.toml) whose [build] keys apply first
-    std::vector<std::string> sets; // "section.key=value" overrides of the base configuration
+    std::string name;                    // unique; names the case's folder
+    std::string configuration;           // the table's first column (default: name); kappa fits group by it
+    std::string label;                   // what varies in this case (free text, e.g. "path 2", "mu_S = 0.5")
+    std::string build_file;              // a builder file (configs/build-*.toml) whose [build] keys apply first
+    std::vector<std::string> build_sets; // those keys as "build.key=value", read once with the study
+    std::vector<std::string> sets;       // "section.key=value" overrides of the base configuration
 };
 
 struct StudySpec
@@ -24,6 +25,7 @@ struct StudySpec
     std::string source;      // the study file
     std::string name, dir;   // dir: where every job's folder goes
     std::string base_config; // run configuration every case starts from (path as resolved)
+    Config base;             // ... as read once, when the study file is
     int parallel_jobs = 1, threads_per_job = 1;
     std::vector<std::string> sets; // overrides applied to every case before its own
     bool search_tc3 = true;
