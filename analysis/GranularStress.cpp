@@ -121,16 +121,19 @@ StressField granularStress( const std::vector<Vec3>& x, const std::vector<double
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig( S, Eigen::EigenvaluesOnly );
         r.principal = { eig.eigenvalues()( 2 ), eig.eigenvalues()( 1 ), eig.eigenvalues()( 0 ) };
         r.antisymmetry = S.norm() > 0 ? A.norm() / S.norm() : 0.0;
-        const double s1 = r.principal[0], s3 = r.principal[2];
-        r.p = -0.5 * ( s1 + s3 );
-        r.s = 0.5 * ( s1 - s3 );
-        r.theta_deg = r.p > 0 ? std::asin( std::clamp( r.s / r.p, -1.0, 1.0 ) ) * 180.0 / 3.14159265358979323846 : NAN;
+        const double s1 = r.principal[0], s2 = r.principal[1], s3 = r.principal[2];
+        r.p = ( s1 + s2 + s3 ) / 3.0; // Eq. 21b, compression negative
+        r.s = 0.5 * ( s1 - s3 );      // Eq. 21a
+        // Eq. 20 on Mohr's circle of s1, s3: theta = asin[(s3 - s1) / (s1 + s3)], defined in compression.
+        const double centre = 0.5 * ( s1 + s3 );
+        r.theta_deg =
+            centre < 0 ? std::asin( std::clamp( -r.s / centre, -1.0, 1.0 ) ) * 180.0 / 3.14159265358979323846 : NAN;
         if ( out.rve_s_max < 0 || r.s > out.s_max )
         {
             out.s_max = r.s;
             out.rve_s_max = j;
         }
-        if ( out.rve_p_max < 0 || r.p > out.p_max )
+        if ( out.rve_p_max < 0 || r.p < out.p_max ) // the most compressive
         {
             out.p_max = r.p;
             out.rve_p_max = j;

@@ -7,10 +7,11 @@
 // of their longest extent until each holds at most sqrt(2) x rve_particles (so each RVE holds
 // between 1/sqrt(2) and sqrt(2) times the target, ~300).
 // Per RVE: principal stresses of the symmetric part s1 >= s2 >= s3 (s1 the least compressive),
-// the size of the antisymmetric part |A| / |S| (Frobenius), and (Eqs. 20-21, Mohr's circle)
-//   p_j = -(s1 + s3)/2 (pressure), s_j = (s1 - s3)/2 (largest shear stress),
-//   theta_j = asin[(s3 - s1)/(s1 + s3)] = asin(s_j / p_j), the mobilized friction angle.
-// theta_j is undefined (NaN) where the RVE is not in compression (p_j <= 0).
+// the size of the antisymmetric part |A| / |S| (Frobenius), and (Eqs. 20-21)
+//   p_j = (s1 + s2 + s3)/3 (mean stress, compression negative; Eq. 21b), s_j = (s1 - s3)/2 (Eq. 21a),
+//   theta_j = asin[(s3 - s1)/(s1 + s3)] (Eq. 20, Mohr's circle of s1, s3), the mobilized friction angle.
+// theta_j is undefined (NaN) where that circle is not in compression (s1 + s3 >= 0).
+// p_max is the most compressive p_j (the most negative).
 #include "core/Types.hpp"
 
 #include <array>

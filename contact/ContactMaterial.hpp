@@ -15,6 +15,9 @@ struct ContactMaterial
     double mu_t = 1.3;             // twisting friction coefficient (Eq. 12)
     double mu_r = 1.05;            // rolling friction coefficient (Eq. 12)
     double beta = 0.5;             // shape parameter (Eqs. 11-12)
+    // contact.spring_frame: true = "pair" (springs turn with n and about n by the pair's mean spin,
+    // SPEC); false = "normal" (springs only follow a change of n: not frame-indifferent).
+    bool spring_frame_pair = true;
 
     KOKKOS_INLINE_FUNCTION double kS() const { return kt_over_kn * k_n; }
 };

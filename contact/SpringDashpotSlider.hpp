@@ -22,6 +22,7 @@ struct ContactPoint
     double mu = 0;      // reduced mass m_i m_j / (m_i + m_j); m_i for a wall
     Vec3 v_c;           // velocity of j's contact point relative to i's
     Vec3 dw;            // omega_j - omega_i
+    double spin_n = 0;  // the pair's mean spin about n, 1/2 (omega_i + omega_j).n; omega_i.n for a wall
 };
 
 struct ContactResult
@@ -48,6 +49,7 @@ KOKKOS_INLINE_FUNCTION ContactPoint pairContact( const Vec3& xi, const Vec3& xj,
     c.mu = mi * mj / ( mi + mj );
     c.v_c = ( vj - c.l_j * cross( wj, c.n ) ) - ( vi + c.l_i * cross( wi, c.n ) );
     c.dw = wj - wi;
+    c.spin_n = 0.5 * dot( wi + wj, c.n );
     return c;
 }
 
@@ -66,11 +68,13 @@ KOKKOS_INLINE_FUNCTION ContactPoint wallContact( const Vec3& n, double gap, doub
     c.mu = mi;
     c.v_c = v_wall - ( vi + c.l_i * cross( wi, c.n ) );
     c.dw = -wi;
+    c.spin_n = dot( wi, c.n );
     return c;
 }
 
-// Keeps a spring in the current tangent plane with its length preserved (SPEC: "rotate it with
-// the contact plane"): project out the normal part, then restore the length.
+// Keeps a spring in the current tangent plane with its length preserved: project out the normal
+// part, then restore the length. This alone is contact.spring_frame = "normal" (the update before
+// the frame-indifference fix): it follows a change of n but not a turn of the pair about n.
 KOKKOS_INLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
 {
     const double len2 = norm2( delta );
@@ -81,6 +85,42 @@ KOKKOS_INLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
     if ( t2 == 0.0 )
         return Vec3();
     return Kokkos::Experimental::sqrt( len2 / t2 ) * t;
+}
+
+// The smallest rotation that takes the unit vector a to the unit vector b, applied to v (Rodrigues
+// with axis a x b, written without trigonometry): R v = v + s x v + s x (s x v) / (1 + a.b), s = a x b.
+// Undefined for b = -a; the caller keeps the plane projection as the fallback.
+KOKKOS_INLINE_FUNCTION Vec3 rotateAtoB( const Vec3& v, const Vec3& a, const Vec3& b )
+{
+    const Vec3 s = cross( a, b );
+    const Vec3 sv = cross( s, v );
+    return v + sv + ( 1.0 / ( 1.0 + dot( a, b ) ) ) * cross( s, sv );
+}
+
+// Rotation of v about the unit axis n by the angle phi (Rodrigues).
+KOKKOS_INLINE_FUNCTION Vec3 rotateAbout( const Vec3& v, const Vec3& n, double phi )
+{
+    const double c = Kokkos::Experimental::cos( phi ), s = Kokkos::Experimental::sin( phi );
+    return c * v + s * cross( n, v ) + ( ( 1.0 - c ) * dot( n, v ) ) * n;
+}
+
+// SPEC "Contact", tangential spring: every step the stored spring turns with the pair, its length
+// kept: by the rotation that takes last step's normal n_prev to n, and about n by the pair's mean
+// spin (spin_n dt, paper: "adjusted based on the rotation of the contact plane around the vector n").
+// Without the second turn a stuck spring keeps its inertial direction while a spinning body turns
+// under it (first order in Omega dt, and it accumulates). Rigid motion of the pair with the spin
+// along n is followed exactly; with a general spin the composition matches the rigid rotation to
+// second order per step (tests/test_contact_laws.cpp). The final projection removes round-off.
+KOKKOS_INLINE_FUNCTION Vec3 turnWithPair( const Vec3& delta, const Vec3& n_prev, const Vec3& n, double angle )
+{
+    if ( norm2( delta ) == 0.0 )
+        return delta;
+    Vec3 d = delta;
+    if ( dot( n_prev, n ) > -0.5 ) // a new contact has n_prev = 0: nothing to follow
+        d = rotateAtoB( d, n_prev, n );
+    if ( angle != 0.0 )
+        d = rotateAbout( d, n, angle );
+    return rotateIntoPlane( d, n );
 }
 
 // The shared element of Eqs. (2), (4), (9): a spring k on the displacement delta (already
@@ -129,10 +169,12 @@ struct SpringDashpotSlider
         const Vec3 f_n = ( -m.k_n * c.overlap ) * c.n + c_n * u_n;
         const double fn = norm( f_n );
 
-        // Tangential (Eq. 2): delta_S rotated with the contact plane, advanced by u_t dt, Coulomb slider.
+        // Tangential (Eq. 2): delta_S turned with the pair (turnWithPair), advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
         const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
-        h.delta_s = rotateIntoPlane( h.delta_s, c.n );
+        const double turn = m.spring_frame_pair ? c.spin_n * dt : 0.0;
+        h.delta_s = m.spring_frame_pair ? turnWithPair( h.delta_s, h.normal_prev, c.n, turn )
+                                        : rotateIntoPlane( h.delta_s, c.n );
         h.delta_s += dt * u_t;
         const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
 
@@ -145,9 +187,10 @@ struct SpringDashpotSlider
         const Vec3 m_t =
             springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_t, m.mu_t * bR * m.mu_s * fn );
 
-        // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t.
+        // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );
-        h.delta_r = rotateIntoPlane( h.delta_r, c.n );
+        h.delta_r = m.spring_frame_pair ? turnWithPair( h.delta_r, h.normal_prev, c.n, turn )
+                                        : rotateIntoPlane( h.delta_r, c.n );
         h.delta_r += dt * w_r;
         const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
 

@@ -135,6 +135,12 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "contact.mu_t", 1.3, "", "Twisting friction coefficient mu_T (Eq. 12).", 0.0, 100.0 ),
         floatKey( "contact.mu_r", 1.05, "", "Rolling friction coefficient mu_R (Eq. 12).", 0.0, 100.0 ),
         floatKey( "contact.beta", 0.5, "", "Shape parameter beta (Eqs. 11-12).", 0.0, 10.0 ),
+        stringKey( "contact.spring_frame", "pair",
+                   "How the stored tangential and rolling springs follow the contact frame each step: 'pair' = "
+                   "turned with the change of the normal and about the normal by the pair's mean spin (SPEC; "
+                   "frame-indifferent: a rigidly spinning, stuck pile keeps its contact forces); 'normal' = only "
+                   "projected onto the new tangent plane (the update before the fix; a spinning pile creeps).",
+                   { "pair", "normal" } ),
         floatKey( "contact.skin_m", 0.0, "m",
                   "Neighbour-list skin; the list is rebuilt when a particle has moved half of it. 0 = 0.2 r_min.", 0.0,
                   inf ),

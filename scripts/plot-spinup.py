@@ -45,7 +45,7 @@ def evolution(run_dir, out):
     tw.set_ylabel("spin period T (h)")
     tw.legend(loc="upper right")
     ax[1].plot(t, d["s_max_Pa"], label=r"$s_{max}$")
-    ax[1].plot(t, d["p_max_Pa"], label=r"$p_{max}$")
+    ax[1].plot(t, d["p_max_Pa"], label=r"$p_{max}$ (most compressive)")
     ax[1].set_ylabel("stress (Pa)")
     ax[1].legend()
     ax[2].plot(t, d["eta_b"], "C2", label=r"$\eta_B$")
@@ -89,7 +89,7 @@ def sections(snapshot, out_prefix):
     sl = np.abs(x[:, 2]) < r.max()
     has = rve >= 0
     fig, ax = plt.subplots(2, 2, figsize=(12, 11))
-    for a, vals, label in [(ax[0, 0], p_rve, "RVE pressure p (Pa)"), (ax[0, 1], s_rve, "RVE shear s (Pa)"),
+    for a, vals, label in [(ax[0, 0], p_rve, "RVE mean stress p (Pa, Eq. 21b; compression < 0)"), (ax[0, 1], s_rve, "RVE shear s (Pa)"),
                            (ax[1, 0], th_rve, r"mobilized friction angle $\theta$ (deg)")]:
         v = np.where(has, vals[np.clip(rve, 0, None)], np.nan)
         sc = a.scatter(x[sl, 0], x[sl, 1], c=v[sl], s=(r[sl] / r.max()) * 30, cmap="viridis")

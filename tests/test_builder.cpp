@@ -8,6 +8,7 @@
 #include "core/build/PileBuilder.hpp"
 #include "core/build/RadiusDistribution.hpp"
 #include "core/build/RandomPacking.hpp"
+#include "core/run/GranularDiagnostics.hpp"
 
 #include "TestHelpers.hpp"
 
@@ -102,6 +103,26 @@ TEST( Carving, HcpBallCountFollowsVolumeAndSurfaceTerms )
         const auto n = carve( lattice, sphere, f ).size();
         EXPECT_NEAR( double( n ), expected, 0.1 * layer ) << "depth " << f << " r";
     }
+}
+
+TEST( PileBuilder, ACoarsePileIsFlaggedAndAFineOneIsNot )
+{
+    // Issue 13: eta_B needs >= 100 internal particles (deeper than 2 r_max) and the stresses >= 4 RVEs.
+    // An HCP ball of radius 6 r has ~30 spheres deeper than 2 r (a ball of 4 r: 0.74 x 64); one of
+    // 16 r has ~1600 (0.74 x 14^3 / 1.3 ...) and ~10 RVEs of 300.
+    const double r = 1.0;
+    auto warning = [&]( double R )
+    {
+        const TriangleMesh ball = makeSuperellipsoidMesh( R, R, R, 2.0, 96, 48 );
+        SpherePacking p = hcpBall( r, 0.0, R - r );
+        return pileResolutionWarning( p.centre, p.radius, ball, 300 );
+    };
+    const std::string coarse = warning( 6.0 );
+    EXPECT_NE( coarse.find( "too coarse" ), std::string::npos ) << coarse;
+    EXPECT_NE( coarse.find( "at least 100 needed" ), std::string::npos ) << coarse;
+    EXPECT_EQ( warning( 16.0 ), "" );
+    EXPECT_EQ( resolutionWarning( 100, 4 ), "" );
+    EXPECT_NE( resolutionWarning( 5000, 3 ), "" ); // enough grains, too few RVEs
 }
 
 TEST( PileBuilder, HcpDidymosReproducesTable2GrainDensity )

@@ -8,6 +8,7 @@
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
+#include "core/run/GranularDiagnostics.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -263,6 +264,17 @@ BuildResult buildPile( const Config& c, bool quiet )
                                    ? "embedded Didymos-like"
                                    : fs::path( c.getString( "build.shape_file" ) ).filename().string();
     res.summary.radius_scale = scale;
+    {
+        std::vector<double> radius( carved.radius.begin(), carved.radius.end() );
+        const std::string coarse = pileResolutionWarning(
+            carved.centre, radius, shape, static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) ) );
+        if ( !coarse.empty() )
+        {
+            notes.push_back( "WARNING: " + coarse );
+            if ( !quiet )
+                std::fprintf( stderr, "rubble build: WARNING: %s\n", coarse.c_str() );
+        }
+    }
 
     // The pile: a snapshot at rest (runs start from it: initial.kind = "file"), plus /pile and /shape.
     res.output = c.getString( "build.output" );

@@ -34,6 +34,7 @@ ContactMaterial configuredMaterial( const Config& c )
     m.mu_t = c.getFloat( "contact.mu_t" );
     m.mu_r = c.getFloat( "contact.mu_r" );
     m.beta = c.getFloat( "contact.beta" );
+    m.spring_frame_pair = c.getString( "contact.spring_frame" ) == "pair";
     return m;
 }
 } // namespace

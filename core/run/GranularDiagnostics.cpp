@@ -4,8 +4,10 @@
 #include "analysis/VoronoiCells.hpp"
 #include "core/Hdf5File.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace rubble
 {
@@ -18,6 +20,38 @@ std::optional<TriangleMesh> pileShapeOf( const Config& c )
     if ( !Hdf5File( file, Hdf5File::Mode::Read ).exists( "/shape/vertices" ) )
         return std::nullopt;
     return readShapeGroup( file, "/shape" );
+}
+
+std::string resolutionWarning( double internal_particles, double rves )
+{
+    if ( internal_particles >= kMinInternalParticles && rves >= kMinRves )
+        return "";
+    char line[400];
+    std::snprintf( line, sizeof line,
+                   "too coarse to mean anything: %.0f internal particle(s) (deeper than the internal depth; at least "
+                   "%.0f needed) and %.0f RVE(s) (at least %.0f needed): eta_B, T_c2, theta_max and phi of this "
+                   "model are a few grains, not a packing; use more particles (build.target_particles)",
+                   internal_particles, kMinInternalParticles, rves, kMinRves );
+    return line;
+}
+
+std::string pileResolutionWarning( const std::vector<Vec3>& x, const std::vector<double>& radius,
+                                   const TriangleMesh& shape, std::size_t rve_particles )
+{
+    double r_max = 0;
+    for ( double r : radius )
+        r_max = std::max( r_max, r );
+    const VoronoiResult vor = voronoiCells( x, radius, &shape );
+    std::size_t internal = 0;
+    internalPackingFraction( vor, radius, 2.0 * r_max, internal );
+    std::vector<std::uint8_t> take( x.size() );
+    for ( std::size_t i = 0; i < x.size(); ++i )
+        take[i] = vor.volume[i] > 0;
+    const std::vector<int> group = partitionRves( x, take, rve_particles );
+    int rves = 0;
+    for ( int g : group )
+        rves = std::max( rves, g + 1 );
+    return resolutionWarning( double( internal ), double( rves ) );
 }
 
 GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<TriangleMesh> shape, const HostState& h )

@@ -12,6 +12,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace rubble
 {
@@ -46,6 +48,19 @@ class GranularDiagnostics
     double _internal_depth = 0;
     std::size_t _rve_particles = 300;
 };
+
+// Too coarse to mean anything: eta_B averages the internal particles (deeper than the internal
+// depth) and theta_max, s_max, p_max are extremes over RVEs of ~analysis.rve_particles particles.
+// With fewer than kMinInternalParticles internal particles or kMinRves RVEs those are a handful of
+// grains, not a packing or a stress field (a ~300-sphere PP1 has one internal particle). Returns a
+// one-line warning naming both counts and the limits, or "" when the model is fine.
+inline constexpr double kMinInternalParticles = 100, kMinRves = 4;
+std::string resolutionWarning( double internal_particles, double rves );
+
+// The same check for a pile at rest (the builder's report): Voronoi cells bounded by the shape,
+// internal = deeper than 2 r_max (analysis.internal_depth_m's default), RVEs as the run makes them.
+std::string pileResolutionWarning( const std::vector<Vec3>& x, const std::vector<double>& radius,
+                                   const TriangleMesh& shape, std::size_t rve_particles );
 
 // The shape stored in a pile file (initial.file), if there is one.
 std::optional<TriangleMesh> pileShapeOf( const Config& config );

@@ -132,7 +132,7 @@ std::vector<TimeSeriesColumn> diagnosticColumns()
         { "zero_contact_fraction", "", "fraction of main-body particles with no contact" },
         { "one_contact_fraction", "", "fraction of main-body particles with one contact" },
         { "s_max_Pa", "Pa", "largest RVE shear stress s = (s1 - s3)/2" },
-        { "p_max_Pa", "Pa", "largest RVE pressure p = -(s1 + s3)/2" },
+        { "p_max_Pa", "Pa", "most compressive RVE mean stress p = (s1 + s2 + s3)/3 (Eq. 21b; compression negative)" },
         { "theta_max_deg", "deg", "largest mobilized friction angle asin(s/p) over the RVEs (Eq. 20)" },
         { "antisymmetry_max", "", "largest |antisymmetric| / |symmetric| part of an RVE stress" },
         { "rve_s_max", "", "index of the RVE with s_max" },
@@ -551,6 +551,14 @@ class Simulation
         {
             _granular_row = _granular->compute( host, *_forces, _spin.get(), &_granular_fields );
             _granular_step = _step;
+            if ( !_resolution_warned )
+            {
+                // Once per run, at the first pass: a model too coarse for its eta_B and stresses.
+                const std::string w = resolutionWarning( _granular_row.internal, _granular_row.rves );
+                if ( !w.empty() )
+                    std::fprintf( stderr, "rubble: WARNING: %s\n", w.c_str() );
+                _resolution_warned = true;
+            }
         }
         row = _granular_row;
         return _granular_fields;
@@ -664,6 +672,7 @@ class Simulation
     std::unique_ptr<ForceField> _forces;
     double _r_min = 1.0;
     double _last_overlap_warning = 0.0;
+    bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
     double _branch_max_h = 0.0, _branch_min_h = 0.0, _branch_step_h = 0.01;
     GranularRow _granular_row;

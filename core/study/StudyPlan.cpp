@@ -3,6 +3,7 @@
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/build/PileBuilder.hpp"
+#include "core/run/GranularDiagnostics.hpp"
 #include "core/run/RunDriver.hpp"
 
 #include <algorithm>
@@ -94,7 +95,7 @@ std::vector<Branch> readBranches( const std::string& dir )
 
 struct SpinupSeries
 {
-    std::vector<double> t, T, ba, ca, eta, theta, main, disrupted;
+    std::vector<double> t, T, ba, ca, eta, theta, main, disrupted, internal, rves;
 };
 
 SpinupSeries readSeries( const std::string& file )
@@ -110,6 +111,8 @@ SpinupSeries readSeries( const std::string& file )
     s.theta = col( "theta_max_deg" );
     s.main = col( "main_body_particles" );
     s.disrupted = col( "disrupted" );
+    s.internal = col( "internal_particles" );
+    s.rves = col( "rves" );
     return s;
 }
 
@@ -180,6 +183,7 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
         if ( s.t[k] >= res.limits.reference_time_s - 1e-9 && std::isfinite( s.eta[k] ) )
         {
             res.eta_b0 = s.eta[k];
+            res.resolution_warning = resolutionWarning( s.internal[k], s.rves[k] );
             break;
         }
     const double n0 = s.main.empty() ? 0.0 : s.main.front();

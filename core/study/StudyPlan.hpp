@@ -47,6 +47,7 @@ struct CaseResult
     bool spinup_done = false, complete = false;
     std::size_t n_particles = 0;
     double bulk_density = nan, eta_b0 = nan;
+    std::string resolution_warning; // resolutionWarning() at the spin-up's reference row ("" = fine)
     SpinLimits limits;
     // T_c3: "found" (stable there, creeping 1 step shorter), "at most" (stable at every mark down to
     // the window's shortest), "above" (creeping at every mark up to the window's longest),

@@ -70,7 +70,7 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
                      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string csv = "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
                       "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_h,"
-                      "shed_fraction_end,disruption_period_h,holds\n";
+                      "shed_fraction_end,disruption_period_h,holds,resolution_warning\n";
     std::string holds = "case,period_h,branch_time_s,verdict,reason\n";
     for ( const auto& r : results )
     {
@@ -82,7 +82,7 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
               ( done ? std::to_string( r.n_particles ) : "..." ) + " | " + fmt( "%.0f", r.bulk_density ) + " | " +
               fmt( "%.4f", r.eta_b0 ) + " | " + fmt( "%.1f", r.phi_deg ) + " | " + limitText( r.limits.c1, done ) +
               " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
-              ( done ? r.failure_mode : "..." ) + " |\n";
+              ( done ? r.failure_mode : "..." ) + ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
         csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
                ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
                fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
@@ -92,7 +92,7 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
                fmt( "%.6f", k1 ) + "," + fmt( "%.6f", k2 ) + "," + fmt( "%.6f", k3 ) + "," +
                ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
                fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
-               std::to_string( r.holds.size() ) + "\n";
+               std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "\n";
         for ( const auto& h : r.holds )
             holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) + "," +
                      ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
@@ -103,6 +103,9 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
           " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
           "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
           "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).\n";
+    for ( const auto& r : results )
+        if ( !r.resolution_warning.empty() )
+            md += "\n'too coarse' (" + r.name + "): " + r.resolution_warning + ".\n";
     if ( std::any_of( results.begin(), results.end(),
                       []( const CaseResult& r ) { return r.tc3_status == "no branches"; } ) )
     {
