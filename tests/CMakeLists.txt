@@ -99,6 +99,8 @@ rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics L
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_build)
 rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_build)
+# Issue 13: a settled random pile held far below failure for five rotations does not creep (~5 min).
+rubble_add_test(test_spin_hold SINGLE SOURCES test_spin_hold.cpp LABELS long LIBS rubble_build)
 rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)
 rubble_add_test(test_study_plan SINGLE SOURCES test_study_plan.cpp LABELS unit LIBS rubble_study)
 # The tiny end-to-end study: a complete Table-3 row, and the same table after two hard kills (~25 s).

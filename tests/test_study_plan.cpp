@@ -4,6 +4,7 @@
 
 #include "core/Error.hpp"
 #include "core/Units.hpp"
+#include "core/run/GranularDiagnostics.hpp"
 #include "core/study/StudyFile.hpp"
 #include "core/study/StudyPlan.hpp"
 #include "core/study/StudyTable.hpp"
@@ -271,4 +272,32 @@ TEST( StudyTable, KappaOfAPeriodIsEq22 )
     EXPECT_EQ( formatTc3( r ), "<= 2.2000" );
     r.tc3_status = "above";
     EXPECT_EQ( formatTc3( r ), "> 2.2000" );
+}
+
+TEST( StudyTable, SaysWhenTc3IsBelowTc2AndWhenAModelIsTooCoarse )
+{
+    // Issue 13: the paper searches from T_c2 up, so a T_c3 shorter than T_c2 must be marked, and a
+    // model with too few internal particles or RVEs is flagged in the table and the CSV.
+    StudySpec spec;
+    spec.name = "t";
+    spec.dir = test::freshDir( "study_table_notes" );
+    CaseResult below;
+    below.name = "A";
+    below.spinup_done = below.complete = true;
+    below.limits.c2.reached = true;
+    below.limits.c2.period_h = 2.60;
+    below.tc3_status = "found";
+    below.tc3_h = 2.55;
+    below.bulk_density = 2100;
+    CaseResult above = below;
+    above.name = "B";
+    above.tc3_h = 2.65;
+    above.resolution_warning = resolutionWarning( 1, 1 );
+    const std::string md = writeStudyTables( spec, { below, above }, false );
+    EXPECT_NE( md.find( "2.5500 (< T_c2)" ), std::string::npos ) << md;
+    EXPECT_EQ( md.find( "2.6500 (< T_c2)" ), std::string::npos ) << md;
+    EXPECT_NE( md.find( "'(< T_c2)' (A)" ), std::string::npos ) << md;
+    EXPECT_NE( md.find( "(too coarse)" ), std::string::npos ) << md;
+    EXPECT_NE( md.find( "'too coarse' (B): too coarse to mean anything: 1 internal" ), std::string::npos ) << md;
+    EXPECT_EQ( formatTc3( above ), "2.6500" );
 }

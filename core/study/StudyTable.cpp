@@ -46,12 +46,21 @@ double kappaOf( double period_h, double rho )
     return omegaOfPeriod( period_h ) / std::sqrt( 4.0 * units::pi * units::G * rho / 3.0 );
 }
 
+// A stable hold at a shorter period than T_c2: the paper's search starts at T_c2 and goes up, so it
+// could not report this; the table says so instead of hiding it (issue 13).
+bool tc3BelowTc2( const CaseResult& r )
+{
+    return ( r.tc3_status == "found" || r.tc3_status == "at most" ) && r.limits.c2.reached &&
+           r.tc3_h < r.limits.c2.period_h - 1e-9;
+}
+
 std::string formatTc3( const CaseResult& r )
 {
+    const std::string below = tc3BelowTc2( r ) ? " (< T_c2)" : "";
     if ( r.tc3_status == "found" )
-        return fmt( "%.4f", r.tc3_h );
+        return fmt( "%.4f", r.tc3_h ) + below;
     if ( r.tc3_status == "at most" )
-        return "<= " + fmt( "%.4f", r.tc3_h );
+        return "<= " + fmt( "%.4f", r.tc3_h ) + below;
     if ( r.tc3_status == "above" )
         return "> " + fmt( "%.4f", r.tc3_h );
     return r.spinup_done ? r.tc3_status : "...";
@@ -103,6 +112,13 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
           " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
           "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
           "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).\n";
+    for ( const auto& r : results )
+        if ( tc3BelowTc2( r ) )
+            md += "\n'(< T_c2)' (" + r.name + "): held stable at " + fmt( "%.4f", r.tc3_h ) +
+                  " h, a shorter period than T_c2 = " + fmt( "%.4f", r.limits.c2.period_h ) +
+                  " h (eta_B had already changed by more than 0.001 in the spin-up). The paper's search starts at "
+                  "T_c2 and goes up, so it would report T_c3 >= T_c2: the pile dilated and then held, or T_c2 is "
+                  "set by a transient.\n";
     for ( const auto& r : results )
         if ( !r.resolution_warning.empty() )
             md += "\n'too coarse' (" + r.name + "): " + r.resolution_warning + ".\n";
