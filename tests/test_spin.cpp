@@ -482,3 +482,31 @@ TEST( SpinController, BranchCheckpointsStartHoldRuns )
     EXPECT_NEAR( norm( bodyOmega( end.particles ) ) / ( 2 * units::pi / ( T_hold * 3600 ) ), 1.0, 1e-4 );
     EXPECT_NE( spinLimitsReport( hold + "/diagnostics.h5", h ).find( "creep test over the hold" ), std::string::npos );
 }
+
+TEST( SpinController, AFinishedSpinUpResumedEndsCleanlyWithItsFiles )
+{
+    // Issue 15 item 1: `--resume` of a finished run (newest checkpoint at t_end, analysis on) went
+    // through the analysis of a restored state without contact lists and crashed (signal 11), so a
+    // study hold killed between its last checkpoint and job.done failed on every rerun.
+    const std::string pile = smallPile();
+    const auto dir = freshDir( "resume_finished" );
+    Config c = spinRun( dir, pile );
+    c.set( "run.t_end_s=600" );
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary first = runSimulation( c, o );
+    RunOptions again = o;
+    again.resume_latest = true;
+    const auto rows = column( dir, "time_s" ).size();
+    const RunSummary second = runSimulation( c, again );
+    EXPECT_EQ( second.steps, 0u );
+    EXPECT_EQ( second.final_step, first.final_step );
+    EXPECT_EQ( second.last_snapshot, first.last_snapshot );
+    EXPECT_EQ( column( dir, "time_s" ).size(), rows );
+    // Without its final snapshot the resumed run writes one; the analysis of a state that has not
+    // been stepped leaves the contact-based fields unknown (NaN), never made up.
+    fs::remove( first.last_snapshot );
+    const RunSummary third = runSimulation( c, again );
+    EXPECT_EQ( third.steps, 0u );
+    EXPECT_TRUE( fs::exists( first.last_snapshot ) );
+}

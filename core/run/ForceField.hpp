@@ -33,6 +33,9 @@ class ForceField
 
     double potentialEnergy( const State& p ) const; // of the last gravity evaluation
     bool hasContacts() const { return static_cast<bool>( _contacts ); }
+    // Whether the contact lists hold this state's contacts: false after a restore until the first
+    // step (the checkpoint keeps the history, not the per-particle counts and pair forces).
+    bool contactsEvaluated( Index n ) const { return _contacts && contactCount().extent( 0 ) >= std::size_t( n ); }
     const ContactStats* contactStats() const { return _contacts ? &_contacts->stats() : nullptr; }
     Kokkos::View<int*, Mem> contactCount() const;
     // Touching pairs of the last evaluation with the contact force on i (host copy).

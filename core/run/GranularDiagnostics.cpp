@@ -108,8 +108,11 @@ GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& 
     row.internal = double( internal );
     row.voronoi_s = vor.seconds;
 
+    // A state restored from a checkpoint and not stepped yet has no contact lists (a finished run
+    // resumed): its coordination and stresses are unknown, not zero.
+    const bool evaluated = !forces.hasContacts() || forces.contactsEvaluated( n );
     // Coordination over the main body.
-    if ( forces.hasContacts() )
+    if ( forces.hasContacts() && evaluated )
     {
         auto count = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), forces.contactCount() );
         double members = 0, zero = 0, one = 0;
@@ -124,13 +127,13 @@ GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& 
         row.one_contact_fraction = members > 0 ? one / members : NAN;
     }
     // Stresses (in the lab frame: the tensor's frame does not change s, p, theta).
-    std::vector<PairForce> contacts = forces.pairForces();
+    std::vector<PairForce> contacts = evaluated ? forces.pairForces() : std::vector<PairForce>();
     std::vector<Vec3> xl( n );
     for ( Index i = 0; i < n; ++i )
         xl[i] = Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
     StressField st = granularStress( xl, radius, vor.volume, contacts, _rve_particles, member );
     row.rves = double( st.rves.size() );
-    if ( !st.rves.empty() )
+    if ( !st.rves.empty() && evaluated )
     {
         row.s_max = st.s_max;
         row.p_max = st.p_max;

@@ -413,6 +413,8 @@ class Simulation
                 fs::remove( f );
             else
                 _snapshots.push_back( xdmfEntryFor( f ) );
+            if ( s == _step )
+                _last_snapshot_step = _step; // a finished run resumed: its final snapshot is there
         }
         std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
                       static_cast<unsigned long long>( _step ), _time );
