@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -78,7 +79,7 @@ std::string nodeText( const toml::node& node )
 
 bool inRange( const ConfigKey& k, double v )
 {
-    if ( std::isnan( v ) )
+    if ( !std::isfinite( v ) ) // nan, inf: never a usable value (a range "[0, inf)" excludes inf)
         return false;
     if ( k.min_exclusive ? !( v > k.min ) : !( v >= k.min ) )
         return false;
@@ -297,8 +298,24 @@ Config Config::fromString( const std::string& toml_text, const std::string& sour
     return c;
 }
 
+namespace
+{
+constexpr std::uintmax_t kMaxConfigBytes = std::uintmax_t( 16 ) << 20;
+}
+
 Config Config::fromFile( const std::string& path )
 {
+    std::error_code ec;
+    if ( std::filesystem::is_directory( path, ec ) )
+        throw InputError( "configuration file '" + path +
+                          "' is a directory (give a TOML file; `rubble config "
+                          "--defaults` prints one with every key)" );
+    if ( std::filesystem::exists( path, ec ) && !std::filesystem::is_regular_file( path, ec ) )
+        throw InputError( "configuration file '" + path +
+                          "' is not a regular file (a device or pipe); give a TOML file" );
+    if ( std::filesystem::is_regular_file( path, ec ) && std::filesystem::file_size( path, ec ) > kMaxConfigBytes )
+        throw InputError( "configuration file '" + path + "' is larger than " +
+                          std::to_string( kMaxConfigBytes >> 20 ) + " MiB: not a configuration" );
     std::ifstream in( path );
     if ( !in )
         throw InputError( "cannot open configuration file '" + path +

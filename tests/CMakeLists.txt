@@ -86,6 +86,25 @@ add_test(NAME docs_config_in_sync
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigDoc.cmake)
 set_tests_properties(cli_help cli_version cli_unknown_key cli_study_missing docs_config_in_sync PROPERTIES LABELS unit)
 
+# Bad input is a clear error (issue 15): Kokkos thread counts, a folder as the configuration,
+# non-finite values, a study folder that is a file.
+add_test(NAME cli_kokkos_threads_zero COMMAND rubble version --kokkos-threads=0)
+set_tests_properties(cli_kokkos_threads_zero PROPERTIES PASS_REGULAR_EXPRESSION "--kokkos-threads=0: accepted: a whole number")
+add_test(NAME cli_kokkos_threads_text COMMAND rubble version --kokkos-threads=abc)
+set_tests_properties(cli_kokkos_threads_text PROPERTIES PASS_REGULAR_EXPRESSION "--kokkos-threads=abc: accepted")
+add_test(NAME cli_config_is_directory COMMAND rubble run ${PROJECT_SOURCE_DIR}/configs)
+set_tests_properties(cli_config_is_directory PROPERTIES PASS_REGULAR_EXPRESSION "configs' is a directory")
+add_test(NAME cli_infinite_value COMMAND rubble run --set run.t_end_s=inf)
+set_tests_properties(cli_infinite_value PROPERTIES PASS_REGULAR_EXPRESSION "run.t_end_s' = inf is out of range")
+add_test(NAME cli_study_dir_is_file COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/tiny.toml
+                                            --dir ${PROJECT_SOURCE_DIR}/README.md/sub)
+set_tests_properties(cli_study_dir_is_file PROPERTIES PASS_REGULAR_EXPRESSION "rubble: error: Not a directory: ")
+# ... and exits 2 (the documented code for bad input), not an abort.
+add_test(NAME cli_bad_input_exit_code COMMAND ${CMAKE_COMMAND} -E env ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble>
+                                              -P ${PROJECT_SOURCE_DIR}/cmake/CheckExitCode.cmake)
+set_tests_properties(cli_kokkos_threads_zero cli_kokkos_threads_text cli_config_is_directory cli_infinite_value
+                     cli_study_dir_is_file cli_bad_input_exit_code PROPERTIES LABELS unit)
+
 # The files as a user reads them: h5py and a real XML parser (skipped without python3-h5py).
 add_test(NAME files_h5py_xdmf
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_h5py_xdmf.py $<TARGET_FILE:rubble>

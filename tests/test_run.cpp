@@ -9,8 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 using namespace rubble;
 namespace fs = std::filesystem;
@@ -214,4 +216,51 @@ TEST( Run, OverlapBeyondTheLimitStopsWithAMessageAndAState )
         EXPECT_NE( msg.find( "contact.overlap_stop_fraction" ), std::string::npos ) << msg;
         EXPECT_NE( msg.find( "failed_" ), std::string::npos ) << msg;
     }
+}
+
+TEST( Run, ABadParticleFileIsRefusedWithTheParticleNamed )
+{
+    // Issue 15 items 3 and 12: radius or mass <= 0, non-finite fields, duplicate ids and coincident
+    // centres in initial.file are refused at load, naming the file, the particle and the value
+    // (radius 0 used to abort with an uncaught std::invalid_argument; the others stopped the run a
+    // step later, blaming run.dt_s).
+    const auto dir = freshDir( "bad_particles" );
+    RunOptions o;
+    o.quiet = true;
+    o.overwrite = true;
+    auto configFor = [&]( const std::function<void( HostState& )>& spoil )
+    {
+        HostState h( 4 );
+        for ( Index i = 0; i < 4; ++i )
+        {
+            h.x( i, 0 ) = 3.0 * i;
+            h.radius( i ) = 1.0;
+            h.mass( i ) = 10.0;
+            h.inertia( i ) = 4.0;
+            h.id( i ) = 7 + i;
+        }
+        spoil( h );
+        const std::string file = dir + "/particles.h5";
+        writeSnapshot( file, h, RunMetadata{} );
+        Config c;
+        c.set( "initial.kind=file" );
+        c.set( "initial.file=" + file );
+        c.set( "run.t_end_s=1" );
+        c.set( "run.dt_s=0.1" );
+        c.set( "output.dir=" + dir + "/run" );
+        return c;
+    };
+    auto attempt = [&]( const std::function<void( HostState& )>& spoil )
+    { return test::errorOf( [&] { runSimulation( configFor( spoil ), o ); } ); };
+    EXPECT_NO_THROW( runSimulation( configFor( []( HostState& ) {} ), o ) ); // the good file runs
+    std::string e = attempt( []( HostState& h ) { h.radius( 2 ) = 0.0; } );
+    EXPECT_NE( e.find( "particles.h5': particle 2 (id 9) has radius 0" ), std::string::npos ) << e;
+    e = attempt( []( HostState& h ) { h.mass( 1 ) = 0.0; } );
+    EXPECT_NE( e.find( "particle 1 (id 8) has mass 0" ), std::string::npos ) << e;
+    e = attempt( []( HostState& h ) { h.v( 3, 1 ) = NAN; } );
+    EXPECT_NE( e.find( "particle 3 (id 10) has a non-finite" ), std::string::npos ) << e;
+    e = attempt( []( HostState& h ) { h.id( 3 ) = 7; } );
+    EXPECT_NE( e.find( "same id as particle" ), std::string::npos ) << e;
+    e = attempt( []( HostState& h ) { h.x( 1, 0 ) = 0.0; } );
+    EXPECT_NE( e.find( "same position as particle" ), std::string::npos ) << e;
 }

@@ -18,9 +18,14 @@
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <new>
+#include <thread>
 #include <vector>
 
 namespace
@@ -49,6 +54,26 @@ int main( int argc, char* argv[] )
     std::vector<char*> kokkos_args{ argv[0] }, cli_args;
     for ( int i = 0; i < argc; ++i )
         ( i > 0 && std::string( argv[i] ).rfind( "--kokkos-", 0 ) == 0 ? kokkos_args : cli_args ).push_back( argv[i] );
+    // --kokkos-threads / --kokkos-num-threads: a whole number from 1 to the hardware threads
+    // (issue 15 item 5: 0 crashed in the first scan, 999 inside Kokkos, -3 and abc aborted).
+    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
+    {
+        const std::string a = kokkos_args[i];
+        for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
+            if ( a.rfind( key, 0 ) == 0 )
+            {
+                const std::string v = a.substr( std::string( key ).size() );
+                const unsigned hw = std::max( 1u, std::thread::hardware_concurrency() );
+                char* end = nullptr;
+                const long n = v.empty() ? 0 : std::strtol( v.c_str(), &end, 10 );
+                if ( v.empty() || *end != '\0' || n < 1 || n > long( hw ) )
+                {
+                    std::cerr << "rubble: error: " << a << ": accepted: a whole number of threads from 1 to " << hw
+                              << " (this machine's hardware threads)\n";
+                    return 2;
+                }
+            }
+    }
     int kokkos_argc = static_cast<int>( kokkos_args.size() );
     std::unique_ptr<Kokkos::ScopeGuard> kokkos;
     auto initKokkos = [&] { kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() ); };
@@ -299,6 +324,29 @@ int main( int argc, char* argv[] )
     {
         std::cerr << "rubble: run stopped: " << e.what() << "\n";
         return 4;
+    }
+    catch ( const std::filesystem::filesystem_error& e )
+    {
+        // A folder that is a file, a path that cannot be written: the user's input (issue 15 item 4).
+        std::cerr << "rubble: error: " << e.code().message() << ": '" << e.path1().string() << "'"
+                  << ( e.path2().empty() ? "" : " -> '" + e.path2().string() + "'" ) << "\n";
+        return 2;
+    }
+    catch ( const std::bad_alloc& )
+    {
+        std::cerr << "rubble: error: out of memory (the configuration asks for more than this machine has; fewer "
+                     "particles, or a machine with more memory)\n";
+        return 3;
+    }
+    catch ( const std::exception& e )
+    {
+        std::cerr << "rubble: internal error: " << e.what() << " (please report it with the command line)\n";
+        return 3;
+    }
+    catch ( ... )
+    {
+        std::cerr << "rubble: internal error: unknown exception (please report it with the command line)\n";
+        return 3;
     }
     return 0;
 }
