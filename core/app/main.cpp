@@ -19,6 +19,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -146,11 +147,31 @@ int main( int argc, char* argv[] )
     shape->add_option( "--units", shape_opt.units, "Length unit of the file: m, km, auto" )
         ->check( CLI::IsMember( { "m", "km", "auto" } ) )
         ->capture_default_str();
+    // Finite values in physical ranges (issue 15 item 10: nan and 1e-300 gave NaN tables with exit 0).
+    auto finiteIn = []( double lo, double hi, bool zero_ok )
+    {
+        return CLI::Validator(
+            [=]( std::string& text ) -> std::string
+            {
+                char* end = nullptr;
+                const double v = std::strtod( text.c_str(), &end );
+                if ( text.empty() || *end != '\0' || !std::isfinite( v ) ||
+                     !( ( zero_ok && v == 0.0 ) || ( v >= lo && v <= hi ) ) )
+                {
+                    char msg[128];
+                    std::snprintf( msg, sizeof msg, "accepted: %sa number in [%g, %g]", zero_ok ? "0 or " : "", lo,
+                                   hi );
+                    return msg;
+                }
+                return "";
+            },
+            "FINITE" );
+    };
     shape->add_option( "--period-h", shape_opt.period_h, "Spin period for the slopes, h (0 = no spin)" )
-        ->check( CLI::NonNegativeNumber )
+        ->check( finiteIn( 1e-3, 1e6, true ) )
         ->capture_default_str();
     shape->add_option( "--density", shape_opt.density, "Bulk density for the slopes, kg/m^3" )
-        ->check( CLI::PositiveNumber )
+        ->check( finiteIn( 1.0, 1e5, false ) )
         ->capture_default_str();
     shape->add_option( "--output,-o", shape_opt.output, "Write the per-facet slope map (HDF5)" );
     shape->add_option( "--export-obj", shape_opt.export_obj, "Write the centred, aligned mesh as OBJ (m)" );
@@ -190,7 +211,8 @@ int main( int argc, char* argv[] )
     }
     catch ( const CLI::ParseError& e )
     {
-        return app.exit( e );
+        // --help and --version print and exit 0; every misuse of the command line is bad input (2).
+        return app.exit( e ) == 0 ? 0 : 2;
     }
 
     try
