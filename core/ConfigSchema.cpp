@@ -63,7 +63,8 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "run.t_end_s", 2000.0, "s", "Simulated time at which the run ends.", 0.0, inf, true ),
         floatKey( "run.dt_s", 0.0, "s",
                   "Time step. 0 chooses it: 1/50 of the shortest pair orbital time scale sqrt(r_min^3/(G m_max)); "
-                  "the choice and its reason are printed at start.",
+                  "the choice and its reason are printed at start. A restart keeps the checkpoint's time step unless "
+                  "this is given.",
                   0.0, inf ),
         intKey( "run.max_steps", 0, "Stop after this many steps (0 = no limit; for tests and benchmarks).", 0, 9.2e18 ),
         intKey( "run.seed", 20170101, "Seed of the random number generator (initial conditions).", 0, 9.2e18 ),

@@ -264,3 +264,22 @@ TEST( Run, ABadParticleFileIsRefusedWithTheParticleNamed )
     e = attempt( []( HostState& h ) { h.x( 1, 0 ) = 0.0; } );
     EXPECT_NE( e.find( "same position as particle" ), std::string::npos ) << e;
 }
+
+TEST( Run, ARestartTakesAGivenTimeStepElseTheCheckpoints )
+{
+    // The time-step check of a hold (docs/spinup.md, "Convergence") branches a checkpoint with
+    // another dt: an explicit run.dt_s wins over the checkpoint's; without it the checkpoint's stays.
+    const auto dir = freshDir( "restart_dt" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = smallRun( dir ); // dt 5 s, t_end 400 s, checkpoint every 200 s
+    c.set( "run.max_steps=40" );
+    runSimulation( c, o );
+    RunOptions resume = o;
+    resume.resume_latest = true;
+    Config half = smallRun( dir );
+    half.set( "run.dt_s=2.5" );
+    const RunSummary s = runSimulation( half, resume );
+    EXPECT_EQ( s.steps, 80u ); // (400 - 200) / 2.5
+    EXPECT_DOUBLE_EQ( s.final_time_s, 400.0 );
+}

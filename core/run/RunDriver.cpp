@@ -391,7 +391,16 @@ class Simulation
         makeForces( data.particles );
         _time = data.meta.time_s;
         _step = data.meta.step;
+        // The checkpoint's time step, unless run.dt_s is given: a hold branched with another dt (the
+        // time-step convergence check of docs/spinup.md) or a resumed run of such a hold.
         _dt = data.meta.dt_s;
+        const double dt_user = _config.getFloat( "run.dt_s" );
+        if ( dt_user > 0 && dt_user != _dt )
+        {
+            std::fprintf( stderr, "rubble: note: time step %.9g s from run.dt_s (the checkpoint's is %.9g s)\n",
+                          dt_user, _dt );
+            _dt = dt_user;
+        }
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         _last_checkpoint_step = _step;
