@@ -1,6 +1,7 @@
 // The run driver end to end: outputs, energy, restart against no restart (bitwise), refusal to
 // overwrite, and the safety stop with a checkpoint.
 #include "core/Error.hpp"
+#include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Snapshot.hpp"
 #include "core/run/RunDriver.hpp"
@@ -13,6 +14,10 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace rubble;
 namespace fs = std::filesystem;
@@ -282,4 +287,31 @@ TEST( Run, ARestartTakesAGivenTimeStepElseTheCheckpoints )
     const RunSummary s = runSimulation( half, resume );
     EXPECT_EQ( s.steps, 80u ); // (400 - 200) / 2.5
     EXPECT_DOUBLE_EQ( s.final_time_s, 400.0 );
+}
+
+TEST( Run, OneWriterPerOutputFolderAndNoStaleLock )
+{
+    // Issue 15 item 7: two runs into one folder interleaved their files. The folder is locked for
+    // the run's life; a lock held by a process that was killed -9 is gone with it.
+    const auto dir = freshDir( "locked" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = smallRun( dir );
+    c.set( "run.max_steps=2" );
+    {
+        const FolderLock other( dir, "another rubble run" );
+        const std::string e = test::errorOf( [&] { runSimulation( c, o ); } );
+        EXPECT_NE( e.find( "is in use by another rubble process (another rubble run, pid " ), std::string::npos ) << e;
+    }
+    const pid_t child = fork();
+    if ( child == 0 )
+    {
+        const FolderLock mine( dir, "killed" );
+        ::kill( ::getpid(), SIGKILL );
+        _exit( 0 );
+    }
+    int status = 0;
+    ASSERT_EQ( waitpid( child, &status, 0 ), child );
+    ASSERT_TRUE( WIFSIGNALED( status ) );
+    EXPECT_NO_THROW( runSimulation( c, o ) ); // the dead holder's lock is not stale
 }

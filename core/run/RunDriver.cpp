@@ -8,6 +8,7 @@
 #include "analysis/PrincipalAxes.hpp"
 #include "analysis/VoronoiCells.hpp"
 #include "core/Error.hpp"
+#include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Progress.hpp"
 #include "core/Random.hpp"
@@ -198,7 +199,7 @@ class Simulation
   public:
     Simulation( const Config& config, const RunOptions& options )
         : _config( config ), _options( options ), _dir( config.getString( "output.dir" ) ),
-          _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ),
+          _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ), _lock( _dir, "rubble run" ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() )
     {
         std::error_code ec;
@@ -678,6 +679,7 @@ class Simulation
     RunOptions _options;
     std::string _dir;
     Random _rng;
+    FolderLock _lock; // one run per output folder, from before the first file is touched
     TimeSeriesTable _table;
     DeviceState _state;
     std::unique_ptr<ForceField> _forces;

@@ -4,6 +4,7 @@
 
 #include "core/Config.hpp"
 #include "core/Error.hpp"
+#include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
 
 #include <fcntl.h>
@@ -191,6 +192,8 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
         out << writeStudyTables( spec, plan.results(), o.only.empty() );
         return 0;
     }
+
+    const FolderLock lock( spec.dir, "rubble study" ); // one study process per study folder
 
     struct sigaction sa
     {
