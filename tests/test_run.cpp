@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include <signal.h>
@@ -314,4 +315,29 @@ TEST( Run, OneWriterPerOutputFolderAndNoStaleLock )
     ASSERT_EQ( waitpid( child, &status, 0 ), child );
     ASSERT_TRUE( WIFSIGNALED( status ) );
     EXPECT_NO_THROW( runSimulation( c, o ) ); // the dead holder's lock is not stale
+}
+
+TEST( Run, ResumeFallsBackToTheOlderCheckpointWhenTheNewestIsDamaged )
+{
+    // Issue 15 item 13: a damaged newest checkpoint made --resume refuse without saying that the
+    // older one was intact. Now it resumes from the newest readable one and says so; the run then
+    // ends with the same bits as an uninterrupted one.
+    const auto straight = freshDir( "fallback_straight" ), dir = freshDir( "fallback" );
+    RunOptions o;
+    o.quiet = true;
+    const RunSummary full = runSimulation( smallRun( straight ), o );
+    Config first = smallRun( dir );
+    first.set( "run.max_steps=70" ); // checkpoints at t = 200 s and at the stop, t = 350 s
+    const RunSummary part = runSimulation( first, o );
+    ASSERT_EQ( latestCheckpoint( dir ), part.last_checkpoint );
+    {
+        std::ofstream damage( part.last_checkpoint, std::ios::binary | std::ios::trunc );
+        damage << "not an HDF5 file any more";
+    }
+    RunOptions resume = o;
+    resume.resume_latest = true;
+    const RunSummary rest = runSimulation( smallRun( dir ), resume );
+    EXPECT_EQ( rest.final_step, full.final_step );
+    EXPECT_EQ( rest.steps, full.final_step - 40u ); // from the checkpoint at step 40 (t = 200 s)
+    expectSameParticles( readSnapshot( full.last_snapshot ).particles, readSnapshot( rest.last_snapshot ).particles );
 }

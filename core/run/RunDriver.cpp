@@ -207,11 +207,10 @@ class Simulation
         if ( ec )
             throw IoError( "cannot create output directory '" + _dir + "': " + ec.message() +
                            " (set output.dir to a writable place)" );
-        std::string restart = options.restart_path;
-        if ( restart.empty() && options.resume_latest )
-            restart = latestCheckpoint( _dir );
-        if ( !restart.empty() )
-            restartFrom( restart );
+        if ( !options.restart_path.empty() )
+            restartFrom( options.restart_path );
+        else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
+            resumeNewestReadable();
         else
             startFresh();
         _max_distance = config.getFloat( "safety.max_distance_m" );
@@ -374,6 +373,34 @@ class Simulation
         for ( Index i = 0; i < h.numOwned(); ++i )
             r = std::min( r, h.radius( i ) );
         return r;
+    }
+
+    // --resume: the newest checkpoint, or, when it cannot be read (a disk that filled up, a file
+    // damaged later), the newest older one that can, with a message (issue 15 item 13). The file is
+    // read completely before any state changes, so a failed attempt leaves nothing behind.
+    void resumeNewestReadable()
+    {
+        const auto files = stepFiles( _dir, "checkpoint" );
+        std::string failures;
+        for ( auto it = files.rbegin(); it != files.rend(); ++it )
+        {
+            try
+            {
+                restartFrom( it->second );
+                if ( !failures.empty() )
+                    std::fprintf(
+                        stderr,
+                        "rubble: note: resumed from the older checkpoint '%s'; newer ones could not be read:%s\n",
+                        it->second.c_str(), failures.c_str() );
+                return;
+            }
+            catch ( const IoError& e )
+            {
+                failures += "\n  " + it->second + ": " + e.what();
+            }
+        }
+        throw IoError( "no checkpoint in '" + _dir + "' can be read:" + failures +
+                       "\n(remove them, or run with --overwrite to start again)" );
     }
 
     void restartFrom( const std::string& path )
