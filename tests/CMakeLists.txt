@@ -115,6 +115,13 @@ add_test(NAME files_h5py_xdmf
 set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
 
+# A run stopped by SIGINT/SIGTERM and resumed has the uninterrupted run's time series row for row.
+add_test(NAME run_signal_resume
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_signal_resume.py $<TARGET_FILE:rubble>
+                 ${PROJECT_BINARY_DIR}/test-scratch/signal_resume)
+set_tests_properties(run_signal_resume PROPERTIES LABELS unit SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+
 rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp LABELS physics LIBS rubble_contact rubble_kernels)
 rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)

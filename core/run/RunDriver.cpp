@@ -301,8 +301,10 @@ class Simulation
         }
         std::signal( SIGINT, old_int );
         std::signal( SIGTERM, old_term );
-        // Close with a complete set: diagnostics, snapshot and checkpoint of the final state.
-        if ( _table.rows() == 0 || _table.row( _table.rows() - 1 )[1] != double( _step ) )
+        // Close with a complete set: diagnostics, snapshot and checkpoint of the final state. A run
+        // stopped by a signal adds no diagnostics row off the grid, so that once resumed its time
+        // series is the uninterrupted run's row for row (issue 15 item 14).
+        if ( !summary.interrupted && ( _table.rows() == 0 || _table.row( _table.rows() - 1 )[1] != double( _step ) ) )
             writeDiagnostics( /*scheduled=*/false );
         if ( _last_snapshot_step != _step )
             writeSnapshotFile();
