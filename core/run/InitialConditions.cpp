@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <unordered_map>
+
+#include <unistd.h>
 
 namespace rubble
 {
@@ -70,9 +73,33 @@ std::vector<Vec3> placeInBall( const std::vector<double>& radii, double ball_rad
     return x;
 }
 
+// A run needs ~2.5 KB per particle (docs/performance.md: 253 MB at 100,000 particles with output);
+// refuse up front, with the figure, what this machine cannot hold (issue 15 item 6: 1e9 particles
+// ended in an uncaught std::bad_alloc).
+namespace
+{
+void checkMemoryFor( Index n, const std::string& key )
+{
+    constexpr double kBytesPerParticle = 2600.0;
+    const double need = kBytesPerParticle * double( n );
+    const long pages = ::sysconf( _SC_PHYS_PAGES ), page = ::sysconf( _SC_PAGE_SIZE );
+    const double have = pages > 0 && page > 0 ? double( pages ) * double( page ) : 0.0;
+    if ( have > 0 && need > have )
+    {
+        char msg[300];
+        std::snprintf( msg, sizeof msg,
+                       "%s = %lld particles need about %.4g GB (%.0f bytes each), more than this machine's %.3g GB "
+                       "of memory: use fewer particles or a bigger machine",
+                       key.c_str(), static_cast<long long>( n ), need / 1e9, kBytesPerParticle, have / 1e9 );
+        throw InputError( msg );
+    }
+}
+} // namespace
+
 HostState makeCloud( const Config& config, Random& rng )
 {
     const auto n = static_cast<Index>( config.getInt( "initial.n_particles" ) );
+    checkMemoryFor( n, config.sourceName() + ": initial.n_particles" );
     const double r = config.getFloat( "initial.particle_radius_m" );
     const double m = config.getFloat( "initial.total_mass_kg" ) / double( n );
     const double period_h = config.getFloat( "initial.spin_period_h" );
