@@ -74,10 +74,10 @@ TEST( SpinHold, ASettledRandomPileHeldFarBelowFailureDoesNotCreep )
     const HoldCreep still = hold( pile, 1000.0, "pair", "still_1000h" );
     const HoldCreep spun = hold( pile, 5.0, "pair", "spun_5h" );
     const HoldCreep legacy = hold( pile, 5.0, "normal", "spun_5h_normal_frame" );
-    // Measured (1000 spheres, 2 threads, ~150 s): still and spun both show |change of CN| < 1e-4 and
-    // |change of eta_B| < 1e-7 over the analysed hold; the "normal" update drifts (CN -0.012, eta_B
-    // +4.9e-4 with t = 10; the 1868-sphere pile of configs/build-rcp-small.toml loses 0.10 in CN over
-    // 40,000 s and is judged creeping, docs/spinup.md).
+    // Measured (1000 spheres; ~150 s at 2 threads, 240 s at 1, same numbers): still and spun both show |change of CN| <
+    // 1e-4 and |change of eta_B| < 1e-7 over the analysed hold; the "normal" update drifts (CN -0.012, eta_B +4.9e-4
+    // with t = 10; the 1868-sphere pile of configs/build-rcp-small.toml loses 0.10 in CN over 40,000 s and is judged
+    // creeping, docs/spinup.md).
     for ( const HoldCreep* h : { &still, &spun } )
     {
         EXPECT_FALSE( h->disrupted );
