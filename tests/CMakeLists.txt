@@ -99,6 +99,8 @@ set_tests_properties(cli_shape_nan_period PROPERTIES PASS_REGULAR_EXPRESSION "--
 add_test(NAME cli_too_many_particles COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false
                                               --set initial.n_particles=1000000000)
 set_tests_properties(cli_too_many_particles PROPERTIES PASS_REGULAR_EXPRESSION "1000000000 particles need about 2600 GB")
+add_test(NAME cli_no_progress COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e308)
+set_tests_properties(cli_no_progress PROPERTIES PASS_REGULAR_EXPRESSION "the run could not make progress")
 add_test(NAME cli_infinite_value COMMAND rubble run --set run.t_end_s=inf)
 set_tests_properties(cli_infinite_value PROPERTIES PASS_REGULAR_EXPRESSION "run.t_end_s' = inf is out of range")
 add_test(NAME cli_study_dir_is_file COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/tiny.toml
@@ -108,7 +110,7 @@ set_tests_properties(cli_study_dir_is_file PROPERTIES PASS_REGULAR_EXPRESSION "r
 add_test(NAME cli_bad_input_exit_code COMMAND ${CMAKE_COMMAND} -E env ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble>
                                               -P ${PROJECT_SOURCE_DIR}/cmake/CheckExitCode.cmake)
 set_tests_properties(cli_kokkos_threads_zero cli_kokkos_threads_text cli_config_is_directory cli_infinite_value
-                     cli_shape_nan_period cli_too_many_particles
+                     cli_shape_nan_period cli_too_many_particles cli_no_progress
                      cli_study_dir_is_file cli_bad_input_exit_code PROPERTIES LABELS unit)
 
 # The files as a user reads them: h5py and a real XML parser (skipped without python3-h5py).

@@ -334,6 +334,17 @@ class Simulation
         std::string reason = "run.dt_s";
         _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
         std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
+        // A run that cannot make progress is an error, not a run of 0 steps (issue 15 item 8).
+        const double t_end = _config.getFloat( "run.t_end_s" );
+        if ( !std::isfinite( _dt ) || !( _dt > 0 ) || _dt > t_end )
+        {
+            char msg[240];
+            std::snprintf( msg, sizeof msg,
+                           "%s: the time step %.6g s (%s) is not a positive number below run.t_end_s = %.6g s: "
+                           "the run could not make progress",
+                           _config.sourceName().c_str(), _dt, reason.c_str(), t_end );
+            throw InputError( msg );
+        }
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
