@@ -123,6 +123,14 @@ KOKKOS_INLINE_FUNCTION Vec3 turnWithPair( const Vec3& delta, const Vec3& n_prev,
     return rotateIntoPlane( d, n );
 }
 
+// The frame update of one stored spring (delta_S or delta_R) under contact.spring_frame: "pair"
+// (turnWithPair, by the pair's mean spin about n over dt) or "normal" (rotateIntoPlane alone).
+KOKKOS_INLINE_FUNCTION Vec3 followContactFrame( const Vec3& delta, const ContactHistory& h, const ContactPoint& c,
+                                                double dt, bool pair_frame )
+{
+    return pair_frame ? turnWithPair( delta, h.normal_prev, c.n, c.spin_n * dt ) : rotateIntoPlane( delta, c.n );
+}
+
 // The shared element of Eqs. (2), (4), (9): a spring k on the displacement delta (already
 // advanced by rate*dt), a dashpot c on the rate, and a slider at `limit`.
 //  - The spring slips when |k delta| >= limit: delta is cut back so that k |delta| = limit (SPEC).
@@ -172,9 +180,7 @@ struct SpringDashpotSlider
         // Tangential (Eq. 2): delta_S turned with the pair (turnWithPair), advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
         const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
-        const double turn = m.spring_frame_pair ? c.spin_n * dt : 0.0;
-        h.delta_s = m.spring_frame_pair ? turnWithPair( h.delta_s, h.normal_prev, c.n, turn )
-                                        : rotateIntoPlane( h.delta_s, c.n );
+        h.delta_s = followContactFrame( h.delta_s, h, c, dt, m.spring_frame_pair );
         h.delta_s += dt * u_t;
         const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
 
@@ -189,8 +195,7 @@ struct SpringDashpotSlider
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );
-        h.delta_r = m.spring_frame_pair ? turnWithPair( h.delta_r, h.normal_prev, c.n, turn )
-                                        : rotateIntoPlane( h.delta_r, c.n );
+        h.delta_r = followContactFrame( h.delta_r, h, c, dt, m.spring_frame_pair );
         h.delta_r += dt * w_r;
         const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
 

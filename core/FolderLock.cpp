@@ -19,7 +19,8 @@ FolderLock::FolderLock( const std::string& folder, const std::string& what )
     std::error_code ec;
     std::filesystem::create_directories( folder, ec );
     if ( ec )
-        throw IoError( "cannot create output folder '" + folder + "': " + ec.message() + " (give a writable place)" );
+        throw IoError( "cannot create output folder '" + folder + "': " + ec.message() +
+                       " (give a writable place: output.dir, or --dir for a study)" );
     const std::string path = ( std::filesystem::path( folder ) / ".rubble.lock" ).string();
     _fd = ::open( path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644 );
     if ( _fd < 0 )

@@ -202,11 +202,7 @@ class Simulation
           _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ), _lock( _dir, "rubble run" ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() )
     {
-        std::error_code ec;
-        fs::create_directories( _dir, ec );
-        if ( ec )
-            throw IoError( "cannot create output directory '" + _dir + "': " + ec.message() +
-                           " (set output.dir to a writable place)" );
+        // (_lock has created the folder.)
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
