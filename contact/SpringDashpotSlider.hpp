@@ -87,49 +87,66 @@ KOKKOS_INLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
     return Kokkos::Experimental::sqrt( len2 / t2 ) * t;
 }
 
-// The smallest rotation that takes the unit vector a to the unit vector b, applied to v (Rodrigues
-// with axis a x b, written without trigonometry): R v = v + s x v + s x (s x v) / (1 + a.b), s = a x b.
-// Undefined for b = -a; the caller keeps the plane projection as the fallback.
-KOKKOS_INLINE_FUNCTION Vec3 rotateAtoB( const Vec3& v, const Vec3& a, const Vec3& b )
+// SPEC "Contact", tangential spring: every step the stored springs turn with the pair, their
+// length kept: by the smallest rotation that takes last step's normal n_prev to n, and about n by
+// the pair's mean spin (spin_n dt; paper: "adjusted based on the rotation of the contact plane
+// around the vector n"). Without the second turn a stuck spring keeps its inertial direction while
+// a spinning body turns under it (first order in Omega dt, and it accumulates). Rigid motion of the
+// pair with the spin along n is followed exactly; with a general spin the composition matches the
+// rigid rotation to second order per step (tests/test_contact_laws.cpp). The turn is set up once
+// per contact (one sin, one cos) and applied to delta_S and delta_R; the final projection onto the
+// tangent plane at the spring's length removes round-off. Under contact.spring_frame = "normal"
+// (not frame-indifferent) only that projection is applied.
+struct PairTurn
 {
-    const Vec3 s = cross( a, b );
-    const Vec3 sv = cross( s, v );
-    return v + sv + ( 1.0 / ( 1.0 + dot( a, b ) ) ) * cross( s, sv );
-}
+    Vec3 n;                      // this step's normal
+    bool follow_normal = false;  // turn n_prev -> n (Rodrigues about s = n_prev x n, no trigonometry)
+    Vec3 s;                      //   R v = v + s x v + s x (s x v) / (1 + n_prev.n)
+    double inv_one_plus_dot = 0; //   (undefined for n = -n_prev: then only the projection)
+    bool spin = false;           // turn about n by phi = spin_n dt (Rodrigues)
+    double cos_phi = 1, sin_phi = 0;
 
-// Rotation of v about the unit axis n by the angle phi (Rodrigues).
-KOKKOS_INLINE_FUNCTION Vec3 rotateAbout( const Vec3& v, const Vec3& n, double phi )
-{
-    const double c = Kokkos::Experimental::cos( phi ), s = Kokkos::Experimental::sin( phi );
-    return c * v + s * cross( n, v ) + ( ( 1.0 - c ) * dot( n, v ) ) * n;
-}
+    // The "normal" update: the projection alone.
+    KOKKOS_INLINE_FUNCTION static PairTurn projectionOnly( const Vec3& n_now )
+    {
+        PairTurn t;
+        t.n = n_now;
+        return t;
+    }
+    // The "pair" update. A new contact has n_prev = 0: nothing to follow.
+    KOKKOS_INLINE_FUNCTION static PairTurn withPair( const Vec3& n_prev, const Vec3& n_now, double phi )
+    {
+        PairTurn t = projectionOnly( n_now );
+        if ( dot( n_prev, n_now ) > -0.5 )
+        {
+            t.follow_normal = true;
+            t.s = cross( n_prev, n_now );
+            t.inv_one_plus_dot = 1.0 / ( 1.0 + dot( n_prev, n_now ) );
+        }
+        if ( phi != 0.0 )
+        {
+            t.spin = true;
+            t.cos_phi = Kokkos::Experimental::cos( phi );
+            t.sin_phi = Kokkos::Experimental::sin( phi );
+        }
+        return t;
+    }
 
-// SPEC "Contact", tangential spring: every step the stored spring turns with the pair, its length
-// kept: by the rotation that takes last step's normal n_prev to n, and about n by the pair's mean
-// spin (spin_n dt, paper: "adjusted based on the rotation of the contact plane around the vector n").
-// Without the second turn a stuck spring keeps its inertial direction while a spinning body turns
-// under it (first order in Omega dt, and it accumulates). Rigid motion of the pair with the spin
-// along n is followed exactly; with a general spin the composition matches the rigid rotation to
-// second order per step (tests/test_contact_laws.cpp). The final projection removes round-off.
-KOKKOS_INLINE_FUNCTION Vec3 turnWithPair( const Vec3& delta, const Vec3& n_prev, const Vec3& n, double angle )
-{
-    if ( norm2( delta ) == 0.0 )
-        return delta;
-    Vec3 d = delta;
-    if ( dot( n_prev, n ) > -0.5 ) // a new contact has n_prev = 0: nothing to follow
-        d = rotateAtoB( d, n_prev, n );
-    if ( angle != 0.0 )
-        d = rotateAbout( d, n, angle );
-    return rotateIntoPlane( d, n );
-}
-
-// The frame update of one stored spring (delta_S or delta_R) under contact.spring_frame: "pair"
-// (turnWithPair, by the pair's mean spin about n over dt) or "normal" (rotateIntoPlane alone).
-KOKKOS_INLINE_FUNCTION Vec3 followContactFrame( const Vec3& delta, const ContactHistory& h, const ContactPoint& c,
-                                                double dt, bool pair_frame )
-{
-    return pair_frame ? turnWithPair( delta, h.normal_prev, c.n, c.spin_n * dt ) : rotateIntoPlane( delta, c.n );
-}
+    KOKKOS_INLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
+    {
+        if ( norm2( delta ) == 0.0 )
+            return delta;
+        Vec3 d = delta;
+        if ( follow_normal )
+        {
+            const Vec3 sv = cross( s, d );
+            d = d + sv + inv_one_plus_dot * cross( s, sv );
+        }
+        if ( spin )
+            d = cos_phi * d + sin_phi * cross( n, d ) + ( ( 1.0 - cos_phi ) * dot( n, d ) ) * n;
+        return rotateIntoPlane( d, n );
+    }
+};
 
 // The shared element of Eqs. (2), (4), (9): a spring k on the displacement delta (already
 // advanced by rate*dt), a dashpot c on the rate, and a slider at `limit`.
@@ -177,10 +194,12 @@ struct SpringDashpotSlider
         const Vec3 f_n = ( -m.k_n * c.overlap ) * c.n + c_n * u_n;
         const double fn = norm( f_n );
 
-        // Tangential (Eq. 2): delta_S turned with the pair (turnWithPair), advanced by u_t dt, Coulomb slider.
+        // Tangential (Eq. 2): delta_S turned with the pair (PairTurn), advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
         const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
-        h.delta_s = followContactFrame( h.delta_s, h, c, dt, m.spring_frame_pair );
+        const PairTurn turn = m.spring_frame_pair ? PairTurn::withPair( h.normal_prev, c.n, c.spin_n * dt )
+                                                  : PairTurn::projectionOnly( c.n );
+        h.delta_s = turn.apply( h.delta_s );
         h.delta_s += dt * u_t;
         const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
 
@@ -195,7 +214,7 @@ struct SpringDashpotSlider
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );
-        h.delta_r = followContactFrame( h.delta_r, h, c, dt, m.spring_frame_pair );
+        h.delta_r = turn.apply( h.delta_r );
         h.delta_r += dt * w_r;
         const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
 
