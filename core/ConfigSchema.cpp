@@ -67,6 +67,11 @@ const std::vector<ConfigKey>& configSchema()
                   "this is given.",
                   0.0, inf ),
         intKey( "run.max_steps", 0, "Stop after this many steps (0 = no limit; for tests and benchmarks).", 0, 9.2e18 ),
+        intKey( "run.step_budget", 1000000000,
+                "Refuse to start (or resume) a run that needs more steps than this to reach run.t_end_s "
+                "(t_end / dt; 0 = no bound): a time step or stiffness off by orders of magnitude is an error, "
+                "not a run that never ends. The paper's 100,000-particle spin-up needs ~1e6.",
+                0, 9.2e18 ),
         intKey( "run.seed", 20170101, "Seed of the random number generator (initial conditions).", 0, 9.2e18 ),
         // [initial]
         stringKey( "initial.kind", "cloud",
@@ -236,6 +241,10 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "build.radius_max_m", 10.0, "m", "Largest particle radius.", 0.0, inf, true ),
         floatKey( "build.size_exponent", -3.0, "", "Exponent q of the differential size distribution dN/dr ~ r^q.",
                   -10.0, 10.0 ),
+        intKey( "build.max_particles", 10000000,
+                "Refuse a build whose estimated sphere count (before placing any) is above this (0 = no bound): "
+                "the usual cause is build.shape_units (a model in metres read as km has 1e9 times the volume).",
+                0, 9.2e18 ),
         intKey( "build.target_particles", 0,
                 "Resolution knob: scale all radii so that the carved model has about this many particles (0 = use "
                 "the radii as given).",

@@ -101,6 +101,16 @@ add_test(NAME cli_too_many_particles COMMAND rubble run --set initial.kind=cloud
 set_tests_properties(cli_too_many_particles PROPERTIES PASS_REGULAR_EXPRESSION "1000000000 particles need about 2600 GB")
 add_test(NAME cli_no_progress COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e308)
 set_tests_properties(cli_no_progress PROPERTIES PASS_REGULAR_EXPRESSION "the run could not make progress")
+add_test(NAME cli_step_budget COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e-300)
+set_tests_properties(cli_step_budget PROPERTIES PASS_REGULAR_EXPRESSION "[0-9.]+e\\+[0-9]+ steps, more than run.step_budget = 1e\\+09")
+add_test(NAME cli_step_budget_stiffness COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false
+                                                --set contact.k_n_N_m=1e300)
+set_tests_properties(cli_step_budget_stiffness PROPERTIES PASS_REGULAR_EXPRESSION "steps, more than run.step_budget")
+add_test(NAME cli_build_absurd_count COMMAND rubble build ${PROJECT_SOURCE_DIR}/configs/build-hcp-small.toml
+                                             --set build.target_particles=0 --set build.radius_min_m=0.01
+                                             --set build.radius_max_m=0.01)
+set_tests_properties(cli_build_absurd_count PROPERTIES PASS_REGULAR_EXPRESSION
+                     "would place about [0-9.]+e\\+1[0-9] spheres .*more than build.max_particles = 1e\\+07: check build.shape_units")
 add_test(NAME cli_infinite_value COMMAND rubble run --set run.t_end_s=inf)
 set_tests_properties(cli_infinite_value PROPERTIES PASS_REGULAR_EXPRESSION "run.t_end_s' = inf is out of range")
 add_test(NAME cli_study_dir_is_file COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/tiny.toml
@@ -110,7 +120,8 @@ set_tests_properties(cli_study_dir_is_file PROPERTIES PASS_REGULAR_EXPRESSION "r
 add_test(NAME cli_bad_input_exit_code COMMAND ${CMAKE_COMMAND} -E env ${CMAKE_COMMAND} -DRUBBLE=$<TARGET_FILE:rubble>
                                               -P ${PROJECT_SOURCE_DIR}/cmake/CheckExitCode.cmake)
 set_tests_properties(cli_kokkos_threads_zero cli_kokkos_threads_text cli_config_is_directory cli_infinite_value
-                     cli_shape_nan_period cli_too_many_particles cli_no_progress
+                     cli_shape_nan_period cli_too_many_particles cli_no_progress cli_step_budget
+                     cli_step_budget_stiffness cli_build_absurd_count
                      cli_study_dir_is_file cli_bad_input_exit_code PROPERTIES LABELS unit)
 
 # The files as a user reads them: h5py and a real XML parser (skipped without python3-h5py).

@@ -9,6 +9,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
 #include "core/run/GranularDiagnostics.hpp"
+#include "core/run/InitialConditions.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -128,7 +129,8 @@ std::string buildKeys( const std::string& toml )
     {
         if ( !line.empty() && line[0] == '[' )
             section = line;
-        else if ( section == "[build]" || ( section == "[run]" && line.rfind( "seed", 0 ) == 0 ) )
+        else if ( ( section == "[build]" && line.rfind( "max_particles", 0 ) != 0 ) || // (a guard, not the pile)
+                  ( section == "[run]" && line.rfind( "seed", 0 ) == 0 ) )
             out += line + "\n";
     }
     return out;
@@ -148,6 +150,30 @@ double randomPileRadius( const Config& c, double r_circ, double r_max )
     const double margin = c.getFloat( "build.pile_margin_m" );
     return r_circ + ( margin > 0 ? margin : 0.05 * r_circ ) + r_max;
 }
+
+namespace
+{
+// How many spheres the build would place, estimated before placing any, refused past
+// build.max_particles or this machine's memory with the figures and the likely cause (issue 15
+// item 16: a model in metres read with build.shape_units = "km" asked for ~5e13 lattice sites).
+void checkBuildSize( const Config& c, bool hcp, const RadiusDistribution& radii, double r_circ, double r_pile )
+{
+    const double ball = hcp ? r_circ + radii.r_min : r_pile;
+    const double eta = hcp ? kHcpFraction : kRandomFraction;
+    const double n = eta * ball * ball * ball / radii.mean( 3 );
+    const double bound = double( c.getInt( "build.max_particles" ) );
+    if ( bound > 0 && n > bound )
+        throw InputError( c.sourceName() + ": this build would place about " + num( "%.3g", n ) + " spheres (" +
+                          ( hcp ? "an HCP lattice" : "a random pile" ) + " of radius " + num( "%.4g", ball ) +
+                          " m around the shape, spheres of " + num( "%.4g", radii.r_min ) + "-" +
+                          num( "%.4g", radii.r_max ) + " m), more than build.max_particles = " + num( "%.3g", bound ) +
+                          ": check build.shape_units (\"" + c.getString( "build.shape_units" ) +
+                          "\") against the shape file's numbers, and build.radius_min_m / build.radius_max_m or "
+                          "build.target_particles; raise build.max_particles (0 = no bound) to build it anyway" );
+    if ( n < 9.2e18 )
+        checkMemoryFor( static_cast<Index>( n ), c.sourceName() + ": the build's estimated particle count" );
+}
+} // namespace
 
 BuildResult buildPile( const Config& c, bool quiet )
 {
@@ -189,6 +215,7 @@ BuildResult buildPile( const Config& c, bool quiet )
         for ( const auto& n : notes )
             std::fprintf( stderr, "rubble build: %s\n", n.c_str() );
 
+    checkBuildSize( c, hcp, radii, r_circ, hcp ? 0.0 : randomPileRadius( c, r_circ, radii.r_max ) );
     SpherePacking packing;
     if ( hcp )
         packing = hcpBall( radii.r_min, gap, r_circ + radii.r_min );

@@ -76,8 +76,6 @@ std::vector<Vec3> placeInBall( const std::vector<double>& radii, double ball_rad
 // A run needs ~2.5 KB per particle (docs/performance.md: 253 MB at 100,000 particles with output);
 // refuse up front, with the figure, what this machine cannot hold (issue 15 item 6: 1e9 particles
 // ended in an uncaught std::bad_alloc).
-namespace
-{
 void checkMemoryFor( Index n, const std::string& key )
 {
     constexpr double kBytesPerParticle = 2600.0;
@@ -94,7 +92,6 @@ void checkMemoryFor( Index n, const std::string& key )
         throw InputError( msg );
     }
 }
-} // namespace
 
 HostState makeCloud( const Config& config, Random& rng )
 {

@@ -18,6 +18,10 @@ std::vector<Vec3> placeInBall( const std::vector<double>& radii, double ball_rad
 // at least one diameter apart, by rejection), at rest or in rigid rotation about +z.
 HostState makeCloud( const Config& config, Random& rng );
 
+// Refuses (InputError naming `what` and the figures) n particles that would need more memory than
+// this machine has (~2.6 KB per particle with output; docs/performance.md).
+void checkMemoryFor( Index n, const std::string& what );
+
 // The particles of the configured initial condition (cloud or HDF5 snapshot).
 HostState makeInitialState( const Config& config, Random& rng );
 } // namespace rubble

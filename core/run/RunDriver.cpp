@@ -321,6 +321,25 @@ class Simulation
     }
 
   private:
+    // A time step or stiffness off by orders of magnitude (run.dt_s = 1e-300, contact.k_n_N_m =
+    // 1e300) would grind for ever: refuse, with the figure, a run that needs more steps to reach
+    // t_end than run.step_budget (issue 15 item 17).
+    void checkStepBudget( double remaining_s, const std::string& reason ) const
+    {
+        const double budget = double( _config.getInt( "run.step_budget" ) );
+        const double steps = remaining_s > 0 ? remaining_s / _dt : 0.0;
+        if ( budget > 0 && steps > budget )
+        {
+            char msg[400];
+            std::snprintf( msg, sizeof msg,
+                           "%s: %.3g s to run.t_end_s at a time step of %.6g s (%s) is %.3g steps, more than "
+                           "run.step_budget = %.3g: check run.dt_s, contact.k_n_N_m and the radii, or raise "
+                           "run.step_budget (0 = no bound)",
+                           _config.sourceName().c_str(), remaining_s, _dt, reason.c_str(), steps, budget );
+            throw InputError( msg );
+        }
+    }
+
     void startFresh()
     {
         HostState host = makeInitialState( _config, _rng );
@@ -341,6 +360,7 @@ class Simulation
                            _config.sourceName().c_str(), _dt, reason.c_str(), t_end );
             throw InputError( msg );
         }
+        checkStepBudget( t_end - _time, reason );
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
@@ -438,6 +458,7 @@ class Simulation
                           dt_user, _dt );
             _dt = dt_user;
         }
+        checkStepBudget( _config.getFloat( "run.t_end_s" ) - _time, dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         _last_checkpoint_step = _step;
