@@ -2,9 +2,12 @@
 
 #include "Error.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <sys/statvfs.h>
 #include <type_traits>
 #include <unistd.h>
 
@@ -53,6 +56,33 @@ struct SilenceHdf5
 const SilenceHdf5 silence_hdf5; // we report errors ourselves, with file and object names
 
 std::string stem( const std::string& object ) { return object.empty() ? "/" : object; }
+
+// The operating system's reason for a failed HDF5 call, when there is one: errno as HDF5's file
+// driver left it (only the codes a write or read of a file sets), and the free space of the file's
+// folder when it is (nearly) full. Issue 15 item 2: a full disk must say so.
+std::string osReason( int err, const std::string& path )
+{
+    std::string why;
+    if ( err == ENOSPC || err == EDQUOT || err == EFBIG || err == EIO || err == EROFS || err == EACCES ||
+         err == EPERM || err == ENOMEM )
+        why = std::strerror( err );
+    std::string dir = std::filesystem::path( path ).parent_path().string();
+    if ( dir.empty() )
+        dir = ".";
+    struct statvfs fs;
+    if ( statvfs( dir.c_str(), &fs ) == 0 )
+    {
+        const double free_bytes = double( fs.f_bavail ) * double( fs.f_frsize );
+        if ( err == ENOSPC || err == EDQUOT || free_bytes < 1048576.0 )
+        {
+            char buf[200];
+            std::snprintf( buf, sizeof buf, "%s%.4g bytes free in '%s'", why.empty() ? "" : "; ", free_bytes,
+                           dir.c_str() );
+            why += buf;
+        }
+    }
+    return why.empty() ? "" : ": " + why;
+}
 } // namespace
 
 Hdf5File::Hdf5File( const std::string& path, Mode mode ) : _path( path ), _mode( mode )
@@ -105,7 +135,12 @@ void Hdf5File::commit()
 
 void Hdf5File::fail( const std::string& what, const std::string& object ) const
 {
-    throw IoError( "HDF5: cannot " + what + " '" + stem( object ) + "' in '" + _path + "'" );
+    const int err = errno;
+    if ( _mode == Mode::WriteAtomic )
+        throw IoError( "HDF5: cannot " + what + " '" + stem( object ) + "' in '" + _tmp_path + "'" +
+                       osReason( err, _tmp_path ) + " (the temporary file of '" + _path + "', removed; '" + _path +
+                       "' itself is untouched)" );
+    throw IoError( "HDF5: cannot " + what + " '" + stem( object ) + "' in '" + _path + "'" + osReason( err, _path ) );
 }
 
 void Hdf5File::createGroup( const std::string& group )

@@ -131,6 +131,13 @@ add_test(NAME files_h5py_xdmf
 set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
 
+# A full output disk: one clear line naming the temporary file and "No space left on device", exit 2
+# (skipped without a tmpfs mount, i.e. not root).
+add_test(NAME run_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_disk_full.sh $<TARGET_FILE:rubble>
+                                    ${PROJECT_BINARY_DIR}/test-scratch/disk_full)
+set_tests_properties(run_disk_full PROPERTIES LABELS unit SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+
 # A run stopped by SIGINT/SIGTERM and resumed has the uninterrupted run's time series row for row.
 add_test(NAME run_signal_resume
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_signal_resume.py $<TARGET_FILE:rubble>
