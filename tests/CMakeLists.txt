@@ -138,6 +138,14 @@ add_test(NAME run_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_disk_full.s
 set_tests_properties(run_disk_full PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
 
+# Reruns into an output folder: a run killed before its first checkpoint is not replaced silently;
+# --resume starts it again; stale temporaries and the old .xmf files go.
+add_test(NAME run_output_folder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_output_folder.sh $<TARGET_FILE:rubble>
+                                        ${PROJECT_BINARY_DIR}/test-scratch/output_folder)
+set_tests_properties(run_output_folder PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+add_test(NAME cli_empty_output_dir COMMAND rubble run -o "")
+set_tests_properties(cli_empty_output_dir PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--output-dir: an empty name")
+
 # A run stopped by SIGINT/SIGTERM and resumed has the uninterrupted run's time series row for row.
 add_test(NAME run_signal_resume
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_signal_resume.py $<TARGET_FILE:rubble>

@@ -89,9 +89,13 @@ int main( int argc, char* argv[] )
     std::vector<std::string> overrides;
     rubble::RunOptions options;
     std::string output_dir;
-    run->add_option( "config", run_config, "Configuration file (TOML); omit for the embedded default" );
+    // An empty name is a mistake (an unset shell variable), not "the default" (issue 15, leftovers).
+    const auto not_empty = []( const std::string& v )
+    { return v.empty() ? std::string( "an empty name: give a path (omit the option for its default)" ) : ""; };
+    run->add_option( "config", run_config, "Configuration file (TOML); omit for the embedded default" )
+        ->check( not_empty );
     run->add_option( "--set", overrides, "Override a key: section.key=value (repeatable)" );
-    run->add_option( "--output-dir,-o", output_dir, "Same as --set output.dir=DIR" );
+    run->add_option( "--output-dir,-o", output_dir, "Same as --set output.dir=DIR" )->check( not_empty );
     auto* restart_opt = run->add_option( "--restart", options.restart_path, "Resume from this checkpoint file" )
                             ->check( CLI::ExistingFile );
     run->add_flag( "--resume", options.resume_latest, "Resume from the newest checkpoint in output.dir, if any" )

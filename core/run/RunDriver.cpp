@@ -203,6 +203,7 @@ class Simulation
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() )
     {
         // (_lock has created the folder.)
+        removeStaleTemporaries();
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
@@ -366,16 +367,44 @@ class Simulation
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
         _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
-        // Never overwrite an earlier run silently.
-        const std::string earlier = latestCheckpoint( _dir );
-        if ( !earlier.empty() && !_options.overwrite )
-            throw InputError( "output directory '" + _dir + "' holds an earlier run (latest checkpoint '" + earlier +
+        // Never overwrite an earlier run silently: one with a checkpoint, or one killed before its
+        // first (snapshots, diagnostics). --resume of the latter starts it again.
+        std::string earlier = latestCheckpoint( _dir );
+        if ( earlier.empty() && !stepFiles( _dir, "snap" ).empty() )
+            earlier = stepFiles( _dir, "snap" ).back().second;
+        if ( !earlier.empty() && !_options.overwrite && !_options.resume_latest )
+            throw InputError( "output directory '" + _dir + "' holds an earlier run ('" + earlier +
                               "'): resume it with --resume, choose another output.dir (or --output-dir), or pass "
                               "--overwrite to replace it" );
-        for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
-            fs::remove( f );
-        for ( const auto& [s, f] : stepFiles( _dir, "checkpoint" ) )
-            fs::remove( f );
+        if ( !earlier.empty() && _options.resume_latest && latestCheckpoint( _dir ).empty() )
+            std::fprintf( stderr,
+                          "rubble: note: no checkpoint in '%s' (the run stopped before its first): starting "
+                          "it again\n",
+                          _dir.c_str() );
+        for ( const char* prefix : { "snap", "checkpoint", "failed" } )
+            for ( const auto& [s, f] : stepFiles( _dir, prefix ) )
+            {
+                fs::remove( f );
+                fs::remove( fs::path( f ).replace_extension( ".xmf" ) );
+            }
+    }
+
+    // Temporary files of a killed writer ("NAME.tmp.PID"): the folder's lock says no other process
+    // writes here, so every one is stale (issue 15, leftovers).
+    void removeStaleTemporaries()
+    {
+        std::error_code ec;
+        for ( const auto& e : fs::directory_iterator( _dir, ec ) )
+        {
+            const std::string name = e.path().filename().string();
+            const auto at = name.rfind( ".tmp." );
+            if ( at != std::string::npos && at + 5 < name.size() &&
+                 name.find_first_not_of( "0123456789", at + 5 ) == std::string::npos )
+            {
+                std::fprintf( stderr, "rubble: note: removing '%s' (left by a killed run)\n", e.path().c_str() );
+                fs::remove( e.path(), ec );
+            }
+        }
     }
 
     void makeForces( const HostState& host )
