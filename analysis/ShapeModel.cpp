@@ -1,5 +1,7 @@
 #include "ShapeModel.hpp"
 
+#include "MeshIntegrity.hpp"
+
 #include "core/Error.hpp"
 #include "core/Units.hpp"
 
@@ -102,6 +104,26 @@ void validateMesh( TriangleMesh& mesh, std::vector<std::string>& notes )
             throw InputError( "shape model '" + src + "': the mesh is open: the edge " + std::to_string( e.first + 1 ) +
                               " - " + std::to_string( e.second + 1 ) + " of " + facetText( mesh, f ) +
                               " has no neighbouring facet; accepted: a closed (watertight) surface" );
+
+    // One simple surface: not two closed bodies side by side or overlapping (whose volumes would be
+    // counted twice), not a surface that passes through itself.
+    int components = 0;
+    const std::vector<int> component = meshComponents( mesh, components );
+    if ( components > 1 )
+    {
+        const std::size_t second =
+            std::find_if( component.begin(), component.end(), []( int c ) { return c != 0; } ) - component.begin();
+        throw InputError( "shape model '" + src + "': the mesh is " + std::to_string( components ) +
+                          " separate closed surfaces (" + facetText( mesh, 0 ) + " and " + facetText( mesh, second ) +
+                          " are on different ones); accepted: one closed surface (the bodies of a binary go in "
+                          "separate files)" );
+    }
+    const auto [f1, f2] = firstCrossingFacets( mesh );
+    if ( f1 >= 0 )
+        throw InputError( "shape model '" + src + "': the surface intersects itself: " + facetText( mesh, f1 ) +
+                          " crosses " + facetText( mesh, f2 ) +
+                          "; accepted: a surface that does not pass through "
+                          "itself" );
 
     const double v = signedVolume( mesh );
     if ( v < 0 )

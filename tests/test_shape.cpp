@@ -3,6 +3,7 @@
 // an independent computation.
 #include "analysis/DidymosModel.hpp"
 #include "analysis/MeshDistance.hpp"
+#include "analysis/MeshIntegrity.hpp"
 #include "analysis/PolyhedronGravity.hpp"
 #include "analysis/ShapeIO.hpp"
 #include "analysis/SurfaceSlopes.hpp"
@@ -15,8 +16,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using namespace rubble;
@@ -140,6 +143,34 @@ TEST( ShapeModel, BadMeshesAreRejectedWithClearMessages )
     const std::string bad_index = scratch( "bad_index.obj" );
     writeText( bad_index, cubeObj() + "f 1 2 x\n" );
     EXPECT_NE( errorOf( [&] { readShapeModel( bad_index, "m" ); } ).find( "bad_index.obj:21" ), std::string::npos );
+
+    // Issue 15 item 11: two overlapping closed bodies (volume counted twice), and one surface that
+    // passes through itself (the cube's corner (1, 1, 1) pushed down through its bottom face).
+    std::string two = cubeObj();
+    for ( const char* v : { "0.5 0.5 0.5", "1.5 0.5 0.5", "1.5 1.5 0.5", "0.5 1.5 0.5", "0.5 0.5 1.5", "1.5 0.5 1.5",
+                            "1.5 1.5 1.5", "0.5 1.5 1.5" } )
+        two += std::string( "v " ) + v + "\n";
+    std::istringstream faces( cubeObj() );
+    for ( std::string line; std::getline( faces, line ); )
+        if ( line[0] == 'f' )
+        {
+            int a, b, c;
+            std::sscanf( line.c_str(), "f %d %d %d", &a, &b, &c );
+            two +=
+                "f " + std::to_string( a + 8 ) + " " + std::to_string( b + 8 ) + " " + std::to_string( c + 8 ) + "\n";
+        }
+    const std::string overlapping = scratch( "two_cubes.obj" );
+    writeText( overlapping, two );
+    const std::string two_msg = errorOf( [&] { readShapeModel( overlapping, "m" ); } );
+    EXPECT_NE( two_msg.find( "2 separate closed surfaces" ), std::string::npos ) << two_msg;
+
+    std::string pierced = cubeObj();
+    pierced.replace( pierced.find( "v 1 1 1" ), 7, "v 0.5 0.5 -1" );
+    const std::string through = scratch( "pierced.obj" );
+    writeText( through, pierced );
+    const std::string pierced_msg = errorOf( [&] { readShapeModel( through, "m" ); } );
+    EXPECT_NE( pierced_msg.find( "intersects itself" ), std::string::npos ) << pierced_msg;
+    EXPECT_EQ( firstCrossingFacets( cube.mesh ).first, -1 ); // the plain cube is simple
 
     const std::string vert = scratch( "lonely_vert.csv" );
     writeText( vert, "0,0,0,0\n" );
