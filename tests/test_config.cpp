@@ -103,3 +103,24 @@ TEST( Config, CommandLineOverrideIsValidated )
     const auto eq = errorOf( [&] { c.set( "run.t_end_s" ); } );
     EXPECT_NE( eq.find( "section.key=value" ), std::string::npos ) << eq;
 }
+
+// Found by tests/fuzz/fuzz_config.cpp: inputs on which toml++ 3.3 breaks its own preconditions
+// (an assertion, or undefined behaviour in a release build) are refused first, with the line.
+TEST( Config, FuzzFoundHeadersAndNonAsciiAreClearErrors )
+{
+    for ( const char* bad : { "[&\n", "[[[1]]]\n", "[[=\n", "[run]\nt_end_s = 1\n[ ]\n" } )
+    {
+        const auto msg = errorOf( [&] { Config::fromString( bad, "fuzz.toml" ); } );
+        EXPECT_NE( msg.find( "fuzz.toml:" ), std::string::npos ) << bad;
+        EXPECT_NE( msg.find( "a table header must start with a key name" ), std::string::npos ) << msg;
+    }
+    const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = 1\xd2\x91\n", "u.toml" ); } );
+    EXPECT_NE( msg.find( "u.toml:2: TOML syntax error: a character outside ASCII" ), std::string::npos ) << msg;
+    // ... and what is valid stays valid: non-ASCII in strings and comments, headers with spaces
+    // and quoted names.
+    const Config ok = Config::fromString( "# \xd0\x96 comment\n[ output ]\ndir = \"out/\xd0\x96\"\n[\"run\"]\n"
+                                          "t_end_s = 5.0\n",
+                                          "ok.toml" );
+    EXPECT_EQ( ok.getString( "output.dir" ), "out/\xd0\x96" );
+    EXPECT_EQ( ok.getFloat( "run.t_end_s" ), 5.0 );
+}
