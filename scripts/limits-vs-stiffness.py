@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """T_c1, T_c2 and T_c3 against contact stiffness (issue 13, docs/spinup.md "Convergence").
 
-Reads the table.csv of one or more study folders and takes the cases named CONF (k_N x 1) and
+Reads the table.csv (or table.md) of one or more study folders and takes the cases named CONF (k_N x 1) and
 CONF-kN<f> (k_N x f), e.g. RCP, RCP-kN2, RCP-kN4, RCP-kN8. Plots each limit against 1/f (so rigid
 grains are at 0: a limit that converges as 1/k_N is a straight line there) and prints the table
 with the change per doubling of k_N.
@@ -26,6 +26,16 @@ def value(row, key):
         return float("nan")
 
 
+def markdown_rows(f):
+    """The case rows of a study's table.md (or of what `rubble study --case ... --tabulate` prints)."""
+    for line in f:
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 12 and cells[0] not in ("case",) and not cells[0].startswith("---"):
+            num = lambda c: re.match(r"[-+0-9.eE]*", c).group(0) or "nan"  # noqa: E731
+            yield {"case": cells[0], "t_c1_h": num(cells[7]), "t_c2_h": num(cells[8]), "t_c3_h": num(cells[9]),
+                   "t_c3_status": cells[9].partition(" ")[2]}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("tables", nargs="+")
@@ -35,7 +45,7 @@ def main():
     rows = {}
     for path in a.tables:
         with open(path) as f:
-            for r in csv.DictReader(f):
+            for r in (markdown_rows(f) if path.endswith(".md") else csv.DictReader(f)):
                 m = re.fullmatch(r"([A-Za-z0-9]+?)(?:-kN(\d+))?", r["case"])
                 if m and value(r, "t_c1_h") == value(r, "t_c1_h"):
                     rows[(m.group(1), int(m.group(2) or 1))] = r

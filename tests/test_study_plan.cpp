@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 #include <fstream>
 
@@ -156,6 +158,48 @@ TEST( StudyPlan, AFinishedRunWithAnotherConfigurationIsRefused )
         EXPECT_NE( msg.find( "another configuration" ), std::string::npos ) << msg;
         EXPECT_NE( msg.find( "remove that folder" ), std::string::npos ) << msg;
     }
+}
+
+TEST( StudyPlan, AKeyTheSchemaGainedSinceAJobRanDoesNotOrphanIt )
+{
+    // A job.toml written before the schema had a key (here run.step_budget, removed from it) is
+    // the same configuration when the key now has its default; a real change is still refused.
+    const std::string dir = rubble::test::freshDir( "study_new_key" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\n[run]\nt_end_s = 100.0\n" );
+    auto spec = [&]( const std::string& set )
+    {
+        return parseStudy( std::string( "[study]\nbase = \"base.toml\"\ndir = \"" ) + dir +
+                               "/out\"\n[[case]]\nname = \"a\"\nset = [" + set + "]\n",
+                           dir + "/s.toml", dir );
+    };
+    StudyPlan before( spec( "" ) );
+    before.refresh();
+    ASSERT_EQ( before.ready().size(), 1u );
+    StudyJob old = before.ready()[0];
+    std::istringstream in( old.config_toml );
+    std::string kept;
+    for ( std::string line; std::getline( in, line ); )
+        if ( line.rfind( "step_budget", 0 ) != 0 )
+            kept += line + "\n";
+    ASSERT_NE( kept, old.config_toml );
+    old.config_toml = kept;
+    prepareJob( old );
+    markJobDone( old );
+    // (refresh() then reads the finished job's diagnostics, which this test does not write.)
+    auto refusal = [&]( const std::string& set )
+    {
+        try
+        {
+            StudyPlan( spec( set ) ).refresh();
+        }
+        catch ( const std::exception& e )
+        {
+            return std::string( e.what() );
+        }
+        return std::string();
+    };
+    EXPECT_EQ( refusal( "" ).find( "another configuration" ), std::string::npos ) << refusal( "" );
+    EXPECT_NE( refusal( "\"run.step_budget=5\"" ).find( "another configuration" ), std::string::npos );
 }
 
 TEST( StudyPlan, CasesSharingAPileWriteTheSameJob )

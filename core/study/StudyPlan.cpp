@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -339,11 +340,53 @@ bool jobDone( const StudyJob& job ) { return fs::exists( fs::path( job.dir ) / "
 
 namespace
 {
+// "section.key = value" lines of a resolved configuration.
+std::set<std::string> keyLines( const std::string& toml )
+{
+    std::set<std::string> out;
+    std::istringstream in( toml );
+    std::string section, line;
+    while ( std::getline( in, line ) )
+        if ( !line.empty() && line[0] == '[' )
+            section = line.substr( 1, line.size() - 2 );
+        else if ( !line.empty() && line[0] != '#' )
+            out.insert( section + "." + line );
+    return out;
+}
+
+std::string keyOf( const std::string& line ) { return line.substr( 0, line.find( " =" ) ); }
+
+// Whether two resolved configurations differ in more than keys the schema gained (or lost) since
+// the older one was written, at their defaults: a new guard such as run.step_budget must not
+// orphan every finished study.
+bool sameJobConfig( const std::string& was, const std::string& now )
+{
+    if ( was == now )
+        return true;
+    static const std::set<std::string> defaults = keyLines( Config::fromString( "", "<defaults>" ).resolvedToml() );
+    const std::set<std::string> a = keyLines( was ), b = keyLines( now );
+    auto keys = []( const std::set<std::string>& lines )
+    {
+        std::set<std::string> k;
+        for ( const auto& l : lines )
+            k.insert( keyOf( l ) );
+        return k;
+    };
+    const std::set<std::string> ka = keys( a ), kb = keys( b );
+    for ( const auto& l : b )
+        if ( !a.count( l ) && ( ka.count( keyOf( l ) ) || !defaults.count( l ) ) )
+            return false;
+    for ( const auto& l : a )
+        if ( !b.count( l ) && ( kb.count( keyOf( l ) ) || !defaults.count( l ) ) )
+            return false;
+    return true;
+}
+
 // Whether the job's folder holds a job.toml other than the configuration the study now gives.
 bool ranWithOtherConfig( const StudyJob& job )
 {
     const std::string conf = ( fs::path( job.dir ) / "job.toml" ).string();
-    return fs::exists( conf ) && readText( conf ) != job.config_toml;
+    return fs::exists( conf ) && !sameJobConfig( readText( conf ), job.config_toml );
 }
 
 [[noreturn]] void refuseChangedJob( const StudyJob& job )
