@@ -40,6 +40,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("tables", nargs="+")
     ap.add_argument("--png")
+    ap.add_argument("--eta-png", help="also plot d(eta_B) against T for the spin-ups given with --spinup")
+    ap.add_argument("--spinup", action="append", default=[], metavar="LABEL=DIR",
+                    help="a spin-up folder (with diagnostics.h5) for --eta-png; repeatable")
+    ap.add_argument("--t-ref", type=float, default=4000.0, help="reference time of d(eta_B), s (spin.time_start_s)")
     ap.add_argument("--csv")
     a = ap.parse_args()
     rows = {}
@@ -75,7 +79,7 @@ def main():
             x = [1.0 / o[1] for o in sel]
             for i, (name, mk) in enumerate((("T_c1", "o"), ("T_c2", "s"), ("T_c3", "^"))):
                 ax.plot(x, [o[2 + i] for o in sel], mk + "-", label=name)
-            ax.set_xlabel("k_N,default / k_N  (0 = rigid grains)")
+            ax.set_xlabel("k_N(1% overlap) / k_N   (0 = rigid grains)")
             ax.set_ylabel("spin period (h)")
             ax.set_xlim(left=0)
             ax.set_title(f"{c}: limits against contact stiffness")
@@ -83,6 +87,33 @@ def main():
             ax.legend()
         fig.tight_layout()
         fig.savefig(a.png, dpi=120)
+    if a.eta_png and a.spinup:
+        eta_figure(a.spinup, a.t_ref, a.eta_png)
+
+
+def eta_figure(spinups, t_ref, png):
+    """d(eta_B) from the reference row against the prescribed period, one line per spin-up."""
+    import h5py
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for item in spinups:
+        label, _, d = item.partition("=")
+        with h5py.File(f"{d}/diagnostics.h5", "r") as f:
+            g = f["diagnostics"]
+            t, T, eta = g["time_s"][:], g["spin_period_target_h"][:], g["eta_b"][:]
+        ok = np.isfinite(eta) & (t >= t_ref - 1e-6)
+        k0 = np.argmax(ok)
+        ax.plot(T[ok], eta[ok] - eta[k0], label=label)
+    ax.axhline(-1e-3, color="k", lw=0.8, ls="--", label="T_c2 tolerance")
+    ax.set_xlim(2.6, 2.28)
+    ax.set_ylim(-3e-3, 2e-4)
+    ax.set_xlabel("prescribed spin period T (h)")
+    ax.set_ylabel("eta_B - eta_B,0")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
 
 
 if __name__ == "__main__":
