@@ -31,14 +31,17 @@ def main():
         rho = f.attrs["bulk_density_kg_m3"]
         source = f.attrs["source"]
         source = source.decode() if isinstance(source, bytes) else str(source)
+    # `rubble shape --sample-facets N` evaluates every k-th facet only (NaN elsewhere): the maps show
+    # the evaluated ones, the histogram and mean weigh only those.
+    ok = np.isfinite(s)
     tri = v[t]  # (F, 3, 3)
     normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    cmap, norm = plt.get_cmap("viridis"), plt.Normalize(0, max(90.0, np.percentile(s, 99)))
+    cmap, norm = plt.get_cmap("viridis"), plt.Normalize(0, max(90.0, np.percentile(s[ok], 99)))
     fig = plt.figure(figsize=(14, 9))
     views = [("top (+z)", 2, (0, 1)), ("side (+x)", 0, (1, 2)), ("side (+y)", 1, (0, 2))]
     for k, (title, axis, (i, j)) in enumerate(views):
         ax = fig.add_subplot(2, 3, k + 1)
-        visible = normal[:, axis] > 0  # facets facing the viewer, far ones first
+        visible = (normal[:, axis] > 0) & ok  # evaluated facets facing the viewer, far ones first
         order = np.argsort(c[visible, axis])
         polys = tri[visible][order][:, :, [i, j]]
         ax.add_collection(PolyCollection(polys, array=s[visible][order], cmap=cmap, norm=norm, edgecolors="none"))
@@ -50,15 +53,15 @@ def main():
     ax = fig.add_subplot(2, 3, (4, 5))
     lon = np.degrees(np.arctan2(c[:, 1], c[:, 0]))
     lat = np.degrees(np.arcsin(c[:, 2] / np.linalg.norm(c, axis=1)))
-    sc = ax.scatter(lon, lat, c=s, s=8, cmap=cmap, norm=norm)
+    sc = ax.scatter(lon[ok], lat[ok], c=s[ok], s=8, cmap=cmap, norm=norm)
     ax.set_xlabel("longitude (deg)")
     ax.set_ylabel("latitude (deg)")
     ax.set_xlim(-180, 180)
     ax.set_ylim(-90, 90)
     fig.colorbar(sc, ax=ax, label="slope (deg)")
     ax = fig.add_subplot(2, 3, 6)
-    ax.hist(s, bins=np.arange(0, 181, 5), weights=area / area.sum() * 100)
-    ax.axvline(np.average(s, weights=area), color="k", ls="--", label="mean")
+    ax.hist(s[ok], bins=np.arange(0, 181, 5), weights=area[ok] / area[ok].sum() * 100)
+    ax.axvline(np.average(s[ok], weights=area[ok]), color="k", ls="--", label="mean")
     ax.set_xlabel("slope (deg)")
     ax.set_ylabel("area (%)")
     ax.legend()

@@ -349,4 +349,19 @@ TEST( SurfaceSlopes, SpinningSphereFollowsTheAnalyticSlope )
     for ( double v : h )
         sum += v;
     EXPECT_NEAR( sum, 1.0, 1e-12 );
+
+    // Issue 15 item 15: every 8th facet only (--sample-facets) — the same values where evaluated,
+    // NaN elsewhere, and area-weighted statistics within a fraction of a degree of the full map.
+    SlopeOptions o;
+    o.sample_facets = mesh.facets.size() / 8;
+    const auto sampled = computeSlopes( mesh, rho, period_h, o );
+    EXPECT_EQ( sampled.evaluated, ( mesh.facets.size() + 7 ) / 8 );
+    EXPECT_EQ( sampled.slope_deg[8], s.slope_deg[8] );
+    EXPECT_TRUE( std::isnan( sampled.slope_deg[1] ) );
+    EXPECT_NEAR( sampled.mean_deg, s.mean_deg, 0.3 );
+    EXPECT_NEAR( sampled.p90_deg, s.p90_deg, 0.5 );
+    double sampled_sum = 0;
+    for ( double v : slopeHistogram( sampled, 5.0 ) )
+        sampled_sum += v;
+    EXPECT_NEAR( sampled_sum, 1.0, 1e-12 );
 }

@@ -57,8 +57,24 @@ void runShapeCommand( const ShapeCommandOptions& o, std::ostream& os )
                    mp.moments[2] / ( mp.volume * r_eq * r_eq ) );
     os << buf;
     const auto t0 = std::chrono::steady_clock::now();
-    const SlopeMap s = computeSlopes( mesh, o.density, o.period_h );
+    SlopeOptions so;
+    so.sample_facets = o.sample_facets;
+    so.progress_interval_s = 5.0;
+    const std::size_t nf = mesh.facets.size();
+    if ( nf > 20000 && ( o.sample_facets == 0 || o.sample_facets > 20000 ) )
+        std::fprintf( stderr,
+                      "rubble shape: the exact slopes of %zu facets cost %.3g facet-pair evaluations (~%.0f s at "
+                      "~10 M per second and core); --sample-facets 5000 gives the statistics in a fraction\n",
+                      nf, double( nf ) * double( nf ), double( nf ) * double( nf ) / 1e7 );
+    const SlopeMap s = computeSlopes( mesh, o.density, o.period_h, so );
     const double secs = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
+    if ( s.evaluated < nf )
+    {
+        std::snprintf( buf, sizeof buf,
+                       "  note        slopes at %zu of the %zu facets (every %zu-th: --sample-facets)\n", s.evaluated,
+                       nf, nf / s.evaluated );
+        os << buf;
+    }
     std::snprintf( buf, sizeof buf,
                    "slopes        at T = %.4g h, rho_B = %.4g kg/m^3 (exact polyhedron gravity + centrifugal; %.2f s)\n"
                    "              mean %.2f deg, median %.2f, 90%% %.2f, max %.2f (area-weighted)\n"

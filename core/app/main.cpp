@@ -177,6 +177,9 @@ int main( int argc, char* argv[] )
     shape->add_option( "--density", shape_opt.density, "Bulk density for the slopes, kg/m^3" )
         ->check( finiteIn( 1.0, 1e5, false ) )
         ->capture_default_str();
+    shape->add_option( "--sample-facets", shape_opt.sample_facets,
+                       "Evaluate the slopes at about this many facets, evenly spread (0 = all; the exact field is "
+                       "O(F) per facet: a 1M-facet model at 5000 facets takes minutes instead of days)" );
     shape->add_option( "--output,-o", shape_opt.output, "Write the per-facet slope map (HDF5)" );
     shape->add_option( "--export-obj", shape_opt.export_obj, "Write the centred, aligned mesh as OBJ (m)" );
 
