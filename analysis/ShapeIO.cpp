@@ -166,7 +166,7 @@ void readCsvPair( const std::string& vert_path, const std::string& facet_path, T
         std::array<int, 3> f{};
         for ( int k = 0; k < 3; ++k )
         {
-            if ( row[k] != std::floor( row[k] ) || row[k] < 1 )
+            if ( row[k] != std::floor( row[k] ) || row[k] < 1 || row[k] > 2147483647.0 ) // (fuzz-found)
                 throw InputError( facet_path + ":" + std::to_string( long( row.back() ) ) + ": index " +
                                   std::to_string( row[k] ) + " is not a 1-based vertex number" );
             f[k] = static_cast<int>( row[k] ) - 1;

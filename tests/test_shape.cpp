@@ -172,6 +172,13 @@ TEST( ShapeModel, BadMeshesAreRejectedWithClearMessages )
     EXPECT_NE( pierced_msg.find( "intersects itself" ), std::string::npos ) << pierced_msg;
     EXPECT_EQ( firstCrossingFacets( cube.mesh ).first, -1 ); // the plain cube is simple
 
+    // Found by tests/fuzz/fuzz_mesh.cpp: a facet index beyond int (undefined conversion before).
+    const std::string big_v = scratch( "big_vert.csv" ), big_f = scratch( "big_facet.csv" );
+    writeText( big_v, "0,0,0,0\n0,1,0,0\n0,0,1,0\n0,0,0,1\n" );
+    writeText( big_f, "1,2,3\n1,2,649447000000\n2,3,4\n3,1,4\n" );
+    const std::string big_msg = errorOf( [&] { readShapeModel( big_v, "m", big_f ); } );
+    EXPECT_NE( big_msg.find( "big_facet.csv:2: index" ), std::string::npos ) << big_msg;
+
     const std::string vert = scratch( "lonely_vert.csv" );
     writeText( vert, "0,0,0,0\n" );
     EXPECT_NE( errorOf( [&] { readShapeModel( vert, "m" ); } ).find( "facet CSV" ), std::string::npos );
