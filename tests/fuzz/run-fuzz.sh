@@ -11,7 +11,8 @@
 set -u
 target=$1
 seconds=$2
-work=$3
+mkdir -p "$3"
+work=$(cd "$3" && pwd)
 root=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$work/corpus-$target"
 cxx=${FUZZ_CXX:-clang++}
