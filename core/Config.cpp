@@ -294,6 +294,7 @@ void checkTableHeaders( const std::string& text, const std::string& source )
     int depth = 0;          // brackets open in a value
     std::string in_string;  // the open string's delimiter: one or three quotes
     bool line_start = true; // only whitespace so far on this line
+    char last = '\n';       // the last character outside strings, comments and whitespace
     long line = 1;
     for ( std::size_t i = 0; i < text.size(); ++i )
     {
@@ -325,9 +326,15 @@ void checkTableHeaders( const std::string& text, const std::string& source )
         }
         if ( ch == '"' || ch == '\'' )
         {
+            // A string starts a key or a value: after a line start, '=', '[', ',', '{' or '.'
+            // (anything else is invalid TOML, and toml++ would read the quote as part of a value).
+            if ( !line_start && last != '=' && last != '[' && last != ',' && last != '{' && last != '.' )
+                throw InputError( source + ":" + std::to_string( line ) + ": TOML syntax error: a quote after '" +
+                                  std::string( 1, last ) + "' (a string starts a key or a value)" );
             in_string = text.compare( i, 3, std::string( 3, ch ) ) == 0 ? std::string( 3, ch ) : std::string( 1, ch );
             i += in_string.size() - 1;
             line_start = false;
+            last = ch;
             continue;
         }
         if ( static_cast<unsigned char>( ch ) >= 0x80 )
@@ -349,6 +356,7 @@ void checkTableHeaders( const std::string& text, const std::string& source )
                                   "'_', '-' or a quoted name) after '[' or '[['" );
             i = k - 1;
             line_start = false;
+            last = '[';
             continue;
         }
         if ( ch == '[' )
@@ -356,7 +364,10 @@ void checkTableHeaders( const std::string& text, const std::string& source )
         else if ( ch == ']' && depth > 0 )
             --depth;
         if ( ch != ' ' && ch != '\t' && ch != '\r' )
+        {
             line_start = false;
+            last = ch;
+        }
     }
 }
 } // namespace
