@@ -299,6 +299,11 @@ void checkTableHeaders( const std::string& text, const std::string& source )
     for ( std::size_t i = 0; i < text.size(); ++i )
     {
         const char ch = text[i];
+        const auto code = static_cast<unsigned char>( ch );
+        if ( ( code < 0x20 && ch != '\t' && ch != '\n' && ch != '\r' ) || code == 0x7f ) // not TOML anywhere
+            throw InputError( source + ":" + std::to_string( line ) + ": TOML syntax error: control character " +
+                              std::to_string( int( code ) ) +
+                              " (only tab, line feed and carriage return are allowed)" );
         if ( ch == '\n' )
         {
             ++line;

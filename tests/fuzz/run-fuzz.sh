@@ -7,7 +7,7 @@
 # kokkos-3.4.1-openmp), Eigen and HDF5 (Debian's paths).
 # ctest runs it in the `fuzz` label for a few seconds; on demand, e.g. 10 minutes:
 #   tests/fuzz/run-fuzz.sh config 600 build/fuzz
-# Exits 77 (skipped) where clang++ has no libFuzzer.
+# Exits 77 (skipped) where clang++ has no libFuzzer; 1 on a finding (libFuzzer's own default is 77).
 set -u
 target=$1
 seconds=$2
@@ -52,5 +52,5 @@ if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null)" ]
     -I"$root" "${sources[@]}" "${extra[@]}" -o "$bin" || { echo "FAIL: building $bin"; exit 1; }
 fi
 cp -n "${seeds[@]}" "$work/corpus-$target/" 2>/dev/null
-cd "$work" && "$bin" "corpus-$target" -max_total_time="$seconds" -max_len=16384 -print_final_stats=1 2>&1 | tail -25
+cd "$work" && "$bin" "corpus-$target" -max_total_time="$seconds" -error_exitcode=1 -timeout_exitcode=1 -max_len=16384 -print_final_stats=1 2>&1 | tail -25
 exit "${PIPESTATUS[0]}"
