@@ -296,14 +296,21 @@ void checkTableHeaders( const std::string& text, const std::string& source )
     bool line_start = true; // only whitespace so far on this line
     char last = '\n';       // the last character outside strings, comments and whitespace
     long line = 1;
+    // Control characters are not TOML anywhere, comments included (a NUL in nested arrays broke
+    // toml++'s parse_value precondition).
+    long at_line = 1;
+    for ( const char ch : text )
+    {
+        const auto code = static_cast<unsigned char>( ch );
+        at_line += ch == '\n';
+        if ( ( code < 0x20 && ch != '\t' && ch != '\n' && ch != '\r' ) || code == 0x7f )
+            throw InputError( source + ":" + std::to_string( at_line ) + ": TOML syntax error: control character " +
+                              std::to_string( int( code ) ) +
+                              " (only tab, line feed and carriage return are allowed)" );
+    }
     for ( std::size_t i = 0; i < text.size(); ++i )
     {
         const char ch = text[i];
-        const auto code = static_cast<unsigned char>( ch );
-        if ( ( code < 0x20 && ch != '\t' && ch != '\n' && ch != '\r' ) || code == 0x7f ) // not TOML anywhere
-            throw InputError( source + ":" + std::to_string( line ) + ": TOML syntax error: control character " +
-                              std::to_string( int( code ) ) +
-                              " (only tab, line feed and carriage return are allowed)" );
         if ( ch == '\n' )
         {
             ++line;

@@ -119,6 +119,8 @@ TEST( Config, FuzzFoundHeadersAndNonAsciiAreClearErrors )
     EXPECT_NE( quote.find( "q.toml:2: TOML syntax error: a quote after '2'" ), std::string::npos ) << quote;
     const auto nul = errorOf( [] { Config::fromString( std::string( "a = [[0\0\0]]\n", 12 ), "n.toml" ); } );
     EXPECT_NE( nul.find( "n.toml:1: TOML syntax error: control character 0" ), std::string::npos ) << nul;
+    const auto in_comment = errorOf( [] { Config::fromString( std::string( "a = [[[ # \0\n]]]\n", 17 ), "c.toml" ); } );
+    EXPECT_NE( in_comment.find( "c.toml:1: TOML syntax error: control character 0" ), std::string::npos ) << in_comment;
     const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = 1\xd2\x91\n", "u.toml" ); } );
     EXPECT_NE( msg.find( "u.toml:2: TOML syntax error: a character outside ASCII" ), std::string::npos ) << msg;
     // ... and what is valid stays valid: non-ASCII in strings and comments, headers with spaces
