@@ -151,7 +151,7 @@ set_tests_properties(cli_empty_output_dir PROPERTIES LABELS unit PASS_REGULAR_EX
 add_test(NAME fuzz_config COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run-fuzz.sh config 10 ${PROJECT_BINARY_DIR}/fuzz)
 add_test(NAME fuzz_mesh COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run-fuzz.sh mesh 10 ${PROJECT_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz_config fuzz_mesh PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 600
-                     ENVIRONMENT "KOKKOS_PREFIX=${Kokkos_DIR}/../../..")
+                     ENVIRONMENT "KOKKOS_PREFIX=${Kokkos_DIR}/../../..;FUZZ_RUNS=20000")
 
 # A run stopped by SIGINT/SIGTERM and resumed has the uninterrupted run's time series row for row.
 add_test(NAME run_signal_resume

@@ -51,6 +51,17 @@ if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null)" ]
   "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$root" "${sources[@]}" "${extra[@]}" -o "$bin" || { echo "FAIL: building $bin"; exit 1; }
 fi
-cp -n "${seeds[@]}" "$work/corpus-$target/" 2>/dev/null
-cd "$work" && "$bin" "corpus-$target" -max_total_time="$seconds" -error_exitcode=1 -timeout_exitcode=1 -max_len=16384 -print_final_stats=1 2>&1 | tail -25
+# FUZZ_RUNS=N (ctest): a reproducible run — a fresh corpus of the seeds only, seed 1, N inputs —
+# so the default suite gives the same verdict on every machine; otherwise SECONDS on a growing corpus.
+corpus=corpus-$target
+limit=(-max_total_time="$seconds")
+if [ -n "${FUZZ_RUNS:-}" ]; then
+  corpus=ctest-corpus-$target
+  rm -rf "$work/$corpus"
+  mkdir -p "$work/$corpus"
+  limit=(-runs="$FUZZ_RUNS" -seed=1)
+fi
+cp -n "${seeds[@]}" "$work/$corpus/" 2>/dev/null
+cd "$work" && "$bin" "$corpus" "${limit[@]}" -error_exitcode=1 -timeout_exitcode=1 -max_len=16384 \
+  -print_final_stats=1 2>&1 | tail -25
 exit "${PIPESTATUS[0]}"
