@@ -72,23 +72,7 @@ std::vector<std::pair<std::uint64_t, std::string>> stepFiles( const std::string&
 // Keys whose values differ between two resolved configurations (for the restart warning).
 std::vector<std::string> changedKeys( const std::string& a, const std::string& b )
 {
-    auto lines = []( const std::string& t )
-    {
-        std::vector<std::string> out;
-        std::istringstream in( t );
-        std::string section, line;
-        while ( std::getline( in, line ) )
-        {
-            if ( line.empty() || line[0] == '#' )
-                continue;
-            if ( line[0] == '[' )
-                section = line.substr( 1, line.size() - 2 );
-            else
-                out.push_back( section + "." + line );
-        }
-        return out;
-    };
-    const auto la = lines( a ), lb = lines( b );
+    const auto la = resolvedKeyLines( a ), lb = resolvedKeyLines( b );
     std::vector<std::string> changed;
     for ( const auto& l : lb )
         if ( std::find( la.begin(), la.end(), l ) == la.end() )
@@ -369,14 +353,14 @@ class Simulation
         _initial_extent = computePrincipalAxes( host ).extent[0];
         // Never overwrite an earlier run silently: one with a checkpoint, or one killed before its
         // first (snapshots, diagnostics). --resume of the latter starts it again.
-        std::string earlier = latestCheckpoint( _dir );
-        if ( earlier.empty() && !stepFiles( _dir, "snap" ).empty() )
-            earlier = stepFiles( _dir, "snap" ).back().second;
+        const std::string checkpoint = latestCheckpoint( _dir );
+        const auto snaps = stepFiles( _dir, "snap" );
+        const std::string earlier = !checkpoint.empty() ? checkpoint : snaps.empty() ? "" : snaps.back().second;
         if ( !earlier.empty() && !_options.overwrite && !_options.resume_latest )
             throw InputError( "output directory '" + _dir + "' holds an earlier run ('" + earlier +
                               "'): resume it with --resume, choose another output.dir (or --output-dir), or pass "
                               "--overwrite to replace it" );
-        if ( !earlier.empty() && _options.resume_latest && latestCheckpoint( _dir ).empty() )
+        if ( !earlier.empty() && _options.resume_latest && checkpoint.empty() )
             std::fprintf( stderr,
                           "rubble: note: no checkpoint in '%s' (the run stopped before its first): starting "
                           "it again\n",
@@ -785,6 +769,23 @@ class Simulation
     bool _resumed = false;
 };
 } // namespace
+
+std::vector<std::string> resolvedKeyLines( const std::string& t )
+{
+    std::vector<std::string> out;
+    std::istringstream in( t );
+    std::string section, line;
+    while ( std::getline( in, line ) )
+    {
+        if ( line.empty() || line[0] == '#' )
+            continue;
+        if ( line[0] == '[' )
+            section = line.substr( 1, line.size() - 2 );
+        else
+            out.push_back( section + "." + line );
+    }
+    return out;
+}
 
 std::string latestCheckpoint( const std::string& dir )
 {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rubble
 {
@@ -29,4 +30,7 @@ RunSummary runSimulation( const Config& config, const RunOptions& options );
 
 // The checkpoint with the highest step in dir, or "" when there is none.
 std::string latestCheckpoint( const std::string& dir );
+
+// The "section.key = value" lines of a resolved configuration (Config::resolvedToml), in order.
+std::vector<std::string> resolvedKeyLines( const std::string& resolved_toml );
 } // namespace rubble

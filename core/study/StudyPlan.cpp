@@ -340,18 +340,10 @@ bool jobDone( const StudyJob& job ) { return fs::exists( fs::path( job.dir ) / "
 
 namespace
 {
-// "section.key = value" lines of a resolved configuration.
 std::set<std::string> keyLines( const std::string& toml )
 {
-    std::set<std::string> out;
-    std::istringstream in( toml );
-    std::string section, line;
-    while ( std::getline( in, line ) )
-        if ( !line.empty() && line[0] == '[' )
-            section = line.substr( 1, line.size() - 2 );
-        else if ( !line.empty() && line[0] != '#' )
-            out.insert( section + "." + line );
-    return out;
+    const auto lines = resolvedKeyLines( toml );
+    return { lines.begin(), lines.end() };
 }
 
 std::string keyOf( const std::string& line ) { return line.substr( 0, line.find( " =" ) ); }
