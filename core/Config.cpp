@@ -291,7 +291,7 @@ namespace
 // undefined behaviour in a release build; TOML allows such characters only in strings and comments).
 void checkTableHeaders( const std::string& text, const std::string& source )
 {
-    int depth = 0;          // brackets open in a value
+    std::string open;       // brackets and braces open in a value, innermost last
     std::string in_string;  // the open string's delimiter: one or three quotes
     bool line_start = true; // only whitespace so far on this line
     char last = '\n';       // the last character outside strings, comments and whitespace
@@ -353,7 +353,7 @@ void checkTableHeaders( const std::string& text, const std::string& source )
             throw InputError( source + ":" + std::to_string( line ) +
                               ": TOML syntax error: a character outside ASCII outside a string or a comment (keys "
                               "and values other than strings are ASCII)" );
-        if ( ch == '[' && line_start && depth == 0 )
+        if ( ch == '[' && line_start && open.empty() )
         {
             std::size_t k = i + 1;
             if ( k < text.size() && text[k] == '[' )
@@ -371,10 +371,19 @@ void checkTableHeaders( const std::string& text, const std::string& source )
             last = '[';
             continue;
         }
-        if ( ch == '[' )
-            ++depth;
-        else if ( ch == ']' && depth > 0 )
-            --depth;
+        if ( ch == '[' || ch == '{' )
+            open.push_back( ch );
+        else if ( ( ch == ']' || ch == '}' ) && !open.empty() )
+        {
+            // A closer of the other kind: toml++ 3.3 parses a value at a '}' inside an array and
+            // breaks parse_value's precondition ("a = [}", "a = [1,\n}").
+            if ( ( ch == ']' ) != ( open.back() == '[' ) )
+                throw InputError(
+                    source + ":" + std::to_string( line ) + ": TOML syntax error: '" + std::string( 1, ch ) +
+                    "' closes " +
+                    ( open.back() == '[' ? "an array (opened with '[')" : "an inline table (opened with '{')" ) );
+            open.pop_back();
+        }
         if ( ch != ' ' && ch != '\t' && ch != '\r' )
         {
             line_start = false;

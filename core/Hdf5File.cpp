@@ -240,9 +240,20 @@ std::vector<T> Hdf5File::readDataset( const std::string& name, std::vector<std::
     if ( !exists( name ) )
         throw IoError( "'" + _path + "' has no dataset '" + name + "'" );
     const auto dims = datasetDims( name );
+    // A damaged or hostile file may declare a shape far beyond its bytes (a dataset's storage may
+    // be unwritten): refuse what cannot fit in this machine's memory instead of std::bad_alloc.
+    const long pages = ::sysconf( _SC_PHYS_PAGES ), page = ::sysconf( _SC_PAGE_SIZE );
+    const std::uint64_t memory = pages > 0 && page > 0 ? std::uint64_t( pages ) * std::uint64_t( page ) : 0;
+    const std::uint64_t limit = ( memory > 0 ? memory : std::uint64_t( 1 ) << 40 ) / sizeof( T );
     std::uint64_t count = 1;
     for ( auto d : dims )
+    {
+        if ( d != 0 && count > limit / d )
+            throw IoError( "'" + _path + "': dataset '" + name +
+                           "' declares more elements than fit in this machine's " + std::to_string( memory >> 20 ) +
+                           " MiB of memory (a damaged file?)" );
         count *= d;
+    }
     std::vector<T> out( count );
     Handle dset( H5Dopen2( _file, name.c_str(), H5P_DEFAULT ), H5Dclose );
     if ( count > 0 && H5Dread( dset.id, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data() ) < 0 )

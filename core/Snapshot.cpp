@@ -6,6 +6,7 @@
 #include <rubble/Version.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -42,12 +43,24 @@ void writeVec3Table( Hdf5File& f, const std::string& name, const std::vector<dou
     f.writeDataset( name, v, { v.size() / 3, 3 } );
 }
 
+bool allFinite( const std::vector<double>& v )
+{
+    return std::all_of( v.begin(), v.end(), []( double x ) { return std::isfinite( x ); } );
+}
+
+IoError nonFinite( const Hdf5File& f, const std::string& name )
+{
+    return IoError( "'" + f.path() + "': dataset '" + name + "' holds a non-finite value (a damaged checkpoint)" );
+}
+
 std::vector<double> readVec3Table( const Hdf5File& f, const std::string& name, std::size_t rows )
 {
     std::vector<std::uint64_t> dims;
     auto v = f.readDataset<double>( name, &dims );
     if ( dims.size() != 2 || dims[0] != rows || dims[1] != 3 )
         throw IoError( "'" + f.path() + "': dataset '" + name + "' should be " + std::to_string( rows ) + " x 3" );
+    if ( !allFinite( v ) ) // a restart from it would only fail a step later, blaming the time step
+        throw nonFinite( f, name );
     return v;
 }
 } // namespace
@@ -215,7 +228,25 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
     out.meta.dt_s = f.readAttribute<double>( "/header", "dt_s" );
     out.meta.config_toml = f.readString( "/config" );
     const auto n = f.readAttribute<std::uint64_t>( "/header", "n_particles" );
-    out.particles.resize( n );
+    // Every field's shape is checked before anything is allocated for n particles (n is only an
+    // attribute: a damaged file may claim any count).
+    const auto shape_error = [&]( const std::string& dname )
+    {
+        return IoError( "'" + path + "': dataset '" + dname + "' has the wrong shape for " + std::to_string( n ) +
+                        " particles (/header n_particles)" );
+    };
+    out.particles.forEachField(
+        [&]( const char* name, auto& view )
+        {
+            using V = std::decay_t<decltype( view )>;
+            const std::string dname = std::string( "/particles/" ) + name;
+            if ( !f.exists( dname ) )
+                throw IoError( "'" + path + "' has no dataset '" + dname + "'" );
+            const auto dims = f.datasetDims( dname );
+            if ( dims.size() != V::rank || dims[0] != n || ( V::rank == 2 && dims[1] != 3 ) )
+                throw shape_error( dname );
+        } );
+    out.particles.resize( Index( n ) );
     out.particles.forEachField(
         [&]( const char* name, auto& view )
         {
@@ -225,10 +256,9 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
             std::vector<std::uint64_t> dims;
             const auto data = f.readDataset<T>( dname, &dims );
             const std::size_t cols = V::rank == 2 ? 3 : 1;
-            if ( dims.empty() || dims[0] != n || ( V::rank == 2 && ( dims.size() != 2 || dims[1] != 3 ) ) )
-                throw IoError( "'" + path + "': dataset '" + dname + "' has the wrong shape for " +
-                               std::to_string( n ) + " particles" );
-            std::copy( data.begin(), data.begin() + n * cols, view.data() );
+            if ( data.size() != n * cols )
+                throw shape_error( dname );
+            std::copy( data.begin(), data.end(), view.data() );
         } );
     if ( out.is_checkpoint )
     {
@@ -237,7 +267,11 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
         if ( rng.size() != 4 )
             throw IoError( "'" + path + "': /checkpoint/rng_state must hold 4 values" );
         std::copy( rng.begin(), rng.end(), c.rng_state.begin() );
-        c.contacts.id_pair = f.readDataset<std::uint64_t>( "/checkpoint/contacts/id_pair" );
+        std::vector<std::uint64_t> pair_dims;
+        c.contacts.id_pair = f.readDataset<std::uint64_t>( "/checkpoint/contacts/id_pair", &pair_dims );
+        if ( pair_dims.size() != 2 || pair_dims[1] != 2 )
+            throw IoError( "'" + path +
+                           "': dataset '/checkpoint/contacts/id_pair' should be M x 2 (one row per contact)" );
         const std::size_t m = c.contacts.size();
         c.contacts.delta_s = readVec3Table( f, "/checkpoint/contacts/delta_s", m );
         c.contacts.delta_t = readVec3Table( f, "/checkpoint/contacts/delta_t", m );
@@ -246,6 +280,9 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
         c.walls.wall_index = f.readDataset<std::uint64_t>( "/checkpoint/walls/wall_index" );
         c.walls.particle_id = f.readDataset<std::uint64_t>( "/checkpoint/walls/particle_id" );
         const std::size_t w = c.walls.size();
+        if ( c.walls.wall_index.size() != w )
+            throw IoError( "'" + path + "': /checkpoint/walls/wall_index and particle_id differ in length (" +
+                           std::to_string( c.walls.wall_index.size() ) + " and " + std::to_string( w ) + ")" );
         c.walls.delta_s = readVec3Table( f, "/checkpoint/walls/delta_s", w );
         c.walls.delta_t = readVec3Table( f, "/checkpoint/walls/delta_t", w );
         c.walls.delta_r = readVec3Table( f, "/checkpoint/walls/delta_r", w );
@@ -253,7 +290,59 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
         for ( const auto& object : f.listObjects() )
             if ( object.rfind( "/checkpoint/modules/", 0 ) == 0 )
                 c.modules[object.substr( 20 )] = f.readDataset<double>( object );
+        for ( const auto& [name, values] : c.modules )
+            if ( !allFinite( values ) )
+                throw nonFinite( f, "/checkpoint/modules/" + name );
     }
     return out;
+}
+
+void validateParticles( const HostState& h, const std::string& path )
+{
+    const Index n = h.numOwned();
+    auto bad = [&]( Index i, const std::string& what )
+    {
+        throw InputError( "particle file '" + path + "': particle " + std::to_string( i ) + " (id " +
+                          std::to_string( h.id( i ) ) + ") " + what );
+    };
+    for ( Index i = 0; i < n; ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+            if ( !std::isfinite( h.x( i, d ) ) || !std::isfinite( h.v( i, d ) ) || !std::isfinite( h.omega( i, d ) ) )
+                bad( i, "has a non-finite position, velocity or spin" );
+        if ( !( h.radius( i ) > 0 ) || !std::isfinite( h.radius( i ) ) )
+            bad( i, "has radius " + std::to_string( h.radius( i ) ) + " m; accepted: finite and > 0" );
+        if ( !( h.mass( i ) > 0 ) || !std::isfinite( h.mass( i ) ) )
+            bad( i, "has mass " + std::to_string( h.mass( i ) ) + " kg; accepted: finite and > 0" );
+        if ( !( h.inertia( i ) > 0 ) || !std::isfinite( h.inertia( i ) ) )
+            bad( i, "has moment of inertia " + std::to_string( h.inertia( i ) ) + " kg m^2; accepted: finite and > 0" );
+    }
+    std::vector<Index> order( n );
+    for ( Index i = 0; i < n; ++i )
+        order[i] = i;
+    std::sort( order.begin(), order.end(), [&]( Index a, Index b ) { return h.id( a ) < h.id( b ); } );
+    for ( Index k = 1; k < n; ++k )
+        if ( h.id( order[k] ) == h.id( order[k - 1] ) )
+            bad( order[k], "has the same id as particle " + std::to_string( order[k - 1] ) + "; ids must be unique" );
+    // Coincident centres (lexicographic order brings exact duplicates together).
+    std::sort( order.begin(), order.end(),
+               [&]( Index a, Index b )
+               {
+                   for ( int d = 0; d < 3; ++d )
+                       if ( h.x( a, d ) != h.x( b, d ) )
+                           return h.x( a, d ) < h.x( b, d );
+                   return a < b;
+               } );
+    for ( Index k = 1; k < n; ++k )
+        if ( h.x( order[k], 0 ) == h.x( order[k - 1], 0 ) && h.x( order[k], 1 ) == h.x( order[k - 1], 1 ) &&
+             h.x( order[k], 2 ) == h.x( order[k - 1], 2 ) )
+            bad( order[k], "is at the same position as particle " + std::to_string( order[k - 1] ) );
+}
+
+HostState readParticleFile( const std::string& path )
+{
+    SnapshotData data = readSnapshot( path );
+    validateParticles( data.particles, path );
+    return std::move( data.particles );
 }
 } // namespace rubble

@@ -118,6 +118,14 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
 // Reads a snapshot or checkpoint. require_checkpoint: refuse a plain snapshot (for restarts).
 SnapshotData readSnapshot( const std::string& path, bool require_checkpoint = false );
 
+// Refuses particles no run can start from (issue 15 item 12: such files used to stop the run a
+// step later, blaming run.dt_s): every field finite, radius, mass and inertia > 0, ids unique, no
+// two centres at one point. Throws InputError naming the file, the first bad particle (index and
+// id) and the value.
+void validateParticles( const HostState& particles, const std::string& path );
+// readSnapshot's particles, validated: the reader of initial.file and of a built pile.
+HostState readParticleFile( const std::string& path );
+
 // XDMF text describing the particles of one HDF5 snapshot (h5_name relative to the .xmf file).
 std::string xdmfForSnapshot( const std::string& h5_name, const HostState& particles, double time_s,
                              bool analysis = false );

@@ -146,12 +146,17 @@ set_tests_properties(run_output_folder PROPERTIES LABELS unit ENVIRONMENT "OMP_P
 add_test(NAME cli_empty_output_dir COMMAND rubble run -o "")
 set_tests_properties(cli_empty_output_dir PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--output-dir: an empty name")
 
-# Fuzzed readers (issue 15): the TOML configuration reader with the schema, the OBJ/CSV mesh readers, a few seconds here
+# Fuzzed readers (issue 15): the TOML configuration reader with the schema, the OBJ/CSV mesh readers and the
+# particle-file/checkpoint reader, a few seconds each here
 # (tests/fuzz/run-fuzz.sh config 600 build/fuzz for ten minutes); skipped without clang's libFuzzer.
 add_test(NAME fuzz_config COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run-fuzz.sh config 10 ${PROJECT_BINARY_DIR}/fuzz)
 add_test(NAME fuzz_mesh COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run-fuzz.sh mesh 10 ${PROJECT_BINARY_DIR}/fuzz)
+add_test(NAME fuzz_checkpoint COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run-fuzz.sh checkpoint 10 ${PROJECT_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz_config fuzz_mesh PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 600
                      ENVIRONMENT "KOKKOS_PREFIX=${Kokkos_DIR}/../../..;FUZZ_RUNS=20000")
+# (each input of the checkpoint target writes and reads an HDF5 file: ~200 per second)
+set_tests_properties(fuzz_checkpoint PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77 TIMEOUT 600
+                     ENVIRONMENT "KOKKOS_PREFIX=${Kokkos_DIR}/../../..;FUZZ_RUNS=3000;OMP_PROC_BIND=false;RUBBLE_GENERATED_DIR=${PROJECT_BINARY_DIR}/generated")
 
 # A run stopped by SIGINT/SIGTERM and resumed has the uninterrupted run's time series row for row.
 add_test(NAME run_signal_resume

@@ -121,6 +121,16 @@ TEST( Config, FuzzFoundHeadersAndNonAsciiAreClearErrors )
     EXPECT_NE( nul.find( "n.toml:1: TOML syntax error: control character 0" ), std::string::npos ) << nul;
     const auto in_comment = errorOf( [] { Config::fromString( std::string( "a = [[[ # \0\n]]]\n", 17 ), "c.toml" ); } );
     EXPECT_NE( in_comment.find( "c.toml:1: TOML syntax error: control character 0" ), std::string::npos ) << in_comment;
+    // (a '}' where an array expects a value: toml++ parses a value at a terminator.)
+    for ( const auto& [bad, at] : { std::pair{ "a = [}\n", "b.toml:1:" }, std::pair{ "a = [1,\n}\n", "b.toml:2:" },
+                                    std::pair{ "a = {b = [}]}\n", "b.toml:1:" } } )
+    {
+        const auto closer = errorOf( [&] { Config::fromString( bad, "b.toml" ); } );
+        EXPECT_NE( closer.find( std::string( at ) + " TOML syntax error: '}' closes an array" ), std::string::npos )
+            << closer;
+    }
+    const auto nested = errorOf( [] { Config::fromString( "a = [ {b = 1}, {c = [1, [2]]} ]\n", "v.toml" ); } );
+    EXPECT_EQ( nested.find( "syntax error" ), std::string::npos ) << nested; // valid TOML (an unknown key)
     const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = 1\xd2\x91\n", "u.toml" ); } );
     EXPECT_NE( msg.find( "u.toml:2: TOML syntax error: a character outside ASCII" ), std::string::npos ) << msg;
     // ... and what is valid stays valid: non-ASCII in strings and comments, headers with spaces

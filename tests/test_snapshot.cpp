@@ -10,8 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <unistd.h>
@@ -224,6 +227,101 @@ TEST( Snapshot, OtherSchemaVersionIsRefusedClearly )
     std::ofstream( dir + "/not.h5" ) << "plain text";
     EXPECT_THROW( readSnapshot( dir + "/not.h5" ), IoError );
     EXPECT_THROW( readSnapshot( dir + "/missing.h5" ), IoError );
+}
+
+// A damaged file is refused with its name and the dataset, never std::bad_alloc or a read past a
+// buffer (issue 15, found by tests/fuzz/fuzz_checkpoint.cpp's kind of input): a particle count
+// far beyond the datasets, a dataset declaring more elements than memory holds, history tables of
+// the wrong shape or with non-finite values.
+TEST( Snapshot, DamagedCheckpointsAreRefusedByName )
+{
+    const auto dir = test::scratchDir( "damaged" );
+    CheckpointState c;
+    c.contacts.id_pair = { 0, 1 };
+    c.contacts.delta_s = c.contacts.delta_t = c.contacts.delta_r = { 1e-3, 0, 0 };
+    c.contacts.normal_prev = { 0, 0, 1 };
+    const std::string good = dir + "/good.h5";
+    writeSnapshot( good, randomState( 4, 5 ), { 0, 0, 1, "" }, &c );
+    auto damage = [&]( const std::string& name, const std::function<void( hid_t )>& edit )
+    {
+        const std::string path = dir + "/" + name + ".h5";
+        std::filesystem::copy_file( good, path, std::filesystem::copy_options::overwrite_existing );
+        hid_t file = H5Fopen( path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT );
+        EXPECT_GE( file, 0 ) << path;
+        edit( file );
+        EXPECT_GE( H5Fclose( file ), 0 ) << path;
+        return path;
+    };
+    auto refusal = [&]( const std::string& path )
+    {
+        try
+        {
+            readSnapshot( path, true );
+        }
+        catch ( const IoError& e )
+        {
+            return std::string( e.what() );
+        }
+        return std::string( "accepted" );
+    };
+    const auto many = damage( "many",
+                              []( hid_t file )
+                              {
+                                  // (a handle of H5Aopen_by_name cannot be written in HDF5 1.10.8)
+                                  hid_t header = H5Gopen2( file, "/header", H5P_DEFAULT );
+                                  hid_t attr = H5Aopen( header, "n_particles", H5P_DEFAULT );
+                                  const std::uint64_t n = std::uint64_t( 1 ) << 60;
+                                  EXPECT_GE( H5Awrite( attr, H5T_NATIVE_UINT64, &n ), 0 );
+                                  H5Aclose( attr );
+                                  H5Gclose( header );
+                              } );
+    EXPECT_NE( refusal( many ).find( "has the wrong shape for 1152921504606846976 particles" ), std::string::npos )
+        << refusal( many );
+    // A chunked dataset of 2^50 x 3 elements never written: a small file that declares 27 PiB.
+    const auto huge = damage( "huge",
+                              []( hid_t file )
+                              {
+                                  H5Ldelete( file, "/checkpoint/contacts/delta_t", H5P_DEFAULT );
+                                  const hsize_t dims[2] = { hsize_t( 1 ) << 50, 3 }, chunk[2] = { 1024, 3 };
+                                  hid_t space = H5Screate_simple( 2, dims, nullptr );
+                                  hid_t plist = H5Pcreate( H5P_DATASET_CREATE );
+                                  H5Pset_chunk( plist, 2, chunk );
+                                  hid_t d = H5Dcreate2( file, "/checkpoint/contacts/delta_t", H5T_NATIVE_DOUBLE, space,
+                                                        H5P_DEFAULT, plist, H5P_DEFAULT );
+                                  H5Dclose( d );
+                                  H5Pclose( plist );
+                                  H5Sclose( space );
+                              } );
+    EXPECT_NE( refusal( huge ).find( "'/checkpoint/contacts/delta_t' declares more elements than fit" ),
+               std::string::npos )
+        << refusal( huge );
+    const auto nan = damage( "nan",
+                             []( hid_t file )
+                             {
+                                 hid_t d = H5Dopen2( file, "/checkpoint/contacts/delta_s", H5P_DEFAULT );
+                                 const double v[3] = { NAN, 0, 0 };
+                                 H5Dwrite( d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v );
+                                 H5Dclose( d );
+                             } );
+    EXPECT_NE( refusal( nan ).find( "nan.h5': dataset '/checkpoint/contacts/delta_s' holds a non-finite value" ),
+               std::string::npos )
+        << refusal( nan );
+    const auto flat = damage( "flat",
+                              []( hid_t file )
+                              {
+                                  H5Ldelete( file, "/checkpoint/contacts/id_pair", H5P_DEFAULT );
+                                  const hsize_t dims[1] = { 3 };
+                                  hid_t space = H5Screate_simple( 1, dims, nullptr );
+                                  hid_t d = H5Dcreate2( file, "/checkpoint/contacts/id_pair", H5T_NATIVE_UINT64, space,
+                                                        H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT );
+                                  const std::uint64_t v[3] = { 0, 1, 2 };
+                                  H5Dwrite( d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v );
+                                  H5Dclose( d );
+                                  H5Sclose( space );
+                              } );
+    EXPECT_NE( refusal( flat ).find( "'/checkpoint/contacts/id_pair' should be M x 2" ), std::string::npos )
+        << refusal( flat );
+    EXPECT_EQ( refusal( good ), "accepted" );
 }
 
 TEST( Snapshot, FailedWriteLeavesNoFileUnderTheRealName )

@@ -120,55 +120,6 @@ HostState makeCloud( const Config& config, Random& rng )
     return p;
 }
 
-namespace
-{
-// A particle file as read: every field finite, radius, mass and inertia > 0, ids unique, no two
-// centres at one point (issue 15 item 12: such files used to stop the run a step later, blaming
-// run.dt_s). Names the file, the first bad particle (index and id) and the value.
-HostState validatedParticles( HostState h, const std::string& path )
-{
-    const Index n = h.numOwned();
-    auto bad = [&]( Index i, const std::string& what )
-    {
-        throw InputError( "particle file '" + path + "': particle " + std::to_string( i ) + " (id " +
-                          std::to_string( h.id( i ) ) + ") " + what );
-    };
-    for ( Index i = 0; i < n; ++i )
-    {
-        for ( int d = 0; d < 3; ++d )
-            if ( !std::isfinite( h.x( i, d ) ) || !std::isfinite( h.v( i, d ) ) || !std::isfinite( h.omega( i, d ) ) )
-                bad( i, "has a non-finite position, velocity or spin" );
-        if ( !( h.radius( i ) > 0 ) || !std::isfinite( h.radius( i ) ) )
-            bad( i, "has radius " + std::to_string( h.radius( i ) ) + " m; accepted: finite and > 0" );
-        if ( !( h.mass( i ) > 0 ) || !std::isfinite( h.mass( i ) ) )
-            bad( i, "has mass " + std::to_string( h.mass( i ) ) + " kg; accepted: finite and > 0" );
-        if ( !( h.inertia( i ) > 0 ) || !std::isfinite( h.inertia( i ) ) )
-            bad( i, "has moment of inertia " + std::to_string( h.inertia( i ) ) + " kg m^2; accepted: finite and > 0" );
-    }
-    std::vector<Index> order( n );
-    for ( Index i = 0; i < n; ++i )
-        order[i] = i;
-    std::sort( order.begin(), order.end(), [&]( Index a, Index b ) { return h.id( a ) < h.id( b ); } );
-    for ( Index k = 1; k < n; ++k )
-        if ( h.id( order[k] ) == h.id( order[k - 1] ) )
-            bad( order[k], "has the same id as particle " + std::to_string( order[k - 1] ) + "; ids must be unique" );
-    // Coincident centres (lexicographic order brings exact duplicates together).
-    std::sort( order.begin(), order.end(),
-               [&]( Index a, Index b )
-               {
-                   for ( int d = 0; d < 3; ++d )
-                       if ( h.x( a, d ) != h.x( b, d ) )
-                           return h.x( a, d ) < h.x( b, d );
-                   return a < b;
-               } );
-    for ( Index k = 1; k < n; ++k )
-        if ( h.x( order[k], 0 ) == h.x( order[k - 1], 0 ) && h.x( order[k], 1 ) == h.x( order[k - 1], 1 ) &&
-             h.x( order[k], 2 ) == h.x( order[k - 1], 2 ) )
-            bad( order[k], "is at the same position as particle " + std::to_string( order[k - 1] ) );
-    return h;
-}
-} // namespace
-
 HostState makeInitialState( const Config& config, Random& rng )
 {
     if ( config.getString( "initial.kind" ) == "build" )
@@ -177,14 +128,14 @@ HostState makeInitialState( const Config& config, Random& rng )
         if ( !std::filesystem::exists( path ) )
             throw InputError( config.sourceName() + ": initial.kind = \"build\" but the pile build.output = '" + path +
                               "' does not exist (rubble run builds it first; or run rubble build)" );
-        return validatedParticles( readSnapshot( path ).particles, path );
+        return readParticleFile( path );
     }
     if ( config.getString( "initial.kind" ) == "file" )
     {
         const std::string& path = config.getString( "initial.file" );
         if ( path.empty() )
             throw InputError( config.sourceName() + ": initial.kind = \"file\" needs initial.file (an HDF5 snapshot)" );
-        return validatedParticles( readSnapshot( path ).particles, path );
+        return readParticleFile( path );
     }
     return makeCloud( config, rng );
 }

@@ -448,6 +448,14 @@ class Simulation
     void restartFrom( const std::string& path )
     {
         SnapshotData data = readSnapshot( path, /*require_checkpoint=*/true );
+        try
+        {
+            validateParticles( data.particles, path );
+        }
+        catch ( const InputError& e ) // a checkpoint's particles are not user input: a damaged file
+        {
+            throw IoError( std::string( "damaged checkpoint: " ) + e.what() );
+        }
         const auto changed = changedKeys( data.meta.config_toml, _config.resolvedToml() );
         if ( !changed.empty() )
         {
