@@ -58,16 +58,15 @@ add_custom_target(rubble_version ALL
                   COMMENT "Version header (git describe)" VERBATIM)
 
 # ---- libraries: one per folder; the arrows below are the only allowed dependencies ------------
-#   core  <-  kernels, tree, contact  <-  analysis (core, tree)  <-  run driver (all)  <-  builder  <-  rubble
+# Ground floor: core. Middle floor, siblings on core: kernels, tree, contact, analysis. Top floors,
+# the application wing core/app: run (the run driver) <- pile (the builder) <- study <- cli (bin/rubble).
+# docs/layering.md draws it; tests/check-layering.py (ctest layering) checks every #include.
 add_subdirectory(core)       # rubble_core: state, config, units, HDF5/XDMF I/O, checkpoints
 add_subdirectory(kernels)    # rubble_kernels -> core: integrators, reductions
-add_subdirectory(tree)       # rubble_tree -> core: gravity (direct sum; octree later)
+add_subdirectory(tree)       # rubble_tree -> core: self-gravity (octree, direct sum)
 add_subdirectory(contact)    # rubble_contact -> core: contact detection and force models
-add_subdirectory(analysis)   # rubble_analysis -> core, tree: host-side diagnostics (Eigen, Voro++)
-add_subdirectory(core/run)   # rubble_run -> everything: the run driver
-add_subdirectory(core/build) # rubble_build -> run driver, analysis: the rubble-pile builder (top floor)
-add_subdirectory(core/study) # rubble_study -> builder, run driver: `rubble study` (job graph, tables)
-add_subdirectory(core/app)   # bin/rubble
+add_subdirectory(analysis)   # rubble_analysis -> core: shape models, Voronoi, stresses, fits (Eigen, Voro++)
+add_subdirectory(core/app)   # rubble_run, rubble_pile, rubble_study, bin/rubble
 
 if(RUBBLE_ENABLE_TESTS)
   enable_testing()

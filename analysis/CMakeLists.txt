@@ -1,4 +1,4 @@
-# rubble_analysis -> core, tree: host-side geometry and diagnostics. The only place Eigen and Voro++ appear.
+# rubble_analysis -> core: host-side geometry and diagnostics. The only place Eigen and Voro++ appear.
 #   PrincipalAxes: shape of a particle system;  ShapeModel/ShapeIO: meshes, mass properties, readers;
 #   MeshIntegrity: one surface, not passing through itself (components, crossing facets);
 #   MeshDistance: signed distance and point-inside;  DidymosModel: the embedded default shape;
@@ -8,7 +8,7 @@
 add_library(rubble_analysis PrincipalAxes.cpp ShapeModel.cpp MeshIntegrity.cpp ShapeIO.cpp MeshDistance.cpp DidymosModel.cpp
             PolyhedronGravity.cpp SurfaceSlopes.cpp BodyFrame.cpp VoronoiCells.cpp GranularStress.cpp
             CriticalLimits.cpp ContinuumTheory.cpp)
-target_link_libraries(rubble_analysis PUBLIC rubble_core rubble_tree PRIVATE Eigen3::Eigen)
+target_link_libraries(rubble_analysis PUBLIC rubble_core PRIVATE Eigen3::Eigen)
 target_include_directories(rubble_analysis SYSTEM PRIVATE ${VORO_INCLUDE_DIR})
 target_link_libraries(rubble_analysis PRIVATE ${VORO_LIBRARY})
 rubble_project_warnings(rubble_analysis)

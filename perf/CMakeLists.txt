@@ -2,7 +2,7 @@
 # Every benchmark also runs at a tiny size under ctest (label unit) so that it cannot rot.
 find_package(benchmark REQUIRED)
 add_executable(rubble-bench BenchMain.cpp bench_core.cpp bench_gravity.cpp bench_contact.cpp bench_analysis.cpp)
-target_link_libraries(rubble-bench PRIVATE rubble_core rubble_kernels rubble_tree rubble_contact rubble_build benchmark::benchmark)
+target_link_libraries(rubble-bench PRIVATE rubble_core rubble_kernels rubble_tree rubble_contact rubble_pile benchmark::benchmark)
 rubble_project_warnings(rubble-bench)
 set(_threads "")
 if(Kokkos_ENABLE_OPENMP)

@@ -9,7 +9,7 @@
 #include "analysis/MeshDistance.hpp"
 #include "analysis/VoronoiCells.hpp"
 #include "core/Random.hpp"
-#include "core/build/HcpLattice.hpp"
+#include "core/app/pile/HcpLattice.hpp"
 
 #include <chrono>
 #include <cmath>

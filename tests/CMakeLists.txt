@@ -169,10 +169,10 @@ rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp LABELS physics L
 rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
-rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_build)
-rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_build)
+rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_pile)
+rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_pile)
 # Issue 13: a settled random pile held far below failure for five rotations does not creep (~5 min).
-rubble_add_test(test_spin_hold SINGLE SOURCES test_spin_hold.cpp LABELS long LIBS rubble_build)
+rubble_add_test(test_spin_hold SINGLE SOURCES test_spin_hold.cpp LABELS long LIBS rubble_pile)
 rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)
 rubble_add_test(test_study_plan SINGLE SOURCES test_study_plan.cpp LABELS unit LIBS rubble_study)
 # The tiny end-to-end study: a complete Table-3 row, and the same table after two hard kills (~25 s).
@@ -180,3 +180,10 @@ add_test(NAME study_tiny_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_study_resume.sh $<TARGET_FILE:rubble> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/test-scratch/study_tiny)
 set_tests_properties(study_tiny_resume PROPERTIES LABELS physics PROCESSORS 2 TIMEOUT 600)
+
+# The floor plan (issue 16): every #include of every folder against tests/check-layering.py's table,
+# and the check itself finds planted upward and sibling includes.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check-layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_finds_planted COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check-layering.py --plant)
+set_tests_properties(layering layering_finds_planted PROPERTIES LABELS unit)

@@ -4,11 +4,11 @@
 #include "analysis/ShapeModel.hpp"
 #include "core/Error.hpp"
 #include "core/Units.hpp"
-#include "core/build/HcpLattice.hpp"
-#include "core/build/PileBuilder.hpp"
-#include "core/build/RadiusDistribution.hpp"
-#include "core/build/RandomPacking.hpp"
-#include "core/run/GranularDiagnostics.hpp"
+#include "core/app/pile/HcpLattice.hpp"
+#include "core/app/pile/PileBuilder.hpp"
+#include "core/app/pile/RadiusDistribution.hpp"
+#include "core/app/pile/RandomPacking.hpp"
+#include "core/app/run/GranularDiagnostics.hpp"
 
 #include "TestHelpers.hpp"
 

@@ -4,7 +4,7 @@
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Snapshot.hpp"
-#include "core/run/RunDriver.hpp"
+#include "core/app/run/RunDriver.hpp"
 
 #include "TestHelpers.hpp"
 

@@ -9,11 +9,11 @@
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
-#include "core/build/HcpLattice.hpp"
-#include "core/build/PileBuilder.hpp"
-#include "core/run/RunDriver.hpp"
-#include "core/run/SpinLimits.hpp"
-#include "core/run/SpinPath.hpp"
+#include "core/app/pile/HcpLattice.hpp"
+#include "core/app/pile/PileBuilder.hpp"
+#include "core/app/run/RunDriver.hpp"
+#include "core/app/run/SpinLimits.hpp"
+#include "core/app/run/SpinPath.hpp"
 
 #include "TestHelpers.hpp"
 

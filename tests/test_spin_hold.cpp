@@ -5,9 +5,9 @@
 // only projected onto the new tangent plane (contact.spring_frame = "normal", the update before
 // the fix) the same hold drifts: the coordination number falls as the stuck springs, fixed in
 // space, are dragged round by the turning grains and slip. That case shows the test can fail.
-#include "core/build/PileBuilder.hpp"
-#include "core/run/RunDriver.hpp"
-#include "core/run/SpinLimits.hpp"
+#include "core/app/pile/PileBuilder.hpp"
+#include "core/app/run/RunDriver.hpp"
+#include "core/app/run/SpinLimits.hpp"
 
 #include "TestHelpers.hpp"
 

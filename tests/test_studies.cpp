@@ -4,7 +4,7 @@
 #include "analysis/CriticalLimits.hpp"
 #include "core/Random.hpp"
 #include "core/Units.hpp"
-#include "core/run/SpinLimits.hpp"
+#include "core/app/run/SpinLimits.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 
 #include "core/Error.hpp"
 #include "core/Units.hpp"
-#include "core/run/GranularDiagnostics.hpp"
-#include "core/study/StudyFile.hpp"
-#include "core/study/StudyPlan.hpp"
-#include "core/study/StudyTable.hpp"
+#include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/study/StudyFile.hpp"
+#include "core/app/study/StudyPlan.hpp"
+#include "core/app/study/StudyTable.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-# bin/rubble: the command-line entry point (thin: parse, validate, call the library).
-# configs/demo.toml is embedded as the default job (`rubble run` without a file).
-file(READ ${PROJECT_SOURCE_DIR}/configs/demo.toml RUBBLE_DEMO_TOML)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/demo.toml)
-configure_file(DemoConfig.hpp.in ${PROJECT_BINARY_DIR}/generated/rubble/DemoConfig.hpp @ONLY)
-add_executable(rubble main.cpp Info.cpp ShapeCommand.cpp StudyCommand.cpp)
-target_link_libraries(rubble PRIVATE rubble_study rubble_build CLI11::CLI11)
-add_dependencies(rubble rubble_version) # main.cpp prints it
-rubble_project_warnings(rubble)
+# The application wing: the floors above the library folders, each on the ones below it.
+#   run   (rubble_run)   -> core, kernels, tree, contact, analysis: the run driver, spin-up, limits
+#   pile  (rubble_pile)  -> run, analysis: the rubble-pile builder (`rubble build`)
+#   study (rubble_study) -> pile, run: `rubble study` (job graph, T_c3 search, tables)
+#   cli   (bin/rubble)   -> study, pile, run: the command line, one file per subcommand
+add_subdirectory(run)
+add_subdirectory(pile)
+add_subdirectory(study)
+add_subdirectory(cli)

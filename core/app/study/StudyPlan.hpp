@@ -7,7 +7,7 @@
 #include "StudyFile.hpp"
 
 #include "analysis/CriticalLimits.hpp"
-#include "core/run/SpinLimits.hpp"
+#include "core/app/run/SpinLimits.hpp"
 
 #include <limits>
 #include <string>

@@ -2,9 +2,9 @@
 
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
-#include "core/build/PileBuilder.hpp"
-#include "core/run/GranularDiagnostics.hpp"
-#include "core/run/RunDriver.hpp"
+#include "core/app/pile/PileBuilder.hpp"
+#include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/RunDriver.hpp"
 
 #include <algorithm>
 #include <cmath>

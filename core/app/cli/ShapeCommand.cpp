@@ -1,4 +1,5 @@
 #include "ShapeCommand.hpp"
+#include "Subcommand.hpp"
 
 #include "analysis/DidymosModel.hpp"
 #include "analysis/ShapeIO.hpp"
@@ -9,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <memory>
 
 namespace rubble
 {
@@ -115,5 +118,34 @@ void runShapeCommand( const ShapeCommandOptions& o, std::ostream& os )
         writeObj( o.export_obj, mesh, mesh.source + ", centred and aligned by rubble shape" );
         os << "mesh written  " << o.export_obj << "\n";
     }
+}
+
+Subcommand addShapeCommand( CLI::App& app )
+{
+    auto o = std::make_shared<ShapeCommandOptions>();
+    auto* shape = app.add_subcommand( "shape", "Shape-model volume, D_eq, extents, moments and surface slopes" );
+    shape->add_option( "file", o->file, "Shape model (.obj, or vertex .csv); omit for the embedded Didymos-like" )
+        ->check( CLI::ExistingFile );
+    shape->add_option( "--facets", o->facets, "Facet CSV of a vertex/facet pair (default: found beside it)" );
+    shape->add_option( "--units", o->units, "Length unit of the file: m, km, auto" )
+        ->check( CLI::IsMember( { "m", "km", "auto" } ) )
+        ->capture_default_str();
+    shape->add_option( "--period-h", o->period_h, "Spin period for the slopes, h (0 = no spin)" )
+        ->check( finiteIn( 1e-3, 1e6, true ) )
+        ->capture_default_str();
+    shape->add_option( "--density", o->density, "Bulk density for the slopes, kg/m^3" )
+        ->check( finiteIn( 1.0, 1e5, false ) )
+        ->capture_default_str();
+    shape->add_option( "--sample-facets", o->sample_facets,
+                       "Evaluate the slopes at about this many facets, evenly spread (0 = all; the exact field is "
+                       "O(F) per facet: a 1M-facet model at 5000 facets takes minutes instead of days)" );
+    shape->add_option( "--output,-o", o->output, "Write the per-facet slope map (HDF5)" );
+    shape->add_option( "--export-obj", o->export_obj, "Write the centred, aligned mesh as OBJ (m)" );
+    return { shape, true,
+             [o]
+             {
+                 runShapeCommand( *o, std::cout );
+                 return 0;
+             } };
 }
 } // namespace rubble

@@ -3,8 +3,8 @@
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
-#include "core/run/InitialConditions.hpp"
-#include "core/run/RunDriver.hpp"
+#include "core/app/run/InitialConditions.hpp"
+#include "core/app/run/RunDriver.hpp"
 
 #include <algorithm>
 #include <cmath>

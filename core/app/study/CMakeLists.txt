@@ -2,7 +2,7 @@
 #   StudyFile: the study TOML; StudyPlan: the job graph and the T_c3 search, from what is on disk;
 #   StudyRunner: local child processes side by side, resume, Slurm scripts; StudyTable: the tables.
 add_library(rubble_study StudyFile.cpp StudyPlan.cpp StudyRunner.cpp StudyTable.cpp)
-target_link_libraries(rubble_study PUBLIC rubble_build rubble_run PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(rubble_study PUBLIC rubble_pile rubble_run PRIVATE tomlplusplus::tomlplusplus)
 rubble_project_warnings(rubble_study)
 if(Kokkos_ENABLE_CUDA)
   # toml++ does not get through nvcc's front end (as for rubble_config).

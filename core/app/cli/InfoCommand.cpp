@@ -1,8 +1,11 @@
-#include "Info.hpp"
+#include "InfoCommand.hpp"
+#include "Subcommand.hpp"
 
 #include "core/Hdf5File.hpp"
 
 #include <iomanip>
+#include <iostream>
+#include <memory>
 
 namespace rubble
 {
@@ -57,5 +60,25 @@ void printFileInfo( const std::string& path, std::ostream& os, bool show_config 
     }
     if ( show_config && f.exists( "/config" ) )
         os << "  configuration:\n" << f.readString( "/config" ) << "\n";
+}
+
+Subcommand addInfoCommand( CLI::App& app )
+{
+    struct Options
+    {
+        std::string file;
+        bool config = false;
+    };
+    auto o = std::make_shared<Options>();
+    auto* info =
+        app.add_subcommand( "info", "Print what a rubble HDF5 file (snapshot, checkpoint, diagnostics) holds" );
+    info->add_option( "file", o->file, "HDF5 file" )->required();
+    info->add_flag( "--config", o->config, "Also print the configuration stored in the file" );
+    return { info, false,
+             [o]
+             {
+                 printFileInfo( o->file, std::cout, o->config );
+                 return 0;
+             } };
 }
 } // namespace rubble

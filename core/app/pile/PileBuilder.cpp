@@ -8,8 +8,8 @@
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
-#include "core/run/GranularDiagnostics.hpp"
-#include "core/run/InitialConditions.hpp"
+#include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/InitialConditions.hpp"
 
 #include <algorithm>
 #include <chrono>

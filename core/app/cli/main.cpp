@@ -1,0 +1,147 @@
+// rubble: soft-sphere DEM for self-gravitating rubble piles. The entry point only wires the
+// subcommands (each in its own <Name>Command.cpp, see Subcommand.hpp) and turns every exception
+// into one "rubble: ..." line and the documented exit code (README "Exit codes").
+#include "Subcommand.hpp"
+
+#include "core/Error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <Kokkos_Core.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <new>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace
+{
+constexpr const char* kDescription =
+    "rubble - soft-sphere discrete element solver for self-gravitating granular bodies (rubble-pile asteroids).\n"
+    "Units are SI (m, kg, s); periods are in hours. Kokkos options (e.g. --kokkos-threads=2) may be given too.\n";
+
+constexpr const char* kExamples =
+    "\nExamples:\n"
+    "  rubble run                          run the embedded default (configs/demo.toml: a small Didymos\n"
+    "                                      rubble pile built, then spun up to disruption, ~2 min)\n"
+    "  rubble run my.toml --set run.t_end_s=5000\n"
+    "  rubble run my.toml --resume         continue from the newest checkpoint in output.dir\n"
+    "  rubble build configs/build-rcp-small.toml   a small Didymos RCP rubble pile (pile file + Table-2 row)\n"
+    "  rubble shape ../shared/data/shapes/Didymos_A_vert_met.csv --period-h 2.26\n"
+    "  rubble study configs/studies/table3-small.toml -j 2   Table 3 (T_c1, T_c2, T_c3, phi) at a size that runs here\n"
+    "  rubble info output/snap_0000000100.h5\n"
+    "  rubble config --defaults > my.toml  every key with its default, unit and range\n";
+
+// --kokkos-threads / --kokkos-num-threads: a whole number from 1 to the hardware threads (issue 15
+// item 5: 0 crashed in the first scan, 999 inside Kokkos, -3 and abc aborted). Empty: all valid.
+std::string badKokkosThreads( const std::vector<char*>& kokkos_args )
+{
+    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
+    {
+        const std::string a = kokkos_args[i];
+        for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
+            if ( a.rfind( key, 0 ) == 0 )
+            {
+                const std::string v = a.substr( std::string( key ).size() );
+                const unsigned hw = std::max( 1u, std::thread::hardware_concurrency() );
+                char* end = nullptr;
+                const long n = v.empty() ? 0 : std::strtol( v.c_str(), &end, 10 );
+                if ( v.empty() || *end != '\0' || n < 1 || n > long( hw ) )
+                    return a + ": accepted: a whole number of threads from 1 to " + std::to_string( hw ) +
+                           " (this machine's hardware threads)";
+            }
+    }
+    return "";
+}
+
+// Runs the chosen subcommand; every exception becomes one line and an exit code.
+int runGuarded( const rubble::Subcommand& command, const std::function<void()>& init_kokkos )
+{
+    try
+    {
+        if ( command.needs_kokkos )
+            init_kokkos();
+        return command.action();
+    }
+    catch ( const rubble::InputError& e )
+    {
+        std::cerr << "rubble: error: " << e.what() << "\n";
+        return 2;
+    }
+    catch ( const rubble::IoError& e )
+    {
+        std::cerr << "rubble: error: " << e.what() << "\n";
+        return 2;
+    }
+    catch ( const rubble::RunError& e )
+    {
+        std::cerr << "rubble: run stopped: " << e.what() << "\n";
+        return 4;
+    }
+    catch ( const std::filesystem::filesystem_error& e )
+    {
+        // A folder that is a file, a path that cannot be written: the user's input (issue 15 item 4).
+        std::cerr << "rubble: error: " << e.code().message() << ": '" << e.path1().string() << "'"
+                  << ( e.path2().empty() ? "" : " -> '" + e.path2().string() + "'" ) << "\n";
+        return 2;
+    }
+    catch ( const std::bad_alloc& )
+    {
+        std::cerr << "rubble: error: out of memory (the configuration asks for more than this machine has; fewer "
+                     "particles, or a machine with more memory)\n";
+        return 3;
+    }
+    catch ( const std::exception& e )
+    {
+        std::cerr << "rubble: internal error: " << e.what() << " (please report it with the command line)\n";
+        return 3;
+    }
+    catch ( ... )
+    {
+        std::cerr << "rubble: internal error: unknown exception (please report it with the command line)\n";
+        return 3;
+    }
+}
+} // namespace
+
+int main( int argc, char* argv[] )
+{
+    // --kokkos-* arguments go to Kokkos, which is initialised only by the subcommands that compute.
+    std::vector<char*> kokkos_args{ argv[0] }, cli_args;
+    for ( int i = 0; i < argc; ++i )
+        ( i > 0 && std::string( argv[i] ).rfind( "--kokkos-", 0 ) == 0 ? kokkos_args : cli_args ).push_back( argv[i] );
+    if ( const std::string bad = badKokkosThreads( kokkos_args ); !bad.empty() )
+    {
+        std::cerr << "rubble: error: " << bad << "\n";
+        return 2;
+    }
+    int kokkos_argc = static_cast<int>( kokkos_args.size() );
+    std::unique_ptr<Kokkos::ScopeGuard> kokkos;
+    auto init_kokkos = [&] { kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() ); };
+
+    CLI::App app( kDescription, "rubble" );
+    app.footer( kExamples );
+    app.require_subcommand( 1 );
+    const std::vector<rubble::Subcommand> commands{ rubble::addRunCommand( app ),    rubble::addBuildCommand( app ),
+                                                    rubble::addStudyCommand( app ),  rubble::addShapeCommand( app ),
+                                                    rubble::addTheoryCommand( app ), rubble::addInfoCommand( app ),
+                                                    rubble::addConfigCommand( app ), rubble::addVersionCommand( app ) };
+    try
+    {
+        app.parse( static_cast<int>( cli_args.size() ), cli_args.data() );
+    }
+    catch ( const CLI::ParseError& e )
+    {
+        // --help and --version print and exit 0; every misuse of the command line is bad input (2).
+        return app.exit( e ) == 0 ? 0 : 2;
+    }
+    for ( const auto& command : commands )
+        if ( *command.cli )
+            return runGuarded( command, init_kokkos );
+    return 0;
+}

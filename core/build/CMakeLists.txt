@@ -1,7 +1,0 @@
-# rubble_build -> run driver, analysis: the rubble-pile builder (`rubble build`).
-#   RadiusDistribution, HcpLattice, SpherePacking: the pieces; RandomPacking: the paper's
-#   collapse / shake / settle procedure as solver runs; PileBuilder: shape -> packing -> core ->
-#   carve -> density -> pile file.
-add_library(rubble_build RadiusDistribution.cpp SpherePacking.cpp HcpLattice.cpp RandomPacking.cpp PileBuilder.cpp)
-target_link_libraries(rubble_build PUBLIC rubble_run rubble_analysis)
-rubble_project_warnings(rubble_build)
