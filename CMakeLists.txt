@@ -68,6 +68,24 @@ add_subdirectory(contact)    # rubble_contact -> core: contact detection and for
 add_subdirectory(analysis)   # rubble_analysis -> core: shape models, Voronoi, stresses, fits (Eigen, Voro++)
 add_subdirectory(core/app)   # rubble_run, rubble_pile, rubble_study, bin/rubble
 
+# ---- install: cmake --install build --prefix PREFIX ---------------------------------------------
+#   PREFIX/bin/rubble, PREFIX/bin/rubble-plot-*  (the plot scripts; they find a Python with h5py)
+#   PREFIX/share/rubble/configs/                  (configs/ and configs/studies/)
+#   PREFIX/share/rubble/shapes/                   (the radar shape models of ../shared/data/shapes, when present)
+#   PREFIX/share/doc/rubble/                      (README, docs/)
+include(GNUInstallDirs)
+install(TARGETS rubble RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rubble/configs)
+install(FILES scripts/rubble_python.py DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(script plot-diagnostics plot-spinup plot-study plot-slopes plot-theory limits-vs-stiffness stiffness-extrapolate)
+  install(PROGRAMS scripts/${script}.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME rubble-${script})
+endforeach()
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/shapes)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/../shared/data/shapes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rubble/shapes)
+endif()
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(RUBBLE_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """T_c1, T_c2 and T_c3 against contact stiffness (issue 13, docs/spinup.md "Convergence").
 
 Reads the table.csv (or table.md) of one or more study folders and takes the cases named CONF (k_N x 1) and
@@ -12,6 +12,13 @@ with the change per doubling of k_N.
 import argparse
 import csv
 import re
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("matplotlib")
 
 import matplotlib
 

@@ -1,10 +1,17 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plot a rubble diagnostics table (output/.../diagnostics.h5): energies and their relative drift,
 momentum and angular momentum, and the shape (axis ratios and extents) against time.
 
     scripts/plot-diagnostics.py output/demo/diagnostics.h5 [-o diagnostics.png]
 """
 import argparse
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "h5py", "matplotlib")
 
 import h5py
 import matplotlib

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plot the surface slopes written by `rubble shape FILE -o slopes.h5` (the paper's Fig. 2): the
 shape seen from +z, +x and +y coloured by slope, a longitude-latitude map, and the area-weighted
 histogram.
@@ -6,6 +6,13 @@ histogram.
     scripts/plot-slopes.py slopes.h5 [-o slopes.png]
 """
 import argparse
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "h5py", "matplotlib")
 
 import h5py
 import matplotlib

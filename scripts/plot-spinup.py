@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots of a spin-up run (the paper's Figs. 5-21 style).
 
     scripts/plot-spinup.py output/demo                 # evolution figure -> output/demo/spinup.png
@@ -14,6 +14,13 @@ each particle's -tr(sigma_i)/3, binned by radius (polydisperse piles).
 """
 import argparse
 import os
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "h5py", "matplotlib")
 
 import h5py
 import matplotlib

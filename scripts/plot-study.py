@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots of a finished (or partly finished) `rubble study` from the CSVs in its folder:
 
   fig23.png  kappa_3 against phi for every case with a found T_c3, with the continuum curves
@@ -12,6 +12,13 @@ import argparse
 import csv
 import math
 import os
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "matplotlib")
 
 import matplotlib
 

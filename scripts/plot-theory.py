@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Continuum spin limits against the friction angle (the curves of the paper's Fig. 23), from
 `rubble theory --csv theory.csv`; optional simulated points (phi_deg, kappa) from a CSV.
 
@@ -6,6 +6,13 @@
     scripts/plot-theory.py theory.csv [--points kappa3.csv] [-o theory.png]
 """
 import argparse
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "matplotlib")
 
 import matplotlib
 

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """T_c1 and T_c2 of two spin-ups that differ only in k_N (k and 2k), and of their extrapolation to
 rigid grains (issue 13, docs/spinup.md "Convergence").
 
@@ -13,6 +13,13 @@ c/a. T_c1 / T_c2 are then read off each curve with the SPEC tolerances (0.01 and
 """
 import argparse
 import sys
+
+import os as _os  # noqa: E402
+import sys as _sys  # noqa: E402
+
+_sys.path.insert(0, _os.path.dirname(_os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+rubble_python.require("numpy", "h5py")
 
 import h5py
 import numpy as np

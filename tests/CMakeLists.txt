@@ -187,3 +187,8 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check-layering.py ${PROJECT_SOURCE_DIR})
 add_test(NAME layering_finds_planted COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check-layering.py --plant)
 set_tests_properties(layering layering_finds_planted PROPERTIES LABELS unit)
+
+# Install and packaging (issue 16): the installed binary, configs, shapes and plot scripts run.
+add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
+                                   ${PROJECT_BINARY_DIR}/test-scratch/install)
+set_tests_properties(install_tree PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
