@@ -1,5 +1,10 @@
-# rubble_contact -> core: cell list, neighbour list with skin, id-keyed contact history, the
-# spring-dashpot-slider law and walls. Explicitly instantiated for every enabled execution space.
-add_library(rubble_contact ContactSolver.cpp StiffnessAdvisor.cpp)
+# rubble_contact -> core: contact detection and forces, one room per concept, each explicitly
+# instantiated for every enabled execution space (Backends.hpp):
+#   CellList: hashed cells;  NeighbourList: pair slots (CSR + reverse CSR);  WallList: wall slots;
+#   ContactHistoryStore: id-keyed history across rebuilds and checkpoints;  ContactGeometry and
+#   SpringDashpotSlider: what a model sees and the first model;  ContactForces: the generic kernels,
+#   templated on the model;  ContactSolver: runs them;  StiffnessAdvisor: k_N and dt from the load.
+add_library(rubble_contact CellList.cpp NeighbourList.cpp WallList.cpp ContactHistoryStore.cpp ContactSolver.cpp
+            StiffnessAdvisor.cpp)
 target_link_libraries(rubble_contact PUBLIC rubble_core)
 rubble_project_warnings(rubble_contact)

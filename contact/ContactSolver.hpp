@@ -1,28 +1,29 @@
 #pragma once
-// Contact detection and forces for spheres and walls (SPEC "Contact"):
+// Contact detection and forces for spheres and walls (SPEC "Contact"), the solver that runs the
+// rooms of contact/:
 //
 //   build (when some particle moved more than half the skin, or the order changed):
-//     hashed cell list (count -> scan -> fill; cells of 2 r_min + skin) ->
-//     candidate pairs within r_i + r_j + skin, owned by the larger sphere (ties: smaller id), which
-//     searches a cube of half-width 2 r_i + skin: a radius ratio of 8 costs each sphere
-//     ~(r_i / r_min)^3 cells, not (r_max / r_min)^3 -> per-particle CSR (count -> scan -> fill) ->
-//     reverse CSR (partner -> slots) -> wall slots -> history carried over by id pair.
-//   every step: one generic kernel per slot evaluates the contact law (SpringDashpotSlider) and
-//     writes the slot's force and torques; a gather sums, per particle and in a fixed order, the
-//     slots it owns, those it is partner of, and its wall slots.
+//     CellList (hashed cells of 2 r_min + skin) -> PairList (candidate pairs, CSR by owner and
+//     reverse CSR by partner; NeighbourList.hpp) -> WallList (particle-wall slots) -> history
+//     carried over by id pair (ContactHistoryStore).
+//   every step: the generic kernels of ContactForces.hpp, templated on the contact model
+//     (SpringDashpotSlider), write each slot's force and torques, and the gather sums them per
+//     particle in a fixed order.
 //
 // No atomics in the force path and sorted lists, so the result does not depend on the thread
 // count (bitwise). History is keyed by stable ids and never dropped: every list is sized exactly
 // by its count pass and grows as needed.
-#include "ContactHistory.hpp"
+#include "CellList.hpp"
+#include "ContactHistoryStore.hpp"
+#include "NeighbourList.hpp"
 #include "SpringDashpotSlider.hpp"
+#include "WallList.hpp"
 #include "Walls.hpp"
 
 #include "core/ParticleState.hpp"
 #include "core/Snapshot.hpp"
 
 #include <string>
-#include <type_traits>
 #include <vector>
 
 namespace rubble
@@ -42,35 +43,6 @@ struct ContactStats
     double max_overlap = 0.0; // m, pairs and walls
     double r_min = 0.0;       // smallest radius at the last build, m
     std::size_t builds = 0;   // neighbour-list builds so far
-};
-
-// The per-contact arrays every contact list (pairs, walls) has: key, history, whether it touched
-// at the last evaluation, and the evaluated force and torques. Capacity grows, never shrinks.
-template <class MemSpace>
-struct ContactSlots
-{
-    Kokkos::View<ContactKey*, MemSpace> key;
-    Kokkos::View<ContactHistory*, MemSpace> hist;
-    Kokkos::View<std::uint8_t*, MemSpace> active;
-    Kokkos::View<ContactResult*, MemSpace> out;
-    Index size = 0;
-
-    void resize( Index m )
-    {
-        if ( key.extent( 0 ) < m )
-        {
-            const Index cap = m + m / 2 + 16;
-            auto grow = [cap]( auto& v, const char* label ) {
-                v = std::decay_t<decltype( v )>(
-                    Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
-            };
-            grow( key, "rubble::ContactSlots::key" );
-            grow( hist, "rubble::ContactSlots::hist" );
-            grow( active, "rubble::ContactSlots::active" );
-            grow( out, "rubble::ContactSlots::out" );
-        }
-        size = m;
-    }
 };
 
 template <class ExecSpace>
@@ -119,41 +91,20 @@ class ContactSolver
   public: // phases (public: nvcc's extended lambdas may not live in private member functions)
     bool needsRebuild( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
-    void buildCellList( const ExecSpace& space, const ParticleState<MemSpace>& p );
-    void buildPairs( const ExecSpace& space, const ParticleState<MemSpace>& p );
-    void buildWallSlots( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
-    void carryHistory( const ExecSpace& space );
-    void evaluate( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& v, const Vec3View& w,
-                   double t, double dt );
 
   private:
     ContactParams _params;
     Kokkos::View<Wall*, MemSpace> _walls;
     ContactStats _stats;
     bool _valid = false;
-    bool _import_pending = false;
     Index _n_built = 0, _n_all_built = 0;
-    double _skin = 0.0, _cell = 0.0;
     double _t_built = 0.0;
     Vec3View _x_built;
 
-    // Hashed cell list over all particles (owned and ghosts).
-    IndexView _bucket_offset, _bucket_particles;
-    std::size_t _n_buckets = 0;
-
-    // Pair slots: CSR by owner; slot -> (i, j); reverse CSR by partner.
-    IndexView _own_offset, _slot_i, _slot_j, _rev_offset, _rev_slots;
-    ContactSlots<MemSpace> _pairs;
-
-    // Wall slots: CSR by particle.
-    IndexView _wall_offset;
-    Kokkos::View<int*, MemSpace> _wslot_wall;
-    ContactSlots<MemSpace> _wall_slots;
-
-    // History to carry into the next build (the previous lists, or an imported checkpoint).
-    Kokkos::View<ContactKey*, MemSpace> _carry_key;
-    Kokkos::View<ContactHistory*, MemSpace> _carry_hist;
-
+    CellList<ExecSpace> _cells;
+    PairList<ExecSpace> _pairs;
+    WallList<ExecSpace> _wall_list;
+    ContactHistoryStore<ExecSpace> _history;
     Kokkos::View<int*, MemSpace> _contact_count;
 };
 } // namespace rubble

@@ -1,6 +1,8 @@
 #pragma once
-// Small algorithms usable inside kernels.
+// Small algorithms usable inside kernels, and the device-wide building blocks of CSR lists.
 #include "Types.hpp"
+
+#include <string>
 
 namespace rubble
 {
@@ -17,5 +19,34 @@ KOKKOS_INLINE_FUNCTION void insertionSort( const View& v, Index begin, Index end
             v( b ) = v( b - 1 );
         v( b ) = x;
     }
+}
+
+// Exclusive scan of counts(0..n-1) into offsets(0..n) (offsets(n) = the total); returns the total.
+template <class ExecSpace, class View>
+Index exclusiveScan( const ExecSpace& space, const View& counts, const View& offsets, Index n )
+{
+    Index total = 0;
+    Kokkos::parallel_scan(
+        "rubble::exclusiveScan", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index i, Index& sum, const bool final ) {
+            const Index c = counts( i );
+            if ( final )
+                offsets( i ) = sum;
+            sum += c;
+            if ( final && i + 1 == n )
+                offsets( n ) = sum;
+        },
+        total );
+    if ( n == 0 )
+        Kokkos::deep_copy( space, Kokkos::subview( offsets, 0 ), Index( 0 ) );
+    return total;
+}
+
+// Grows v to hold at least n entries (uninitialised, with headroom); never shrinks.
+template <class View>
+void ensureSize( View& v, std::size_t n, const char* label )
+{
+    if ( v.extent( 0 ) < n )
+        v = View( Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), n + n / 2 + 16 );
 }
 } // namespace rubble

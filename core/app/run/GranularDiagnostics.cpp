@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace rubble
 {
@@ -151,5 +152,54 @@ GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& 
     }
     row.pass_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
     return row;
+}
+
+// Per-particle and per-RVE analysis fields in a snapshot (/analysis, kAnalysisFields and the RVE
+// tables; docs/file-formats.md).
+void writeGranularFields( Hdf5File& f, const GranularFields& g, const HostState& host )
+{
+    const std::uint64_t n = g.volume.size();
+    f.createGroup( "/analysis" );
+    f.writeDataset( "/analysis/voronoi_volume", g.volume, { n } );
+    // Local packing fraction v_i / V_i (0 without a cell), for colouring in ParaView.
+    std::vector<double> packing( n );
+    for ( std::size_t i = 0; i < n; ++i )
+        packing[i] = localPackingFraction( host.radius( i ), g.volume[i] );
+    f.writeDataset( "/analysis/packing_fraction", packing, { n } );
+    f.writeDataset( "/analysis/depth", g.depth, { n } );
+    std::vector<double> stress;
+    for ( const auto& t : g.stress.particle )
+        stress.insert( stress.end(), t.begin(), t.end() );
+    f.writeDataset( "/analysis/stress", stress, { n, 9 } );
+    std::vector<std::int32_t> rve( g.stress.rve.begin(), g.stress.rve.end() );
+    f.writeDataset( "/analysis/rve", rve, { n } );
+    // The mobilized friction angle of each particle's RVE (Eq. 20; NaN outside every RVE).
+    std::vector<double> rve_theta( n, std::numeric_limits<double>::quiet_NaN() );
+    for ( std::size_t i = 0; i < n; ++i )
+        if ( rve[i] >= 0 )
+            rve_theta[i] = g.stress.rves[rve[i]].theta_deg;
+    f.writeDataset( "/analysis/rve_theta_deg", rve_theta, { n } );
+    const std::uint64_t m = g.stress.rves.size();
+    std::vector<double> centre, sigma, principal, p, s, theta, volume, count;
+    for ( const auto& r : g.stress.rves )
+    {
+        centre.insert( centre.end(), { r.centre.x, r.centre.y, r.centre.z } );
+        sigma.insert( sigma.end(), r.sigma.begin(), r.sigma.end() );
+        principal.insert( principal.end(), r.principal.begin(), r.principal.end() );
+        p.push_back( r.p );
+        s.push_back( r.s );
+        theta.push_back( r.theta_deg );
+        volume.push_back( r.volume );
+        count.push_back( double( r.particles ) );
+    }
+    f.createGroup( "/analysis/rves" );
+    f.writeDataset( "/analysis/rves/centre", centre, { m, 3 } );
+    f.writeDataset( "/analysis/rves/stress", sigma, { m, 9 } );
+    f.writeDataset( "/analysis/rves/principal", principal, { m, 3 } );
+    f.writeDataset( "/analysis/rves/pressure", p, { m } );
+    f.writeDataset( "/analysis/rves/shear", s, { m } );
+    f.writeDataset( "/analysis/rves/theta_deg", theta, { m } );
+    f.writeDataset( "/analysis/rves/volume", volume, { m } );
+    f.writeDataset( "/analysis/rves/particles", count, { m } );
 }
 } // namespace rubble

@@ -17,6 +17,8 @@
 
 namespace rubble
 {
+class Hdf5File;
+
 struct GranularRow
 {
     double eta_b = NAN;  // internal packing fraction
@@ -32,6 +34,9 @@ struct GranularFields // per particle, for snapshots
     std::vector<double> volume, depth;
     StressField stress;
 };
+
+// Writes the per-particle and per-RVE fields of one pass into a snapshot (/analysis; docs/file-formats.md).
+void writeGranularFields( Hdf5File& f, const GranularFields& g, const HostState& host );
 
 class GranularDiagnostics
 {

@@ -1,8 +1,11 @@
 #include "RunDriver.hpp"
 
+#include "DiagnosticsTable.hpp"
 #include "ForceField.hpp"
 #include "GranularDiagnostics.hpp"
 #include "InitialConditions.hpp"
+#include "RunFolder.hpp"
+#include "SpinBranches.hpp"
 #include "SpinController.hpp"
 
 #include "analysis/PrincipalAxes.hpp"
@@ -41,153 +44,17 @@ using Exec = Kokkos::DefaultExecutionSpace;
 using Mem = Exec::memory_space;
 using DeviceState = ParticleState<Mem>;
 
-std::string stepName( const std::string& dir, const char* prefix, std::uint64_t step )
-{
-    char buf[64];
-    std::snprintf( buf, sizeof buf, "%s_%010llu.h5", prefix, static_cast<unsigned long long>( step ) );
-    return ( fs::path( dir ) / buf ).string();
-}
-
-// Files "<prefix>_<step>.h5" in dir, sorted by step.
-std::vector<std::pair<std::uint64_t, std::string>> stepFiles( const std::string& dir, const std::string& prefix )
-{
-    std::vector<std::pair<std::uint64_t, std::string>> out;
-    std::error_code ec;
-    if ( !fs::is_directory( dir, ec ) )
-        return out;
-    for ( const auto& e : fs::directory_iterator( dir ) )
-    {
-        const std::string name = e.path().filename().string();
-        if ( name.rfind( prefix + "_", 0 ) != 0 || e.path().extension() != ".h5" )
-            continue;
-        const std::string digits = name.substr( prefix.size() + 1, name.size() - prefix.size() - 4 );
-        if ( digits.empty() || digits.find_first_not_of( "0123456789" ) != std::string::npos )
-            continue;
-        out.emplace_back( std::stoull( digits ), e.path().string() );
-    }
-    std::sort( out.begin(), out.end() );
-    return out;
-}
-
-// Keys whose values differ between two resolved configurations (for the restart warning).
-std::vector<std::string> changedKeys( const std::string& a, const std::string& b )
-{
-    const auto la = resolvedKeyLines( a ), lb = resolvedKeyLines( b );
-    std::vector<std::string> changed;
-    for ( const auto& l : lb )
-        if ( std::find( la.begin(), la.end(), l ) == la.end() )
-            changed.push_back( l.substr( 0, l.find( " =" ) ) );
-    return changed;
-}
-
-std::vector<TimeSeriesColumn> diagnosticColumns()
-{
-    return {
-        { "time_s", "s", "simulated time" },
-        { "step", "", "step number" },
-        { "total_mass_kg", "kg", "total mass of the particles" },
-        { "kinetic_energy_J", "J", "translational kinetic energy" },
-        { "rotational_energy_J", "J", "rotational kinetic energy of the spheres" },
-        { "potential_energy_J", "J", "gravitational potential energy" },
-        { "total_energy_J", "J", "kinetic + rotational + potential" },
-        { "momentum_x_kg_m_s", "kg m/s", "total linear momentum, x" },
-        { "momentum_y_kg_m_s", "kg m/s", "total linear momentum, y" },
-        { "momentum_z_kg_m_s", "kg m/s", "total linear momentum, z" },
-        { "angular_momentum_x_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, x" },
-        { "angular_momentum_y_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, y" },
-        { "angular_momentum_z_kg_m2_s", "kg m^2/s", "total angular momentum about the origin, z" },
-        { "a_m", "m", "largest extent along the principal axes" },
-        { "b_m", "m", "intermediate extent" },
-        { "c_m", "m", "smallest extent" },
-        { "b_over_a", "", "axis ratio b/a" },
-        { "c_over_a", "", "axis ratio c/a" },
-        { "max_distance_m", "m", "largest distance of a particle from the centre of mass" },
-        { "pair_contacts", "", "touching particle pairs" },
-        { "wall_contacts", "", "touching particle-wall pairs" },
-        { "coordination_number", "", "mean number of particle contacts per particle (2 pairs / N)" },
-        { "max_overlap_over_rmin", "", "largest overlap divided by the smallest radius" },
-        // Spin-up (spin.enabled; NaN otherwise).
-        { "spin_period_target_h", "h", "period prescribed by the spin path" },
-        { "spin_period_h", "h", "measured spin period of the main body about its largest-moment axis" },
-        { "main_body_particles", "", "particles of the main body (not shed)" },
-        { "disrupted", "", "1 once global disruption has been detected (the spin is no longer held)" },
-        // Granular analysis (analysis.enabled; Eqs. 13-21).
-        { "eta_b", "", "internal packing fraction: mean Voronoi packing of internal particles (Eq. 14)" },
-        { "internal_particles", "", "particles deeper than analysis.internal_depth_m below the surface" },
-        { "zero_contact_fraction", "", "fraction of main-body particles with no contact" },
-        { "one_contact_fraction", "", "fraction of main-body particles with one contact" },
-        { "s_max_Pa", "Pa", "largest RVE shear stress s = (s1 - s3)/2" },
-        { "p_max_Pa", "Pa", "most compressive RVE mean stress p = (s1 + s2 + s3)/3 (Eq. 21b; compression negative)" },
-        { "theta_max_deg", "deg", "largest mobilized friction angle asin(s/p) over the RVEs (Eq. 20)" },
-        { "antisymmetry_max", "", "largest |antisymmetric| / |symmetric| part of an RVE stress" },
-        { "rve_s_max", "", "index of the RVE with s_max" },
-        { "rve_p_max", "", "index of the RVE with p_max" },
-        { "rve_theta_max", "", "index of the RVE with theta_max" },
-        { "rves", "", "number of RVEs" },
-        { "voronoi_wall_s", "s", "wall time of the Voronoi tessellation of this row" },
-        { "analysis_wall_s", "s", "wall time of the whole analysis pass of this row" },
-    };
-}
-
-// Per-particle and per-RVE analysis fields in a snapshot (/analysis, kAnalysisFields and the RVE
-// tables; docs/file-formats.md).
-void writeGranularFields( Hdf5File& f, const GranularFields& g, const HostState& host )
-{
-    const std::uint64_t n = g.volume.size();
-    f.createGroup( "/analysis" );
-    f.writeDataset( "/analysis/voronoi_volume", g.volume, { n } );
-    // Local packing fraction v_i / V_i (0 without a cell), for colouring in ParaView.
-    std::vector<double> packing( n );
-    for ( std::size_t i = 0; i < n; ++i )
-        packing[i] = localPackingFraction( host.radius( i ), g.volume[i] );
-    f.writeDataset( "/analysis/packing_fraction", packing, { n } );
-    f.writeDataset( "/analysis/depth", g.depth, { n } );
-    std::vector<double> stress;
-    for ( const auto& t : g.stress.particle )
-        stress.insert( stress.end(), t.begin(), t.end() );
-    f.writeDataset( "/analysis/stress", stress, { n, 9 } );
-    std::vector<std::int32_t> rve( g.stress.rve.begin(), g.stress.rve.end() );
-    f.writeDataset( "/analysis/rve", rve, { n } );
-    // The mobilized friction angle of each particle's RVE (Eq. 20; NaN outside every RVE).
-    std::vector<double> rve_theta( n, std::numeric_limits<double>::quiet_NaN() );
-    for ( std::size_t i = 0; i < n; ++i )
-        if ( rve[i] >= 0 )
-            rve_theta[i] = g.stress.rves[rve[i]].theta_deg;
-    f.writeDataset( "/analysis/rve_theta_deg", rve_theta, { n } );
-    const std::uint64_t m = g.stress.rves.size();
-    std::vector<double> centre, sigma, principal, p, s, theta, volume, count;
-    for ( const auto& r : g.stress.rves )
-    {
-        centre.insert( centre.end(), { r.centre.x, r.centre.y, r.centre.z } );
-        sigma.insert( sigma.end(), r.sigma.begin(), r.sigma.end() );
-        principal.insert( principal.end(), r.principal.begin(), r.principal.end() );
-        p.push_back( r.p );
-        s.push_back( r.s );
-        theta.push_back( r.theta_deg );
-        volume.push_back( r.volume );
-        count.push_back( double( r.particles ) );
-    }
-    f.createGroup( "/analysis/rves" );
-    f.writeDataset( "/analysis/rves/centre", centre, { m, 3 } );
-    f.writeDataset( "/analysis/rves/stress", sigma, { m, 9 } );
-    f.writeDataset( "/analysis/rves/principal", principal, { m, 3 } );
-    f.writeDataset( "/analysis/rves/pressure", p, { m } );
-    f.writeDataset( "/analysis/rves/shear", s, { m } );
-    f.writeDataset( "/analysis/rves/theta_deg", theta, { m } );
-    f.writeDataset( "/analysis/rves/volume", volume, { m } );
-    f.writeDataset( "/analysis/rves/particles", count, { m } );
-}
-
 class Simulation
 {
   public:
     Simulation( const Config& config, const RunOptions& options )
         : _config( config ), _options( options ), _dir( config.getString( "output.dir" ) ),
           _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ), _lock( _dir, "rubble run" ),
-          _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() )
+          _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
+          _branches( config, _dir, options.quiet )
     {
         // (_lock has created the folder.)
-        removeStaleTemporaries();
+        removeStaleTemporaries( _dir );
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
@@ -195,9 +62,6 @@ class Simulation
         else
             startFresh();
         _max_distance = config.getFloat( "safety.max_distance_m" );
-        _branch_max_h = config.getFloat( "spin.branch_period_max_h" );
-        _branch_min_h = config.getFloat( "spin.branch_period_min_h" );
-        _branch_step_h = config.getFloat( "spin.branch_step_h" );
         if ( _max_distance == 0.0 )
             _max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
     }
@@ -351,44 +215,7 @@ class Simulation
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
         _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
-        // Never overwrite an earlier run silently: one with a checkpoint, or one killed before its
-        // first (snapshots, diagnostics). --resume of the latter starts it again.
-        const std::string checkpoint = latestCheckpoint( _dir );
-        const auto snaps = stepFiles( _dir, "snap" );
-        const std::string earlier = !checkpoint.empty() ? checkpoint : snaps.empty() ? "" : snaps.back().second;
-        if ( !earlier.empty() && !_options.overwrite && !_options.resume_latest )
-            throw InputError( "output directory '" + _dir + "' holds an earlier run ('" + earlier +
-                              "'): resume it with --resume, choose another output.dir (or --output-dir), or pass "
-                              "--overwrite to replace it" );
-        if ( !earlier.empty() && _options.resume_latest && checkpoint.empty() )
-            std::fprintf( stderr,
-                          "rubble: note: no checkpoint in '%s' (the run stopped before its first): starting "
-                          "it again\n",
-                          _dir.c_str() );
-        for ( const char* prefix : { "snap", "checkpoint", "failed" } )
-            for ( const auto& [s, f] : stepFiles( _dir, prefix ) )
-            {
-                fs::remove( f );
-                fs::remove( fs::path( f ).replace_extension( ".xmf" ) );
-            }
-    }
-
-    // Temporary files of a killed writer ("NAME.tmp.PID"): the folder's lock says no other process
-    // writes here, so every one is stale (issue 15, leftovers).
-    void removeStaleTemporaries()
-    {
-        std::error_code ec;
-        for ( const auto& e : fs::directory_iterator( _dir, ec ) )
-        {
-            const std::string name = e.path().filename().string();
-            const auto at = name.rfind( ".tmp." );
-            if ( at != std::string::npos && at + 5 < name.size() &&
-                 name.find_first_not_of( "0123456789", at + 5 ) == std::string::npos )
-            {
-                std::fprintf( stderr, "rubble: note: removing '%s' (left by a killed run)\n", e.path().c_str() );
-                fs::remove( e.path(), ec );
-            }
-        }
+        clearEarlierRun( _dir, _options.overwrite, _options.resume_latest );
     }
 
     void makeForces( const HostState& host )
@@ -492,7 +319,7 @@ class Simulation
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
-        dropBranchesAfter( _time );
+        _branches.dropAfter( _time );
         const double every = _config.getFloat( "analysis.interval_s" );
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
         for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
@@ -520,7 +347,13 @@ class Simulation
         if ( _spin )
         {
             _spin->apply( _state, _time, h );
-            writeBranchCheckpoints( _time - h );
+            _branches.afterStep( *_spin, _time - h, _time, _step,
+                                 [&]( const std::string& path )
+                                 {
+                                     const HostState host = copyState<Kokkos::HostSpace>( _state );
+                                     saveModules( host );
+                                     writeSnapshot( path, host, metadata(), &_checkpoint_extra );
+                                 } );
         }
     }
 
@@ -587,49 +420,19 @@ class Simulation
             _last_analysis_slot = slot;
         if ( _spin && scheduled )
             _spin->observe( _time, ax.ratioBA(), ax.ratioCA(), g.eta_b, analyse );
-        const Vec3 p = mom.momentum(), l = mom.angularMomentum();
-        const ContactStats* cs = _forces->contactStats();
-        _table.append( { _time,
-                         double( _step ),
-                         mom.mass,
-                         mom.ke_trans,
-                         mom.ke_rot,
-                         pe,
-                         mom.kineticEnergy() + pe,
-                         p.x,
-                         p.y,
-                         p.z,
-                         l.x,
-                         l.y,
-                         l.z,
-                         ax.extent[0],
-                         ax.extent[1],
-                         ax.extent[2],
-                         ax.ratioBA(),
-                         ax.ratioCA(),
-                         h.max_distance,
-                         double( cs ? cs->pair_contacts : 0 ),
-                         double( cs ? cs->wall_contacts : 0 ),
-                         cs ? 2.0 * double( cs->pair_contacts ) / double( _state.numOwned() ) : 0.0,
-                         cs ? cs->max_overlap / _r_min : 0.0,
-                         _spin ? _spin->targetPeriodHours( _time ) : NAN,
-                         _spin ? _spin->measuredPeriodHours() : NAN,
-                         _spin ? double( _spin->mainBodyParticles() ) : NAN,
-                         _spin ? double( _spin->disrupted() ) : NAN,
-                         g.eta_b,
-                         g.internal,
-                         g.zero_contact_fraction,
-                         g.one_contact_fraction,
-                         g.s_max,
-                         g.p_max,
-                         g.theta_max_deg,
-                         g.antisymmetry_max,
-                         g.rve_s_max,
-                         g.rve_p_max,
-                         g.rve_theta_max,
-                         g.rves,
-                         g.voronoi_s,
-                         g.pass_s } );
+        DiagnosticsInput d;
+        d.time_s = _time;
+        d.step = _step;
+        d.moments = mom;
+        d.potential_energy_J = pe;
+        d.max_distance_m = h.max_distance;
+        d.axes = ax;
+        d.contacts = _forces->contactStats();
+        d.n_particles = _state.numOwned();
+        d.r_min_m = _r_min;
+        d.spin = _spin.get();
+        d.granular = g;
+        _table.append( diagnosticsRow( d ) );
         _table.flush();
     }
 
@@ -670,63 +473,6 @@ class Simulation
         _last_snapshot_step = _step;
     }
 
-    // A checkpoint each time the prescribed period crosses a grid mark of the branch window, so that
-    // hold runs of a T_c3 search branch from the spin-up instead of redoing it.
-    void writeBranchCheckpoints( double t_before )
-    {
-        const double hi = _branch_max_h, lo = _branch_min_h, grid = _branch_step_h;
-        if ( hi <= 0 )
-            return;
-        const double before = _spin->targetPeriodHours( t_before ), now = _spin->targetPeriodHours( _time );
-        // Marks m with now <= m < before (the period falls during spin-up).
-        const double m = std::ceil( now / grid - 1e-9 ) * grid;
-        if ( !( m < before - 1e-12 && m >= lo - 1e-12 && m <= hi + 1e-12 ) )
-            return;
-        char name[64];
-        std::snprintf( name, sizeof name, "branch_T%.4fh.h5", m );
-        const std::string path = ( fs::path( _dir ) / name ).string();
-        const HostState host = copyState<Kokkos::HostSpace>( _state );
-        saveModules( host );
-        writeSnapshot( path, host, metadata(), &_checkpoint_extra );
-        const std::string index = ( fs::path( _dir ) / "branches.csv" ).string();
-        std::string text;
-        if ( fs::exists( index ) )
-        {
-            std::ifstream in( index );
-            text.assign( std::istreambuf_iterator<char>( in ), std::istreambuf_iterator<char>() );
-        }
-        else
-            text = "# period_mark_h, time_s, step, period_at_checkpoint_h, file\n";
-        char row[256];
-        std::snprintf( row, sizeof row, "%.4f, %.17g, %llu, %.10f, %s\n", m, _time,
-                       static_cast<unsigned long long>( _step ), now, name );
-        writeTextFileAtomic( index, text + row );
-        if ( !_options.quiet )
-            std::fprintf( stderr,
-                          "rubble: branch checkpoint %s (T = %.6f h at t = %.9g s; hold runs: --restart it "
-                          "with --set spin.hold_from_s=%.17g)\n",
-                          path.c_str(), now, _time, _time );
-    }
-
-    // A resumed spin-up passes the marks after its checkpoint again: their rows (and files) are rewritten.
-    void dropBranchesAfter( double t )
-    {
-        const std::string index = ( fs::path( _dir ) / "branches.csv" ).string();
-        if ( !fs::exists( index ) )
-            return;
-        std::ifstream in( index );
-        std::string line, kept;
-        while ( std::getline( in, line ) )
-        {
-            double mark = 0, time = 0;
-            if ( line.empty() || line[0] == '#' || std::sscanf( line.c_str(), "%lf, %lf", &mark, &time ) != 2 ||
-                 time <= t + 1e-9 * std::max( 1.0, std::abs( t ) ) )
-                kept += line + "\n";
-        }
-        in.close();
-        writeTextFileAtomic( index, kept );
-    }
-
     void saveModules( const HostState& host )
     {
         _checkpoint_extra.rng_state = _rng.state();
@@ -742,13 +488,7 @@ class Simulation
         const std::string path = stepName( _dir, "checkpoint", _step );
         writeSnapshot( path, host, metadata(), &_checkpoint_extra );
         _last_checkpoint_step = _step;
-        // Keep the two newest checkpoints.
-        auto files = stepFiles( _dir, "checkpoint" );
-        for ( std::size_t k = 0; k + 2 < files.size(); ++k )
-        {
-            fs::remove( files[k].second );
-            fs::remove( fs::path( files[k].second ).replace_extension( ".xmf" ) );
-        }
+        keepNewestCheckpoints( _dir, 2 );
     }
 
     std::unique_ptr<SpinController> _spin;
@@ -759,13 +499,13 @@ class Simulation
     Random _rng;
     FolderLock _lock; // one run per output folder, from before the first file is touched
     TimeSeriesTable _table;
+    SpinBranches _branches; // T_c3 branch checkpoints of a spin-up
     DeviceState _state;
     std::unique_ptr<ForceField> _forces;
     double _r_min = 1.0;
     double _last_overlap_warning = 0.0;
     bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
-    double _branch_max_h = 0.0, _branch_min_h = 0.0, _branch_step_h = 0.01;
     GranularRow _granular_row;
     GranularFields _granular_fields;
     std::uint64_t _granular_step = ~std::uint64_t( 0 );
@@ -777,29 +517,6 @@ class Simulation
     bool _resumed = false;
 };
 } // namespace
-
-std::vector<std::string> resolvedKeyLines( const std::string& t )
-{
-    std::vector<std::string> out;
-    std::istringstream in( t );
-    std::string section, line;
-    while ( std::getline( in, line ) )
-    {
-        if ( line.empty() || line[0] == '#' )
-            continue;
-        if ( line[0] == '[' )
-            section = line.substr( 1, line.size() - 2 );
-        else
-            out.push_back( section + "." + line );
-    }
-    return out;
-}
-
-std::string latestCheckpoint( const std::string& dir )
-{
-    const auto files = stepFiles( dir, "checkpoint" );
-    return files.empty() ? std::string() : files.back().second;
-}
 
 RunSummary runSimulation( const Config& config, const RunOptions& options )
 {

@@ -1,5 +1,7 @@
 #pragma once
 // The run driver: the time-step loop with its outputs (the top floor; knows every module).
+#include "RunFolder.hpp"
+
 #include "core/Config.hpp"
 
 #include <cstdint>
@@ -28,9 +30,4 @@ struct RunSummary
 
 RunSummary runSimulation( const Config& config, const RunOptions& options );
 
-// The checkpoint with the highest step in dir, or "" when there is none.
-std::string latestCheckpoint( const std::string& dir );
-
-// The "section.key = value" lines of a resolved configuration (Config::resolvedToml), in order.
-std::vector<std::string> resolvedKeyLines( const std::string& resolved_toml );
 } // namespace rubble

@@ -1,0 +1,160 @@
+#pragma once
+// The generic force kernels, templated on the contact model (SpringDashpotSlider is the first; a
+// model is a copyable type with KOKKOS_INLINE_FUNCTION ContactResult evaluate(const ContactPoint&,
+// double dt, ContactHistory&) const). One kernel per list evaluates each slot's geometry, the model
+// and the slot's force and torques; the gather then sums, per particle and in a fixed order, the
+// slots it owns, those it is partner of and its wall slots. No atomics: the result does not depend
+// on the thread count (bitwise).
+#include "ContactGeometry.hpp"
+#include "NeighbourList.hpp"
+#include "WallList.hpp"
+
+namespace rubble
+{
+struct ContactCounts
+{
+    double max_overlap = 0.0; // m
+    Index touching = 0;
+};
+
+// Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt.
+template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                 const Kokkos::View<double* [3], MemSpace>& v,
+                                 const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt )
+{
+    auto x = p.x;
+    auto r = p.radius;
+    auto mass = p.mass;
+    auto si = list.slot_i;
+    auto sj = list.slot_j;
+    auto hist = list.slots.hist;
+    auto active = list.slots.active;
+    auto out = list.slots.out;
+    ContactCounts c;
+    Kokkos::parallel_reduce(
+        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.slots.size ),
+        KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
+            const Index i = si( s ), j = sj( s );
+            const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
+                                                 load3( v, i ), load3( v, j ), load3( w, i ), load3( w, j ) );
+            if ( cp.overlap > 0.0 )
+            {
+                out( s ) = model.evaluate( cp, dt, hist( s ) );
+                active( s ) = 1;
+                ++nt;
+                if ( cp.overlap > mo )
+                    mo = cp.overlap;
+            }
+            else
+            {
+                hist( s ) = ContactHistory(); // the contact ended: its springs are gone
+                active( s ) = 0;
+            }
+        },
+        Kokkos::Max<double>( c.max_overlap ), c.touching );
+    return c;
+}
+
+// Wall slots of the owned particles, walls at time t.
+template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                 const Kokkos::View<double* [3], MemSpace>& v,
+                                 const Kokkos::View<double* [3], MemSpace>& w,
+                                 const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
+                                 double dt )
+{
+    ContactCounts c;
+    if ( list.slots.size == 0 )
+        return c;
+    auto x = p.x;
+    auto r = p.radius;
+    auto mass = p.mass;
+    auto wslot_wall = list.wall;
+    auto whist = list.slots.hist;
+    auto wactive = list.slots.active;
+    auto wout = list.slots.out;
+    auto woff = list.offset;
+    Kokkos::parallel_reduce(
+        "rubble::ContactSolver::forces::walls", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
+        KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
+            for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
+            {
+                const Wall& wall = walls( wslot_wall( s ) );
+                Vec3 nrm;
+                double gap;
+                wall.geometry( load3( x, i ), t, nrm, gap );
+                const ContactPoint cp =
+                    wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
+                if ( cp.overlap > 0.0 )
+                {
+                    wout( s ) = model.evaluate( cp, dt, whist( s ) );
+                    wactive( s ) = 1;
+                    ++nt;
+                    if ( cp.overlap > mo )
+                        mo = cp.overlap;
+                }
+                else
+                {
+                    whist( s ) = ContactHistory();
+                    wactive( s ) = 0;
+                }
+            }
+        },
+        Kokkos::Max<double>( c.max_overlap ), c.touching );
+    return c;
+}
+
+// Adds each owned particle's contact forces and torques to p.force, p.torque; count(k) = its contacts.
+template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
+void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
+                          const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count )
+{
+    auto own = pairs.own_offset;
+    auto rev = pairs.rev_offset;
+    auto rslots = pairs.rev_slots;
+    auto active = pairs.slots.active;
+    auto out = pairs.slots.out;
+    auto woff = walls.offset;
+    auto wactive = walls.slots.active;
+    auto wout = walls.slots.out;
+    auto f = p.force;
+    auto tq = p.torque;
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::forces::gather", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
+        KOKKOS_LAMBDA( const Index k ) {
+            Vec3 fk, tk;
+            int c = 0;
+            for ( Index s = own( k ); s < own( k + 1 ); ++s )
+                if ( active( s ) )
+                {
+                    fk += out( s ).force_i;
+                    tk += out( s ).torque_i;
+                    ++c;
+                }
+            for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
+            {
+                const Index s = rslots( a );
+                if ( active( s ) )
+                {
+                    fk -= out( s ).force_i;
+                    tk += out( s ).torque_j;
+                    ++c;
+                }
+            }
+            for ( Index s = woff( k ); s < woff( k + 1 ); ++s )
+                if ( wactive( s ) )
+                {
+                    fk += wout( s ).force_i;
+                    tk += wout( s ).torque_i;
+                    ++c;
+                }
+            for ( int d = 0; d < 3; ++d )
+            {
+                f( k, d ) += fk[d];
+                tq( k, d ) += tk[d];
+            }
+            count( k ) = c;
+        } );
+}
+} // namespace rubble

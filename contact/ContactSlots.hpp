@@ -1,0 +1,43 @@
+#pragma once
+// The per-contact arrays of a contact list (pairs, walls): key, history, whether it touched at the
+// last evaluation, and the evaluated force and torques.
+#include "ContactGeometry.hpp"
+#include "ContactHistory.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+namespace rubble
+{
+// Capacity grows, never shrinks.
+template <class MemSpace>
+struct ContactSlots
+{
+    Kokkos::View<ContactKey*, MemSpace> key;
+    Kokkos::View<ContactHistory*, MemSpace> hist;
+    Kokkos::View<std::uint8_t*, MemSpace> active;
+    Kokkos::View<ContactResult*, MemSpace> out;
+    Index size = 0;
+
+    void resize( Index m )
+    {
+        if ( key.extent( 0 ) < m )
+        {
+            const Index cap = m + m / 2 + 16;
+            auto grow = [cap]( auto& v, const char* label ) {
+                v = std::decay_t<decltype( v )>(
+                    Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
+            };
+            grow( key, "rubble::ContactSlots::key" );
+            grow( hist, "rubble::ContactSlots::hist" );
+            grow( active, "rubble::ContactSlots::active" );
+            grow( out, "rubble::ContactSlots::out" );
+        }
+        size = m;
+    }
+};
+
+} // namespace rubble

@@ -1,0 +1,141 @@
+#include "NeighbourList.hpp"
+
+#include "Backends.hpp"
+
+#include "core/DeviceAlgorithms.hpp"
+
+namespace rubble
+{
+namespace
+{
+// Visits the candidate partners j of owner i: r_j <= r_i (ties: larger id), |x_j - x_i| < r_i + r_j + skin.
+template <class MemSpace>
+struct PairSearch
+{
+    Kokkos::View<double* [3], MemSpace> x;
+    Kokkos::View<double*, MemSpace> r;
+    Kokkos::View<ParticleId*, MemSpace> id;
+    Kokkos::View<Index*, MemSpace> bucket_offset, bucket_particles;
+    CellHash hash;
+    double skin;
+
+    KOKKOS_INLINE_FUNCTION bool owns( Index i, Index j ) const
+    {
+        return r( j ) < r( i ) || ( r( j ) == r( i ) && id( j ) > id( i ) );
+    }
+
+    template <class F>
+    KOKKOS_INLINE_FUNCTION void forEach( Index i, F&& f ) const
+    {
+        const Vec3 xi = load3( x, i );
+        const double ri = r( i );
+        const double reach = 2.0 * ri + skin;
+        std::int64_t lo[3], hi[3];
+        for ( int d = 0; d < 3; ++d )
+        {
+            lo[d] = hash.coord( xi[d] - reach );
+            hi[d] = hash.coord( xi[d] + reach );
+        }
+        for ( std::int64_t cx = lo[0]; cx <= hi[0]; ++cx )
+            for ( std::int64_t cy = lo[1]; cy <= hi[1]; ++cy )
+                for ( std::int64_t cz = lo[2]; cz <= hi[2]; ++cz )
+                {
+                    const std::uint64_t b = hash.bucket( cx, cy, cz );
+                    for ( Index k = bucket_offset( b ); k < bucket_offset( b + 1 ); ++k )
+                    {
+                        const Index j = bucket_particles( k );
+                        if ( j == i || !owns( i, j ) )
+                            continue;
+                        // The bucket may hold other cells (hash collisions): visit j from its own cell only.
+                        if ( hash.coord( x( j, 0 ) ) != cx || hash.coord( x( j, 1 ) ) != cy ||
+                             hash.coord( x( j, 2 ) ) != cz )
+                            continue;
+                        const double cut = ri + r( j ) + skin;
+                        if ( norm2( load3( x, j ) - xi ) < cut * cut )
+                            f( j );
+                    }
+                }
+    }
+};
+} // namespace
+
+template <class ExecSpace>
+PairList<ExecSpace>::PairList()
+    : own_offset( "rubble::ContactSolver::own_offset", 1 ), rev_offset( "rubble::ContactSolver::rev_offset", 1 )
+{
+}
+
+template <class ExecSpace>
+void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<MemSpace>& p,
+                                 const CellList<ExecSpace>& cells )
+{
+    const Index n = p.numOwned();
+    const PairSearch<MemSpace> search{ p.x, p.radius, p.id, cells.offset, cells.particles, cells.hash(), cells.skin };
+    // count -> scan -> fill
+    IndexView count( "rubble::ContactSolver::pair_count", n + 1 );
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::pairs::count", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index i ) {
+            Index c = 0;
+            search.forEach( i, [&]( Index ) { ++c; } );
+            count( i ) = c;
+        } );
+    ensureSize( own_offset, n + 1, "rubble::ContactSolver::own_offset" );
+    const Index m = exclusiveScan( space, count, own_offset, n );
+    ensureSize( slot_i, m, "rubble::ContactSolver::slot_i" );
+    ensureSize( slot_j, m, "rubble::ContactSolver::slot_j" );
+    slots.resize( m );
+    auto own = own_offset;
+    auto si = slot_i;
+    auto sj = slot_j;
+    auto key = slots.key;
+    auto id = p.id;
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::pairs::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index i ) {
+            Index s = own( i );
+            search.forEach( i,
+                            [&]( Index j )
+                            {
+                                si( s ) = i;
+                                sj( s ) = j;
+                                ++s;
+                            } );
+            // Canonical order (by partner id): the force sums then do not depend on when or from
+            // which positions the list was built (restart = no restart, bitwise).
+            insertionSort( sj, own( i ), own( i + 1 ), [&]( Index u, Index w ) { return id( u ) < id( w ); } );
+            for ( Index a = own( i ); a < own( i + 1 ); ++a )
+                key( a ) = ContactKey{ id( i ), id( sj( a ) ) };
+        } );
+
+    // Reverse CSR: for each owned partner j, the slots where it is j (sorted by owner id).
+    Kokkos::deep_copy( space, count, Index( 0 ) );
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::reverse::count", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
+        KOKKOS_LAMBDA( const Index s ) {
+            if ( sj( s ) < n )
+                Kokkos::atomic_increment( &count( sj( s ) ) );
+        } );
+    ensureSize( rev_offset, n + 1, "rubble::ContactSolver::rev_offset" );
+    const Index m_rev = exclusiveScan( space, count, rev_offset, n );
+    ensureSize( rev_slots, m_rev, "rubble::ContactSolver::rev_slots" );
+    auto rev = rev_offset;
+    auto rslots = rev_slots;
+    Kokkos::deep_copy( space, count, Index( 0 ) );
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::reverse::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
+        KOKKOS_LAMBDA( const Index s ) {
+            const Index j = sj( s );
+            if ( j < n )
+                rslots( rev( j ) + Kokkos::atomic_fetch_add( &count( j ), Index( 1 ) ) ) = s;
+        } );
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::reverse::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index j ) {
+            insertionSort( rslots, rev( j ), rev( j + 1 ),
+                           [&]( Index u, Index w ) { return id( si( u ) ) < id( si( w ) ); } );
+        } );
+}
+
+RUBBLE_INSTANTIATE_FOR_BACKENDS( PairList )
+} // namespace rubble

@@ -1,0 +1,28 @@
+#pragma once
+// The neighbour list of particle pairs (SPEC "Contact"): candidate pairs within r_i + r_j + skin,
+// each owned by the larger sphere (ties: the smaller id), which searches a cube of half-width
+// 2 r_i + skin in the cell list (a radius ratio of 8 costs each sphere ~(r_i / r_min)^3 cells, not
+// (r_max / r_min)^3). Stored as a per-owner CSR of slots (count -> scan -> fill), each owner's
+// partners sorted by id, and a reverse CSR (partner -> its slots, sorted by owner id) so that the
+// force gather sums every particle's contacts in a fixed order without atomics.
+#include "CellList.hpp"
+#include "ContactSlots.hpp"
+
+namespace rubble
+{
+template <class ExecSpace>
+struct PairList
+{
+    using MemSpace = typename ExecSpace::memory_space;
+    using IndexView = Kokkos::View<Index*, MemSpace>;
+
+    IndexView own_offset; // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
+    IndexView slot_i, slot_j;
+    IndexView rev_offset, rev_slots; // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
+    ContactSlots<MemSpace> slots;    // key (id_i, id_j), history, touching, force
+
+    PairList();
+    // Rebuilds the slots of p's owned particles from the cell list (keys set; history not).
+    void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells );
+};
+} // namespace rubble

@@ -1,0 +1,31 @@
+#pragma once
+// The files of a run folder: step-numbered snapshots and checkpoints, and the comparison of the
+// resolved configuration a checkpoint was written with against this run's.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rubble
+{
+// "<dir>/<prefix>_<step, 10 digits>.h5"
+std::string stepName( const std::string& dir, const char* prefix, std::uint64_t step );
+// Files "<prefix>_<step>.h5" in dir, sorted by step.
+std::vector<std::pair<std::uint64_t, std::string>> stepFiles( const std::string& dir, const std::string& prefix );
+// The checkpoint with the highest step in dir, or "" when there is none.
+std::string latestCheckpoint( const std::string& dir );
+// The "section.key = value" lines of a resolved configuration (Config::resolvedToml), in order.
+std::vector<std::string> resolvedKeyLines( const std::string& resolved_toml );
+// Keys whose values differ between two resolved configurations (for the restart note).
+std::vector<std::string> changedKeys( const std::string& a, const std::string& b );
+// A fresh run into dir: refuses a folder holding an earlier run (a checkpoint, or the snapshots of
+// a run killed before its first) unless overwrite, or resume_latest where there is no checkpoint
+// (it starts again, with a note); then removes the earlier run's step files.
+void clearEarlierRun( const std::string& dir, bool overwrite, bool resume_latest );
+// Temporary files of a killed writer ("NAME.tmp.PID"): the folder's lock says no other process
+// writes here, so every one is stale (issue 15, leftovers).
+void removeStaleTemporaries( const std::string& dir );
+// Removes all but the newest `keep` checkpoints (and their .xmf).
+void keepNewestCheckpoints( const std::string& dir, std::size_t keep );
+} // namespace rubble
