@@ -17,6 +17,28 @@ struct ContactCounts
     Index touching = 0;
 };
 
+// One slot: the model where the contact touches (its force, touching, the overlap counted), else
+// its springs are gone (the contact ended).
+template <class Model, class Out, class Active>
+KOKKOS_INLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt, ContactHistory& hist,
+                                          const Out& out, const Active& active, Index s, double& max_overlap,
+                                          Index& touching )
+{
+    if ( cp.overlap > 0.0 )
+    {
+        out( s ) = model.evaluate( cp, dt, hist );
+        active( s ) = 1;
+        ++touching;
+        if ( cp.overlap > max_overlap )
+            max_overlap = cp.overlap;
+    }
+    else
+    {
+        hist = ContactHistory();
+        active( s ) = 0;
+    }
+}
+
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
@@ -38,19 +60,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
             const Index i = si( s ), j = sj( s );
             const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
                                                  load3( v, i ), load3( v, j ), load3( w, i ), load3( w, j ) );
-            if ( cp.overlap > 0.0 )
-            {
-                out( s ) = model.evaluate( cp, dt, hist( s ) );
-                active( s ) = 1;
-                ++nt;
-                if ( cp.overlap > mo )
-                    mo = cp.overlap;
-            }
-            else
-            {
-                hist( s ) = ContactHistory(); // the contact ended: its springs are gone
-                active( s ) = 0;
-            }
+            evaluateSlot( model, cp, dt, hist( s ), out, active, s, mo, nt );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -86,19 +96,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
                 wall.geometry( load3( x, i ), t, nrm, gap );
                 const ContactPoint cp =
                     wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
-                if ( cp.overlap > 0.0 )
-                {
-                    wout( s ) = model.evaluate( cp, dt, whist( s ) );
-                    wactive( s ) = 1;
-                    ++nt;
-                    if ( cp.overlap > mo )
-                        mo = cp.overlap;
-                }
-                else
-                {
-                    whist( s ) = ContactHistory();
-                    wactive( s ) = 0;
-                }
+                evaluateSlot( model, cp, dt, whist( s ), wout, wactive, s, mo, nt );
             }
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
