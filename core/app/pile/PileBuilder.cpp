@@ -175,15 +175,11 @@ void checkBuildSize( const Config& c, bool hcp, const RadiusDistribution& radii,
 }
 } // namespace
 
-BuildResult buildPile( const Config& c, bool quiet )
+namespace
 {
-    const auto t0 = std::chrono::steady_clock::now();
-    BuildResult res;
-    std::vector<std::string> notes;
-    const TriangleMesh shape = loadBuildShape( c, notes );
-    const MassProperties mp = computeMassProperties( shape );
-    const bool hcp = c.getString( "build.packing" ) == "hcp";
-    const std::string core = c.getString( "build.core" );
+// The radius distribution of build.radius_*, checked against the packing (HCP needs equal radii).
+RadiusDistribution checkedRadii( const Config& c, bool hcp, const std::string& core )
+{
     RadiusDistribution radii{ c.getFloat( "build.radius_min_m" ), c.getFloat( "build.radius_max_m" ),
                               c.getFloat( "build.size_exponent" ) };
     if ( radii.r_max < radii.r_min )
@@ -196,6 +192,122 @@ BuildResult buildPile( const Config& c, bool quiet )
                           std::to_string( radii.r_min ) + ", build.radius_max_m = " + std::to_string( radii.r_max ) );
     if ( hcp && core != "none" && core != "dense" )
         throw InputError( c.sourceName() + ": build.core = \"" + core + "\" needs build.packing = \"random\"" );
+    return radii;
+}
+
+// The collapse-shake-settle parameters (build.* keys) of a random pile of radius r_pile.
+RandomPackingParams randomPackingParams( const Config& c, const RadiusDistribution& radii, double r_pile, bool quiet )
+{
+    RandomPackingParams p;
+    p.radii = radii;
+    p.n_particles = static_cast<std::size_t>( std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
+    p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;
+    p.cloud_fill = c.getFloat( "build.cloud_fill" );
+    p.eps = c.getFloat( "build.eps" );
+    p.steps_per_collision = c.getFloat( "build.steps_per_collision" );
+    p.collapse_time_s = c.getFloat( "build.collapse_time_s" );
+    p.shake_g = c.getFloat( "build.shake_gravity_m_s2" );
+    p.shake_gamma = c.getFloat( "build.shake_gamma" );
+    p.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
+    p.shake_cycles = c.getFloat( "build.shake_cycles" );
+    p.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
+    p.settle_time_s = c.getFloat( "build.settle_time_s" );
+    p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
+    p.quiet = quiet;
+    return p;
+}
+
+// RCPC: the random spheres that would overlap an HCP ball of the core's radius give way to it (a
+// true overlap test, so that random spheres stay in the lattice's dimples).
+SpherePacking withHcpCore( const SpherePacking& packing, double r, double gap, double core_radius )
+{
+    SpherePacking merged = hcpBall( r, gap, core_radius - r, 1 );
+    const std::size_t n_core = merged.size();
+    for ( std::size_t i = 0; i < packing.size(); ++i )
+    {
+        const double ri = packing.radius[i], di = norm( packing.centre[i] );
+        bool free = di >= core_radius + ri;
+        if ( !free && di > core_radius - ri )
+        {
+            free = true;
+            for ( std::size_t k = 0; k < n_core && free; ++k )
+            {
+                const double s = ri + merged.radius[k];
+                free = norm2( packing.centre[i] - merged.centre[k] ) >= s * s;
+            }
+        }
+        if ( free )
+            merged.add( packing.centre[i], ri, 0 );
+    }
+    return merged;
+}
+
+// The pile: a snapshot at rest (runs start from it: initial.kind = "file"), plus /pile and /shape.
+void writePileFile( const BuildResult& res, const SpherePacking& carved, const std::vector<double>& rho,
+                    const Config& c, const TriangleMesh& shape, double core_radius_m )
+{
+    if ( fs::path( res.output ).has_parent_path() )
+        fs::create_directories( fs::path( res.output ).parent_path() );
+    const PileSummary& s = res.summary;
+    writeSnapshot( res.output, stateFromPacking( carved, rho ), RunMetadata{ 0.0, 0, 0.0, c.resolvedToml() }, nullptr,
+                   [&]( Hdf5File& f )
+                   {
+                       f.createGroup( "/pile" );
+                       f.writeAttribute( "/pile", "name", s.name );
+                       f.writeAttribute( "/pile", "shape_source", s.shape_source );
+                       f.writeAttribute( "/pile", "n_particles", std::uint64_t( s.n ) );
+                       f.writeAttribute( "/pile", "n_core", std::uint64_t( s.n_core ) );
+                       f.writeAttribute( "/pile", "radius_min_m", s.r_min );
+                       f.writeAttribute( "/pile", "radius_max_m", s.r_max );
+                       f.writeAttribute( "/pile", "grain_density_kg_m3", s.grain_density );
+                       f.writeAttribute( "/pile", "core_grain_density_kg_m3", s.core_grain_density );
+                       f.writeAttribute( "/pile", "core_radius_m", core_radius_m );
+                       f.writeAttribute( "/pile", "bulk_density_kg_m3", s.bulk_density );
+                       f.writeAttribute( "/pile", "total_mass_kg", s.total_mass );
+                       f.writeAttribute( "/pile", "shape_volume_m3", s.shape_volume );
+                       f.writeAttribute( "/pile", "packing_fraction", s.packing_fraction );
+                       writeShapeGroup( f, "/shape", shape );
+                   } );
+}
+
+// A report beside the pile: the Table 2 row, the cost of each step, and the notes.
+std::string buildReport( const BuildResult& res, const std::vector<std::string>& notes )
+{
+    const PileSummary& s = res.summary;
+    std::ostringstream os;
+    os << "# rubble build: " << s.name << "\n\n"
+       << PileSummary::markdownHeader() << s.markdownRow() << "\n"
+       << "Bulk density " << s.bulk_density << " kg/m^3, shape volume " << num( "%.6g", s.shape_volume / 1e9 )
+       << " km^3 (D_eq " << num( "%.1f", s.shape_d_eq ) << " m), total mass " << num( "%.4g", s.total_mass )
+       << " kg; core particles " << s.n_core << ".\n\n";
+    if ( !res.stages.empty() )
+    {
+        os << "| step | particles | steps | simulated (s) | wall (s) | particle-steps/s |\n|---|---|---|---|---|---|\n";
+        for ( const auto& st : res.stages )
+            os << "| " << st.name << " | " << st.particles << " | " << st.steps << " | " << st.simulated_s << " | "
+               << num( "%.1f", st.wall_s ) << " | "
+               << ( st.skipped ? std::string( "(done earlier)" ) : num( "%.3g", st.particleStepsPerSecond() ) )
+               << " |\n";
+        os << "\n";
+    }
+    os << "Total wall time of this invocation: " << num( "%.1f", res.wall_s ) << " s.\n";
+    for ( const auto& n : notes )
+        os << "\n- " << n;
+    os << "\n";
+    return os.str();
+}
+} // namespace
+
+BuildResult buildPile( const Config& c, bool quiet )
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    BuildResult res;
+    std::vector<std::string> notes;
+    const TriangleMesh shape = loadBuildShape( c, notes );
+    const MassProperties mp = computeMassProperties( shape );
+    const bool hcp = c.getString( "build.packing" ) == "hcp";
+    const std::string core = c.getString( "build.core" );
+    RadiusDistribution radii = checkedRadii( c, hcp, core );
     // Resolution knob: the same configuration at any particle count.
     const auto target = c.getInt( "build.target_particles" );
     double scale = 1.0;
@@ -221,24 +333,8 @@ BuildResult buildPile( const Config& c, bool quiet )
         packing = hcpBall( radii.r_min, gap, r_circ + radii.r_min );
     else
     {
-        RandomPackingParams p;
-        p.radii = radii;
         const double r_pile = randomPileRadius( c, r_circ, radii.r_max );
-        p.n_particles =
-            static_cast<std::size_t>( std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
-        p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;
-        p.cloud_fill = c.getFloat( "build.cloud_fill" );
-        p.eps = c.getFloat( "build.eps" );
-        p.steps_per_collision = c.getFloat( "build.steps_per_collision" );
-        p.collapse_time_s = c.getFloat( "build.collapse_time_s" );
-        p.shake_g = c.getFloat( "build.shake_gravity_m_s2" );
-        p.shake_gamma = c.getFloat( "build.shake_gamma" );
-        p.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
-        p.shake_cycles = c.getFloat( "build.shake_cycles" );
-        p.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
-        p.settle_time_s = c.getFloat( "build.settle_time_s" );
-        p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
-        p.quiet = quiet;
+        const RandomPackingParams p = randomPackingParams( c, radii, r_pile, quiet );
         if ( !quiet )
             std::fprintf( stderr,
                           "rubble build: random pile of %zu spheres (radius %.4g m to hold the shape's "
@@ -253,29 +349,7 @@ BuildResult buildPile( const Config& c, bool quiet )
                              " m) may not cover the shape (circumscribed radius " + num( "%.4g", r_circ ) +
                              " m): raise build.pile_margin_m" );
         if ( core == "hcp" )
-        {
-            // RCPC: the random spheres that would overlap an HCP ball of the core's radius give way
-            // to it (a true overlap test, so that random spheres stay in the lattice's dimples).
-            SpherePacking merged = hcpBall( radii.r_min, gap, core_radius - radii.r_min, 1 );
-            const std::size_t n_core = merged.size();
-            for ( std::size_t i = 0; i < packing.size(); ++i )
-            {
-                const double ri = packing.radius[i], di = norm( packing.centre[i] );
-                bool free = di >= core_radius + ri;
-                if ( !free && di > core_radius - ri )
-                {
-                    free = true;
-                    for ( std::size_t k = 0; k < n_core && free; ++k )
-                    {
-                        const double s = ri + merged.radius[k];
-                        free = norm2( packing.centre[i] - merged.centre[k] ) >= s * s;
-                    }
-                }
-                if ( free )
-                    merged.add( packing.centre[i], ri, 0 );
-            }
-            packing = std::move( merged );
-        }
+            packing = withHcpCore( packing, radii.r_min, gap, core_radius );
     }
 
     SpherePacking carved = carve( packing, shape, c.getFloat( "build.carve_depth_radii" ) );
@@ -302,56 +376,11 @@ BuildResult buildPile( const Config& c, bool quiet )
                 std::fprintf( stderr, "rubble build: WARNING: %s\n", coarse.c_str() );
         }
     }
-
-    // The pile: a snapshot at rest (runs start from it: initial.kind = "file"), plus /pile and /shape.
     res.output = c.getString( "build.output" );
-    if ( fs::path( res.output ).has_parent_path() )
-        fs::create_directories( fs::path( res.output ).parent_path() );
-    const PileSummary& s = res.summary;
-    writeSnapshot( res.output, stateFromPacking( carved, rho ), RunMetadata{ 0.0, 0, 0.0, c.resolvedToml() }, nullptr,
-                   [&]( Hdf5File& f )
-                   {
-                       f.createGroup( "/pile" );
-                       f.writeAttribute( "/pile", "name", s.name );
-                       f.writeAttribute( "/pile", "shape_source", s.shape_source );
-                       f.writeAttribute( "/pile", "n_particles", std::uint64_t( s.n ) );
-                       f.writeAttribute( "/pile", "n_core", std::uint64_t( s.n_core ) );
-                       f.writeAttribute( "/pile", "radius_min_m", s.r_min );
-                       f.writeAttribute( "/pile", "radius_max_m", s.r_max );
-                       f.writeAttribute( "/pile", "grain_density_kg_m3", s.grain_density );
-                       f.writeAttribute( "/pile", "core_grain_density_kg_m3", s.core_grain_density );
-                       f.writeAttribute( "/pile", "core_radius_m", core == "none" ? 0.0 : core_radius );
-                       f.writeAttribute( "/pile", "bulk_density_kg_m3", s.bulk_density );
-                       f.writeAttribute( "/pile", "total_mass_kg", s.total_mass );
-                       f.writeAttribute( "/pile", "shape_volume_m3", s.shape_volume );
-                       f.writeAttribute( "/pile", "packing_fraction", s.packing_fraction );
-                       writeShapeGroup( f, "/shape", shape );
-                   } );
+    writePileFile( res, carved, rho, c, shape, core == "none" ? 0.0 : core_radius );
     res.wall_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
-
-    // A report beside the pile: the Table 2 row, the cost of each step, and the notes.
-    std::ostringstream os;
-    os << "# rubble build: " << s.name << "\n\n"
-       << PileSummary::markdownHeader() << s.markdownRow() << "\n"
-       << "Bulk density " << s.bulk_density << " kg/m^3, shape volume " << num( "%.6g", s.shape_volume / 1e9 )
-       << " km^3 (D_eq " << num( "%.1f", s.shape_d_eq ) << " m), total mass " << num( "%.4g", s.total_mass )
-       << " kg; core particles " << s.n_core << ".\n\n";
-    if ( !res.stages.empty() )
-    {
-        os << "| step | particles | steps | simulated (s) | wall (s) | particle-steps/s |\n|---|---|---|---|---|---|\n";
-        for ( const auto& st : res.stages )
-            os << "| " << st.name << " | " << st.particles << " | " << st.steps << " | " << st.simulated_s << " | "
-               << num( "%.1f", st.wall_s ) << " | "
-               << ( st.skipped ? std::string( "(done earlier)" ) : num( "%.3g", st.particleStepsPerSecond() ) )
-               << " |\n";
-        os << "\n";
-    }
-    os << "Total wall time of this invocation: " << num( "%.1f", res.wall_s ) << " s.\n";
-    for ( const auto& n : notes )
-        os << "\n- " << n;
-    os << "\n";
     res.report = ( fs::path( res.output ).replace_extension( ".md" ) ).string();
-    writeTextFileAtomic( res.report, os.str() );
+    writeTextFileAtomic( res.report, buildReport( res, notes ) );
     return res;
 }
 } // namespace rubble
