@@ -169,13 +169,193 @@ std::string commandLine( const StudyJob& job, const std::string& exe, int thread
 }
 } // namespace
 
+namespace
+{
+// SIGINT/SIGTERM set g_study_stop while a study runs (restored after).
+struct StopSignals
+{
+    struct sigaction old_int
+    {
+    };
+    struct sigaction old_term
+    {
+    };
+    StopSignals()
+    {
+        struct sigaction sa
+        {
+        };
+        sa.sa_handler = onStudySignal;
+        sigemptyset( &sa.sa_mask );
+        sa.sa_flags = 0;
+        sigaction( SIGINT, &sa, &old_int );
+        sigaction( SIGTERM, &sa, &old_term );
+        g_study_stop = 0;
+    }
+    ~StopSignals()
+    {
+        sigaction( SIGINT, &old_int, nullptr );
+        sigaction( SIGTERM, &old_term, nullptr );
+    }
+    StopSignals( const StopSignals& ) = delete;
+    StopSignals& operator=( const StopSignals& ) = delete;
+};
+
+// The job loop of one study process: up to `slots` child processes, started as their inputs are
+// ready (the plan is refreshed from disk after every job), reported as they finish, stopped with
+// SIGTERM (each writes a checkpoint) when the study is interrupted.
+class JobScheduler
+{
+  public:
+    JobScheduler( const StudyRunOptions& o, StudyPlan& plan, int slots, int threads, std::ostream& out )
+        : _o( o ), _plan( plan ), _slots( slots ), _threads( threads ), _out( out ),
+          _t0( std::chrono::steady_clock::now() )
+    {
+    }
+
+    // Runs until no job is ready or running; false when a stop signal ended it.
+    bool run()
+    {
+        bool replan = true; // look for ready jobs (at the start, after each job)
+        bool stop_sent = false;
+        for ( ;; )
+        {
+            if ( !g_study_stop && replan )
+            {
+                replan = false;
+                startReadyJobs();
+            }
+            if ( _running.empty() )
+                break;
+            int ws = 0;
+            const pid_t pid = waitpid( -1, &ws, WNOHANG );
+            if ( g_study_stop && !stop_sent )
+            {
+                for ( const auto& r : _running )
+                    kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
+                stop_sent = true;
+            }
+            if ( pid == 0 || ( pid < 0 && errno == EINTR ) )
+            {
+                reportProgress();
+                usleep( 200000 );
+                continue;
+            }
+            if ( pid < 0 )
+                break;
+            auto it = _running.find( pid );
+            if ( it == _running.end() )
+                continue;
+            replan = true;
+            const Running r = it->second;
+            _running.erase( it );
+            finished( r, ws );
+        }
+        return !g_study_stop;
+    }
+
+    int jobsFinished() const { return _finished; }
+    std::size_t jobsFailed() const { return _failed.size(); }
+    double elapsed() const { return since( _t0 ); }
+
+    static bool selectable( const StudyRunOptions& o, const StudyJob& j )
+    {
+        return !o.piles_only || j.kind == JobKind::Pile;
+    }
+
+  private:
+    static double since( std::chrono::steady_clock::time_point a )
+    {
+        return std::chrono::duration<double>( std::chrono::steady_clock::now() - a ).count();
+    }
+
+    void startReadyJobs()
+    {
+        _plan.refresh( _o.only );
+        for ( const auto& j : _plan.ready() )
+        {
+            if ( int( _running.size() ) >= _slots )
+                break;
+            if ( !selectable( _o, j ) || _failed.count( j.id ) ||
+                 std::any_of( _running.begin(), _running.end(),
+                              [&]( const auto& r ) { return r.second.job.id == j.id; } ) )
+                continue;
+            prepareJob( j );
+            const pid_t pid = spawnJob( j, _o.executable, _threads );
+            Running run;
+            run.job = j;
+            run.start = std::chrono::steady_clock::now();
+            if ( j.kind != JobKind::Pile )
+                run.t_end = Config::fromString( j.config_toml, j.id ).getFloat( "run.t_end_s" );
+            _running[pid] = run;
+            _out << "[" << static_cast<long>( elapsed() ) << " s] start " << j.id << " (" << jobKindName( j.kind )
+                 << ")   log: " << ( fs::path( j.dir ) / "log.txt" ).string() << "\n";
+            _out.flush();
+        }
+    }
+
+    // Nothing finished: a progress report of the running jobs every status_interval_s.
+    void reportProgress()
+    {
+        const double now = elapsed();
+        if ( !( _o.status_interval_s > 0 && now - _last_status >= _o.status_interval_s && !g_study_stop ) )
+            return;
+        _out << "[" << static_cast<long>( now ) << " s] " << _finished << " job(s) done; running:\n";
+        for ( auto& r : _running )
+            _out << progressLine( r.second, now );
+        for ( const auto& c : _plan.results() )
+            if ( c.tc3_status == "searching" )
+                _out << "  " << c.name << " T_c3 search: " << c.search_state << "\n";
+        _out.flush();
+        _last_status = now;
+    }
+
+    void finished( const Running& r, int ws )
+    {
+        const bool ok = WIFEXITED( ws ) && WEXITSTATUS( ws ) == 0;
+        const double wall = since( r.start );
+        char line[160];
+        if ( ok ) // (also while stopping: a run that exits 0 has finished)
+        {
+            markJobDone( r.job );
+            ++_finished;
+            std::snprintf( line, sizeof line, "done in %.1f s", wall );
+        }
+        else if ( g_study_stop )
+            std::snprintf( line, sizeof line, "interrupted after %.1f s (resumes from its checkpoint)", wall );
+        else
+        {
+            _failed.insert( r.job.id );
+            if ( WIFEXITED( ws ) )
+                std::snprintf( line, sizeof line, "FAILED (exit %d) after %.1f s", WEXITSTATUS( ws ), wall );
+            else
+                std::snprintf( line, sizeof line, "FAILED (signal %d) after %.1f s", WTERMSIG( ws ), wall );
+        }
+        _out << "[" << static_cast<long>( elapsed() ) << " s] " << r.job.id << ": " << line;
+        if ( !ok )
+            _out << "   see " << ( fs::path( r.job.dir ) / "log.txt" ).string();
+        _out << "\n";
+        _out.flush();
+    }
+
+    const StudyRunOptions& _o;
+    StudyPlan& _plan;
+    const int _slots, _threads;
+    std::ostream& _out;
+    const std::chrono::steady_clock::time_point _t0;
+    std::map<pid_t, Running> _running;
+    std::set<std::string> _failed;
+    int _finished = 0;
+    double _last_status = 0;
+};
+} // namespace
+
 int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out )
 {
     const int slots = o.parallel_jobs > 0 ? o.parallel_jobs : spec.parallel_jobs;
     const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
     StudyPlan plan( spec );
     fs::create_directories( spec.dir );
-    auto selectable = [&]( const StudyJob& j ) { return !o.piles_only || j.kind == JobKind::Pile; };
     if ( o.dry_run || o.tabulate_only )
     {
         plan.refresh( o.only );
@@ -184,7 +364,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
             out << "study " << spec.name << " (" << spec.cases.size() << " cases, " << slots << " job(s) of " << threads
                 << " thread(s) side by side): jobs that would start now:\n";
             for ( const auto& j : plan.ready() )
-                if ( selectable( j ) )
+                if ( JobScheduler::selectable( o, j ) )
                     out << "  " << j.id << " (" << jobKindName( j.kind )
                         << "): " << commandLine( j, o.executable, threads ) << "\n";
             return 0;
@@ -194,136 +374,32 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     }
 
     const FolderLock lock( spec.dir, "rubble study" ); // one study process per study folder
-
-    struct sigaction sa
-    {
-    };
-    sa.sa_handler = onStudySignal;
-    sigemptyset( &sa.sa_mask );
-    sa.sa_flags = 0;
-    struct sigaction old_int, old_term;
-    sigaction( SIGINT, &sa, &old_int );
-    sigaction( SIGTERM, &sa, &old_term );
-    g_study_stop = 0;
-
-    std::map<pid_t, Running> running;
-    std::set<std::string> failed;
-    int finished = 0;
-    bool stop_sent = false, replan = true; // replan: look for ready jobs (at the start, after each job)
-    double last_status = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&]( std::chrono::steady_clock::time_point a )
-    { return std::chrono::duration<double>( std::chrono::steady_clock::now() - a ).count(); };
     out << "study " << spec.name << ": " << ( o.only.empty() ? spec.cases.size() : o.only.size() ) << " case(s) in "
         << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side\n";
     out.flush();
-    int status = 0;
-    for ( ;; )
+    JobScheduler jobs( o, plan, slots, threads, out );
+    bool completed = false;
     {
-        if ( !g_study_stop && replan )
-        {
-            replan = false;
-            plan.refresh( o.only );
-            for ( const auto& j : plan.ready() )
-            {
-                if ( int( running.size() ) >= slots )
-                    break;
-                if ( !selectable( j ) || failed.count( j.id ) ||
-                     std::any_of( running.begin(), running.end(),
-                                  [&]( const auto& r ) { return r.second.job.id == j.id; } ) )
-                    continue;
-                prepareJob( j );
-                const pid_t pid = spawnJob( j, o.executable, threads );
-                Running run;
-                run.job = j;
-                run.start = std::chrono::steady_clock::now();
-                if ( j.kind != JobKind::Pile )
-                    run.t_end = Config::fromString( j.config_toml, j.id ).getFloat( "run.t_end_s" );
-                running[pid] = run;
-                out << "[" << static_cast<long>( elapsed( t0 ) ) << " s] start " << j.id << " ("
-                    << jobKindName( j.kind ) << ")   log: " << ( fs::path( j.dir ) / "log.txt" ).string() << "\n";
-                out.flush();
-            }
-        }
-        if ( running.empty() )
-            break;
-        int ws = 0;
-        const pid_t pid = waitpid( -1, &ws, WNOHANG );
-        if ( g_study_stop && !stop_sent )
-        {
-            for ( const auto& r : running )
-                kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
-            stop_sent = true;
-        }
-        if ( pid == 0 || ( pid < 0 && errno == EINTR ) )
-        {
-            // Nothing finished: a progress report of the running jobs every status_interval_s.
-            const double now = elapsed( t0 );
-            if ( o.status_interval_s > 0 && now - last_status >= o.status_interval_s && !g_study_stop )
-            {
-                out << "[" << static_cast<long>( now ) << " s] " << finished << " job(s) done; running:\n";
-                for ( auto& r : running )
-                    out << progressLine( r.second, now );
-                for ( const auto& c : plan.results() )
-                    if ( c.tc3_status == "searching" )
-                        out << "  " << c.name << " T_c3 search: " << c.search_state << "\n";
-                out.flush();
-                last_status = now;
-            }
-            usleep( 200000 );
-            continue;
-        }
-        if ( pid < 0 )
-            break;
-        auto it = running.find( pid );
-        if ( it == running.end() )
-            continue;
-        replan = true;
-        const Running r = it->second;
-        running.erase( it );
-        const bool ok = WIFEXITED( ws ) && WEXITSTATUS( ws ) == 0;
-        const double wall = elapsed( r.start );
-        char line[160];
-        if ( ok ) // (also while stopping: a run that exits 0 has finished)
-        {
-            markJobDone( r.job );
-            ++finished;
-            std::snprintf( line, sizeof line, "done in %.1f s", wall );
-        }
-        else if ( g_study_stop )
-            std::snprintf( line, sizeof line, "interrupted after %.1f s (resumes from its checkpoint)", wall );
-        else
-        {
-            failed.insert( r.job.id );
-            if ( WIFEXITED( ws ) )
-                std::snprintf( line, sizeof line, "FAILED (exit %d) after %.1f s", WEXITSTATUS( ws ), wall );
-            else
-                std::snprintf( line, sizeof line, "FAILED (signal %d) after %.1f s", WTERMSIG( ws ), wall );
-        }
-        out << "[" << static_cast<long>( elapsed( t0 ) ) << " s] " << r.job.id << ": " << line;
-        if ( !ok )
-            out << "   see " << ( fs::path( r.job.dir ) / "log.txt" ).string();
-        out << "\n";
-        out.flush();
+        const StopSignals signals;
+        completed = jobs.run();
     }
-    sigaction( SIGINT, &old_int, nullptr );
-    sigaction( SIGTERM, &old_term, nullptr );
-    if ( g_study_stop )
+    if ( !completed )
     {
-        out << "study interrupted after " << static_cast<long>( elapsed( t0 ) ) << " s (" << finished
+        out << "study interrupted after " << static_cast<long>( jobs.elapsed() ) << " s (" << jobs.jobsFinished()
             << " job(s) finished): run the same command again to resume\n";
         return 130;
     }
+    int status = 0;
     plan.refresh( o.only );
-    if ( !failed.empty() )
+    if ( jobs.jobsFailed() > 0 )
     {
-        out << "study stopped: " << failed.size() << " job(s) failed (their logs name the reason); rerun the same "
+        out << "study stopped: " << jobs.jobsFailed() << " job(s) failed (their logs name the reason); rerun the same "
             << "command after fixing them to resume, finished jobs are kept\n";
         status = 4;
     }
     if ( o.piles_only )
     {
-        out << "piles done (" << finished << " job(s) run now)\n";
+        out << "piles done (" << jobs.jobsFinished() << " job(s) run now)\n";
         return status;
     }
     // (A --case run prints its rows only: the study's files hold every case, written by a full run.)
