@@ -66,52 +66,55 @@ std::string formatTc3( const CaseResult& r )
     return r.spinup_done ? r.tc3_status : "...";
 }
 
-std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results, bool write )
+namespace
 {
-    const fs::path dir( spec.dir );
-    std::string given; // the command line's overrides, so that a table says what made it
-    for ( const auto& a : spec.command_line.sets )
-        given += " `--set " + a + "`";
-    std::string md = "## Study " + spec.name + " (" + spec.source + ")\n\n" +
-                     ( given.empty() ? std::string() : "Command-line overrides:" + given + "\n\n" ) +
-                     "| case | configuration | label | N | rho_B (kg/m^3) | eta_B initial | phi (deg) | T_c1 (h) | "
-                     "T_c2 (h) | T_c3 (h) | kappa_3 | failure mode |\n"
-                     "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::string csv = "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
-                      "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_h,"
-                      "shed_fraction_end,disruption_period_h,holds,resolution_warning\n";
-    std::string holds = "case,period_h,branch_time_s,verdict,reason\n";
+// One row per case: the Markdown table's, table.csv's, and holds.csv's rows of its holds.
+struct CaseRows
+{
+    std::string md, csv, holds;
+};
+
+CaseRows caseRows( const std::vector<CaseResult>& results )
+{
+    CaseRows t;
     for ( const auto& r : results )
     {
         const bool done = r.spinup_done;
         const double k1 = r.limits.c1.reached ? kappaOf( r.limits.c1.period_h, r.bulk_density ) : NAN,
                      k2 = r.limits.c2.reached ? kappaOf( r.limits.c2.period_h, r.bulk_density ) : NAN,
                      k3 = r.tc3_status == "found" ? kappaOf( r.tc3_h, r.bulk_density ) : NAN;
-        md += "| " + r.name + " | " + r.configuration + " | " + r.label + " | " +
-              ( done ? std::to_string( r.n_particles ) : "..." ) + " | " + fmt( "%.0f", r.bulk_density ) + " | " +
-              fmt( "%.4f", r.eta_b0 ) + " | " + fmt( "%.1f", r.phi_deg ) + " | " + limitText( r.limits.c1, done ) +
-              " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
-              ( done ? r.failure_mode : "..." ) + ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
-        csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
-               ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
-               fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
-               ( r.limits.c1.reached ? fmt( "%.4f", r.limits.c1.period_h ) : "" ) + "," + r.limits.c1.quantity + "," +
-               ( r.limits.c2.reached ? fmt( "%.4f", r.limits.c2.period_h ) : "" ) + "," +
-               ( std::isfinite( r.tc3_h ) ? fmt( "%.4f", r.tc3_h ) : "" ) + "," + r.tc3_status + "," +
-               fmt( "%.6f", k1 ) + "," + fmt( "%.6f", k2 ) + "," + fmt( "%.6f", k3 ) + "," +
-               ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
-               fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
-               std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "\n";
+        t.md += "| " + r.name + " | " + r.configuration + " | " + r.label + " | " +
+                ( done ? std::to_string( r.n_particles ) : "..." ) + " | " + fmt( "%.0f", r.bulk_density ) + " | " +
+                fmt( "%.4f", r.eta_b0 ) + " | " + fmt( "%.1f", r.phi_deg ) + " | " + limitText( r.limits.c1, done ) +
+                " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
+                ( done ? r.failure_mode : "..." ) + ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
+        t.csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
+                 ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
+                 fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
+                 ( r.limits.c1.reached ? fmt( "%.4f", r.limits.c1.period_h ) : "" ) + "," + r.limits.c1.quantity + "," +
+                 ( r.limits.c2.reached ? fmt( "%.4f", r.limits.c2.period_h ) : "" ) + "," +
+                 ( std::isfinite( r.tc3_h ) ? fmt( "%.4f", r.tc3_h ) : "" ) + "," + r.tc3_status + "," +
+                 fmt( "%.6f", k1 ) + "," + fmt( "%.6f", k2 ) + "," + fmt( "%.6f", k3 ) + "," +
+                 ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
+                 fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
+                 std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "\n";
         for ( const auto& h : r.holds )
-            holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) + "," +
-                     ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
+            t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
+                       "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
     }
-    md += "\nT_c1: first |d(b/a)| or |d(c/a)| > 0.01; T_c2: first |d eta_B| > 0.001; T_c3: shortest held period "
-          "without creep (search step " +
-          fmt( "%.4g", spec.search_step_h ) +
-          " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
-          "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
-          "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).\n";
+    return t;
+}
+
+// What the table's columns mean, and a note for each case that needs one.
+std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& results )
+{
+    std::string md =
+        "\nT_c1: first |d(b/a)| or |d(c/a)| > 0.01; T_c2: first |d eta_B| > 0.001; T_c3: shortest held period "
+        "without creep (search step " +
+        fmt( "%.4g", spec.search_step_h ) +
+        " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
+        "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
+        "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).\n";
     for ( const auto& r : results )
         if ( tc3BelowTc2( r ) )
             md += "\n'(< T_c2)' (" + r.name + "): held stable at " + fmt( "%.4f", r.tc3_h ) +
@@ -134,25 +137,36 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
             ") before it stopped (a body that fails at slower spin): raise [study] search_max_h above its T_c1 "
             "and T_c2, and remove that case's folder to rerun its spin-up.\n";
     }
+    return md;
+}
 
-    // kappa fits per configuration over densities (Eq. 22).
+// kappa fits per configuration over densities (Eq. 22): kappa.md's table (empty without two
+// densities), kappa.csv, and fig19.csv (Omega_c of every case against rho_B).
+struct KappaTables
+{
+    std::string md, csv, fig19;
+};
+
+KappaTables kappaTables( const StudySpec& spec, const std::vector<CaseResult>& results )
+{
     std::map<std::string, std::vector<const CaseResult*>> groups;
     for ( const auto& r : results )
         if ( r.complete && std::isfinite( r.bulk_density ) )
             groups[r.configuration].push_back( &r );
-    std::string kmd, kcsv = "configuration,densities,kappa_1,kappa_1_stderr,rho_c1_kg_m3,kappa_2,kappa_2_stderr,"
-                            "rho_c2_kg_m3,kappa_3,kappa_3_stderr,rho_c3_kg_m3,fit_period_h\n";
-    std::string fig19 = "configuration,case,bulk_density_kg_m3,omega_c1_rad_s,omega_c2_rad_s,omega_c3_rad_s\n";
+    KappaTables t;
+    t.csv = "configuration,densities,kappa_1,kappa_1_stderr,rho_c1_kg_m3,kappa_2,kappa_2_stderr,"
+            "rho_c2_kg_m3,kappa_3,kappa_3_stderr,rho_c3_kg_m3,fit_period_h\n";
+    t.fig19 = "configuration,case,bulk_density_kg_m3,omega_c1_rad_s,omega_c2_rad_s,omega_c3_rad_s\n";
     for ( const auto& [conf, rs] : groups )
     {
         std::map<double, int> densities;
         for ( const auto* r : rs )
         {
             densities[std::round( r->bulk_density )]++;
-            fig19 += csvField( conf ) + "," + csvField( r->name ) + "," + fmt( "%.6g", r->bulk_density ) + "," +
-                     ( r->limits.c1.reached ? fmt( "%.8g", omegaOfPeriod( r->limits.c1.period_h ) ) : "" ) + "," +
-                     ( r->limits.c2.reached ? fmt( "%.8g", omegaOfPeriod( r->limits.c2.period_h ) ) : "" ) + "," +
-                     ( r->tc3_status == "found" ? fmt( "%.8g", omegaOfPeriod( r->tc3_h ) ) : "" ) + "\n";
+            t.fig19 += csvField( conf ) + "," + csvField( r->name ) + "," + fmt( "%.6g", r->bulk_density ) + "," +
+                       ( r->limits.c1.reached ? fmt( "%.8g", omegaOfPeriod( r->limits.c1.period_h ) ) : "" ) + "," +
+                       ( r->limits.c2.reached ? fmt( "%.8g", omegaOfPeriod( r->limits.c2.period_h ) ) : "" ) + "," +
+                       ( r->tc3_status == "found" ? fmt( "%.8g", omegaOfPeriod( r->tc3_h ) ) : "" ) + "\n";
         }
         if ( densities.size() < 2 )
             continue;
@@ -182,34 +196,62 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
             crow += "," + fmt( "%.8g", f.kappa ) + "," + fmt( "%.4g", f.stderr_kappa ) + "," +
                     fmt( "%.8g", f.critical_density );
         }
-        kmd += mrow + "\n";
-        kcsv += crow + "," + fmt( "%.4g", spec.fit_period_h ) + "\n";
+        t.md += mrow + "\n";
+        t.csv += crow + "," + fmt( "%.4g", spec.fit_period_h ) + "\n";
     }
-    if ( !kmd.empty() )
-        kmd =
+    if ( !t.md.empty() )
+        t.md =
             "\n### Critical spin rates against bulk density (Eq. 22; critical densities at T = " +
             fmt( "%.4g", spec.fit_period_h ) +
             " h)\n\n| configuration | densities | kappa_1 | rho_c,1 (kg/m^3) | kappa_2 | rho_c,2 (kg/m^3) | kappa_3 | "
             "rho_c,3 (kg/m^3) |\n|---|---|---|---|---|---|---|---|\n" +
-            kmd;
-    if ( !write )
-        return md + kmd;
-    writeTextFileAtomic( ( dir / "table.md" ).string(), md + kmd );
-    writeTextFileAtomic( ( dir / "table.csv" ).string(), csv );
-    writeTextFileAtomic( ( dir / "holds.csv" ).string(), holds );
-    writeTextFileAtomic( ( dir / "fig19.csv" ).string(), fig19 );
+            t.md;
+    return t;
+}
+
+// The continuum curves of Fig. 23 (theory.csv), 1-60 deg.
+std::string theoryCsv()
+{
     std::string theory = "phi_deg,kappa_upper,kappa_lower\n";
     for ( double phi = 1; phi <= 60 + 1e-9; phi += 1 )
         theory += fmt( "%.0f", phi ) + "," + fmt( "%.8f", kappaUpperDruckerPrager( phi * units::pi / 180 ) ) + "," +
                   fmt( "%.8f", kappaLowerCentreYield( phi * units::pi / 180, 0.25 ) ) + "\n";
-    writeTextFileAtomic( ( dir / "theory.csv" ).string(), theory );
-    if ( !kmd.empty() )
+    return theory;
+}
+} // namespace
+
+std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResult>& results, bool write )
+{
+    const fs::path dir( spec.dir );
+    std::string given; // the command line's overrides, so that a table says what made it
+    for ( const auto& a : spec.command_line.sets )
+        given += " `--set " + a + "`";
+    const CaseRows rows = caseRows( results );
+    const std::string md =
+        "## Study " + spec.name + " (" + spec.source + ")\n\n" +
+        ( given.empty() ? std::string() : "Command-line overrides:" + given + "\n\n" ) +
+        "| case | configuration | label | N | rho_B (kg/m^3) | eta_B initial | phi (deg) | T_c1 (h) | "
+        "T_c2 (h) | T_c3 (h) | kappa_3 | failure mode |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+        rows.md + tableNotes( spec, results );
+    const KappaTables kappa = kappaTables( spec, results );
+    if ( !write )
+        return md + kappa.md;
+    writeTextFileAtomic( ( dir / "table.md" ).string(), md + kappa.md );
+    writeTextFileAtomic( ( dir / "table.csv" ).string(),
+                         "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
+                         "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
+                         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning\n" +
+                             rows.csv );
+    writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason\n" + rows.holds );
+    writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
+    writeTextFileAtomic( ( dir / "theory.csv" ).string(), theoryCsv() );
+    if ( !kappa.md.empty() )
     {
-        writeTextFileAtomic( ( dir / "kappa.md" ).string(), kmd );
-        writeTextFileAtomic( ( dir / "kappa.csv" ).string(), kcsv );
-        md += kmd;
+        writeTextFileAtomic( ( dir / "kappa.md" ).string(), kappa.md );
+        writeTextFileAtomic( ( dir / "kappa.csv" ).string(), kappa.csv );
     }
-    return md + "\nfiles: " + ( dir / "table.csv" ).string() + ", holds.csv, fig19.csv, theory.csv" +
-           ( kmd.empty() ? "" : ", kappa.md, kappa.csv" ) + " (scripts/plot-study.py " + dir.string() + ")\n";
+    return md + kappa.md + "\nfiles: " + ( dir / "table.csv" ).string() + ", holds.csv, fig19.csv, theory.csv" +
+           ( kappa.md.empty() ? "" : ", kappa.md, kappa.csv" ) + " (scripts/plot-study.py " + dir.string() + ")\n";
 }
 } // namespace rubble
