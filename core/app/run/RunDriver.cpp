@@ -5,6 +5,7 @@
 #include "GranularDiagnostics.hpp"
 #include "InitialConditions.hpp"
 #include "RunFolder.hpp"
+#include "RunSchedule.hpp"
 #include "SpinBranches.hpp"
 #include "SpinController.hpp"
 
@@ -23,7 +24,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,8 +37,6 @@ namespace rubble
 {
 namespace
 {
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void onStopSignal( int sig ) { g_stop_signal = sig; }
 
 using Exec = Kokkos::DefaultExecutionSpace;
 using Mem = Exec::memory_space;
@@ -70,24 +68,14 @@ class Simulation
     {
         const double t_end = _config.getFloat( "run.t_end_s" );
         const auto max_steps = static_cast<std::uint64_t>( _config.getInt( "run.max_steps" ) );
-        const double snap_dt = _config.getFloat( "output.snapshot_interval_s" );
-        const double ckpt_dt = _config.getFloat( "output.checkpoint_interval_s" );
-        const double ckpt_wall = _config.getFloat( "output.checkpoint_wall_interval_s" );
-        const double diag_dt = _config.getFloat( "output.diagnostics_interval_s" );
         const double after_disruption = _config.getFloat( "spin.stop_after_disruption_s" );
         Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
-        auto next = [&]( double interval )
-        { return interval > 0 ? ( std::floor( _time / interval + 1e-9 ) + 1 ) * interval : INFINITY; };
-        double next_snap = next( snap_dt ), next_ckpt = next( ckpt_dt ), next_diag = next( diag_dt );
-        double last_ckpt_wall = 0.0;
+        OutputSchedule schedule( _config, _time );
         const std::uint64_t first_step = _step;
-        auto old_int = std::signal( SIGINT, onStopSignal );
-        auto old_term = std::signal( SIGTERM, onStopSignal );
-        g_stop_signal = 0;
         RunSummary summary;
         const double eps = 1e-9 * _dt;
-        try
         {
+            const StopSignals signals;
             if ( _step == 0 && !_resumed )
             {
                 writeDiagnostics();
@@ -105,26 +93,18 @@ class Simulation
                 // second order); the nominal dt is what checkpoints store.
                 step( std::min( _dt, t_end - _time ) );
                 checkHealth();
-                if ( _time >= next_diag - eps )
-                {
+                if ( schedule.diagnosticsDue( _time, eps ) )
                     writeDiagnostics();
-                    next_diag = next( diag_dt );
-                }
-                if ( _time >= next_snap - eps )
-                {
+                if ( schedule.snapshotDue( _time, eps ) )
                     writeSnapshotFile();
-                    next_snap = next( snap_dt );
-                }
-                const bool wall_due = ckpt_wall > 0 && progress.elapsedWall() - last_ckpt_wall >= ckpt_wall;
-                if ( _time >= next_ckpt - eps || wall_due )
+                if ( schedule.checkpointDue( _time, eps, progress.elapsedWall() ) )
                 {
                     writeCheckpoint();
-                    next_ckpt = next( ckpt_dt );
-                    last_ckpt_wall = progress.elapsedWall();
+                    schedule.checkpointWritten( progress.elapsedWall() );
                 }
                 if ( !_options.quiet )
                     progress.update( _step, _time, _state.numOwned() );
-                if ( g_stop_signal )
+                if ( StopSignals::stopRequested() )
                 {
                     summary.interrupted = true;
                     break;
@@ -138,14 +118,6 @@ class Simulation
                 }
             }
         }
-        catch ( ... )
-        {
-            std::signal( SIGINT, old_int );
-            std::signal( SIGTERM, old_term );
-            throw;
-        }
-        std::signal( SIGINT, old_int );
-        std::signal( SIGTERM, old_term );
         // Close with a complete set: diagnostics, snapshot and checkpoint of the final state. A run
         // stopped by a signal adds no diagnostics row off the grid, so that once resumed its time
         // series is the uninterrupted run's row for row (issue 15 item 14).
@@ -170,25 +142,6 @@ class Simulation
     }
 
   private:
-    // A time step or stiffness off by orders of magnitude (run.dt_s = 1e-300, contact.k_n_N_m =
-    // 1e300) would grind for ever: refuse, with the figure, a run that needs more steps to reach
-    // t_end than run.step_budget (issue 15 item 17).
-    void checkStepBudget( double remaining_s, const std::string& reason ) const
-    {
-        const double budget = double( _config.getInt( "run.step_budget" ) );
-        const double steps = remaining_s > 0 ? remaining_s / _dt : 0.0;
-        if ( budget > 0 && steps > budget )
-        {
-            char msg[400];
-            std::snprintf( msg, sizeof msg,
-                           "%s: %.3g s to run.t_end_s at a time step of %.6g s (%s) is %.3g steps, more than "
-                           "run.step_budget = %.3g: check run.dt_s, contact.k_n_N_m and the radii, or raise "
-                           "run.step_budget (0 = no bound)",
-                           _config.sourceName().c_str(), remaining_s, _dt, reason.c_str(), steps, budget );
-            throw InputError( msg );
-        }
-    }
-
     void startFresh()
     {
         HostState host = makeInitialState( _config, _rng );
@@ -209,7 +162,7 @@ class Simulation
                            _config.sourceName().c_str(), _dt, reason.c_str(), t_end );
             throw InputError( msg );
         }
-        checkStepBudget( t_end - _time, reason );
+        checkStepBudget( _config, t_end - _time, _dt, reason );
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
@@ -306,7 +259,8 @@ class Simulation
                           dt_user, _dt );
             _dt = dt_user;
         }
-        checkStepBudget( _config.getFloat( "run.t_end_s" ) - _time, dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
+        checkStepBudget( _config, _config.getFloat( "run.t_end_s" ) - _time, _dt,
+                         dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         _last_checkpoint_step = _step;

@@ -1,0 +1,64 @@
+#include "RunSchedule.hpp"
+
+#include "core/Error.hpp"
+
+#include <csignal>
+#include <cstdio>
+
+namespace rubble
+{
+namespace
+{
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void onStopSignal( int sig ) { g_stop_signal = sig; }
+} // namespace
+
+OutputSchedule::OutputSchedule( const Config& c, double time_s )
+    : _snap_dt( c.getFloat( "output.snapshot_interval_s" ) ), _ckpt_dt( c.getFloat( "output.checkpoint_interval_s" ) ),
+      _ckpt_wall( c.getFloat( "output.checkpoint_wall_interval_s" ) ),
+      _diag_dt( c.getFloat( "output.diagnostics_interval_s" ) ), _next_snap( next( _snap_dt, time_s ) ),
+      _next_ckpt( next( _ckpt_dt, time_s ) ), _next_diag( next( _diag_dt, time_s ) )
+{
+}
+
+bool OutputSchedule::checkpointDue( double time_s, double eps, double wall_s )
+{
+    const bool wall_due = _ckpt_wall > 0 && wall_s - _last_checkpoint_wall >= _ckpt_wall;
+    if ( time_s >= _next_ckpt - eps || wall_due )
+    {
+        _next_ckpt = next( _ckpt_dt, time_s );
+        return true;
+    }
+    return false;
+}
+
+StopSignals::StopSignals()
+    : _old_int( std::signal( SIGINT, onStopSignal ) ), _old_term( std::signal( SIGTERM, onStopSignal ) )
+{
+    g_stop_signal = 0;
+}
+
+StopSignals::~StopSignals()
+{
+    std::signal( SIGINT, _old_int );
+    std::signal( SIGTERM, _old_term );
+}
+
+bool StopSignals::stopRequested() { return g_stop_signal != 0; }
+
+void checkStepBudget( const Config& c, double remaining_s, double dt_s, const std::string& reason )
+{
+    const double budget = double( c.getInt( "run.step_budget" ) );
+    const double steps = remaining_s > 0 ? remaining_s / dt_s : 0.0;
+    if ( budget > 0 && steps > budget )
+    {
+        char msg[400];
+        std::snprintf( msg, sizeof msg,
+                       "%s: %.3g s to run.t_end_s at a time step of %.6g s (%s) is %.3g steps, more than "
+                       "run.step_budget = %.3g: check run.dt_s, contact.k_n_N_m and the radii, or raise "
+                       "run.step_budget (0 = no bound)",
+                       c.sourceName().c_str(), remaining_s, dt_s, reason.c_str(), steps, budget );
+        throw InputError( msg );
+    }
+}
+} // namespace rubble
