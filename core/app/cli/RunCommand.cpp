@@ -7,6 +7,7 @@
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/SpinLimits.hpp"
+#include "core/app/run/SpinParams.hpp"
 
 #include <rubble/DemoConfig.hpp>
 #include <rubble/Version.hpp>
@@ -65,7 +66,7 @@ int runCommand( const RunCommandOptions& o )
               << "  snapshots     " << s.collection << "   (open in ParaView: all snapshots as a time series)\n"
               << "  last snapshot " << s.last_snapshot << "\n"
               << "  checkpoint    " << s.last_checkpoint << "   (rubble run CONFIG --resume)\n";
-    if ( c.getBool( "spin.enabled" ) )
+    if ( SpinParams::fromConfig( c ).enabled )
         std::cout << spinLimitsReport( s.diagnostics, c );
     return s.interrupted ? 130 : 0;
 }

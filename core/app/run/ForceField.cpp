@@ -1,4 +1,5 @@
 #include "ForceField.hpp"
+#include "SpinParams.hpp"
 
 #include "core/Error.hpp"
 #include "core/Units.hpp"
@@ -112,7 +113,7 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
         // T_c2 (|d eta_B| > 0.001) of a spin-up is set by the contacts' elastic unloading, which
         // scales as 1/k_N: it converges only below ~0.25% overlap (docs/spinup.md, Convergence).
         constexpr double kConvergedOverlap = 0.0025;
-        if ( config.getBool( "spin.enabled" ) && in.overlap_fraction > kConvergedOverlap * ( 1.0 + 1e-9 ) )
+        if ( SpinParams::fromConfig( config ).enabled && in.overlap_fraction > kConvergedOverlap * ( 1.0 + 1e-9 ) )
             log += "Note: at this overlap target T_c2 measures the contacts' elastic unloading as much as dilation "
                    "(it moves by 0.2-0.6 h when k_N doubles at 1%); the spin-up studies use "
                    "contact.overlap_target_fraction = 0.0025 (docs/spinup.md, Convergence). ";

@@ -8,6 +8,7 @@
 #include "RunSchedule.hpp"
 #include "SpinBranches.hpp"
 #include "SpinController.hpp"
+#include "SpinParams.hpp"
 
 #include "analysis/PrincipalAxes.hpp"
 #include "analysis/VoronoiCells.hpp"
@@ -68,7 +69,7 @@ class Simulation
     {
         const double t_end = _config.getFloat( "run.t_end_s" );
         const auto max_steps = static_cast<std::uint64_t>( _config.getInt( "run.max_steps" ) );
-        const double after_disruption = _config.getFloat( "spin.stop_after_disruption_s" );
+        const double after_disruption = SpinParams::fromConfig( _config ).stop_after_disruption_s;
         Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
         OutputSchedule schedule( _config, _time );
         const std::uint64_t first_step = _step;
@@ -183,7 +184,7 @@ class Simulation
 
     void makeModules( const HostState& host )
     {
-        if ( _config.getBool( "spin.enabled" ) )
+        if ( SpinParams::fromConfig( _config ).enabled )
             _spin = std::make_unique<SpinController>( _config, host );
         if ( _config.getBool( "analysis.enabled" ) && _forces->hasContacts() )
             _granular = std::make_unique<GranularDiagnostics>( _config, pileShapeOf( _config ), host );

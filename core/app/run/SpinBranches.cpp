@@ -1,6 +1,7 @@
 #include "SpinBranches.hpp"
 
 #include "SpinController.hpp"
+#include "SpinParams.hpp"
 
 #include "core/Hdf5File.hpp"
 
@@ -16,10 +17,12 @@ namespace fs = std::filesystem;
 namespace rubble
 {
 SpinBranches::SpinBranches( const Config& config, std::string dir, bool quiet )
-    : _dir( std::move( dir ) ), _max_h( config.getFloat( "spin.branch_period_max_h" ) ),
-      _min_h( config.getFloat( "spin.branch_period_min_h" ) ), _step_h( config.getFloat( "spin.branch_step_h" ) ),
-      _quiet( quiet )
+    : _dir( std::move( dir ) ), _quiet( quiet )
 {
+    const SpinParams sp = SpinParams::fromConfig( config );
+    _max_h = sp.branch_period_max_h;
+    _min_h = sp.branch_period_min_h;
+    _step_h = sp.branch_step_h;
 }
 
 void SpinBranches::afterStep( const SpinController& spin, double t_before, double t, std::uint64_t step,

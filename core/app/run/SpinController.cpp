@@ -1,4 +1,5 @@
 #include "SpinController.hpp"
+#include "SpinParams.hpp"
 
 #include "analysis/BodyFrame.hpp"
 #include "core/Error.hpp"
@@ -11,10 +12,11 @@
 
 namespace rubble
 {
-SpinController::SpinController( const Config& c, const HostState& h )
-    : _path( SpinPath::fromConfig( c ) ), _axis_drop( c.getFloat( "spin.disruption_axis_drop" ) ),
-      _packing_drop( c.getFloat( "spin.disruption_packing_drop" ) )
+SpinController::SpinController( const Config& c, const HostState& h ) : _path( SpinPath::fromConfig( c ) )
 {
+    const SpinParams sp = SpinParams::fromConfig( c );
+    _axis_drop = sp.disruption_axis_drop;
+    _packing_drop = sp.disruption_packing_drop;
     const Index n = h.numOwned();
     _member = Kokkos::View<std::uint8_t*, Mem>( "rubble::spin_member", n );
     Kokkos::deep_copy( _member, std::uint8_t( 1 ) );
@@ -31,7 +33,7 @@ SpinController::SpinController( const Config& c, const HostState& h )
     double r0 = 0;
     for ( Index i = 0; i < n; ++i )
         r0 = std::max( r0, norm( Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) ) - com ) + h.radius( i ) );
-    _shed_radius = c.getFloat( "spin.shed_distance_factor" ) * r0;
+    _shed_radius = sp.shed_distance_factor * r0;
     _centre = com;
 }
 

@@ -1,4 +1,5 @@
 #include "SpinLimits.hpp"
+#include "SpinParams.hpp"
 
 #include "analysis/CriticalLimits.hpp"
 #include "core/Hdf5File.hpp"
@@ -76,8 +77,9 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
 {
     Hdf5File f( file, Hdf5File::Mode::Read );
     auto col = [&]( const char* name ) { return f.readDataset<double>( std::string( "/diagnostics/" ) + name ); };
-    const SpinLimits l = findSpinLimits( col( "time_s" ), col( "spin_period_target_h" ), col( "b_over_a" ),
-                                         col( "c_over_a" ), col( "eta_b" ), config.getFloat( "spin.time_start_s" ) );
+    const SpinLimits l =
+        findSpinLimits( col( "time_s" ), col( "spin_period_target_h" ), col( "b_over_a" ), col( "c_over_a" ),
+                        col( "eta_b" ), SpinParams::fromConfig( config ).time_start_s );
     std::string out;
     char buf[300];
     auto line = [&]( const char* name, const SpinLimit& s, const char* what )
@@ -92,7 +94,7 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
     out += "critical spin limits (reference at t = " + std::to_string( l.reference_time_s ) + " s):\n";
     line( "T_c1", l.c1, "|d(b/a)|, |d(c/a)| <= 0.01" );
     line( "T_c2", l.c2, "|d eta_B| <= 0.001" );
-    const double hold = config.getFloat( "spin.hold_from_s" );
+    const double hold = SpinParams::fromConfig( config ).hold_from_s;
     if ( hold >= 0 )
     {
         const HoldCreep h = holdCreepTest( file, hold );

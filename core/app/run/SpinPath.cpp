@@ -1,4 +1,5 @@
 #include "SpinPath.hpp"
+#include "SpinParams.hpp"
 
 #include "core/Error.hpp"
 #include "core/Units.hpp"
@@ -52,7 +53,8 @@ SpinPath::SpinPath( std::vector<double> t_s, std::vector<double> T_h, const std:
 
 SpinPath SpinPath::fromConfig( const Config& c )
 {
-    const std::string& table = c.getString( "spin.table_file" );
+    const SpinParams sp = SpinParams::fromConfig( c );
+    const std::string& table = sp.table_file;
     if ( !table.empty() )
     {
         std::ifstream in( table );
@@ -80,20 +82,20 @@ SpinPath SpinPath::fromConfig( const Config& c )
             T.push_back( b );
         }
         SpinPath path( t, T, table );
-        path.holdFrom( c.getFloat( "spin.hold_from_s" ) );
+        path.holdFrom( sp.hold_from_s );
         return path;
     }
     ThreePhase p;
-    p.T_start_h = c.getFloat( "spin.period_start_h" );
-    p.T_inter_h = c.getFloat( "spin.period_inter_h" );
-    p.T_final_h = c.getFloat( "spin.period_final_h" );
-    p.t_start_s = c.getFloat( "spin.time_start_s" );
-    p.t_inter_s = c.getFloat( "spin.time_inter_s" );
-    p.t_final_s = c.getFloat( "spin.time_final_s" );
-    p.n_rest = static_cast<int>( c.getInt( "spin.rests" ) );
-    p.t_rest_s = c.getFloat( "spin.rest_s" );
+    p.T_start_h = sp.period_start_h;
+    p.T_inter_h = sp.period_inter_h;
+    p.T_final_h = sp.period_final_h;
+    p.t_start_s = sp.time_start_s;
+    p.t_inter_s = sp.time_inter_s;
+    p.t_final_s = sp.time_final_s;
+    p.n_rest = sp.rests;
+    p.t_rest_s = sp.rest_s;
     SpinPath path( p );
-    path.holdFrom( c.getFloat( "spin.hold_from_s" ) );
+    path.holdFrom( sp.hold_from_s );
     return path;
 }
 

@@ -1,6 +1,7 @@
 #include "StudyFile.hpp"
 
 #include "core/Error.hpp"
+#include "core/app/run/SpinParams.hpp"
 
 #include <toml++/toml.h>
 
@@ -310,7 +311,7 @@ Config caseConfig( const StudySpec& spec, const StudyCase& c )
     for ( const auto& a : spec.command_line.sets )
         if ( !isStudyKeySet( a ) )
             apply( a, "--set" );
-    if ( !cfg.getBool( "spin.enabled" ) )
+    if ( !SpinParams::fromConfig( cfg ).enabled )
         throw InputError( spec.source + ": case '" + c.name +
                           "': spin.enabled is false in its configuration; a study "
                           "runs spin-ups (set spin.enabled = true in " +

@@ -5,6 +5,7 @@
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/SpinParams.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -156,7 +157,7 @@ StudyJob pileJob( const StudySpec& spec, const Config& cfg, std::string& pile_fi
 // The spin-up job; sc (the case's configuration) becomes the spin-up's, which the holds start from.
 StudyJob spinupJob( const StudySpec& spec, const StudyCase& c, const fs::path& case_dir, Config& sc )
 {
-    const double lo_h = spec.search_min_h > 0 ? spec.search_min_h : sc.getFloat( "spin.period_final_h" );
+    const double lo_h = spec.search_min_h > 0 ? spec.search_min_h : SpinParams::fromConfig( sc ).period_final_h;
     const double hi_h = spec.search_max_h > 0 ? spec.search_max_h : lo_h + 0.5;
     StudyJob spin;
     spin.kind = JobKind::SpinUp;
@@ -521,7 +522,7 @@ void StudyPlan::planCase( const StudyCase& c )
     if ( !jobFinished( spin ) )
         return wait( { spin } );
     const SpinupSeries s = readSeries( ( fs::path( spin.dir ) / "diagnostics.h5" ).string() );
-    spinupObservables( s, cfg.getFloat( "spin.time_start_s" ), res );
+    spinupObservables( s, SpinParams::fromConfig( cfg ).time_start_s, res );
     if ( !_spec.search_tc3 )
     {
         res.complete = true;
