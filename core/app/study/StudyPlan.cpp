@@ -1,5 +1,7 @@
 #include "StudyPlan.hpp"
 
+#include "JobFolder.hpp"
+
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/app/pile/PileBuilder.hpp"
@@ -22,14 +24,6 @@ namespace rubble
 {
 namespace
 {
-std::string readText( const std::string& path )
-{
-    std::ifstream in( path );
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 // FNV-1a, 64 bit: a stable name for a pile from the keys that decide it.
 std::string stableHash( const std::string& text )
 {
@@ -337,59 +331,7 @@ const char* jobKindName( JobKind k )
     return "?";
 }
 
-bool jobDone( const StudyJob& job ) { return fs::exists( fs::path( job.dir ) / "job.done" ); }
-
-namespace
-{
-std::set<std::string> keyLines( const std::string& toml )
-{
-    const auto lines = resolvedKeyLines( toml );
-    return { lines.begin(), lines.end() };
-}
-
-std::string keyOf( const std::string& line ) { return line.substr( 0, line.find( " =" ) ); }
-
-// Whether two resolved configurations differ in more than keys the schema gained (or lost) since
-// the older one was written, at their defaults: a new guard such as run.step_budget must not
-// orphan every finished study.
-bool sameJobConfig( const std::string& was, const std::string& now )
-{
-    if ( was == now )
-        return true;
-    static const std::set<std::string> defaults = keyLines( Config::fromString( "", "<defaults>" ).resolvedToml() );
-    const std::set<std::string> a = keyLines( was ), b = keyLines( now );
-    auto keys = []( const std::set<std::string>& lines )
-    {
-        std::set<std::string> k;
-        for ( const auto& l : lines )
-            k.insert( keyOf( l ) );
-        return k;
-    };
-    const std::set<std::string> ka = keys( a ), kb = keys( b );
-    for ( const auto& l : b )
-        if ( !a.count( l ) && ( ka.count( keyOf( l ) ) || !defaults.count( l ) ) )
-            return false;
-    for ( const auto& l : a )
-        if ( !b.count( l ) && ( kb.count( keyOf( l ) ) || !defaults.count( l ) ) )
-            return false;
-    return true;
-}
-
-// Whether the job's folder holds a job.toml other than the configuration the study now gives.
-bool ranWithOtherConfig( const StudyJob& job )
-{
-    const std::string conf = ( fs::path( job.dir ) / "job.toml" ).string();
-    return fs::exists( conf ) && !sameJobConfig( readText( conf ), job.config_toml );
-}
-
-[[noreturn]] void refuseChangedJob( const StudyJob& job )
-{
-    throw InputError( "study job " + job.id + " in '" + job.dir +
-                      "' ran with another configuration than the study file now gives (the study file or its "
-                      "base changed since; compare its job.toml): remove that folder to rerun the job, or restore "
-                      "the study" );
-}
-} // namespace
+bool jobDone( const StudyJob& job ) { return jobFolderDone( job.dir ); }
 
 bool jobFinished( const StudyJob& job )
 {
@@ -397,23 +339,21 @@ bool jobFinished( const StudyJob& job )
         return false;
     // (A pile's folder is named by the hash of its [build] keys and seed, so another build is another
     // folder; piles of earlier versions hold the whole configuration of the case that built them.)
-    if ( job.kind != JobKind::Pile && ranWithOtherConfig( job ) )
-        refuseChangedJob( job );
+    if ( job.kind != JobKind::Pile && jobFolderRanOtherConfig( job.dir, job.config_toml ) )
+        refuseChangedJobFolder( job.id, job.dir );
     return true;
 }
 
 void prepareJob( const StudyJob& job )
 {
     fs::create_directories( job.dir );
-    if ( ranWithOtherConfig( job ) && ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() ) )
-        refuseChangedJob( job );
-    writeTextFileAtomic( ( fs::path( job.dir ) / "job.toml" ).string(), job.config_toml );
+    if ( jobFolderRanOtherConfig( job.dir, job.config_toml ) &&
+         ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() ) )
+        refuseChangedJobFolder( job.id, job.dir );
+    writeJobConfig( job.dir, job.config_toml );
 }
 
-void markJobDone( const StudyJob& job )
-{
-    writeTextFileAtomic( ( fs::path( job.dir ) / "job.done" ).string(), job.id + "\n" );
-}
+void markJobDone( const StudyJob& job ) { markJobFolderDone( job.dir, job.id ); }
 
 HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s )
 {
