@@ -35,6 +35,13 @@ def read_table(path):
         return {k: f["diagnostics"][k][:] for k in f["diagnostics"]}
 
 
+def finite_line(a, t, y, *args, **kw):
+    """Analysis columns are NaN in the rows without an analysis pass (analysis.interval_s):
+    plot the rows that have one, joined, instead of isolated points a line cannot show."""
+    m = np.isfinite(y)
+    return a.plot(t[m], y[m], *args, **kw)
+
+
 def evolution(run_dir, out):
     d = read_table(os.path.join(run_dir, "diagnostics.h5"))
     t = d["time_s"] / 3600.0
@@ -44,18 +51,18 @@ def evolution(run_dir, out):
     changing = np.r_[False, np.diff(T) != 0]
     for a in ax:
         a.fill_between(t, 0, 1, where=changing, transform=a.get_xaxis_transform(), color="0.92", lw=0)
-    ax[0].plot(t, d["theta_max_deg"], "C3", lw=0.8, label=r"$\theta_{max}$")
+    finite_line(ax[0], t, d["theta_max_deg"], "C3", lw=0.8, label=r"$\theta_{max}$")
     ax[0].set_ylabel(r"$\theta_{max}$ (deg)")
     tw = ax[0].twinx()
     tw.plot(t, d["spin_period_h"], "k", lw=1.2, label="T (measured)")
     tw.plot(t, T, "k--", lw=0.8, label="T (path)")
     tw.set_ylabel("spin period T (h)")
     tw.legend(loc="upper right")
-    ax[1].plot(t, d["s_max_Pa"], label=r"$s_{max}$")
-    ax[1].plot(t, d["p_max_Pa"], label=r"$p_{max}$ (most compressive)")
+    finite_line(ax[1], t, d["s_max_Pa"], label=r"$s_{max}$")
+    finite_line(ax[1], t, d["p_max_Pa"], label=r"$p_{max}$ (most compressive)")
     ax[1].set_ylabel("stress (Pa)")
     ax[1].legend()
-    ax[2].plot(t, d["eta_b"], "C2", label=r"$\eta_B$")
+    finite_line(ax[2], t, d["eta_b"], "C2", label=r"$\eta_B$")
     ax[2].set_ylabel(r"$\eta_B$")
     t2 = ax[2].twinx()
     t2.plot(t, d["b_over_a"], "C0", label="b/a")
@@ -65,8 +72,8 @@ def evolution(run_dir, out):
     ax[3].plot(t, d["coordination_number"], "k", label="CN")
     ax[3].set_ylabel("coordination number")
     t3 = ax[3].twinx()
-    t3.plot(t, d["zero_contact_fraction"], "C4", label="0 contacts")
-    t3.plot(t, d["one_contact_fraction"], "C5", label="1 contact")
+    finite_line(t3, t, d["zero_contact_fraction"], "C4", label="0 contacts")
+    finite_line(t3, t, d["one_contact_fraction"], "C5", label="1 contact")
     t3.set_ylabel("fraction of particles")
     t3.legend(loc="lower left")
     ax[3].set_xlabel("time (h)")
@@ -75,7 +82,7 @@ def evolution(run_dir, out):
         for a in ax:
             a.axvline(t[dis[0]], color="r", ls=":", lw=1)
         ax[0].text(t[dis[0]], 0.95, " disruption", color="r", transform=ax[0].get_xaxis_transform(), va="top")
-    fig.suptitle(os.path.abspath(run_dir))
+    fig.suptitle(os.path.normpath(run_dir))
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(out)
