@@ -228,24 +228,7 @@ class Simulation
 
     void restartFrom( const std::string& path )
     {
-        SnapshotData data = readSnapshot( path, /*require_checkpoint=*/true );
-        try
-        {
-            validateParticles( data.particles, path );
-        }
-        catch ( const InputError& e ) // a checkpoint's particles are not user input: a damaged file
-        {
-            throw IoError( std::string( "damaged checkpoint: " ) + e.what() );
-        }
-        const auto changed = changedKeys( data.meta.config_toml, _config.resolvedToml() );
-        if ( !changed.empty() )
-        {
-            std::string list;
-            for ( const auto& k : changed )
-                list += " " + k;
-            std::fprintf( stderr, "rubble: note: restarting from '%s' with changed keys:%s\n", path.c_str(),
-                          list.c_str() );
-        }
+        SnapshotData data = readCheckpointToResume( path, _config.resolvedToml() );
         _state = copyState<Mem>( data.particles );
         makeForces( data.particles );
         _time = data.meta.time_s;
@@ -277,15 +260,10 @@ class Simulation
         _branches.dropAfter( _time );
         const double every = _config.getFloat( "analysis.interval_s" );
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
-        for ( const auto& [s, f] : stepFiles( _dir, "snap" ) )
-        {
-            if ( s > _step )
-                fs::remove( f );
-            else
-                _snapshots.push_back( xdmfEntryFor( f ) );
-            if ( s == _step )
-                _last_snapshot_step = _step; // a finished run resumed: its final snapshot is there
-        }
+        bool final_snapshot = false;
+        _snapshots = snapshotsUpTo( _dir, _step, final_snapshot );
+        if ( final_snapshot )
+            _last_snapshot_step = _step; // a finished run resumed: its final snapshot is there
         std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
                       static_cast<unsigned long long>( _step ), _time );
     }

@@ -120,4 +120,42 @@ void keepNewestCheckpoints( const std::string& dir, std::size_t keep )
         fs::remove( fs::path( files[k].second ).replace_extension( ".xmf" ) );
     }
 }
+
+SnapshotData readCheckpointToResume( const std::string& path, const std::string& resolved_toml )
+{
+    SnapshotData data = readSnapshot( path, /*require_checkpoint=*/true );
+    try
+    {
+        validateParticles( data.particles, path );
+    }
+    catch ( const InputError& e ) // a checkpoint's particles are not user input: a damaged file
+    {
+        throw IoError( std::string( "damaged checkpoint: " ) + e.what() );
+    }
+    const auto changed = changedKeys( data.meta.config_toml, resolved_toml );
+    if ( !changed.empty() )
+    {
+        std::string list;
+        for ( const auto& k : changed )
+            list += " " + k;
+        std::fprintf( stderr, "rubble: note: restarting from '%s' with changed keys:%s\n", path.c_str(), list.c_str() );
+    }
+    return data;
+}
+
+std::vector<XdmfEntry> snapshotsUpTo( const std::string& dir, std::uint64_t step, bool& final_snapshot )
+{
+    std::vector<XdmfEntry> out;
+    final_snapshot = false;
+    for ( const auto& [s, f] : stepFiles( dir, "snap" ) )
+    {
+        if ( s > step )
+            fs::remove( f );
+        else
+            out.push_back( xdmfEntryFor( f ) );
+        if ( s == step )
+            final_snapshot = true;
+    }
+    return out;
+}
 } // namespace rubble

@@ -1,6 +1,8 @@
 #pragma once
 // The files of a run folder: step-numbered snapshots and checkpoints, and the comparison of the
 // resolved configuration a checkpoint was written with against this run's.
+#include "core/Snapshot.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -28,4 +30,11 @@ void clearEarlierRun( const std::string& dir, bool overwrite, bool resume_latest
 void removeStaleTemporaries( const std::string& dir );
 // Removes all but the newest `keep` checkpoints (and their .xmf).
 void keepNewestCheckpoints( const std::string& dir, std::size_t keep );
+// A checkpoint to resume from, read whole and checked before any state changes: its particles
+// must be usable (validateParticles; a failure is an IoError, "damaged checkpoint"), and the keys
+// that differ from this run's resolved configuration are listed in a note.
+SnapshotData readCheckpointToResume( const std::string& path, const std::string& resolved_toml );
+// A resumed run's snapshot collection: the snapshots up to `step` (later ones, from after the
+// checkpoint, are removed); final_snapshot: one at `step` itself is there.
+std::vector<XdmfEntry> snapshotsUpTo( const std::string& dir, std::uint64_t step, bool& final_snapshot );
 } // namespace rubble
