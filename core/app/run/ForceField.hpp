@@ -41,6 +41,7 @@ class ForceField
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
     double kN() const { return _k_n; }
+    bool kNAutomatic() const { return _k_n_auto; } // k_N from the load estimate (contact.k_n_N_m = 0)
 
     void saveTo( CheckpointState& c ) const;
     void restoreFrom( const CheckpointState& c, const State& p );

@@ -334,6 +334,27 @@ class Simulation
 
     // scheduled: a row of the diagnostics interval (the disruption test looks at these only, so a
     // run split by a restart decides as an uninterrupted one does).
+    // Once per run: a spin-up whose automatic k_N gives overlaps well above the target it was set
+    // for, after the settling phase (the static-load estimate can miss a pile's load: RCPC's
+    // core-shell contacts reached 4x the target). The limits' stiffness convergence assumes the
+    // target; overlap ~ 1/k_N for the linear spring, hence the suggestion.
+    void noteOverlapAboveTarget( const DiagnosticsInput& d )
+    {
+        if ( _overlap_noted || !_spin || !_forces->kNAutomatic() || !d.contacts )
+            return;
+        const double target = _config.getFloat( "contact.overlap_target_fraction" );
+        const double overlap = d.contacts->max_overlap / _r_min;
+        if ( d.time_s < SpinParams::fromConfig( _config ).time_start_s || !( overlap > 2.0 * target ) )
+            return;
+        std::fprintf( stderr,
+                      "rubble: note: t = %.6g s: the largest overlap, %.3g%% of the smallest radius, is %.1f times "
+                      "contact.overlap_target_fraction = %.3g%% that the automatic k_N = %.4g N/m was set for; for "
+                      "the target set contact.k_n_N_m = %.4g (docs/spinup.md, Convergence)\n",
+                      d.time_s, 100 * overlap, overlap / target, 100 * target, _forces->kN(),
+                      _forces->kN() * overlap / target );
+        _overlap_noted = true;
+    }
+
     void writeDiagnostics( bool scheduled = true )
     {
         const Moments mom = computeMoments( Exec(), _state );
@@ -366,6 +387,7 @@ class Simulation
         d.spin = _spin.get();
         d.granular = g;
         _table.append( diagnosticsRow( d ) );
+        noteOverlapAboveTarget( d );
         _table.flush();
     }
 
@@ -437,6 +459,7 @@ class Simulation
     std::unique_ptr<ForceField> _forces;
     double _r_min = 1.0;
     double _last_overlap_warning = 0.0;
+    bool _overlap_noted = false;
     bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
     GranularRow _granular_row;
