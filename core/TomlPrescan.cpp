@@ -12,6 +12,7 @@ void refuseTomlParserTraps( const std::string& text, const std::string& source )
     std::string open;       // brackets and braces open in a value, innermost last
     std::string in_string;  // the open string's delimiter: one or three quotes
     bool line_start = true; // only whitespace so far on this line
+    bool key_pos = true;    // where a key may stand (a line start, after '{' or an inline table's ',')
     char last = '\n';       // the last character outside strings, comments and whitespace
     long line = 1;
     // Control characters are not TOML anywhere, comments included (a NUL in nested arrays broke
@@ -33,6 +34,7 @@ void refuseTomlParserTraps( const std::string& text, const std::string& source )
         {
             ++line;
             line_start = true;
+            key_pos = key_pos || open.empty();
             if ( in_string.size() == 1 )
                 in_string.clear(); // a one-line string does not go on (toml++ reports it)
             continue;
@@ -58,7 +60,10 @@ void refuseTomlParserTraps( const std::string& text, const std::string& source )
         {
             // A string starts a key or a value: after a line start, '=', '[', ',', '{' or '.'
             // (anything else is invalid TOML, and toml++ would read the quote as part of a value).
-            if ( !line_start && last != '=' && last != '[' && last != ',' && last != '{' && last != '.' )
+            // A '.' joins the parts of a dotted key only: "x = 28.\"a\"" reads the string into the
+            // number (a fuzz finding, like the other quotes after value characters).
+            if ( !line_start && last != '=' && last != '[' && last != ',' && last != '{' &&
+                 !( last == '.' && key_pos ) )
                 throw InputError( source + ":" + std::to_string( line ) + ": TOML syntax error: a quote after '" +
                                   std::string( 1, last ) + "' (a string starts a key or a value)" );
             in_string = text.compare( i, 3, std::string( 3, ch ) ) == 0 ? std::string( 3, ch ) : std::string( 1, ch );
@@ -89,6 +94,10 @@ void refuseTomlParserTraps( const std::string& text, const std::string& source )
             last = '[';
             continue;
         }
+        if ( ch == '=' )
+            key_pos = false;
+        else if ( ch == '{' || ( ch == ',' && !open.empty() && open.back() == '{' ) )
+            key_pos = true;
         if ( ch == '[' || ch == '{' )
             open.push_back( ch );
         else if ( ( ch == ']' || ch == '}' ) && !open.empty() )

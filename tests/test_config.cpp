@@ -129,6 +129,11 @@ TEST( Config, FuzzFoundHeadersAndNonAsciiAreClearErrors )
         EXPECT_NE( closer.find( std::string( at ) + " TOML syntax error: '}' closes an array" ), std::string::npos )
             << closer;
     }
+    // (a quote after a number's '.': "28.\"output\"", the fuzzer's seed of a new config file.)
+    const auto dot = errorOf( [] { Config::fromString( "[build]\nradius_max_m = 28.\"o\xd1\x8e\"\n", "d.toml" ); } );
+    EXPECT_NE( dot.find( "d.toml:2: TOML syntax error: a quote after '.'" ), std::string::npos ) << dot;
+    const Config dotted = Config::fromString( "run.\"t_end_s\" = 7.0\n", "dk.toml" ); // a dotted key stays valid
+    EXPECT_EQ( dotted.getFloat( "run.t_end_s" ), 7.0 );
     const auto nested = errorOf( [] { Config::fromString( "a = [ {b = 1}, {c = [1, [2]]} ]\n", "v.toml" ); } );
     EXPECT_EQ( nested.find( "syntax error" ), std::string::npos ) << nested; // valid TOML (an unknown key)
     const auto msg = errorOf( [] { Config::fromString( "[run]\nt_end_s = 1\xd2\x91\n", "u.toml" ); } );
