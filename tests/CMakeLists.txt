@@ -54,7 +54,7 @@ rubble_add_test(test_run SINGLE SOURCES test_run.cpp LABELS physics LIBS rubble_
 # The command-line tool itself.
 add_test(NAME cli_help COMMAND rubble --help)
 add_test(NAME cli_version COMMAND rubble version)
-add_test(NAME cli_unknown_key COMMAND rubble run --set run.dt=1)
+add_test(NAME cli_unknown_key COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_unknown_key --set run.dt=1)
 set_tests_properties(cli_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "did you mean 'run.dt_s'")
 add_test(NAME cli_study_missing COMMAND rubble study x.toml)
 set_tests_properties(cli_study_missing PROPERTIES PASS_REGULAR_EXPRESSION "x.toml")
@@ -96,14 +96,15 @@ add_test(NAME cli_config_is_directory COMMAND rubble run ${PROJECT_SOURCE_DIR}/c
 set_tests_properties(cli_config_is_directory PROPERTIES PASS_REGULAR_EXPRESSION "configs' is a directory")
 add_test(NAME cli_shape_nan_period COMMAND rubble shape --period-h nan)
 set_tests_properties(cli_shape_nan_period PROPERTIES PASS_REGULAR_EXPRESSION "--period-h: accepted: 0 or a number in")
-add_test(NAME cli_too_many_particles COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false
+# (Each run of the embedded default its own folder: two in output/demo at once meet its folder lock.)
+add_test(NAME cli_too_many_particles COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_too_many --set initial.kind=cloud --set spin.enabled=false
                                               --set initial.n_particles=1000000000)
 set_tests_properties(cli_too_many_particles PROPERTIES PASS_REGULAR_EXPRESSION "1000000000 particles need about 2600 GB")
-add_test(NAME cli_no_progress COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e308)
+add_test(NAME cli_no_progress COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_no_progress --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e308)
 set_tests_properties(cli_no_progress PROPERTIES PASS_REGULAR_EXPRESSION "the run could not make progress")
-add_test(NAME cli_step_budget COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e-300)
+add_test(NAME cli_step_budget COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_step_budget --set initial.kind=cloud --set spin.enabled=false --set run.dt_s=1e-300)
 set_tests_properties(cli_step_budget PROPERTIES PASS_REGULAR_EXPRESSION "[0-9.]+e\\+[0-9]+ steps, more than run.step_budget = 1e\\+09")
-add_test(NAME cli_step_budget_stiffness COMMAND rubble run --set initial.kind=cloud --set spin.enabled=false
+add_test(NAME cli_step_budget_stiffness COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_step_budget_k --set initial.kind=cloud --set spin.enabled=false
                                                 --set contact.k_n_N_m=1e300)
 set_tests_properties(cli_step_budget_stiffness PROPERTIES PASS_REGULAR_EXPRESSION "steps, more than run.step_budget")
 add_test(NAME cli_build_absurd_count COMMAND rubble build ${PROJECT_SOURCE_DIR}/configs/build-hcp-small.toml
@@ -111,7 +112,7 @@ add_test(NAME cli_build_absurd_count COMMAND rubble build ${PROJECT_SOURCE_DIR}/
                                              --set build.radius_max_m=0.01)
 set_tests_properties(cli_build_absurd_count PROPERTIES PASS_REGULAR_EXPRESSION
                      "would place about [0-9.]+e\\+1[0-9] spheres .*more than build.max_particles = 1e\\+07: check build.shape_units")
-add_test(NAME cli_infinite_value COMMAND rubble run --set run.t_end_s=inf)
+add_test(NAME cli_infinite_value COMMAND rubble run -o ${PROJECT_BINARY_DIR}/test-scratch/cli_infinite --set run.t_end_s=inf)
 set_tests_properties(cli_infinite_value PROPERTIES PASS_REGULAR_EXPRESSION "run.t_end_s' = inf is out of range")
 add_test(NAME cli_study_dir_is_file COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/tiny.toml
                                             --dir ${PROJECT_SOURCE_DIR}/README.md/sub)
