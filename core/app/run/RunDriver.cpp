@@ -47,8 +47,9 @@ class Simulation
 {
   public:
     Simulation( const Config& config, const RunOptions& options )
-        : _config( config ), _options( options ), _dir( config.getString( "output.dir" ) ),
-          _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ), _lock( _dir, "rubble run" ),
+        : _config( config ), _spin_params( SpinParams::fromConfig( config ) ), _options( options ),
+          _dir( config.getString( "output.dir" ) ), _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ),
+          _lock( _dir, "rubble run" ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
           _branches( config, _dir, options.quiet )
     {
@@ -69,7 +70,7 @@ class Simulation
     {
         const double t_end = _config.getFloat( "run.t_end_s" );
         const auto max_steps = static_cast<std::uint64_t>( _config.getInt( "run.max_steps" ) );
-        const double after_disruption = SpinParams::fromConfig( _config ).stop_after_disruption_s;
+        const double after_disruption = _spin_params.stop_after_disruption_s;
         Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
         OutputSchedule schedule( _config, _time );
         const std::uint64_t first_step = _step;
@@ -184,7 +185,7 @@ class Simulation
 
     void makeModules( const HostState& host )
     {
-        if ( SpinParams::fromConfig( _config ).enabled )
+        if ( _spin_params.enabled )
             _spin = std::make_unique<SpinController>( _config, host );
         if ( _config.getBool( "analysis.enabled" ) && _forces->hasContacts() )
             _granular = std::make_unique<GranularDiagnostics>( _config, pileShapeOf( _config ), host );
@@ -344,7 +345,7 @@ class Simulation
             return;
         const double target = _config.getFloat( "contact.overlap_target_fraction" );
         const double overlap = d.contacts->max_overlap / _r_min;
-        if ( d.time_s < SpinParams::fromConfig( _config ).time_start_s || !( overlap > 2.0 * target ) )
+        if ( d.time_s < _spin_params.time_start_s || !( overlap > 2.0 * target ) )
             return;
         std::fprintf( stderr,
                       "rubble: note: t = %.6g s: the largest overlap, %.3g%% of the smallest radius, is %.1f times "
@@ -449,6 +450,7 @@ class Simulation
     std::unique_ptr<SpinController> _spin;
     std::unique_ptr<GranularDiagnostics> _granular;
     const Config& _config;
+    const SpinParams _spin_params; // the spin.* keys, read once
     RunOptions _options;
     std::string _dir;
     Random _rng;
