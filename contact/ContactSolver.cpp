@@ -77,8 +77,12 @@ template <class ExecSpace>
 void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& v,
                                           const Vec3View& w, double t, double dt )
 {
-    if ( needsRebuild( space, p, t ) )
-        build( space, p, t );
+    {
+        const ScopedPhase timed( _timers, Phase::ContactLists );
+        if ( needsRebuild( space, p, t ) )
+            build( space, p, t );
+    }
+    const ScopedPhase timed( _timers, Phase::ContactForces );
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
     const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt );
     const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt );

@@ -21,6 +21,7 @@
 #include "Walls.hpp"
 
 #include "core/ParticleState.hpp"
+#include "core/PhaseTimers.hpp"
 #include "core/Snapshot.hpp"
 
 #include <string>
@@ -61,6 +62,9 @@ class ContactSolver
     void addForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& v, const Vec3View& w,
                     double t, double dt );
 
+    // Time list builds and force evaluation into these (null: untimed).
+    void setTimers( PhaseTimers* timers ) { _timers = timers; }
+
     // The particles were reordered or replaced: rebuild (carrying history by id) at the next call.
     void invalidate() { _valid = false; }
 
@@ -94,6 +98,7 @@ class ContactSolver
 
   private:
     ContactParams _params;
+    PhaseTimers* _timers = nullptr;
     Kokkos::View<Wall*, MemSpace> _walls;
     ContactStats _stats;
     bool _valid = false;

@@ -13,6 +13,7 @@ endif()
 add_library(rubble_core
   FolderLock.cpp
   Hdf5File.cpp
+  PhaseTimers.cpp
   Progress.cpp
   Snapshot.cpp
   TimeSeries.cpp)

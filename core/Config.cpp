@@ -37,6 +37,8 @@ const char* typeName( ConfigType t )
         return "true or false";
     case ConfigType::String:
         return "a string";
+    case ConfigType::FloatRows:
+        return "an array of rows of numbers";
     }
     return "?";
 }
@@ -136,6 +138,44 @@ ConfigValue convert( const ConfigKey& k, const toml::node& node, const std::stri
             throw InputError( at + ": key '" + k.name + "' = " + nodeText( node ) +
                               " is not accepted; accepted: " + k.acceptedText() );
         break;
+    case ConfigType::FloatRows:
+    {
+        const toml::array* rows = node.as_array();
+        if ( !rows )
+            throw typeError();
+        FloatRows table;
+        for ( std::size_t r = 0; r < rows->size(); ++r )
+        {
+            const toml::array* row = ( *rows )[r].as_array();
+            if ( !row || row->size() != k.row_width )
+                throw InputError( at + ": key '" + k.name + "', row " + std::to_string( r + 1 ) + " must be " +
+                                  std::to_string( k.row_width ) + " numbers, got " + nodeText( ( *rows )[r] ) +
+                                  ( row ? " of " + std::to_string( row->size() ) : "" ) +
+                                  "; accepted: " + k.acceptedText() );
+            std::vector<double> numbers;
+            for ( std::size_t c = 0; c < row->size(); ++c )
+            {
+                const toml::node& e = ( *row )[c];
+                double v;
+                if ( auto f = e.as_floating_point() )
+                    v = f->get();
+                else if ( auto i = e.as_integer() )
+                    v = static_cast<double>( i->get() );
+                else
+                    throw InputError( at + ": key '" + k.name + "', row " + std::to_string( r + 1 ) + ", entry " +
+                                      std::to_string( c + 1 ) + " must be a number, got " + nodeText( e ) +
+                                      "; accepted: " + k.acceptedText() );
+                if ( !inRange( k, v ) )
+                    throw InputError( at + ": key '" + k.name + "', row " + std::to_string( r + 1 ) + ", entry " +
+                                      std::to_string( c + 1 ) + " = " + nodeText( e ) +
+                                      " is out of range; accepted: " + k.acceptedText() );
+                numbers.push_back( v );
+            }
+            table.push_back( std::move( numbers ) );
+        }
+        value = std::move( table );
+        break;
+    }
     }
     return value;
 }
@@ -193,6 +233,21 @@ void walk( const toml::table& table, const std::string& prefix, const std::strin
 }
 } // namespace
 
+namespace
+{
+std::string formatNumber( double x )
+{
+    if ( std::isinf( x ) )
+        return x > 0 ? "inf" : "-inf";
+    std::ostringstream tmp;
+    tmp << std::setprecision( 17 ) << x;
+    std::string s = tmp.str();
+    if ( s.find_first_of( ".eEn" ) == std::string::npos )
+        s += ".0";
+    return s;
+}
+} // namespace
+
 std::string formatConfigValue( const ConfigValue& v )
 {
     std::ostringstream os;
@@ -205,18 +260,18 @@ std::string formatConfigValue( const ConfigValue& v )
             else if constexpr ( std::is_same_v<T, bool> )
                 os << ( x ? "true" : "false" );
             else if constexpr ( std::is_same_v<T, double> )
+                os << formatNumber( x );
+            else if constexpr ( std::is_same_v<T, FloatRows> )
             {
-                if ( std::isinf( x ) )
-                    os << ( x > 0 ? "inf" : "-inf" );
-                else
+                os << "[";
+                for ( std::size_t r = 0; r < x.size(); ++r )
                 {
-                    std::ostringstream tmp;
-                    tmp << std::setprecision( 17 ) << x;
-                    std::string s = tmp.str();
-                    if ( s.find_first_of( ".eEn" ) == std::string::npos )
-                        s += ".0";
-                    os << s;
+                    os << ( r ? ", [" : "[" );
+                    for ( std::size_t c = 0; c < x[r].size(); ++c )
+                        os << ( c ? ", " : "" ) << formatNumber( x[r][c] );
+                    os << "]";
                 }
+                os << "]";
             }
             else
                 os << x;
@@ -246,7 +301,11 @@ std::string ConfigKey::acceptedText() const
         t << b;
         return t.str();
     };
-    os << typeName( type ) << " in " << ( min_exclusive ? "(" : "[" ) << bound( min ) << ", " << bound( max )
+    if ( type == ConfigType::FloatRows )
+        os << "rows of " << row_width << " numbers, each";
+    else
+        os << typeName( type );
+    os << " in " << ( min_exclusive ? "(" : "[" ) << bound( min ) << ", " << bound( max )
        << ( std::isinf( max ) ? ")" : "]" );
     if ( !unit.empty() )
         os << " " << unit;
@@ -374,6 +433,10 @@ bool Config::getBool( const std::string& key ) const { return std::get<bool>( lo
 const std::string& Config::getString( const std::string& key ) const
 {
     return std::get<std::string>( lookup( key, ConfigType::String ) );
+}
+const FloatRows& Config::getFloatRows( const std::string& key ) const
+{
+    return std::get<FloatRows>( lookup( key, ConfigType::FloatRows ) );
 }
 bool Config::isSet( const std::string& key ) const { return _given.count( key ) > 0; }
 

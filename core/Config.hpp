@@ -16,10 +16,12 @@ enum class ConfigType
     Float,
     Integer,
     Boolean,
-    String
+    String,
+    FloatRows // an array of rows, each an array of `row_width` numbers: [[a, b, c], [d, e, f]]
 };
 
-using ConfigValue = std::variant<double, std::int64_t, bool, std::string>;
+using FloatRows = std::vector<std::vector<double>>;
+using ConfigValue = std::variant<double, std::int64_t, bool, std::string, FloatRows>;
 
 struct ConfigKey
 {
@@ -31,6 +33,7 @@ struct ConfigKey
     double min = -1e308, max = 1e308; // numeric range (inclusive)
     bool min_exclusive = false;
     std::vector<std::string> choices; // for strings: allowed values (empty = any)
+    std::size_t row_width = 0;        // for FloatRows: numbers per row (each within min..max)
 
     std::string acceptedText() const;
 };
@@ -51,6 +54,7 @@ class Config
     std::int64_t getInt( const std::string& key ) const;
     bool getBool( const std::string& key ) const;
     const std::string& getString( const std::string& key ) const;
+    const FloatRows& getFloatRows( const std::string& key ) const;
     const ConfigValue& value( const std::string& key ) const; // any type (formatConfigValue prints it)
     bool isSet( const std::string& key ) const;               // given in the file (not defaulted)
 

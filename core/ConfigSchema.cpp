@@ -54,6 +54,19 @@ ConfigKey stringKey( std::string name, std::string def, std::string doc, std::ve
     k.choices = std::move( choices );
     return k;
 }
+ConfigKey rowsKey( std::string name, std::size_t width, std::string unit, std::string doc, double lo, double hi )
+{
+    ConfigKey k;
+    k.name = std::move( name );
+    k.type = ConfigType::FloatRows;
+    k.default_value = FloatRows{};
+    k.row_width = width;
+    k.unit = std::move( unit );
+    k.doc = std::move( doc );
+    k.min = lo;
+    k.max = hi;
+    return k;
+}
 } // namespace
 
 const std::vector<ConfigKey>& configSchema()
@@ -159,8 +172,14 @@ const std::vector<ConfigKey>& configSchema()
         stringKey( "walls.kind", "none",
                    "Rigid walls: 'none'; 'floor' = the plane z = walls.floor_z_m (particles above); 'shell' = the "
                    "inside of a sphere of walls.shell_radius_m about the origin, oscillating along z when "
-                   "walls.shake_amplitude_m > 0.",
-                   { "none", "floor", "shell" } ),
+                   "walls.shake_amplitude_m > 0; 'planes' = every plane of walls.planes (a walled box: a floor and "
+                   "four sides, like LAMMPS's fix wall/gran or LIGGGHTS's primitive walls).",
+                   { "none", "floor", "shell", "planes" } ),
+        rowsKey( "walls.planes", 6, "m",
+                 "Plane walls for walls.kind = 'planes', one row each: [x_m, y_m, z_m, n_x, n_y, n_z] = a point on "
+                 "the plane (m) and its normal, pointing to the particles' side (any length but zero; normalised). "
+                 "Each wall keeps its own contact history (index = row).",
+                 -1e308, 1e308 ),
         floatKey( "walls.floor_z_m", 0.0, "m", "Height of the floor plane.", -1e308, 1e308 ),
         floatKey( "walls.shell_radius_m", 1000.0, "m", "Inner radius of the spherical shell.", 0.0, inf, true ),
         floatKey( "walls.shake_amplitude_m", 0.0, "m", "Amplitude of the shell's oscillation along z.", 0.0, inf ),

@@ -104,6 +104,33 @@ TEST( Config, CommandLineOverrideIsValidated )
     EXPECT_NE( eq.find( "section.key=value" ), std::string::npos ) << eq;
 }
 
+TEST( Config, RowsOfNumbersParseRoundTripAndNameTheBadRow )
+{
+    Config c = Config::fromString(
+        "[walls]\nkind = \"planes\"\nplanes = [[0, 0, -1.5, 0, 0, 1], [2, 0, 0, -1, 0, 0]]\n", "rows.toml" );
+    const FloatRows& rows = c.getFloatRows( "walls.planes" );
+    ASSERT_EQ( rows.size(), 2u );
+    EXPECT_EQ( rows[0][2], -1.5 );
+    EXPECT_EQ( rows[1][3], -1.0 );
+    EXPECT_TRUE( Config().getFloatRows( "walls.planes" ).empty() );
+    const Config back = Config::fromString( c.resolvedToml(), "resolved" );
+    EXPECT_EQ( back.getFloatRows( "walls.planes" ), rows );
+    c.set( "walls.planes=[[1, 2, 3, 0, 1, 0]]" );
+    ASSERT_EQ( c.getFloatRows( "walls.planes" ).size(), 1u );
+    EXPECT_EQ( c.getFloatRows( "walls.planes" )[0][1], 2.0 );
+
+    const auto width = errorOf( [] { Config::fromString( "[walls]\nplanes = [[0, 0, 0, 1]]\n", "w.toml" ); } );
+    EXPECT_NE( width.find( "w.toml:2" ), std::string::npos ) << width;
+    EXPECT_NE( width.find( "'walls.planes', row 1 must be 6 numbers" ), std::string::npos ) << width;
+    const auto entry = errorOf(
+        [] { Config::fromString( "[walls]\nplanes = [[0, 0, 0, 0, 0, 1], [0, 0, 0, 0, \"up\", 1]]\n", "e.toml" ); } );
+    EXPECT_NE( entry.find( "row 2, entry 5 must be a number, got \"up\"" ), std::string::npos ) << entry;
+    const auto flat = errorOf( [] { Config::fromString( "[walls]\nplanes = 3\n", "f.toml" ); } );
+    EXPECT_NE( flat.find( "must be an array of rows of numbers" ), std::string::npos ) << flat;
+    const auto nan = errorOf( [] { Config::fromString( "[walls]\nplanes = [[0, 0, nan, 0, 0, 1]]\n", "n.toml" ); } );
+    EXPECT_NE( nan.find( "row 1, entry 3 = nan is out of range" ), std::string::npos ) << nan;
+}
+
 // Found by tests/fuzz/fuzz_config.cpp: inputs on which toml++ 3.3 breaks its own preconditions
 // (an assertion, or undefined behaviour in a release build) are refused first, with the line.
 TEST( Config, FuzzFoundHeadersAndNonAsciiAreClearErrors )

@@ -159,6 +159,62 @@ TEST( Run, ContactsSettleAPileAndReportTheirState )
     EXPECT_GT( walls.back(), 10.0 );
 }
 
+// walls.kind = "planes": a floor and four sides, the bed every DEM user sets up (issue 18). The same
+// fall onto the floor alone spreads wider than the box; in the box no centre passes a side by more
+// than the radius minus the largest overlap.
+TEST( Run, PlaneWallsHoldAPileInABox )
+{
+    const double half = 9.5; // box half-width, m; particle radius 1 m
+    auto boxed = [&]( const std::string& dir, bool walls )
+    {
+        Config c = pileRun( dir );
+        c.set( "run.t_end_s=8" );
+        if ( walls )
+        {
+            const std::string h = std::to_string( half );
+            c.set( "walls.kind=planes" );
+            // A normal of any length is normalised: the floor's is 3 long.
+            c.set( "walls.planes=[[0, 0, -9, 0, 0, 3], [-" + h + ", 0, 0, 1, 0, 0], [" + h +
+                   ", 0, 0, -1, 0, 0], [0, -" + h + ", 0, 0, 1, 0], [0, " + h + ", 0, 0, -1, 0]]" );
+        }
+        RunOptions o;
+        o.quiet = true;
+        const RunSummary s = runSimulation( c, o );
+        return readSnapshot( s.last_snapshot, false );
+    };
+    auto widest = []( const SnapshotData& snap )
+    {
+        double w = 0;
+        for ( Index i = 0; i < snap.particles.numOwned(); ++i )
+            w = std::max( { w, std::abs( snap.particles.x( i, 0 ) ), std::abs( snap.particles.x( i, 1 ) ) } );
+        return w;
+    };
+    const SnapshotData open = boxed( freshDir( "floor_only" ), false );
+    const SnapshotData box = boxed( freshDir( "box" ), true );
+    EXPECT_GT( widest( open ), half ) << "the test needs a heap that spreads past the box";
+    EXPECT_LT( widest( box ), half - 0.95 ) << "a centre passed a side wall";
+    double lowest = 1e300;
+    for ( Index i = 0; i < box.particles.numOwned(); ++i )
+        lowest = std::min( lowest, box.particles.x( i, 2 ) );
+    EXPECT_GT( lowest, -9.0 + 0.95 );
+    EXPECT_LT( lowest, -9.0 + 1.05 ); // resting on the floor
+
+    Config bad = pileRun( freshDir( "bad_plane" ) );
+    bad.set( "walls.kind=planes" );
+    bad.set( "walls.planes=[[0, 0, -9, 0, 0, 1], [0, 0, 0, 0, 0, 0]]" );
+    RunOptions o;
+    o.quiet = true;
+    const auto msg = test::errorOf( [&] { runSimulation( bad, o ); } );
+    EXPECT_NE( msg.find( "walls.planes row 2 has normal (0.0, 0.0, 0.0)" ), std::string::npos ) << msg;
+    Config none = pileRun( freshDir( "no_plane" ) );
+    none.set( "walls.kind=planes" );
+    EXPECT_NE( test::errorOf( [&] { runSimulation( none, o ); } ).find( "needs at least one row" ), std::string::npos );
+    Config ignored = pileRun( freshDir( "ignored_plane" ) );
+    ignored.set( "walls.planes=[[0, 0, -9, 0, 0, 1]]" );
+    EXPECT_NE( test::errorOf( [&] { runSimulation( ignored, o ); } ).find( "set walls.kind = \"planes\"" ),
+               std::string::npos );
+}
+
 TEST( Run, RefusesToOverwriteAnEarlierRun )
 {
     const auto dir = freshDir( "overwrite" );

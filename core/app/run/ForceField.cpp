@@ -16,11 +16,34 @@ namespace
 std::vector<Wall> configuredWalls( const Config& c )
 {
     const std::string& kind = c.getString( "walls.kind" );
+    if ( kind != "planes" && !c.getFloatRows( "walls.planes" ).empty() )
+        throw InputError( c.sourceName() + ": walls.planes is given but walls.kind = \"" + kind +
+                          "\"; set walls.kind = \"planes\" to use them" );
     if ( kind == "floor" )
         return { Wall::plane( Vec3( 0, 0, c.getFloat( "walls.floor_z_m" ) ), Vec3( 0, 0, 1 ) ) };
     if ( kind == "shell" )
         return { Wall::shell( Vec3(), c.getFloat( "walls.shell_radius_m" ), c.getFloat( "walls.shake_amplitude_m" ),
                               c.getFloat( "walls.shake_frequency_hz" ) ) };
+    if ( kind == "planes" )
+    {
+        const FloatRows& rows = c.getFloatRows( "walls.planes" );
+        if ( rows.empty() )
+            throw InputError( c.sourceName() + ": walls.kind = \"planes\" needs at least one row in walls.planes "
+                                               "([x_m, y_m, z_m, n_x, n_y, n_z] per plane)" );
+        std::vector<Wall> walls;
+        for ( std::size_t w = 0; w < rows.size(); ++w )
+        {
+            const Vec3 point( rows[w][0], rows[w][1], rows[w][2] ), normal( rows[w][3], rows[w][4], rows[w][5] );
+            const double length = norm( normal );
+            if ( !( length > 0 ) || !std::isfinite( length ) )
+                throw InputError( c.sourceName() + ": walls.planes row " + std::to_string( w + 1 ) + " has normal (" +
+                                  formatConfigValue( rows[w][3] ) + ", " + formatConfigValue( rows[w][4] ) + ", " +
+                                  formatConfigValue( rows[w][5] ) +
+                                  "): a plane needs a normal of non-zero, finite length" );
+            walls.push_back( Wall::plane( point, normal ) );
+        }
+        return walls;
+    }
     return {};
 }
 
@@ -147,6 +170,13 @@ double ForceField::suggestedTimeStep( const HostState& h, std::string& reason ) 
     return dt;
 }
 
+void ForceField::setTimers( PhaseTimers* timers )
+{
+    _timers = timers;
+    if ( _contacts )
+        _contacts->setTimers( timers );
+}
+
 void ForceField::evaluateGravity( const State& p )
 {
     if ( _tree )
@@ -163,6 +193,7 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     zeroForces( space, p );
     if ( _self_gravity )
     {
+        const ScopedPhase timed( _timers, Phase::Gravity );
         if ( dt == 0.0 || step % static_cast<std::uint64_t>( _refresh ) == 0 )
             evaluateGravity( p );
         addGravityForce( space, p, _acc );

@@ -27,6 +27,8 @@ class ForceField
     // F_{n+1}, T_{n+1} at time t for the step of length dt (dt = 0: initial forces, springs do not
     // advance). step is the number of the step whose end these forces belong to.
     void compute( const State& p, double t, double dt, std::uint64_t step );
+    // Time contacts and gravity by phase into these (null: untimed; core/PhaseTimers).
+    void setTimers( PhaseTimers* timers );
 
     // A time step that resolves both gravity and contacts, with its reason.
     double suggestedTimeStep( const HostState& initial, std::string& reason ) const;
@@ -48,6 +50,7 @@ class ForceField
 
   private:
     void evaluateGravity( const State& p );
+    PhaseTimers* _timers = nullptr;
     bool _self_gravity = true;
     int _refresh = 1;
     Vec3 _g_ext;

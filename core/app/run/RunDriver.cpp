@@ -15,6 +15,7 @@
 #include "core/Error.hpp"
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
+#include "core/PhaseTimers.hpp"
 #include "core/Progress.hpp"
 #include "core/Random.hpp"
 #include "core/Snapshot.hpp"
@@ -24,6 +25,7 @@
 #include "kernels/Reductions.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -89,14 +91,23 @@ class Simulation
                 return _spin && _spin->disrupted() && after_disruption > 0 &&
                        _time >= _spin->disruptionTime() + after_disruption - eps;
             };
+            _forces->setTimers( &_timers );
+            const auto loop_start = std::chrono::steady_clock::now();
             while ( _time < t_end - eps && ( max_steps == 0 || _step - first_step < max_steps ) && !disruptionStop() )
             {
                 // The last step is shortened to end exactly at t_end (KDK with a variable step stays
                 // second order); the nominal dt is what checkpoints store.
                 step( std::min( _dt, t_end - _time ) );
-                checkHealth();
+                {
+                    const ScopedPhase timed( &_timers, Phase::HealthChecks );
+                    checkHealth();
+                }
                 if ( schedule.diagnosticsDue( _time, eps ) )
+                {
+                    const ScopedPhase timed( &_timers, Phase::Analysis );
                     writeDiagnostics();
+                }
+                const ScopedPhase output( &_timers, Phase::Output );
                 if ( schedule.snapshotDue( _time, eps ) )
                     writeSnapshotFile();
                 if ( schedule.checkpointDue( _time, eps, progress.elapsedWall() ) )
@@ -119,7 +130,13 @@ class Simulation
                     break;
                 }
             }
+            summary.loop_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - loop_start ).count();
+            _forces->setTimers( nullptr );
         }
+        summary.steps = _step - first_step;
+        for ( int ph = 0; ph < static_cast<int>( Phase::Count ); ++ph )
+            summary.phase_s[ph] = _timers.seconds( static_cast<Phase>( ph ) );
+
         // Close with a complete set: diagnostics, snapshot and checkpoint of the final state. A run
         // stopped by a signal adds no diagnostics row off the grid, so that once resumed its time
         // series is the uninterrupted run's row for row (issue 15 item 14).
@@ -131,7 +148,8 @@ class Simulation
             writeCheckpoint();
         if ( !_options.quiet )
             progress.update( _step, _time, _state.numOwned(), true );
-        summary.steps = _step - first_step;
+        if ( !_options.quiet && summary.steps > 0 )
+            printTiming( summary );
         summary.final_step = _step;
         summary.final_time_s = _time;
         summary.wall_s = progress.elapsedWall();
@@ -144,6 +162,17 @@ class Simulation
     }
 
   private:
+    // The loop's time by phase, like LAMMPS's breakdown (the final writes after the loop excluded).
+    void printTiming( const RunSummary& s ) const
+    {
+        const double n = static_cast<double>( _state.numOwned() );
+        std::fprintf( stderr,
+                      "rubble: Loop time of %.6g s on %d thread(s) for %llu steps with %.0f particles: %.4g "
+                      "particle-steps/s\n%s",
+                      s.loop_s, Exec().concurrency(), static_cast<unsigned long long>( s.steps ), n,
+                      s.loop_s > 0 ? n * double( s.steps ) / s.loop_s : 0.0, _timers.report( s.loop_s ).c_str() );
+    }
+
     void startFresh()
     {
         HostState host = makeInitialState( _config, _rng );
@@ -271,15 +300,22 @@ class Simulation
 
     void step( double h )
     {
+        // Integration = the whole leapfrog step less the force phases timed inside it.
+        const double inside_before = forcePhaseSeconds();
+        const auto start = std::chrono::steady_clock::now();
         leapfrogStep( Exec(), _state, h,
                       [&]
                       {
                           _time += h;
                           _forces->compute( _state, _time, h, _step + 1 );
                       } );
+        Kokkos::fence();
+        const double whole = std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
+        _timers.add( Phase::Integration, whole - ( forcePhaseSeconds() - inside_before ) );
         ++_step;
         if ( _spin )
         {
+            const ScopedPhase timed( &_timers, Phase::SpinControl );
             _spin->apply( _state, _time, h );
             _branches.afterStep( *_spin, _time - h, _time, _step,
                                  [&]( const std::string& path )
@@ -289,6 +325,12 @@ class Simulation
                                      writeSnapshot( path, host, metadata(), &_checkpoint_extra );
                                  } );
         }
+    }
+
+    double forcePhaseSeconds() const
+    {
+        return _timers.seconds( Phase::ContactLists ) + _timers.seconds( Phase::ContactForces ) +
+               _timers.seconds( Phase::Gravity );
     }
 
     void checkHealth()
@@ -456,6 +498,7 @@ class Simulation
     Random _rng;
     FolderLock _lock; // one run per output folder, from before the first file is touched
     TimeSeriesTable _table;
+    PhaseTimers _timers;
     SpinBranches _branches; // T_c3 branch checkpoints of a spin-up
     DeviceState _state;
     std::unique_ptr<ForceField> _forces;
