@@ -10,3 +10,12 @@ if(Kokkos_ENABLE_OPENMP)
 endif()
 add_test(NAME perf_tiny COMMAND rubble-bench --tiny ${_threads} --benchmark_min_time=0.01)
 set_tests_properties(perf_tiny PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false")
+
+# scripts/peer-bench end to end at a tiny size with rubble alone (the peers are not needed for the
+# suite): bed generation, settling, the run, the loop-time parse and the JSON, so that it cannot rot.
+add_test(NAME peer_bench_tiny
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/peer-bench --sizes 200 --repeats 1 --workers 1
+                 --steps 20 --codes rubble --rubble $<TARGET_FILE:rubble>
+                 --out-dir ${CMAKE_CURRENT_BINARY_DIR}/peer-bench-tiny
+                 --results-dir ${CMAKE_CURRENT_BINARY_DIR}/peer-bench-tiny/results)
+set_tests_properties(peer_bench_tiny PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false")
