@@ -11,6 +11,7 @@ if(Kokkos_ENABLE_CUDA)
 endif()
 
 add_library(rubble_core
+  CpuBudget.cpp
   FolderLock.cpp
   Hdf5File.cpp
   PhaseTimers.cpp

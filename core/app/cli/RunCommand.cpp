@@ -4,6 +4,7 @@
 #include "Subcommand.hpp"
 
 #include "core/Config.hpp"
+#include "core/CpuBudget.hpp"
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/SpinLimits.hpp"
@@ -17,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace rubble
@@ -43,6 +45,13 @@ int runCommand( const RunCommandOptions& o )
               << "): " << ( o.config.empty() ? "embedded default configuration" : o.config ) << ", Kokkos "
               << Kokkos::DefaultExecutionSpace::name() << " with " << Kokkos::DefaultExecutionSpace::concurrency()
               << " thread(s)\n";
+    if ( std::is_same_v<Kokkos::DefaultExecutionSpace, Kokkos::DefaultHostExecutionSpace> )
+    {
+        const std::string busy = oversubscriptionWarning( Kokkos::DefaultExecutionSpace::concurrency(), usableCores(),
+                                                          otherRunnableProcesses() );
+        if ( !busy.empty() )
+            std::cerr << "rubble: WARNING: " << busy << "\n";
+    }
     // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
     const bool fresh = o.run.restart_path.empty() &&
                        ( !o.run.resume_latest || latestCheckpoint( c.getString( "output.dir" ) ).empty() );

@@ -3,6 +3,7 @@
 #include "StudyTable.hpp"
 
 #include "core/Config.hpp"
+#include "core/CpuBudget.hpp"
 #include "core/Error.hpp"
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
@@ -352,8 +353,17 @@ class JobScheduler
 
 int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out )
 {
-    const int slots = o.parallel_jobs > 0 ? o.parallel_jobs : spec.parallel_jobs;
-    const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
+    // Never more job threads than cores (issue 18 item 7: a thread that waits for a core stalls
+    // every parallel region of its run). Batch scripts (emitBatchScripts) keep the study's numbers.
+    const int cores = usableCores();
+    const int asked_slots = o.parallel_jobs > 0 ? o.parallel_jobs : spec.parallel_jobs;
+    const int asked_threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
+    const int threads = std::min( asked_threads, cores );
+    const int slots = jobSlotsThatFit( asked_slots, threads, cores );
+    if ( threads != asked_threads || slots != asked_slots )
+        out << "study " << spec.name << ": " << asked_slots << " job(s) of " << asked_threads
+            << " thread(s) would need " << asked_slots * asked_threads << " cores; this machine lets rubble use "
+            << cores << ": running " << slots << " job(s) of " << threads << " thread(s)\n";
     StudyPlan plan( spec );
     fs::create_directories( spec.dir );
     if ( o.dry_run || o.tabulate_only )

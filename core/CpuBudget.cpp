@@ -1,0 +1,61 @@
+#include "CpuBudget.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <thread>
+
+#include <sched.h>
+
+namespace rubble
+{
+int usableCores()
+{
+    cpu_set_t set;
+    CPU_ZERO( &set );
+    if ( sched_getaffinity( 0, sizeof set, &set ) == 0 )
+        return std::max( 1, CPU_COUNT( &set ) );
+    return static_cast<int>( std::max( 1u, std::thread::hardware_concurrency() ) );
+}
+
+int otherRunnableProcesses()
+{
+    // "0.52 0.58 0.59 3/345 12345": the fourth field is running/total scheduling entities.
+    std::ifstream in( "/proc/loadavg" );
+    double l1, l5, l15;
+    std::string running;
+    if ( !( in >> l1 >> l5 >> l15 >> running ) )
+        return -1;
+    const auto slash = running.find( '/' );
+    if ( slash == std::string::npos )
+        return -1;
+    try
+    {
+        return std::max( 0, std::stoi( running.substr( 0, slash ) ) - 1 );
+    }
+    catch ( const std::exception& )
+    {
+        return -1;
+    }
+}
+
+std::string oversubscriptionWarning( int threads, int cores, int others )
+{
+    if ( threads > cores )
+        return std::to_string( threads ) + " threads on " + std::to_string( cores ) +
+               " usable core(s): every parallel region waits for a descheduled thread (runs slow down many "
+               "times over); use --kokkos-threads=" +
+               std::to_string( cores ) + " or fewer";
+    if ( others > 0 && threads > 1 && threads + others > cores )
+        return std::to_string( others ) + " other runnable process(es) share the " + std::to_string( cores ) +
+               " usable core(s) of these " + std::to_string( threads ) +
+               " threads: a thread that is descheduled stalls every parallel region (a 2-thread run beside one "
+               "busy process on 2 cores ran ~30x slower); use --kokkos-threads=" +
+               std::to_string( std::max( 1, cores - others ) ) + " while they run";
+    return "";
+}
+
+int jobSlotsThatFit( int requested, int threads, int cores )
+{
+    return std::max( 1, std::min( requested, cores / std::max( 1, threads ) ) );
+}
+} // namespace rubble
