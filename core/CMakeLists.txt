@@ -17,6 +17,7 @@ add_library(rubble_core
   PhaseTimers.cpp
   Progress.cpp
   Snapshot.cpp
+  StopSignals.cpp
   TimeSeries.cpp)
 target_include_directories(rubble_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

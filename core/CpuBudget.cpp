@@ -1,6 +1,7 @@
 #include "CpuBudget.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <thread>
 
@@ -17,7 +18,9 @@ int usableCores()
     return static_cast<int>( std::max( 1u, std::thread::hardware_concurrency() ) );
 }
 
-int otherRunnableProcesses()
+namespace
+{
+int runnableNow()
 {
     // "0.52 0.58 0.59 3/345 12345": the fourth field is running/total scheduling entities.
     std::ifstream in( "/proc/loadavg" );
@@ -30,12 +33,30 @@ int otherRunnableProcesses()
         return -1;
     try
     {
-        return std::max( 0, std::stoi( running.substr( 0, slash ) ) - 1 );
+        return std::stoi( running.substr( 0, slash ) );
     }
     catch ( const std::exception& )
     {
         return -1;
     }
+}
+} // namespace
+
+int otherRunnableProcesses()
+{
+    // The fewest of five looks 10 ms apart: a shell or a compiler that starts and ends at this
+    // moment is not a competitor; a busy process is runnable in every look.
+    int fewest = -1;
+    for ( int look = 0; look < 5; ++look )
+    {
+        if ( look > 0 )
+            std::this_thread::sleep_for( std::chrono::milliseconds( 10 ) );
+        const int n = runnableNow();
+        if ( n < 0 )
+            return -1;
+        fewest = fewest < 0 ? n : std::min( fewest, n );
+    }
+    return std::max( 0, fewest - 1 ); // this process is one of them
 }
 
 std::string oversubscriptionWarning( int threads, int cores, int others )

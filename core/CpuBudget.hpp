@@ -11,8 +11,8 @@ namespace rubble
 // Cores this process may run on (its CPU affinity mask; the hardware threads where unknown).
 int usableCores();
 
-// Runnable processes on the machine besides this one: /proc/loadavg's running count minus one
-// (instantaneous, Linux); -1 where unknown.
+// Runnable processes on the machine besides this one: /proc/loadavg's running count minus one, the
+// fewest of five looks over 40 ms (Linux); -1 where unknown.
 int otherRunnableProcesses();
 
 // A warning for `threads` threads on `cores` cores with `others` other runnable processes, or ""

@@ -345,3 +345,18 @@ TEST( StudyTable, SaysWhenTc3IsBelowTc2AndWhenAModelIsTooCoarse )
     EXPECT_NE( md.find( "'too coarse' (B): too coarse to mean anything: 1 internal" ), std::string::npos ) << md;
     EXPECT_EQ( formatTc3( above ), "2.6500" );
 }
+
+// The failure mode is the first event of the spin-up; a pile that breaks globally before it sheds or
+// dilates by T_c2's 0.001 is a global disruption, not "none" (the ~5k HCP ladder pile: disrupted at
+// 2.383 h with eta_B within 0.001 of its reference).
+TEST( StudyTable, FailureModeIsTheFirstEventOfTheSpinUp )
+{
+    EXPECT_EQ( firstFailureMode( NAN, NAN, NAN ), "none" );
+    EXPECT_EQ( firstFailureMode( NAN, NAN, 2.0e5 ), "global disruption" );
+    EXPECT_EQ( firstFailureMode( 1.0e5, 2.0e5, 3.0e5 ), "surface shedding" );
+    EXPECT_EQ( firstFailureMode( 2.0e5, 1.0e5, 3.0e5 ), "interior dilation" );
+    EXPECT_EQ( firstFailureMode( 3.0e5, 1.0e5, NAN ), "interior dilation" );
+    EXPECT_EQ( firstFailureMode( NAN, 3.0e5, 2.0e5 ), "global disruption" );
+    EXPECT_EQ( firstFailureMode( 2.0e5, NAN, 2.0e5 ), "surface shedding" ); // shedding as it disrupts
+    EXPECT_EQ( firstFailureMode( NAN, 2.0e5, 2.0e5 ), "interior dilation" );
+}

@@ -19,6 +19,7 @@
 #include "core/Progress.hpp"
 #include "core/Random.hpp"
 #include "core/Snapshot.hpp"
+#include "core/StopSignals.hpp"
 #include "core/TimeSeries.hpp"
 #include "core/Units.hpp"
 #include "kernels/Leapfrog.hpp"

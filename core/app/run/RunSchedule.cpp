@@ -2,17 +2,10 @@
 
 #include "core/Error.hpp"
 
-#include <csignal>
 #include <cstdio>
 
 namespace rubble
 {
-namespace
-{
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void onStopSignal( int sig ) { g_stop_signal = sig; }
-} // namespace
-
 OutputSchedule::OutputSchedule( const Config& c, double time_s )
     : _snap_dt( c.getFloat( "output.snapshot_interval_s" ) ), _ckpt_dt( c.getFloat( "output.checkpoint_interval_s" ) ),
       _ckpt_wall( c.getFloat( "output.checkpoint_wall_interval_s" ) ),
@@ -31,20 +24,6 @@ bool OutputSchedule::checkpointDue( double time_s, double eps, double wall_s )
     }
     return false;
 }
-
-StopSignals::StopSignals()
-    : _old_int( std::signal( SIGINT, onStopSignal ) ), _old_term( std::signal( SIGTERM, onStopSignal ) )
-{
-    g_stop_signal = 0;
-}
-
-StopSignals::~StopSignals()
-{
-    std::signal( SIGINT, _old_int );
-    std::signal( SIGTERM, _old_term );
-}
-
-bool StopSignals::stopRequested() { return g_stop_signal != 0; }
 
 void checkStepBudget( const Config& c, double remaining_s, double dt_s, const std::string& reason )
 {

@@ -1,8 +1,8 @@
 #pragma once
 // The parts of the time-step loop that are not physics: when it writes what (output intervals on
 // a grid of simulated time, so that a restart keeps the schedule, plus a wall-clock checkpoint
-// interval), the stop signals it listens to, and the step budget that refuses a run that would
-// grind for ever.
+// interval) and the step budget that refuses a run that would grind for ever. (The stop signals it
+// listens to: core/StopSignals, shared with the study's job loop.)
 #include "core/Config.hpp"
 
 #include <cmath>
@@ -39,21 +39,6 @@ class OutputSchedule
     double _snap_dt, _ckpt_dt, _ckpt_wall, _diag_dt;
     double _next_snap, _next_ckpt, _next_diag;
     double _last_checkpoint_wall = 0.0;
-};
-
-// SIGINT and SIGTERM set stopRequested() while one lives (the previous handlers come back after).
-class StopSignals
-{
-  public:
-    StopSignals();
-    ~StopSignals();
-    StopSignals( const StopSignals& ) = delete;
-    StopSignals& operator=( const StopSignals& ) = delete;
-    static bool stopRequested();
-
-  private:
-    void ( *_old_int )( int );
-    void ( *_old_term )( int );
 };
 
 // A time step or stiffness off by orders of magnitude (run.dt_s = 1e-300, contact.k_n_N_m =

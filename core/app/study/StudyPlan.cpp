@@ -185,7 +185,7 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
     const double n0 = s.main.empty() ? 0.0 : s.main.front();
     res.n_particles = static_cast<std::size_t>( n0 );
     const double shed_min = std::max( 1.0, std::ceil( n0 / 1000.0 ) );
-    double shed_time = NAN;
+    double shed_time = NAN, disruption_time = NAN;
     for ( std::size_t k = 0; k < s.t.size(); ++k )
     {
         if ( std::isnan( shed_time ) && n0 - s.main[k] >= shed_min )
@@ -197,14 +197,12 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
         {
             res.disrupted = true;
             res.disruption_period_h = s.T[k];
+            disruption_time = s.t[k];
         }
     }
     res.shed_fraction_end = s.main.empty() || n0 <= 0 ? NAN : 1.0 - s.main.back() / n0;
-    const bool c2 = res.limits.c2.reached;
-    if ( !std::isnan( shed_time ) && ( !c2 || shed_time < res.limits.c2.time_s ) )
-        res.failure_mode = "surface shedding";
-    else if ( c2 )
-        res.failure_mode = "interior dilation";
+    res.failure_mode =
+        firstFailureMode( shed_time, res.limits.c2.reached ? res.limits.c2.time_s : NAN, disruption_time );
 }
 
 // "4 hold(s) decided; creeping at 2.53 h; stable at 2.59 h; 5 mark(s) open: about 2 more round(s) of up
@@ -476,5 +474,18 @@ void StudyPlan::planCase( const StudyCase& c )
         return wait( pending );
     res.complete = true;
     _results.push_back( res );
+}
+std::string firstFailureMode( double shed_s, double c2_s, double disruption_s )
+{
+    const double inf = INFINITY;
+    const double shed = std::isnan( shed_s ) ? inf : shed_s, c2 = std::isnan( c2_s ) ? inf : c2_s,
+                 gone = std::isnan( disruption_s ) ? inf : disruption_s;
+    if ( shed == inf && c2 == inf && gone == inf )
+        return "none";
+    if ( shed < c2 && shed <= gone )
+        return "surface shedding";
+    if ( c2 <= gone )
+        return "interior dilation";
+    return "global disruption";
 }
 } // namespace rubble

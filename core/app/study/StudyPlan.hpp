@@ -57,12 +57,18 @@ struct CaseResult
     std::vector<HoldResult> holds; // in the order they were decided
     std::string search_state;      // while searching: the bracket so far and what is left (progress)
     // Failure mode from direct observables: which came first in the spin-up, surface shedding
-    // (main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).
+    // (main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a global
+    // disruption (the shape or packing broke without either first; firstFailureMode).
     std::string failure_mode = "none";
     double shed_period_h = nan, shed_fraction_end = nan;
     bool disrupted = false;
     double disruption_period_h = nan;
 };
+
+// The failure mode of a spin-up from the times (s) its events were first seen (NaN: never): the
+// earliest of surface shedding, interior dilation (T_c2) and global disruption, or "none"; shedding
+// wins a tie with T_c2, both win a tie with the disruption they caused.
+std::string firstFailureMode( double shed_s, double c2_s, double disruption_s );
 
 class StudyPlan
 {

@@ -7,6 +7,7 @@
 #include "core/Error.hpp"
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
+#include "core/StopSignals.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -28,9 +29,6 @@ namespace rubble
 {
 namespace
 {
-volatile sig_atomic_t g_study_stop = 0;
-void onStudySignal( int ) { g_study_stop = 1; }
-
 struct Running
 {
     StudyJob job;
@@ -172,36 +170,6 @@ std::string commandLine( const StudyJob& job, const std::string& exe, int thread
 
 namespace
 {
-// SIGINT/SIGTERM set g_study_stop while a study runs (restored after).
-struct StopSignals
-{
-    struct sigaction old_int
-    {
-    };
-    struct sigaction old_term
-    {
-    };
-    StopSignals()
-    {
-        struct sigaction sa
-        {
-        };
-        sa.sa_handler = onStudySignal;
-        sigemptyset( &sa.sa_mask );
-        sa.sa_flags = 0;
-        sigaction( SIGINT, &sa, &old_int );
-        sigaction( SIGTERM, &sa, &old_term );
-        g_study_stop = 0;
-    }
-    ~StopSignals()
-    {
-        sigaction( SIGINT, &old_int, nullptr );
-        sigaction( SIGTERM, &old_term, nullptr );
-    }
-    StopSignals( const StopSignals& ) = delete;
-    StopSignals& operator=( const StopSignals& ) = delete;
-};
-
 // The job loop of one study process: up to `slots` child processes, started as their inputs are
 // ready (the plan is refreshed from disk after every job), reported as they finish, stopped with
 // SIGTERM (each writes a checkpoint) when the study is interrupted.
@@ -221,7 +189,7 @@ class JobScheduler
         bool stop_sent = false;
         for ( ;; )
         {
-            if ( !g_study_stop && replan )
+            if ( !StopSignals::stopRequested() && replan )
             {
                 replan = false;
                 startReadyJobs();
@@ -230,7 +198,7 @@ class JobScheduler
                 break;
             int ws = 0;
             const pid_t pid = waitpid( -1, &ws, WNOHANG );
-            if ( g_study_stop && !stop_sent )
+            if ( StopSignals::stopRequested() && !stop_sent )
             {
                 for ( const auto& r : _running )
                     kill( r.first, SIGTERM ); // each child writes a checkpoint and stops
@@ -252,7 +220,7 @@ class JobScheduler
             _running.erase( it );
             finished( r, ws );
         }
-        return !g_study_stop;
+        return !StopSignals::stopRequested();
     }
 
     int jobsFinished() const { return _finished; }
@@ -299,7 +267,8 @@ class JobScheduler
     void reportProgress()
     {
         const double now = elapsed();
-        if ( !( _o.status_interval_s > 0 && now - _last_status >= _o.status_interval_s && !g_study_stop ) )
+        if ( !( _o.status_interval_s > 0 && now - _last_status >= _o.status_interval_s &&
+                !StopSignals::stopRequested() ) )
             return;
         _out << "[" << static_cast<long>( now ) << " s] " << _finished << " job(s) done; running:\n";
         for ( auto& r : _running )
@@ -322,7 +291,7 @@ class JobScheduler
             ++_finished;
             std::snprintf( line, sizeof line, "done in %.1f s", wall );
         }
-        else if ( g_study_stop )
+        else if ( StopSignals::stopRequested() )
             std::snprintf( line, sizeof line, "interrupted after %.1f s (resumes from its checkpoint)", wall );
         else
         {
@@ -390,7 +359,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     JobScheduler jobs( o, plan, slots, threads, out );
     bool completed = false;
     {
-        const StopSignals signals;
+        const StopSignals signals( StopSignals::BlockingCalls::Interrupt );
         completed = jobs.run();
     }
     if ( !completed )

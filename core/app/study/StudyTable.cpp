@@ -114,7 +114,8 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
         fmt( "%.4g", spec.search_step_h ) +
         " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
         "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
-        "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles) or interior dilation (T_c2).\n";
+        "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a "
+        "global disruption (the shape or packing broke with neither first).\n";
     for ( const auto& r : results )
         if ( tc3BelowTc2( r ) )
             md += "\n'(< T_c2)' (" + r.name + "): held stable at " + fmt( "%.4f", r.tc3_h ) +
