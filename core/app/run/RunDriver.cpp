@@ -5,6 +5,7 @@
 #include "GranularDiagnostics.hpp"
 #include "InitialConditions.hpp"
 #include "RunFolder.hpp"
+#include "RunHealth.hpp"
 #include "RunSchedule.hpp"
 #include "SpinBranches.hpp"
 #include "SpinController.hpp"
@@ -64,9 +65,10 @@ class Simulation
             resumeNewestReadable();
         else
             startFresh();
-        _max_distance = config.getFloat( "safety.max_distance_m" );
-        if ( _max_distance == 0.0 )
-            _max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
+        double max_distance = config.getFloat( "safety.max_distance_m" );
+        if ( max_distance == 0.0 )
+            max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
+        _health = std::make_unique<RunHealth>( config, _r_min, max_distance );
     }
 
     RunSummary run()
@@ -336,41 +338,18 @@ class Simulation
 
     void checkHealth()
     {
-        const Moments mom = computeMoments( Exec(), _state );
-        const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
-        const ContactStats* cs = _forces->contactStats();
-        const double overlap = cs ? cs->max_overlap / _r_min : 0.0;
-        const double warn = _config.getFloat( "contact.overlap_warn_fraction" );
-        const double stop = _config.getFloat( "contact.overlap_stop_fraction" );
-        if ( overlap > warn && overlap > 1.25 * _last_overlap_warning && overlap <= stop )
-        {
-            std::fprintf( stderr,
-                          "rubble: WARNING: step %llu, t = %.6g s: largest overlap %.3g%% of the smallest radius "
-                          "(above contact.overlap_warn_fraction = %.3g%%): k_N is too soft for this load or dt too "
-                          "large\n",
-                          static_cast<unsigned long long>( _step ), _time, 100 * overlap, 100 * warn );
-            _last_overlap_warning = overlap;
-        }
-        if ( h.non_finite == 0 && h.max_distance <= _max_distance && overlap <= stop )
+        const RunHealth::Problem p = _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time );
+        if ( p.what.empty() )
             return;
         const std::string failed = stepName( _dir, "failed", _step );
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         saveModules( host );
         writeSnapshot( failed, host, metadata(), &_checkpoint_extra );
         std::ostringstream os;
-        os << "step " << _step << ", t = " << _time << " s: ";
-        if ( h.non_finite )
-            os << h.non_finite << " particle(s) have a non-finite position, velocity or force";
-        else if ( overlap > stop )
-            os << "the largest overlap is " << 100 * overlap << "% of the smallest radius, above "
-               << "contact.overlap_stop_fraction = " << 100 * stop << "% (k_N = " << _forces->kN() << " N/m)";
-        else
-            os << "a particle is " << h.max_distance
-               << " m from the centre of mass, beyond safety.max_distance_m = " << _max_distance << " m";
-        os << ". The state is in '" << failed << "'";
+        os << "step " << _step << ", t = " << _time << " s: " << p.what << ". The state is in '" << failed << "'";
         if ( _last_checkpoint_step != ~std::uint64_t( 0 ) )
             os << "; the last good checkpoint is '" << stepName( _dir, "checkpoint", _last_checkpoint_step ) << "'";
-        os << ". Try a smaller run.dt_s" << ( overlap > stop ? " or a stiffer contact.k_n_N_m." : "." );
+        os << ". Try a smaller run.dt_s" << ( p.overlap ? " or a stiffer contact.k_n_N_m." : "." );
         throw RunError( os.str() );
     }
 
@@ -378,27 +357,6 @@ class Simulation
 
     // scheduled: a row of the diagnostics interval (the disruption test looks at these only, so a
     // run split by a restart decides as an uninterrupted one does).
-    // Once per run: a spin-up whose automatic k_N gives overlaps well above the target it was set
-    // for, after the settling phase (the static-load estimate can miss a pile's load: RCPC's
-    // core-shell contacts reached 4x the target). The limits' stiffness convergence assumes the
-    // target; overlap ~ 1/k_N for the linear spring, hence the suggestion.
-    void noteOverlapAboveTarget( const DiagnosticsInput& d )
-    {
-        if ( _overlap_noted || !_spin || !_forces->kNAutomatic() || !d.contacts )
-            return;
-        const double target = _config.getFloat( "contact.overlap_target_fraction" );
-        const double overlap = d.contacts->max_overlap / _r_min;
-        if ( d.time_s < _spin_params.time_start_s || !( overlap > 2.0 * target ) )
-            return;
-        std::fprintf( stderr,
-                      "rubble: note: t = %.6g s: the largest overlap, %.3g%% of the smallest radius, is %.1f times "
-                      "contact.overlap_target_fraction = %.3g%% that the automatic k_N = %.4g N/m was set for; for "
-                      "the target set contact.k_n_N_m = %.4g (docs/spinup.md, Convergence)\n",
-                      d.time_s, 100 * overlap, overlap / target, 100 * target, _forces->kN(),
-                      _forces->kN() * overlap / target );
-        _overlap_noted = true;
-    }
-
     void writeDiagnostics( bool scheduled = true )
     {
         const Moments mom = computeMoments( Exec(), _state );
@@ -431,7 +389,9 @@ class Simulation
         d.spin = _spin.get();
         d.granular = g;
         _table.append( diagnosticsRow( d ) );
-        noteOverlapAboveTarget( d );
+        if ( _spin && _forces->kNAutomatic() && d.contacts )
+            _health->noteOverlapAboveTarget( d.time_s, d.contacts->max_overlap, _forces->kN(),
+                                             _spin_params.time_start_s );
         _table.flush();
     }
 
@@ -503,9 +463,8 @@ class Simulation
     SpinBranches _branches; // T_c3 branch checkpoints of a spin-up
     DeviceState _state;
     std::unique_ptr<ForceField> _forces;
+    std::unique_ptr<RunHealth> _health;
     double _r_min = 1.0;
-    double _last_overlap_warning = 0.0;
-    bool _overlap_noted = false;
     bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
     GranularRow _granular_row;
@@ -513,7 +472,7 @@ class Simulation
     std::uint64_t _granular_step = ~std::uint64_t( 0 );
     CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
     std::vector<XdmfEntry> _snapshots;
-    double _time = 0.0, _dt = 0.0, _initial_extent = 0.0, _max_distance = 0.0;
+    double _time = 0.0, _dt = 0.0, _initial_extent = 0.0;
     std::uint64_t _step = 0;
     std::uint64_t _last_snapshot_step = ~std::uint64_t( 0 ), _last_checkpoint_step = ~std::uint64_t( 0 );
     bool _resumed = false;
