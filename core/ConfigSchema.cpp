@@ -205,8 +205,9 @@ const std::vector<ConfigKey>& configSchema()
                   "has been shed: it is left alone from then on.",
                   1.0, inf, true ),
         floatKey( "spin.disruption_axis_drop", 0.1, "",
-                  "Global disruption: b/a or c/a falls this far below its value at the first diagnostics row.", 0.0,
-                  1.0, true ),
+                  "Global disruption: the main body's b/a or c/a (of its inertia ellipsoid, shed particles "
+                  "excluded) falls this far below its value at the first diagnostics row.",
+                  0.0, 1.0, true ),
         floatKey( "spin.disruption_packing_drop", 0.02, "",
                   "Global disruption: eta_B falls this far below its value at the first diagnostics row.", 0.0, 1.0,
                   true ),

@@ -266,6 +266,56 @@ TEST( SpinController, FrictionlessPileSpunTooFastIsDetectedAsDisrupted )
     EXPECT_GT( measured.back(), target.back() );
 }
 
+// One particle that leaves the pile is shedding, not a global disruption (the ~2k HCP ladder pile:
+// its tip sphere lifted off at 2.39 h, the whole system's b/a fell 0.99 -> 0.89 and the run stopped
+// holding the spin of an intact body). The disruption test looks at the main body's axis ratios;
+// the diagnostics' b/a (the paper's, shed particles included) still shows the escape.
+TEST( SpinController, OneEscapingParticleIsNotAGlobalDisruption )
+{
+    const std::string dir = freshDir( "one_escapes" );
+    SnapshotData original = readSnapshot( smallPile(), false );
+    HostState& h = original.particles;
+    double m = 0;
+    Vec3 c;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+    {
+        m += h.mass( i );
+        c += h.mass( i ) * Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) );
+    }
+    c = ( 1.0 / m ) * c;
+    Index far = 0;
+    double r_far = 0;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+    {
+        const double r = norm( Vec3( h.x( i, 0 ), h.x( i, 1 ), h.x( i, 2 ) ) - c );
+        if ( r > r_far )
+        {
+            r_far = r;
+            far = i;
+        }
+    }
+    // Launched radially at twice the escape speed.
+    const Vec3 out = ( 1.0 / r_far ) * ( Vec3( h.x( far, 0 ), h.x( far, 1 ), h.x( far, 2 ) ) - c );
+    const double v = 2.0 * std::sqrt( 2.0 * units::G * m / r_far );
+    for ( int d = 0; d < 3; ++d )
+        h.v( far, d ) = v * out[d];
+    const std::string pile = dir + "/pile.h5";
+    // With the pile's configuration and its shape (the analysis bounds the Voronoi cells by it).
+    const TriangleMesh shape = readShapeGroup( smallPile(), "/shape" );
+    writeSnapshot( pile, h, original.meta, nullptr, [&]( Hdf5File& f ) { writeShapeGroup( f, "/shape", shape ); } );
+    Config cfg = spinRun( dir + "/run", pile );
+    cfg.set( "run.t_end_s=3000" );
+    RunOptions o;
+    o.quiet = true;
+    runSimulation( cfg, o );
+    const auto ba = column( dir + "/run", "b_over_a" );
+    double lowest = ba.front();
+    for ( double x : ba )
+        lowest = std::min( lowest, x );
+    ASSERT_LT( lowest, ba.front() - 0.1 ) << "the escape must show in the whole system's b/a";
+    EXPECT_EQ( column( dir + "/run", "disrupted" ).back(), 0.0 );
+}
+
 TEST( GranularStress, TensorVirialOfASettledPileAtRestAndSpinning )
 {
     const std::string pile = smallPile();

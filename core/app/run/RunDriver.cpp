@@ -375,7 +375,15 @@ class Simulation
         if ( analyse )
             _last_analysis_slot = slot;
         if ( _spin && scheduled )
-            _spin->observe( _time, ax.ratioBA(), ax.ratioCA(), g.eta_b, analyse );
+        {
+            // Global disruption is the main body's collapse: its shape from its inertia (the
+            // equivalent ellipsoid), without the particles it shed. One sphere lifting off the tip
+            // stretches the whole system's extent a (the diagnostics' b/a) but not this.
+            const auto members = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _spin->members() );
+            const std::vector<std::uint8_t> main_body( members.data(), members.data() + members.extent( 0 ) );
+            const PrincipalAxes body = computePrincipalAxes( host, &main_body );
+            _spin->observe( _time, body.ellipsoidRatioBA(), body.ellipsoidRatioCA(), g.eta_b, analyse );
+        }
         DiagnosticsInput d;
         d.time_s = _time;
         d.step = _step;

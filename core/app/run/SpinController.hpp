@@ -10,10 +10,11 @@
 // spins. This holds the period on the path and the spin axis on the principal axis.
 // The body frame (the shape model's orientation, for the Voronoi boundary and the depth of
 // particles) turns with the imposed rotation: R <- Rot(Omega e3 dt) R.
-// Disruption (paper's footnote 6: packing and axis ratios collapse): at a diagnostics pass, b/a or
-// c/a more than spin.disruption_axis_drop below, or eta_B more than spin.disruption_packing_drop
-// below, their values at the start of the run. From then on the controller stops correcting and
-// the body evolves freely. All of this state is in the checkpoint (module "spin_controller").
+// Disruption (paper's footnote 6: packing and axis ratios collapse): at a diagnostics pass, the
+// main body's b/a or c/a (of its inertia ellipsoid, shed particles excluded: one sphere lifting off
+// stretches the whole system's extent a, not this) more than spin.disruption_axis_drop below, or eta_B more than
+// spin.disruption_packing_drop below, their values at the start of the run. From then on the controller stops
+// correcting and the body evolves freely. All of this state is in the checkpoint (module "spin_controller").
 #include "SpinPath.hpp"
 
 #include "core/Config.hpp"
