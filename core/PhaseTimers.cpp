@@ -6,31 +6,17 @@
 
 namespace rubble
 {
-const char* phaseName( Phase p )
+namespace
 {
-    switch ( p )
-    {
-    case Phase::ContactLists:
-        return "contact lists";
-    case Phase::ContactForces:
-        return "contact forces";
-    case Phase::Gravity:
-        return "gravity";
-    case Phase::Integration:
-        return "integration";
-    case Phase::SpinControl:
-        return "spin control";
-    case Phase::HealthChecks:
-        return "health checks";
-    case Phase::Analysis:
-        return "diagnostics+analysis";
-    case Phase::Output:
-        return "output";
-    case Phase::Count:
-        break;
-    }
-    return "?";
-}
+// In the order of enum Phase.
+constexpr const char* kPhaseNames[] = { "contact lists",        "contact forces", "gravity",
+                                        "integration",          "spin control",   "health checks",
+                                        "diagnostics+analysis", "output" };
+static_assert( sizeof( kPhaseNames ) / sizeof( kPhaseNames[0] ) == static_cast<int>( Phase::Count ),
+               "a name for every phase" );
+} // namespace
+
+const char* phaseName( Phase p ) { return kPhaseNames[static_cast<int>( p )]; }
 
 double PhaseTimers::total() const
 {

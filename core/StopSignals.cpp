@@ -2,8 +2,6 @@
 
 #include <csignal>
 
-#include <signal.h>
-
 namespace rubble
 {
 namespace
@@ -12,17 +10,7 @@ volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void onStopSignal( int sig ) { g_stop_signal = sig; }
 } // namespace
 
-struct StopSignals::Saved
-{
-    struct sigaction old_int
-    {
-    };
-    struct sigaction old_term
-    {
-    };
-};
-
-StopSignals::StopSignals( BlockingCalls calls ) : _saved( new Saved )
+StopSignals::StopSignals( BlockingCalls calls )
 {
     struct sigaction sa
     {
@@ -31,15 +19,14 @@ StopSignals::StopSignals( BlockingCalls calls ) : _saved( new Saved )
     sigemptyset( &sa.sa_mask );
     sa.sa_flags = calls == BlockingCalls::Restart ? SA_RESTART : 0;
     g_stop_signal = 0;
-    sigaction( SIGINT, &sa, &_saved->old_int );
-    sigaction( SIGTERM, &sa, &_saved->old_term );
+    sigaction( SIGINT, &sa, &_old_int );
+    sigaction( SIGTERM, &sa, &_old_term );
 }
 
 StopSignals::~StopSignals()
 {
-    sigaction( SIGINT, &_saved->old_int, nullptr );
-    sigaction( SIGTERM, &_saved->old_term, nullptr );
-    delete _saved;
+    sigaction( SIGINT, &_old_int, nullptr );
+    sigaction( SIGTERM, &_old_term, nullptr );
 }
 
 bool StopSignals::stopRequested() { return g_stop_signal != 0; }

@@ -2,6 +2,8 @@
 // SIGINT and SIGTERM ask the running loop to stop while a StopSignals lives (the previous handlers
 // come back after): the run loop checkpoints and ends, the study's job loop stops its jobs. Both
 // poll stopRequested().
+#include <signal.h>
+
 namespace rubble
 {
 class StopSignals
@@ -22,7 +24,11 @@ class StopSignals
     static bool stopRequested();
 
   private:
-    struct Saved;
-    Saved* _saved;
+    struct sigaction _old_int
+    {
+    };
+    struct sigaction _old_term
+    {
+    };
 };
 } // namespace rubble

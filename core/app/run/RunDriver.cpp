@@ -137,8 +137,6 @@ class Simulation
             _forces->setTimers( nullptr );
         }
         summary.steps = _step - first_step;
-        for ( int ph = 0; ph < static_cast<int>( Phase::Count ); ++ph )
-            summary.phase_s[ph] = _timers.seconds( static_cast<Phase>( ph ) );
 
         // Close with a complete set: diagnostics, snapshot and checkpoint of the final state. A run
         // stopped by a signal adds no diagnostics row off the grid, so that once resumed its time

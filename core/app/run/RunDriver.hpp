@@ -3,9 +3,6 @@
 #include "RunFolder.hpp"
 
 #include "core/Config.hpp"
-#include "core/PhaseTimers.hpp"
-
-#include <array>
 
 #include <cstdint>
 #include <string>
@@ -28,7 +25,6 @@ struct RunSummary
     double final_time_s = 0.0;
     double wall_s = 0.0;
     double loop_s = 0.0; // the step loop alone (no set-up, no final writes), s
-    std::array<double, static_cast<int>( Phase::Count )> phase_s{}; // of loop_s, by phase (core/PhaseTimers)
     std::string output_dir, last_snapshot, last_checkpoint, diagnostics, collection;
     bool interrupted = false; // stopped by SIGINT/SIGTERM after writing a checkpoint
 };
