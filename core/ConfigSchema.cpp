@@ -102,6 +102,12 @@ const std::vector<ConfigKey>& configSchema()
                   true ),
         floatKey( "initial.spin_period_h", 0.0, "h", "Initial rigid rotation of the cloud about +z (0 = none).", 0.0,
                   inf ),
+        floatKey( "initial.bulk_density_kg_m3", 0.0, "kg m^-3",
+                  "Bulk density the pile of initial.file / build.output is given by scaling every grain's mass and "
+                  "moment of inertia by rho / rho_file (shape and arrangement fixed: the paper's rho_B = 2100 M_a/M_P "
+                  "of Table 4, one pile for all densities). 0 = the file's masses. Needs a pile that records "
+                  "/pile bulk_density_kg_m3 (rubble build writes it).",
+                  0.0, inf ),
         // [gravity]
         stringKey( "gravity.method", "tree",
                    "Self-gravity evaluation: 'tree' = linear octree with quadrupoles and a Barnes-Hut walk; "

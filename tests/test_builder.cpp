@@ -9,6 +9,7 @@
 #include "core/app/pile/RadiusDistribution.hpp"
 #include "core/app/pile/RandomPacking.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/InitialConditions.hpp"
 
 #include "TestHelpers.hpp"
 
@@ -241,4 +242,65 @@ TEST( RandomPacking, SettledFrictionlessPileIsRandomClosePackedAndResumable )
     RandomPackingParams other = p;
     other.n_particles = 701;
     EXPECT_THROW( buildRandomPacking( other, dir ), InputError );
+}
+
+// Table 4's density study scales the masses of one pile (rho_B = 2100 M_a/M_P): same positions and
+// radii, every mass and moment of inertia times rho / 2100, so the bulk density is the new one.
+TEST( PileBuilder, OnePileScaledToAnotherBulkDensityKeepsItsArrangement )
+{
+    const std::string dir = scratch( "density_scaled" );
+    Config b;
+    b.set( "build.packing=hcp" );
+    b.set( "build.core=dense" ); // two grain densities: both scale
+    b.set( "build.target_particles=1500" );
+    b.set( "build.output=" + dir + "/pile.h5" );
+    const BuildResult built = buildPile( b, true );
+    const HostState pile = readParticleFile( built.output );
+
+    Config c;
+    c.set( "initial.kind=file" );
+    c.set( "initial.file=" + built.output );
+    c.set( "initial.bulk_density_kg_m3=3000" );
+    Random rng( 1 );
+    const HostState scaled = makeInitialState( c, rng );
+    ASSERT_EQ( scaled.numOwned(), pile.numOwned() );
+    double mass = 0;
+    for ( Index i = 0; i < pile.numOwned(); ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+            EXPECT_EQ( scaled.x( i, d ), pile.x( i, d ) );
+        EXPECT_EQ( scaled.radius( i ), pile.radius( i ) );
+        EXPECT_NEAR( scaled.mass( i ), pile.mass( i ) * 3000.0 / 2100.0, 1e-12 * scaled.mass( i ) );
+        EXPECT_NEAR( scaled.inertia( i ), pile.inertia( i ) * 3000.0 / 2100.0, 1e-12 * scaled.inertia( i ) );
+        mass += scaled.mass( i );
+    }
+    EXPECT_NEAR( mass / ( 3000.0 * 0.24855e9 ), 1.0, 1e-9 ); // the embedded shape's volume
+    c.set( "initial.bulk_density_kg_m3=0" );                 // 0: the file's masses
+    const HostState same = makeInitialState( c, rng );
+    EXPECT_EQ( same.mass( 0 ), pile.mass( 0 ) );
+
+    // Bad input: a cloud has no pile to scale; a snapshot that records no density cannot be scaled.
+    auto refusal = [&]( const Config& cfg )
+    {
+        try
+        {
+            Random r( 1 );
+            makeInitialState( cfg, r );
+        }
+        catch ( const InputError& e )
+        {
+            return std::string( e.what() );
+        }
+        return std::string();
+    };
+    Config cloud;
+    cloud.set( "initial.bulk_density_kg_m3=3000" );
+    EXPECT_NE( refusal( cloud ).find( "initial.bulk_density_kg_m3" ), std::string::npos ) << refusal( cloud );
+    const std::string bare = dir + "/bare.h5";
+    writeSnapshot( bare, pile, RunMetadata{} );
+    c.set( "initial.file=" + bare );
+    c.set( "initial.bulk_density_kg_m3=3000" );
+    const std::string why = refusal( c );
+    EXPECT_NE( why.find( "bare.h5" ), std::string::npos ) << why;
+    EXPECT_NE( why.find( "/pile bulk_density_kg_m3" ), std::string::npos ) << why;
 }

@@ -5,6 +5,7 @@
 #include "core/Error.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/SpinPath.hpp"
 #include "core/app/study/StudyFile.hpp"
 #include "core/app/study/StudyPlan.hpp"
 #include "core/app/study/StudyTable.hpp"
@@ -15,6 +16,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <set>
 
 using namespace rubble;
 
@@ -224,6 +227,29 @@ TEST( StudyPlan, CasesSharingAPileWriteTheSameJob )
     EXPECT_EQ( Config::fromString( a.config_toml, "pile" ).getString( "build.packing" ), "hcp" );
 }
 
+TEST( StudyPlan, DensityCasesScaleTheMassesOfOnePile )
+{
+    // Table 4: rho_B = 2100 M_a/M_P on one pile. Cases that set initial.bulk_density_kg_m3 share the
+    // pile job (no rebuild per density), while build.bulk_density_kg_m3 builds another pile.
+    const std::string dir = rubble::test::freshDir( "study_density_one_pile" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\n[initial]\nkind = \"build\"\n[build]\npacking = \"hcp\"\n" );
+    StudyPlan plan( parseStudy( "[study]\nbase = \"base.toml\"\ndir = \"" + dir +
+                                    "/out\"\n[[case]]\nname = \"a\"\nset = [\"initial.bulk_density_kg_m3=1800\"]\n"
+                                    "[[case]]\nname = \"b\"\nset = [\"initial.bulk_density_kg_m3=3000\"]\n"
+                                    "[[case]]\nname = \"c\"\nset = [\"build.bulk_density_kg_m3=3000\"]\n",
+                                dir + "/s.toml", dir ) );
+    std::vector<std::string> ids;
+    for ( const char* name : { "a", "b", "c" } )
+    {
+        plan.refresh( { name } );
+        ASSERT_EQ( plan.ready().size(), 1u ) << name;
+        EXPECT_EQ( plan.ready()[0].kind, JobKind::Pile ) << name;
+        ids.push_back( plan.ready()[0].id );
+    }
+    EXPECT_EQ( ids[0], ids[1] );
+    EXPECT_NE( ids[0], ids[2] );
+}
+
 TEST( StudyFile, CommandLineSetsApplyToEveryCaseLast )
 {
     const std::string dir = rubble::test::freshDir( "study_cli_sets" );
@@ -344,6 +370,81 @@ TEST( StudyTable, SaysWhenTc3IsBelowTc2AndWhenAModelIsTooCoarse )
     EXPECT_NE( md.find( "(too coarse)" ), std::string::npos ) << md;
     EXPECT_NE( md.find( "'too coarse' (B): too coarse to mean anything: 1 internal" ), std::string::npos ) << md;
     EXPECT_EQ( formatTc3( above ), "2.6500" );
+}
+
+// Issue 14: Table 4 as the paper designed it: all six configurations at >= 4 densities, one pile per
+// configuration (masses scaled), and path 1 itself up to 2.26 h, then its own stages continued.
+TEST( StudyFile, DensityStudiesScaleOnePilePerConfigurationAlongPath1Continued )
+{
+    SpinPath::ThreePhase p1; // Table 5, path 1, with the studies' 4000 s of settling
+    p1.t_start_s = 4000.0;
+    const SpinPath path1( p1 );
+    const double end1 = path1.endOfSpinUp(); // 331,000 s: T = 2.26 h
+    for ( const char* size : { "small", "paper" } )
+    {
+        const std::string file = std::string( RUBBLE_SOURCE_DIR ) + "/configs/studies/table4-density-" + size + ".toml";
+        const std::string dir = rubble::test::freshDir( std::string( "study_density_design_" ) + size );
+        const StudySpec spec = readStudyFile( file, StudyOverrides{ {}, dir } );
+        std::map<std::string, std::set<double>> densities;
+        std::map<std::string, std::set<std::string>> piles;
+        StudyPlan plan( spec );
+        for ( const auto& c : spec.cases )
+        {
+            const Config cfg = caseConfig( spec, c );
+            const double rho = cfg.getFloat( "initial.bulk_density_kg_m3" );
+            EXPECT_GT( rho, 0.0 ) << c.name << ": the masses are scaled, not the pile rebuilt";
+            EXPECT_DOUBLE_EQ( cfg.getFloat( "build.bulk_density_kg_m3" ), 2100.0 ) << c.name;
+            densities[c.configuration].insert( rho );
+            plan.refresh( { c.name } );
+            ASSERT_EQ( plan.ready().size(), 1u ) << c.name;
+            ASSERT_EQ( plan.ready()[0].kind, JobKind::Pile ) << c.name;
+            piles[c.configuration].insert( plan.ready()[0].id );
+
+            const SpinPath path = SpinPath::fromConfig( cfg );
+            for ( double t = 0; t <= end1; t += 250.0 )
+                ASSERT_NEAR( path.periodHours( t ), path1.periodHours( t ), 1e-12 ) << c.name << " t = " << t;
+            // Past 2.26 h: the same stage rate (mid-stage slopes) and rests, not a faster ramp.
+            const double stage = 47500.0, rest = 7000.0, first = 11000.0 + stage / 2;
+            const double rate1 = ( path1.periodHours( first + 1 ) - path1.periodHours( first - 1 ) ) / 2;
+            for ( int k = 6; k < 9; ++k )
+            {
+                const double mid = 11000.0 + k * ( stage + rest ) + stage / 2;
+                EXPECT_NEAR( ( path.periodHours( mid + 1 ) - path.periodHours( mid - 1 ) ) / 2, rate1, 1e-12 )
+                    << c.name;
+                const double in_rest = 11000.0 + k * ( stage + rest ) - rest / 2;
+                EXPECT_NEAR( path.periodHours( in_rest + 1 ), path.periodHours( in_rest - 1 ), 1e-12 ) << c.name;
+            }
+            EXPECT_LT( path.periodHours( path.endOfSpinUp() ), 2.0 ) << c.name;
+            EXPECT_LE( path.endOfSpinUp(), cfg.getFloat( "run.t_end_s" ) ) << c.name;
+        }
+        EXPECT_EQ( densities.size(), 6u ) << file;
+        for ( const auto& [conf, rhos] : densities )
+        {
+            EXPECT_GE( rhos.size(), 4u ) << conf;
+            EXPECT_EQ( piles[conf].size(), 1u ) << conf << ": one pile for all its densities";
+        }
+    }
+}
+
+TEST( StudyTable, SaysWhichCasesWereSpunPastTheFitPeriod )
+{
+    // Issue 14: a dense case still intact at 2.26 h goes on along path 1's stages; the table says so.
+    StudySpec spec;
+    spec.name = "t";
+    spec.dir = test::freshDir( "study_table_past" );
+    CaseResult dense;
+    dense.name = "HCP-3000";
+    dense.spinup_done = dense.complete = true;
+    dense.bulk_density = 3000;
+    dense.failure_mode = "global disruption";
+    dense.intact_to_period_h = 2.01;
+    CaseResult light = dense;
+    light.name = "HCP-1800";
+    light.intact_to_period_h = 2.40;
+    const std::string md = writeStudyTables( spec, { dense, light }, false );
+    EXPECT_NE( md.find( "| global disruption (past 2.26 h) |" ), std::string::npos ) << md;
+    EXPECT_NE( md.find( "'past 2.26 h' (HCP-3000): still intact at 2.26 h" ), std::string::npos ) << md;
+    EXPECT_EQ( md.find( "(HCP-1800): still intact" ), std::string::npos ) << md;
 }
 
 // The failure mode is the first event of the spin-up; a pile that breaks globally before it sheds or

@@ -1,6 +1,7 @@
 #include "InitialConditions.hpp"
 
 #include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
 
 #include <algorithm>
@@ -120,6 +121,44 @@ HostState makeCloud( const Config& config, Random& rng )
     return p;
 }
 
+double scaleToBulkDensity( HostState& particles, const std::string& pile_file, double bulk_density,
+                           const std::string& source )
+{
+    Hdf5File f( pile_file, Hdf5File::Mode::Read );
+    if ( !f.hasAttribute( "/pile", "bulk_density_kg_m3" ) )
+        throw InputError( source + ": initial.bulk_density_kg_m3 = " + std::to_string( bulk_density ) +
+                          " needs a pile " +
+                          "that records its bulk density (/pile bulk_density_kg_m3, written by rubble build); '" +
+                          pile_file + "' has none (set initial.bulk_density_kg_m3 = 0 to keep its masses)" );
+    const double rho_file = f.readAttribute<double>( "/pile", "bulk_density_kg_m3" );
+    if ( !( rho_file > 0 ) || !std::isfinite( rho_file ) )
+        throw InputError( "'" + pile_file + "': /pile bulk_density_kg_m3 = " + std::to_string( rho_file ) +
+                          " is not a positive density" );
+    const double s = bulk_density / rho_file;
+    for ( Index i = 0; i < particles.numOwned(); ++i )
+    {
+        particles.mass( i ) *= s;
+        particles.inertia( i ) *= s;
+    }
+    return s;
+}
+
+namespace
+{
+HostState readPile( const Config& config, const std::string& path )
+{
+    HostState p = readParticleFile( path );
+    const double rho = config.getFloat( "initial.bulk_density_kg_m3" );
+    if ( rho > 0 )
+    {
+        const double s = scaleToBulkDensity( p, path, rho, config.sourceName() );
+        std::fprintf( stderr, "rubble: grain masses x %.9g: bulk density %.6g kg/m^3 (initial.bulk_density_kg_m3)\n", s,
+                      rho );
+    }
+    return p;
+}
+} // namespace
+
 HostState makeInitialState( const Config& config, Random& rng )
 {
     if ( config.getString( "initial.kind" ) == "build" )
@@ -128,15 +167,18 @@ HostState makeInitialState( const Config& config, Random& rng )
         if ( !std::filesystem::exists( path ) )
             throw InputError( config.sourceName() + ": initial.kind = \"build\" but the pile build.output = '" + path +
                               "' does not exist (rubble run builds it first; or run rubble build)" );
-        return readParticleFile( path );
+        return readPile( config, path );
     }
     if ( config.getString( "initial.kind" ) == "file" )
     {
         const std::string& path = config.getString( "initial.file" );
         if ( path.empty() )
             throw InputError( config.sourceName() + ": initial.kind = \"file\" needs initial.file (an HDF5 snapshot)" );
-        return readParticleFile( path );
+        return readPile( config, path );
     }
+    if ( config.getFloat( "initial.bulk_density_kg_m3" ) > 0 )
+        throw InputError( config.sourceName() + ": initial.bulk_density_kg_m3 scales the masses of a pile; " +
+                          "initial.kind = \"cloud\" has none (set its mass with initial.total_mass_kg)" );
     return makeCloud( config, rng );
 }
 } // namespace rubble

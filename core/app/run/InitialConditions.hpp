@@ -4,6 +4,7 @@
 #include "core/Random.hpp"
 #include "core/Snapshot.hpp"
 
+#include <string>
 #include <vector>
 
 namespace rubble
@@ -22,6 +23,14 @@ HostState makeCloud( const Config& config, Random& rng );
 // this machine has (~2.6 KB per particle with output; docs/performance.md).
 void checkMemoryFor( Index n, const std::string& what );
 
-// The particles of the configured initial condition (cloud or HDF5 snapshot).
+// Scales every mass and moment of inertia of `particles` (read from pile_file) by
+// bulk_density / the pile's recorded /pile bulk_density_kg_m3, so that the body keeps its shape
+// and arrangement and has the given bulk density (Table 4: rho_B = 2100 M_a/M_P). Returns the
+// factor; InputError (naming `source`) when the file records no positive density.
+double scaleToBulkDensity( HostState& particles, const std::string& pile_file, double bulk_density,
+                           const std::string& source );
+
+// The particles of the configured initial condition (cloud or HDF5 snapshot; a pile's masses
+// scaled to initial.bulk_density_kg_m3 when that is set).
 HostState makeInitialState( const Config& config, Random& rng );
 } // namespace rubble

@@ -112,8 +112,12 @@ SpinupSeries readSeries( const std::string& file )
     return s;
 }
 
+// The body's bulk density: initial.bulk_density_kg_m3 where the case scales the pile's masses,
+// else the pile's own.
 double pileDensity( const Config& cfg )
 {
+    if ( cfg.getFloat( "initial.bulk_density_kg_m3" ) > 0 )
+        return cfg.getFloat( "initial.bulk_density_kg_m3" );
     const std::string& file = cfg.getString( "initial.file" );
     if ( cfg.getString( "initial.kind" ) != "file" || !fs::exists( file ) )
         return CaseResult::nan;
@@ -193,6 +197,9 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
             shed_time = s.t[k];
             res.shed_period_h = s.T[k];
         }
+        if ( !res.disrupted && s.disrupted[k] <= 0.5 && std::isfinite( s.T[k] ) && s.T[k] > 0 )
+            res.intact_to_period_h =
+                std::isnan( res.intact_to_period_h ) ? s.T[k] : std::min( res.intact_to_period_h, s.T[k] );
         if ( !res.disrupted && s.disrupted[k] > 0.5 )
         {
             res.disrupted = true;

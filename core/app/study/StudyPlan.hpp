@@ -63,6 +63,9 @@ struct CaseResult
     double shed_period_h = nan, shed_fraction_end = nan;
     bool disrupted = false;
     double disruption_period_h = nan;
+    // The shortest path period the spin-up reached with the body intact (up to its first disrupted
+    // row, or its end): a case spun on past the study's fit_period_h (2.26 h) is marked in the table.
+    double intact_to_period_h = nan;
 };
 
 // The failure mode of a spin-up from the times (s) its events were first seen (NaN: never): the

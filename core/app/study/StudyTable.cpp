@@ -74,7 +74,13 @@ struct CaseRows
     std::string md, csv, holds;
 };
 
-CaseRows caseRows( const std::vector<CaseResult>& results )
+// Intact below the study's fit period (2.26 h, path 1's T_final): the spin-up went on past it.
+bool spunPastFitPeriod( const StudySpec& spec, const CaseResult& r )
+{
+    return spec.fit_period_h > 0 && r.intact_to_period_h < spec.fit_period_h - 1e-6;
+}
+
+CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results )
 {
     CaseRows t;
     for ( const auto& r : results )
@@ -87,7 +93,9 @@ CaseRows caseRows( const std::vector<CaseResult>& results )
                 ( done ? std::to_string( r.n_particles ) : "..." ) + " | " + fmt( "%.0f", r.bulk_density ) + " | " +
                 fmt( "%.4f", r.eta_b0 ) + " | " + fmt( "%.1f", r.phi_deg ) + " | " + limitText( r.limits.c1, done ) +
                 " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
-                ( done ? r.failure_mode : "..." ) + ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
+                ( done ? r.failure_mode : "..." ) +
+                ( spunPastFitPeriod( spec, r ) ? " (past " + fmt( "%.4g", spec.fit_period_h ) + " h)" : "" ) +
+                ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
         t.csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
                  ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
                  fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
@@ -97,7 +105,8 @@ CaseRows caseRows( const std::vector<CaseResult>& results )
                  fmt( "%.6f", k1 ) + "," + fmt( "%.6f", k2 ) + "," + fmt( "%.6f", k3 ) + "," +
                  ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
                  fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
-                 std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "\n";
+                 std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "," +
+                 fmt( "%.4f", r.intact_to_period_h ) + "\n";
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
                        "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
@@ -123,6 +132,12 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
                   " h (eta_B had already changed by more than 0.001 in the spin-up). The paper's search starts at "
                   "T_c2 and goes up, so it would report T_c3 >= T_c2: the pile dilated and then held, or T_c2 is "
                   "set by a transient.\n";
+    for ( const auto& r : results )
+        if ( spunPastFitPeriod( spec, r ) )
+            md += "\n'past " + fmt( "%.4g", spec.fit_period_h ) + " h' (" + r.name + "): still intact at " +
+                  fmt( "%.4g", spec.fit_period_h ) + " h; its path went on (to " + fmt( "%.4f", r.intact_to_period_h ) +
+                  " h intact) at the rate its base sets for the slow phase (the density studies: path 1's "
+                  "stages continued).\n";
     for ( const auto& r : results )
         if ( !r.resolution_warning.empty() )
             md += "\n'too coarse' (" + r.name + "): " + r.resolution_warning + ".\n";
@@ -227,7 +242,7 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
     std::string given; // the command line's overrides, so that a table says what made it
     for ( const auto& a : spec.command_line.sets )
         given += " `--set " + a + "`";
-    const CaseRows rows = caseRows( results );
+    const CaseRows rows = caseRows( spec, results );
     const std::string md =
         "## Study " + spec.name + " (" + spec.source + ")\n\n" +
         ( given.empty() ? std::string() : "Command-line overrides:" + given + "\n\n" ) +
@@ -242,7 +257,7 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
     writeTextFileAtomic( ( dir / "table.csv" ).string(),
                          "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
                          "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
-                         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning\n" +
+                         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h\n" +
                              rows.csv );
     writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason\n" + rows.holds );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
