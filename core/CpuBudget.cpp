@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
@@ -73,6 +74,21 @@ std::string oversubscriptionWarning( int threads, int cores, int others )
                "busy process on 2 cores ran ~30x slower); use --kokkos-threads=" +
                std::to_string( std::max( 1, cores - others ) ) + " while they run";
     return "";
+}
+
+std::string waitPolicyFor( int threads, int cores, int others )
+{
+    return oversubscriptionWarning( threads, cores, others ).empty() ? "" : "passive";
+}
+
+std::string chooseWaitPolicy( int threads )
+{
+    if ( std::getenv( "OMP_WAIT_POLICY" ) != nullptr || threads <= 1 )
+        return "";
+    const std::string policy = waitPolicyFor( threads, usableCores(), otherRunnableProcesses() );
+    if ( !policy.empty() )
+        setenv( "OMP_WAIT_POLICY", policy.c_str(), 0 );
+    return policy;
 }
 
 int jobSlotsThatFit( int requested, int threads, int cores )

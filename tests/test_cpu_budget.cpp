@@ -28,3 +28,16 @@ TEST( CpuBudget, StudyJobsNeverNeedMoreCoresThanThereAre )
     EXPECT_EQ( jobSlotsThatFit( 1, 16, 2 ), 1 ); // one job always runs
     EXPECT_GE( usableCores(), 1 );
 }
+
+// Threads that do not fit beside the other runnable processes sleep at barriers (OMP_WAIT_POLICY =
+// passive: 2.4x faster than spinning in the measurement of docs/performance.md); threads that fit
+// keep the runtime's default.
+TEST( CpuBudget, PassiveWaitOnlyWhereTheCoresAreShared )
+{
+    EXPECT_EQ( waitPolicyFor( 2, 2, 0 ), "" );
+    EXPECT_EQ( waitPolicyFor( 1, 2, 3 ), "" ); // one thread has no barrier to wait at
+    EXPECT_EQ( waitPolicyFor( 2, 4, 2 ), "" );
+    EXPECT_EQ( waitPolicyFor( 2, 2, -1 ), "" ); // load unknown: the default
+    EXPECT_EQ( waitPolicyFor( 2, 2, 1 ), "passive" );
+    EXPECT_EQ( waitPolicyFor( 16, 2, 0 ), "passive" );
+}

@@ -15,6 +15,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -50,7 +51,11 @@ int runCommand( const RunCommandOptions& o )
         const std::string busy = oversubscriptionWarning( Kokkos::DefaultExecutionSpace::concurrency(), usableCores(),
                                                           otherRunnableProcesses() );
         if ( !busy.empty() )
-            std::cerr << "rubble: WARNING: " << busy << "\n";
+        {
+            const char* policy = std::getenv( "OMP_WAIT_POLICY" );
+            std::cerr << "rubble: WARNING: " << busy << " (OMP_WAIT_POLICY = " << ( policy ? policy : "unset" )
+                      << "; rubble sets it passive when the cores are shared at its start)\n";
+        }
     }
     // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
     const bool fresh = o.run.restart_path.empty() &&

@@ -3,6 +3,7 @@
 // into one "rubble: ..." line and the documented exit code (README "Exit codes").
 #include "Subcommand.hpp"
 
+#include "core/CpuBudget.hpp"
 #include "core/Error.hpp"
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -17,6 +19,7 @@
 #include <new>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -57,6 +60,18 @@ std::string badKokkosThreads( const std::vector<char*>& kokkos_args )
             }
     }
     return "";
+}
+
+// The host threads Kokkos will start: --kokkos-threads, else OMP_NUM_THREADS, else the usable cores.
+int plannedHostThreads( const std::vector<char*>& kokkos_args )
+{
+    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
+        for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
+            if ( std::string( kokkos_args[i] ).rfind( key, 0 ) == 0 )
+                return std::atoi( kokkos_args[i] + std::strlen( key ) );
+    if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && std::atoi( env ) > 0 )
+        return std::atoi( env );
+    return rubble::usableCores();
 }
 
 // Runs the chosen subcommand; every exception becomes one line and an exit code.
@@ -122,7 +137,14 @@ int main( int argc, char* argv[] )
     }
     int kokkos_argc = static_cast<int>( kokkos_args.size() );
     std::unique_ptr<Kokkos::ScopeGuard> kokkos;
-    auto init_kokkos = [&] { kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() ); };
+    auto init_kokkos = [&]
+    {
+        // Threads that share their cores with busy processes sleep at barriers instead of spinning
+        // (OpenMP reads OMP_WAIT_POLICY once, when it starts; issue 18 item 7).
+        if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> )
+            rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) );
+        kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() );
+    };
 
     CLI::App app( kDescription, "rubble" );
     app.footer( kExamples );

@@ -19,7 +19,16 @@ std::optional<TriangleMesh> pileShapeOf( const Config& c )
     if ( kind == "cloud" || file.empty() )
         return std::nullopt;
     if ( !Hdf5File( file, Hdf5File::Mode::Read ).exists( "/shape/vertices" ) )
+    {
+        // Said, not silent: the packing fraction and the depths change with the boundary.
+        if ( c.getBool( "analysis.enabled" ) )
+            std::fprintf( stderr,
+                          "rubble: note: '%s' carries no shape model (/shape; a pile from rubble build does): the "
+                          "Voronoi packing (eta_B) and the particles' depth use the sphere that holds all particles "
+                          "as the body's boundary\n",
+                          file.c_str() );
         return std::nullopt;
+    }
     return readShapeGroup( file, "/shape" );
 }
 
