@@ -227,6 +227,28 @@ TEST( StudyPlan, CasesSharingAPileWriteTheSameJob )
     EXPECT_EQ( Config::fromString( a.config_toml, "pile" ).getString( "build.packing" ), "hcp" );
 }
 
+TEST( StudyPlan, LongJobsStartFirst )
+{
+    // Holds of finished spin-ups wait while another case's spin-up (the long job) can start: the
+    // density study ran its 40-minute spin-ups last, alone, when holds took the slots first.
+    auto job = []( const char* id, JobKind k )
+    {
+        StudyJob j;
+        j.id = id;
+        j.kind = k;
+        return j;
+    };
+    std::vector<StudyJob> jobs{ job( "a/hold_T2.3100h", JobKind::Hold ), job( "a/hold_T2.4100h", JobKind::Hold ),
+                                job( "b/spinup", JobKind::SpinUp ), job( "c/spinup", JobKind::SpinUp ),
+                                job( "piles/d", JobKind::Pile ) };
+    orderReadyJobs( jobs );
+    std::vector<std::string> ids;
+    for ( const auto& j : jobs )
+        ids.push_back( j.id );
+    EXPECT_EQ(
+        ids, ( std::vector<std::string>{ "piles/d", "b/spinup", "c/spinup", "a/hold_T2.3100h", "a/hold_T2.4100h" } ) );
+}
+
 TEST( StudyPlan, DensityCasesScaleTheMassesOfOnePile )
 {
     // Table 4: rho_B = 2100 M_a/M_P on one pile. Cases that set initial.bulk_density_kg_m3 share the

@@ -426,6 +426,16 @@ void StudyPlan::refresh( const std::vector<std::string>& only )
         if ( std::none_of( unique.begin(), unique.end(), [&]( const StudyJob& u ) { return u.id == j.id; } ) )
             unique.push_back( std::move( j ) );
     _ready = std::move( unique );
+    orderReadyJobs( _ready );
+}
+
+void orderReadyJobs( std::vector<StudyJob>& jobs )
+{
+    // Piles unlock spin-ups, spin-ups are the long jobs (hours), holds the short ones (minutes):
+    // longest first keeps the slots full to the end (a spin-up started last runs alone).
+    auto rank = []( JobKind k ) { return k == JobKind::Pile ? 0 : k == JobKind::SpinUp ? 1 : 2; };
+    std::stable_sort( jobs.begin(), jobs.end(),
+                      [&]( const StudyJob& a, const StudyJob& b ) { return rank( a.kind ) < rank( b.kind ); } );
 }
 
 std::vector<StudyJob> StudyPlan::firstJobs() const

@@ -73,6 +73,10 @@ struct CaseResult
 // wins a tie with T_c2, both win a tie with the disruption they caused.
 std::string firstFailureMode( double shed_s, double c2_s, double disruption_s );
 
+// The order jobs start in when slots free up: piles, then spin-ups, then holds (case order within
+// each kind; the long jobs first, so that no spin-up is left to run alone at the end).
+void orderReadyJobs( std::vector<StudyJob>& jobs );
+
 class StudyPlan
 {
   public:
