@@ -23,11 +23,12 @@ std::string oversubscriptionWarning( int threads, int cores, int others );
 // instead of spinning) where its threads do not fit beside the other runnable processes, "" (the
 // runtime's default) where they do. Measured (docs/performance.md, "Shared cores"): the demo pile
 // on 2 threads beside three busy processes on 2 cores, 1.2-1.4e5 particle-steps/s spinning, 3.0-3.3e5
-// passive (1 thread: 3.8e5). Pure: tested without the machine.
+// passive (1 thread: 3.8e5); on idle cores passive costs 28%, so it is not chosen there. Pure.
 std::string waitPolicyFor( int threads, int cores, int others );
 
-// Before OpenMP starts: sets OMP_WAIT_POLICY to waitPolicyFor(threads, usableCores(), the other
-// runnable processes now) unless the user set it. Returns the policy set ("" = none).
+// Sets OMP_WAIT_POLICY to waitPolicyFor(threads, usableCores(), the other
+// runnable processes now) unless the user set it. Returns the policy set ("" = none). libgomp reads
+// the variable when it loads, so the caller must start the program again for it to take effect.
 std::string chooseWaitPolicy( int threads );
 
 // Jobs of `threads` threads each that may run side by side on `cores` cores: at most `requested`,

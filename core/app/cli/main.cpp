@@ -22,6 +22,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <unistd.h>
+
 namespace
 {
 constexpr const char* kDescription =
@@ -141,8 +143,12 @@ int main( int argc, char* argv[] )
     {
         // Threads that share their cores with busy processes sleep at barriers instead of spinning
         // (OpenMP reads OMP_WAIT_POLICY once, when it starts; issue 18 item 7).
-        if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> )
-            rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) );
+        // libgomp reads the variable when it is loaded, before main: a policy chosen here takes
+        // effect by running this program again with it set (nothing has been read or written yet;
+        // the variable is set now, so the second start does not come back here).
+        if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> &&
+             !rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) ).empty() )
+            execv( "/proc/self/exe", argv ); // returns only if it failed: go on with the default
         kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() );
     };
 
