@@ -63,6 +63,24 @@ std::string writeFile( const std::string& dir, const std::string& name, const st
     std::ofstream( p ) << text;
     return p;
 }
+
+// A study whose tables are only formatted (writeStudyTables(..., false)), and a finished case of it.
+StudySpec tableStudy( const std::string& scratch )
+{
+    StudySpec spec;
+    spec.name = "t";
+    spec.dir = test::freshDir( scratch );
+    return spec;
+}
+
+CaseResult finishedCase( const std::string& name, double bulk_density )
+{
+    CaseResult r;
+    r.name = name;
+    r.spinup_done = r.complete = true;
+    r.bulk_density = bulk_density;
+    return r;
+}
 } // namespace
 
 TEST( StudySearch, FindsEveryBoundaryWithLogarithmicHolds )
@@ -370,17 +388,12 @@ TEST( StudyTable, SaysWhenTc3IsBelowTc2AndWhenAModelIsTooCoarse )
 {
     // Issue 13: the paper searches from T_c2 up, so a T_c3 shorter than T_c2 must be marked, and a
     // model with too few internal particles or RVEs is flagged in the table and the CSV.
-    StudySpec spec;
-    spec.name = "t";
-    spec.dir = test::freshDir( "study_table_notes" );
-    CaseResult below;
-    below.name = "A";
-    below.spinup_done = below.complete = true;
+    const StudySpec spec = tableStudy( "study_table_notes" );
+    CaseResult below = finishedCase( "A", 2100 );
     below.limits.c2.reached = true;
     below.limits.c2.period_h = 2.60;
     below.tc3_status = "found";
     below.tc3_h = 2.55;
-    below.bulk_density = 2100;
     CaseResult above = below;
     above.name = "B";
     above.tc3_h = 2.65;
@@ -451,13 +464,8 @@ TEST( StudyFile, DensityStudiesScaleOnePilePerConfigurationAlongPath1Continued )
 TEST( StudyTable, SaysWhichCasesWereSpunPastTheFitPeriod )
 {
     // Issue 14: a dense case still intact at 2.26 h goes on along path 1's stages; the table says so.
-    StudySpec spec;
-    spec.name = "t";
-    spec.dir = test::freshDir( "study_table_past" );
-    CaseResult dense;
-    dense.name = "HCP-3000";
-    dense.spinup_done = dense.complete = true;
-    dense.bulk_density = 3000;
+    const StudySpec spec = tableStudy( "study_table_past" );
+    CaseResult dense = finishedCase( "HCP-3000", 3000 );
     dense.failure_mode = "global disruption";
     dense.intact_to_period_h = 2.01;
     CaseResult light = dense;

@@ -42,24 +42,30 @@ constexpr const char* kExamples =
     "  rubble info output/snap_0000000100.h5\n"
     "  rubble config --defaults > my.toml  every key with its default, unit and range\n";
 
+// The value of a --kokkos-threads= / --kokkos-num-threads= argument; nullptr for any other.
+const char* threadsValueOf( const char* arg )
+{
+    for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
+        if ( std::strncmp( arg, key, std::strlen( key ) ) == 0 )
+            return arg + std::strlen( key );
+    return nullptr;
+}
+
 // --kokkos-threads / --kokkos-num-threads: a whole number from 1 to the hardware threads (issue 15
 // item 5: 0 crashed in the first scan, 999 inside Kokkos, -3 and abc aborted). Empty: all valid.
 std::string badKokkosThreads( const std::vector<char*>& kokkos_args )
 {
     for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
     {
-        const std::string a = kokkos_args[i];
-        for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
-            if ( a.rfind( key, 0 ) == 0 )
-            {
-                const std::string v = a.substr( std::string( key ).size() );
-                const unsigned hw = std::max( 1u, std::thread::hardware_concurrency() );
-                char* end = nullptr;
-                const long n = v.empty() ? 0 : std::strtol( v.c_str(), &end, 10 );
-                if ( v.empty() || *end != '\0' || n < 1 || n > long( hw ) )
-                    return a + ": accepted: a whole number of threads from 1 to " + std::to_string( hw ) +
-                           " (this machine's hardware threads)";
-            }
+        const char* v = threadsValueOf( kokkos_args[i] );
+        if ( v == nullptr )
+            continue;
+        const unsigned hw = std::max( 1u, std::thread::hardware_concurrency() );
+        char* end = nullptr;
+        const long n = *v == '\0' ? 0 : std::strtol( v, &end, 10 );
+        if ( *v == '\0' || *end != '\0' || n < 1 || n > long( hw ) )
+            return std::string( kokkos_args[i] ) + ": accepted: a whole number of threads from 1 to " +
+                   std::to_string( hw ) + " (this machine's hardware threads)";
     }
     return "";
 }
@@ -67,10 +73,9 @@ std::string badKokkosThreads( const std::vector<char*>& kokkos_args )
 // The host threads Kokkos will start: --kokkos-threads, else OMP_NUM_THREADS, else the usable cores.
 int plannedHostThreads( const std::vector<char*>& kokkos_args )
 {
-    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
-        for ( const char* key : { "--kokkos-threads=", "--kokkos-num-threads=" } )
-            if ( std::string( kokkos_args[i] ).rfind( key, 0 ) == 0 )
-                return std::atoi( kokkos_args[i] + std::strlen( key ) );
+    for ( std::size_t i = kokkos_args.size(); i-- > 1; ) // the last one counts
+        if ( const char* v = threadsValueOf( kokkos_args[i] ) )
+            return std::atoi( v );
     if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && std::atoi( env ) > 0 )
         return std::atoi( env );
     return rubble::usableCores();
@@ -142,10 +147,9 @@ int main( int argc, char* argv[] )
     auto init_kokkos = [&]
     {
         // Threads that share their cores with busy processes sleep at barriers instead of spinning
-        // (OpenMP reads OMP_WAIT_POLICY once, when it starts; issue 18 item 7).
-        // libgomp reads the variable when it is loaded, before main: a policy chosen here takes
-        // effect by running this program again with it set (nothing has been read or written yet;
-        // the variable is set now, so the second start does not come back here).
+        // (issue 18 item 7). libgomp reads OMP_WAIT_POLICY when it is loaded, before main, so a
+        // policy chosen here takes effect by starting this program again with it set (nothing has
+        // been read or written yet; the variable is set now, so the second start goes straight on).
         if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> &&
              !rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) ).empty() )
             execv( "/proc/self/exe", argv ); // returns only if it failed: go on with the default

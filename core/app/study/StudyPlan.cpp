@@ -197,10 +197,11 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
             shed_time = s.t[k];
             res.shed_period_h = s.T[k];
         }
-        if ( !res.disrupted && s.disrupted[k] <= 0.5 && std::isfinite( s.T[k] ) && s.T[k] > 0 )
-            res.intact_to_period_h =
-                std::isnan( res.intact_to_period_h ) ? s.T[k] : std::min( res.intact_to_period_h, s.T[k] );
-        if ( !res.disrupted && s.disrupted[k] > 0.5 )
+        if ( res.disrupted )
+            continue;
+        if ( s.disrupted[k] <= 0.5 )
+            res.intact_to_period_h = std::fmin( res.intact_to_period_h, s.T[k] ); // fmin skips NaN
+        else
         {
             res.disrupted = true;
             res.disruption_period_h = s.T[k];
