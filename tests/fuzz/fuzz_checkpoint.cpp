@@ -222,7 +222,13 @@ extern "C" int LLVMFuzzerTestOneInput( const std::uint8_t* data, std::size_t siz
 {
     FuzzedDataProvider in( data, size );
     const bool restart = in.ConsumeBool(); // read it as a restart (checkpoint required) or as initial.file
-    const std::string path = "/tmp/rubble-fuzz-" + std::to_string( getpid() ) + "-state.h5";
+    // A scratch file in the working directory (run-fuzz.sh runs in its WORK folder), removed after each input.
+    const std::string path = "fuzz-scratch-" + std::to_string( getpid() ) + "-state.h5";
+    struct Remove
+    {
+        const std::string& p;
+        ~Remove() { std::remove( p.c_str() ); }
+    } remove_after{ path };
     try
     {
         writeFuzzedFile( in, path );

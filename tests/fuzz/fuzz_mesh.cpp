@@ -7,13 +7,15 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <unistd.h>
 
 namespace
 {
-std::string scratch( const char* name ) { return "/tmp/rubble-fuzz-" + std::to_string( getpid() ) + "-" + name; }
+// Scratch files in the working directory (run-fuzz.sh runs in its WORK folder), removed after each input.
+std::string scratch( const char* name ) { return "fuzz-scratch-" + std::to_string( getpid() ) + "-" + name; }
 
 void write( const std::string& path, const std::string& text ) { std::ofstream( path, std::ios::binary ) << text; }
 } // namespace
@@ -24,19 +26,18 @@ extern "C" int LLVMFuzzerTestOneInput( const std::uint8_t* data, std::size_t siz
         return 0;
     const bool csv = data[0] & 1;
     const std::string text( reinterpret_cast<const char*>( data ) + 1, size - 1 );
+    const std::string v = scratch( "vert.csv" ), f = scratch( "facet.csv" ), p = scratch( "shape.obj" );
     try
     {
         if ( csv )
         {
             const auto cut = text.find( "\n--\n" );
-            const std::string v = scratch( "vert.csv" ), f = scratch( "facet.csv" );
             write( v, text.substr( 0, cut ) );
             write( f, cut == std::string::npos ? std::string() : text.substr( cut + 4 ) );
             rubble::readShapeModel( v, "auto", f );
         }
         else
         {
-            const std::string p = scratch( "shape.obj" );
             write( p, text );
             rubble::readShapeModel( p, "auto" );
         }
@@ -47,5 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput( const std::uint8_t* data, std::size_t siz
     catch ( const rubble::IoError& )
     {
     }
+    for ( const auto& name : { v, f, p } )
+        std::remove( name.c_str() );
     return 0;
 }
