@@ -1,6 +1,7 @@
 #include "TreeGravity.hpp"
 
 #include "Morton.hpp"
+#include "TreeWalk.hpp"
 
 #include "core/DeviceAlgorithms.hpp"
 
@@ -28,33 +29,6 @@ Index scanCounts( const ExecSpace& space, const View& counts, const View& offset
         },
         total );
     return total;
-}
-
-// A cell's pull at a point x: R = x - com, mass m, traceless quadrupole Q = sum m (3 d d - d^2 I)
-// about its centre of mass:
-//   phi = -G m / |R| - G (R.Q.R) / (2 |R|^5)
-//   a   = -G m R / |R|^3 + G [Q R / |R|^5 - 5/2 (R.Q.R) R / |R|^7]
-// From the walk's structure-of-arrays list l (fields x, y, z, m, qxx, qyy, qzz, qxy, qxz, qyz, each
-// `stride` long), entry c, at the point (x, y, z).
-template <class List>
-KOKKOS_INLINE_FUNCTION void cellTerm( const List& l, Index c, Index stride, double G, double x, double y, double z,
-                                      double& ax, double& ay, double& az, double& ph )
-{
-    const double Rx = x - l( c ), Ry = y - l( stride + c ), Rz = z - l( 2 * stride + c );
-    const double m = l( 3 * stride + c );
-    const double qxx = l( 4 * stride + c ), qyy = l( 5 * stride + c ), qzz = l( 6 * stride + c ),
-                 qxy = l( 7 * stride + c ), qxz = l( 8 * stride + c ), qyz = l( 9 * stride + c );
-    const double r2 = Rx * Rx + Ry * Ry + Rz * Rz;
-    const double inv_r = 1.0 / Kokkos::Experimental::sqrt( r2 );
-    const double inv_r2 = inv_r * inv_r, inv_r3 = inv_r * inv_r2, inv_r5 = inv_r3 * inv_r2;
-    const double qrx = qxx * Rx + qxy * Ry + qxz * Rz, qry = qxy * Rx + qyy * Ry + qyz * Rz,
-                 qrz = qxz * Rx + qyz * Ry + qzz * Rz;
-    const double rqr = Rx * qrx + Ry * qry + Rz * qrz;
-    const double radial = -G * m * inv_r3 - 2.5 * G * rqr * inv_r5 * inv_r2, gq = G * inv_r5;
-    ax += radial * Rx + gq * qrx;
-    ay += radial * Ry + gq * qry;
-    az += radial * Rz + gq * qrz;
-    ph -= G * m * inv_r + 0.5 * G * rqr * inv_r5;
 }
 
 // m (3 d d - d^2 I) added to q.
@@ -346,204 +320,31 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
                                    const ScalarView& phi )
 {
     const Index n = _n;
-    Vec3View acc_s( "rubble::tree::acc_sorted", n );
-    ScalarView phi_s( "rubble::tree::phi_sorted", n );
-    auto groups = _groups;
-    auto begin = _begin;
-    auto end = _end;
-    auto first_child = _first_child;
-    auto n_children = _n_children;
-    auto lvl = _level;
-    auto mass = _mass;
-    auto delta = _delta;
-    auto com = _com;
-    auto quad = _quad;
-    auto xs = _xs;
-    auto ms = _ms;
-    auto rs = _rs;
-    const double side = _side, inv_theta = 1.0 / _params.theta, G = _law.G;
-
-    // One team per walk group (a node of at most group_size particles). The team's lists live in scratch memory, as
-    // structure-of-arrays copies: accepted cells (com, mass, quadrupole: 10 doubles) and the particles of opened leaves
-    // (position, radius, G m, sorted index as a double: 6 values). The traversal (one thread) fills them until
-    // one is full; then each particle of the group (the team's threads share them) sums both lists
-    // in kLanes independent partial sums, added in a fixed order at the end, so that the loops
-    // vectorise on CPUs without reordering anything non-deterministically; then the traversal goes
-    // on from its saved stack. A cell's data is read from the tree once per group. Leaves larger
-    // than kLeafCopy (coincident particles at the deepest level) go to a range list, summed directly.
-    using Policy = Kokkos::TeamPolicy<ExecSpace>;
-    using Member = typename Policy::member_type;
-    using Scratch = typename ExecSpace::scratch_memory_space;
-    using ScratchD = Kokkos::View<double*, Scratch, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
-    using ScratchI = Kokkos::View<Index*, Scratch, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
-    constexpr bool kHost = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemSpace>::accessible;
-    // (~47 KB of lists per team on the host, ~24 KB on GPUs, within the 48 KB of shared memory.)
-    constexpr Index kCells = kHost ? 256 : 128, kParts = kHost ? 512 : 256, kLeafCopy = 64, kRanges = 32, kStack = 256;
-    constexpr int kLanes = kHost ? 8 : 1;
-    const std::size_t bytes = ScratchD::shmem_size( 10 * kCells ) + ScratchD::shmem_size( 6 * kParts ) +
-                              ScratchI::shmem_size( 2 * kRanges ) + ScratchI::shmem_size( kStack ) +
-                              ScratchI::shmem_size( 4 );
-    Policy policy( space, static_cast<int>( groups.extent( 0 ) ), kHost ? 1 : 32 );
+    TreeWalkKernel<ExecSpace> kernel;
+    kernel.groups = _groups;
+    kernel.begin = _begin;
+    kernel.end = _end;
+    kernel.first_child = _first_child;
+    kernel.n_children = _n_children;
+    kernel.level = _level;
+    kernel.mass = _mass;
+    kernel.delta = _delta;
+    kernel.com = _com;
+    kernel.quad = _quad;
+    kernel.xs = _xs;
+    kernel.ms = _ms;
+    kernel.rs = _rs;
+    kernel.side = _side;
+    kernel.inv_theta = 1.0 / _params.theta;
+    kernel.G = _law.G;
+    kernel.acc_s = Vec3View( "rubble::tree::acc_sorted", n );
+    kernel.phi_s = ScalarView( "rubble::tree::phi_sorted", n );
     double interactions = 0;
-    Kokkos::parallel_reduce(
-        "rubble::TreeGravity::walk", policy.set_scratch_size( 0, Kokkos::PerTeam( bytes ) ),
-        KOKKOS_LAMBDA( const Member& team, double& count ) {
-            const Index group = groups( team.league_rank() );
-            const Index b = begin( group ), e = end( group );
-            ScratchD cell( team.team_scratch( 0 ), 10 * kCells );
-            ScratchD part( team.team_scratch( 0 ), 6 * kParts );
-            ScratchI range( team.team_scratch( 0 ), 2 * kRanges );
-            ScratchI stack( team.team_scratch( 0 ), kStack );
-            ScratchI state( team.team_scratch( 0 ), 4 ); // stack top, cells, particles, ranges
-            Vec3 lo = load3( xs, b ), hi = lo;
-            for ( Index k = b + 1; k < e; ++k )
-                for ( int d = 0; d < 3; ++d )
-                {
-                    lo[d] = xs( k, d ) < lo[d] ? xs( k, d ) : lo[d];
-                    hi[d] = xs( k, d ) > hi[d] ? xs( k, d ) : hi[d];
-                }
-            Kokkos::single( Kokkos::PerTeam( team ),
-                            [&]()
-                            {
-                                stack( 0 ) = 0;
-                                state( 0 ) = 1;
-                            } );
-            team.team_barrier();
-            for ( ;; )
-            {
-                Kokkos::single( Kokkos::PerTeam( team ),
-                                [&]()
-                                {
-                                    Index top = state( 0 ), nc = 0, np = 0, nr = 0;
-                                    while ( top > 0 )
-                                    {
-                                        const Index node = stack( --top );
-                                        if ( mass( node ) == 0.0 )
-                                            continue;
-                                        const Vec3 c = load3( com, node );
-                                        Vec3 gap;
-                                        for ( int d = 0; d < 3; ++d )
-                                            gap[d] =
-                                                c[d] < lo[d] ? lo[d] - c[d] : ( c[d] > hi[d] ? c[d] - hi[d] : 0.0 );
-                                        const double size = side / double( std::uint64_t( 1 ) << lvl( node ) );
-                                        const double open = size * inv_theta + delta( node );
-                                        const Index count_in = end( node ) - begin( node );
-                                        // (The group's own nodes overlap its box, gap 0: they are always opened.)
-                                        if ( norm2( gap ) > open * open )
-                                        {
-                                            if ( nc == kCells )
-                                            {
-                                                ++top; // full: this node starts the next round
-                                                break;
-                                            }
-                                            for ( int d = 0; d < 3; ++d )
-                                                cell( d * kCells + nc ) = c[d];
-                                            cell( 3 * kCells + nc ) = mass( node );
-                                            for ( int q = 0; q < 6; ++q )
-                                                cell( ( 4 + q ) * kCells + nc ) = quad( node, q );
-                                            ++nc;
-                                        }
-                                        else if ( n_children( node ) == 0 && count_in <= kLeafCopy )
-                                        {
-                                            if ( np + count_in > kParts )
-                                            {
-                                                ++top;
-                                                break;
-                                            }
-                                            for ( Index j = begin( node ); j < end( node ); ++j, ++np )
-                                            {
-                                                for ( int d = 0; d < 3; ++d )
-                                                    part( d * kParts + np ) = xs( j, d );
-                                                part( 3 * kParts + np ) = rs( j );
-                                                part( 4 * kParts + np ) = G * ms( j );
-                                                part( 5 * kParts + np ) =
-                                                    double( j ); // (a double: compared in the vector loop)
-                                            }
-                                        }
-                                        else if ( n_children( node ) == 0 )
-                                        {
-                                            if ( nr == kRanges )
-                                            {
-                                                ++top;
-                                                break;
-                                            }
-                                            range( 2 * nr ) = begin( node );
-                                            range( 2 * nr + 1 ) = end( node );
-                                            ++nr;
-                                        }
-                                        else // children in reverse so that they are visited in Morton order
-                                            for ( Index ch = first_child( node ) + n_children( node );
-                                                  ch > first_child( node ); --ch )
-                                                if ( top < kStack )
-                                                    stack( top++ ) = ch - 1;
-                                    }
-                                    state( 0 ) = top;
-                                    state( 1 ) = nc;
-                                    state( 2 ) = np;
-                                    state( 3 ) = nr;
-                                } );
-                team.team_barrier();
-                const Index top = state( 0 ), nc = state( 1 ), np = state( 2 ), nr = state( 3 );
-                double partners = double( nc + np );
-                for ( Index r = 0; r < nr; ++r )
-                    partners += double( range( 2 * r + 1 ) - range( 2 * r ) );
-                Kokkos::parallel_for(
-                    Kokkos::TeamThreadRange( team, b, e ),
-                    [&]( const Index k )
-                    {
-                        const double xk = xs( k, 0 ), yk = xs( k, 1 ), zk = xs( k, 2 ), rk = rs( k ), kd = double( k );
-                        double ax[kLanes], ay[kLanes], az[kLanes], ph[kLanes];
-                        for ( int u = 0; u < kLanes; ++u )
-                            ax[u] = ay[u] = az[u] = ph[u] = 0.0;
-                        // Cells, kLanes at a time, then the rest in lane 0.
-                        const Index nc_main = nc - nc % kLanes;
-                        for ( Index c = 0; c < nc_main; c += kLanes )
-                            for ( int u = 0; u < kLanes; ++u )
-                                cellTerm( cell, c + u, kCells, G, xk, yk, zk, ax[u], ay[u], az[u], ph[u] );
-                        for ( Index c = nc_main; c < nc; ++c )
-                            cellTerm( cell, c, kCells, G, xk, yk, zk, ax[0], ay[0], az[0], ph[0] );
-                        const Index np_main = np - np % kLanes;
-                        for ( Index j = 0; j < np_main; j += kLanes )
-                            for ( int u = 0; u < kLanes; ++u )
-                            {
-                                const Index q = j + u;
-                                softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
-                                                  part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
-                                                  part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[u], ay[u],
-                                                  az[u], ph[u] );
-                            }
-                        for ( Index q = np_main; q < np; ++q )
-                            softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
-                                              part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk,
-                                              part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[0], ay[0], az[0],
-                                              ph[0] );
-                        for ( Index r = 0; r < nr; ++r )
-                            for ( Index j = range( 2 * r ); j < range( 2 * r + 1 ); ++j )
-                                softenedPairTerm( xs( j, 0 ) - xk, xs( j, 1 ) - yk, xs( j, 2 ) - zk,
-                                                  rs( j ) < rk ? rs( j ) : rk, G * ms( j ), j == k, ax[0], ay[0], az[0],
-                                                  ph[0] );
-                        double sx = 0, sy = 0, sz = 0, sp = 0;
-                        for ( int u = 0; u < kLanes; ++u )
-                        {
-                            sx += ax[u];
-                            sy += ay[u];
-                            sz += az[u];
-                            sp += ph[u];
-                        }
-                        acc_s( k, 0 ) += sx;
-                        acc_s( k, 1 ) += sy;
-                        acc_s( k, 2 ) += sz;
-                        phi_s( k ) += sp;
-                    } );
-                Kokkos::single( Kokkos::PerTeam( team ), [&]() { count += double( e - b ) * partners; } );
-                team.team_barrier();
-                if ( top == 0 )
-                    break;
-            }
-        },
-        interactions );
+    Kokkos::parallel_reduce( "rubble::TreeGravity::walk", kernel.policy( space ), kernel, interactions );
     _stats.interactions = interactions;
     auto order = _order;
+    auto acc_s = kernel.acc_s;
+    auto phi_s = kernel.phi_s;
     const Index n_owned = p.numOwned();
     Kokkos::parallel_for(
         "rubble::TreeGravity::scatter", Kokkos::RangePolicy<ExecSpace>( space, 0, n ), KOKKOS_LAMBDA( const Index k ) {

@@ -1,7 +1,7 @@
 #pragma once
 // Self-gravity with a linear octree and a Barnes-Hut walk (SPEC "Gravity"), in named phases:
 //   bounds -> Morton codes -> sort -> hierarchy (level by level: count -> scan -> fill) ->
-//   upward pass (mass, centre of mass, traceless quadrupole about it) -> walk.
+//   upward pass (mass, centre of mass, traceless quadrupole about it) -> walk (tree/TreeWalk.hpp).
 // The walk runs per group (a node of at most group_size particles): its particles share one
 // traversal, accepting a cell when the distance d from the group's bounding box to the cell's centre of mass satisfies
 // d > s/theta + delta (s: cell side, delta: distance of the centre of mass from the cell's
