@@ -14,8 +14,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -45,48 +43,6 @@ std::string exact( double v )
     std::snprintf( buf, sizeof buf, "%.17g", v );
     std::string s = buf;
     return s.find_first_of( ".eEn" ) == std::string::npos ? s + ".0" : s;
-}
-
-std::string markName( double mark_h )
-{
-    char buf[48];
-    std::snprintf( buf, sizeof buf, "hold_T%.4fh", mark_h );
-    return buf;
-}
-
-struct Branch
-{
-    double mark_h = 0, time_s = 0;
-    std::string file;
-};
-
-// branches.csv of a spin-up (RunDriver::writeBranchCheckpoints), sorted by mark (shortest first).
-std::vector<Branch> readBranches( const std::string& dir )
-{
-    std::vector<Branch> out;
-    std::ifstream in( ( fs::path( dir ) / "branches.csv" ).string() );
-    std::string line;
-    while ( std::getline( in, line ) )
-    {
-        if ( line.empty() || line[0] == '#' )
-            continue;
-        std::replace( line.begin(), line.end(), ',', ' ' );
-        std::istringstream is( line );
-        Branch b;
-        unsigned long long step = 0;
-        double period = 0;
-        if ( is >> b.mark_h >> b.time_s >> step >> period >> b.file )
-        {
-            b.file = ( fs::path( dir ) / b.file ).string();
-            out.push_back( b );
-        }
-    }
-    std::sort( out.begin(), out.end(), []( const Branch& a, const Branch& b ) { return a.mark_h < b.mark_h; } );
-    // A resumed spin-up may list a mark twice (the same checkpoint rewritten): keep one.
-    out.erase( std::unique( out.begin(), out.end(),
-                            []( const Branch& a, const Branch& b ) { return std::abs( a.mark_h - b.mark_h ) < 1e-9; } ),
-               out.end() );
-    return out;
 }
 
 struct SpinupSeries
@@ -213,32 +169,6 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
         firstFailureMode( shed_time, res.limits.c2.reached ? res.limits.c2.time_s : NAN, disruption_time );
 }
 
-// "4 hold(s) decided; creeping at 2.53 h; stable at 2.59 h; 5 mark(s) open: about 2 more round(s) of up
-// to 2 hold(s)" ((P + 1)-section of the open marks; a progress hint, not a bound).
-std::string searchState( const std::vector<int>& verdict, const std::vector<Branch>& br, int width,
-                         std::size_t decided )
-{
-    const int K = static_cast<int>( verdict.size() );
-    const auto [lo, hi] = searchBracket( verdict );
-    const int open = hi - lo - 1, w = std::max( width, 1 );
-    int rounds = 0; // (w + 1)-section: each round leaves 1 / (w + 1) of the open marks
-    for ( long left = open; left > 0; left /= ( w + 1 ) )
-        ++rounds;
-    auto period = [&]( int k )
-    {
-        char b[32];
-        std::snprintf( b, sizeof b, "%.2f h", br[k].mark_h );
-        return std::string( b );
-    };
-    std::string text = std::to_string( decided ) + " hold(s) decided";
-    if ( lo >= 0 )
-        text += "; creeping at " + period( lo );
-    if ( hi < K )
-        text += "; stable at " + period( hi );
-    return text + "; " + std::to_string( open ) + " mark(s) open: about " + std::to_string( rounds ) +
-           " more round(s) of up to " + std::to_string( w ) + " hold(s)";
-}
-
 // Replays the search rounds over the branch marks: returns the holds of the first round that is not
 // finished (to run now), or none when the search is decided (then T_c3, its status and phi are in res).
 std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, const fs::path& case_dir, const Config& sc,
@@ -360,52 +290,6 @@ void prepareJob( const StudyJob& job )
 }
 
 void markJobDone( const StudyJob& job ) { markJobFolderDone( job.dir, job.id ); }
-
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s )
-{
-    const HoldCreep c = holdCreepTest( diagnostics_file, hold_from_s );
-    HoldResult r;
-    r.creeping = c.disrupted || c.verdict.creeping;
-    r.reason = c.disrupted ? "disrupted during the hold" : c.verdict.reason;
-    return r;
-}
-
-SearchBracket searchBracket( const std::vector<int>& verdict )
-{
-    SearchBracket b;
-    const int K = static_cast<int>( verdict.size() );
-    b.hi = K;
-    for ( int k = 0; k < K && b.hi == K; ++k )
-        if ( verdict[k] == 0 )
-            b.hi = k;
-    for ( int k = 0; k < b.hi; ++k )
-        if ( verdict[k] == 1 )
-            b.lo = k;
-    return b;
-}
-
-std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width )
-{
-    const int K = static_cast<int>( verdict.size() );
-    if ( K == 0 )
-        return {};
-    const auto [lo, hi] = searchBracket( verdict );
-    bool any = false;
-    for ( int v : verdict )
-        any = any || v >= 0;
-    if ( !any )
-        return { std::clamp( start, 0, K - 1 ) };
-    std::vector<int> out;
-    const int gap = hi - lo - 1;
-    const int k = std::min( std::max( width, 1 ), gap );
-    for ( int j = 1; j <= k; ++j )
-    {
-        const int idx = lo + static_cast<int>( std::lround( double( hi - lo ) * j / ( k + 1 ) ) );
-        if ( idx > lo && idx < hi && verdict[idx] < 0 && ( out.empty() || out.back() != idx ) )
-            out.push_back( idx );
-    }
-    return out;
-}
 
 StudyPlan::StudyPlan( StudySpec spec ) : _spec( std::move( spec ) ) {}
 

@@ -5,8 +5,8 @@
 // the hold runs of the T_c3 search, chosen round by round from the verdicts of the rounds before.
 // A job is done when its folder holds `job.done`; its configuration is `job.toml` there.
 #include "StudyFile.hpp"
+#include "Tc3Search.hpp"
 
-#include "analysis/CriticalLimits.hpp"
 #include "core/app/run/SpinLimits.hpp"
 
 #include <limits>
@@ -30,13 +30,6 @@ struct StudyJob
     std::string dir; // the job's folder (job.toml, log.txt, job.done, its outputs)
     std::string config_toml;
     std::vector<std::string> args; // rubble's arguments (subcommand first), without threads
-};
-
-struct HoldResult
-{
-    double mark_h = 0, branch_time_s = 0;
-    bool creeping = false;
-    std::string reason;
 };
 
 // One row of the study's table (Table 3 / 4 / 6 / 7 columns), from a case's finished jobs.
@@ -108,21 +101,4 @@ bool jobFinished( const StudyJob& job );
 void prepareJob( const StudyJob& job );
 void markJobDone( const StudyJob& job );
 
-// The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
-// disrupts counts as creeping.
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s );
-
-// The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
-// (-1 unknown, 0 stable, 1 creeping, per mark), or empty when the search is decided. The first round
-// is the mark at or just above T_c2 (`start`); later rounds split the bracket between the longest
-// creeping and the shortest stable mark into up to `width` + 1 parts (bisection for width 1).
-std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
-
-// The search's bracket from the verdicts: hi = the shortest stable mark (size() when none), lo = the
-// longest creeping mark below it (-1 when none); T_c3 lies in (lo, hi].
-struct SearchBracket
-{
-    int lo = -1, hi = 0;
-};
-SearchBracket searchBracket( const std::vector<int>& verdict );
 } // namespace rubble

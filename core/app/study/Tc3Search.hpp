@@ -1,0 +1,56 @@
+#pragma once
+// The T_c3 search of a study (SPEC "Critical spin limits"; paper Sec. 3.3), as pure functions of
+// what is on disk: the branch checkpoints a spin-up listed (branches.csv), the creep verdict of a
+// finished hold, and the rounds of marks to hold next from the verdicts so far. StudyPlan turns the
+// rounds into hold jobs.
+#include <cstddef>
+
+#include <string>
+#include <vector>
+
+namespace rubble
+{
+// One branch checkpoint of a spin-up: the 0.01 h mark, the time it was written, its file.
+struct Branch
+{
+    double mark_h = 0, time_s = 0;
+    std::string file;
+};
+
+// branches.csv of the spin-up in dir (SpinBranches), sorted by mark (shortest first), one per mark.
+std::vector<Branch> readBranches( const std::string& dir );
+
+// The hold folder of a mark: "hold_T2.3100h".
+std::string markName( double mark_h );
+
+// One hold of the search: its mark, the branch it started from, and the verdict with its reason.
+struct HoldResult
+{
+    double mark_h = 0, branch_time_s = 0;
+    bool creeping = false;
+    std::string reason;
+};
+
+// The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
+// disrupts counts as creeping.
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s );
+
+// The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
+// (-1 unknown, 0 stable, 1 creeping, per mark), or empty when the search is decided. The first round
+// is the mark at or just above T_c2 (`start`); later rounds split the bracket between the longest
+// creeping and the shortest stable mark into up to `width` + 1 parts (bisection for width 1).
+std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
+
+// The search's bracket from the verdicts: hi = the shortest stable mark (size() when none), lo = the
+// longest creeping mark below it (-1 when none); T_c3 lies in (lo, hi].
+struct SearchBracket
+{
+    int lo = -1, hi = 0;
+};
+SearchBracket searchBracket( const std::vector<int>& verdict );
+
+// "4 hold(s) decided; creeping at 2.53 h; stable at 2.59 h; 5 mark(s) open: about 2 more round(s) of up
+// to 2 hold(s)" ((P + 1)-section of the open marks; a progress hint, not a bound).
+std::string searchState( const std::vector<int>& verdict, const std::vector<Branch>& br, int width,
+                         std::size_t decided );
+} // namespace rubble
