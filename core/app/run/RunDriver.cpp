@@ -6,6 +6,7 @@
 #include "InitialConditions.hpp"
 #include "RunFolder.hpp"
 #include "RunHealth.hpp"
+#include "RunOutputs.hpp"
 #include "RunSchedule.hpp"
 #include "SpinBranches.hpp"
 #include "SpinController.hpp"
@@ -53,7 +54,7 @@ class Simulation
     Simulation( const Config& config, const RunOptions& options )
         : _config( config ), _spin_params( SpinParams::fromConfig( config ) ), _options( options ),
           _dir( config.getString( "output.dir" ) ), _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ),
-          _lock( _dir, "rubble run" ),
+          _lock( _dir, "rubble run" ), _outputs( _dir ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
           _branches( config, _dir, options.quiet )
     {
@@ -143,9 +144,9 @@ class Simulation
         // series is the uninterrupted run's row for row (issue 15 item 14).
         if ( !summary.interrupted && ( _table.rows() == 0 || _table.row( _table.rows() - 1 )[1] != double( _step ) ) )
             writeDiagnostics( /*scheduled=*/false );
-        if ( _last_snapshot_step != _step )
+        if ( !_outputs.snapshotAt( _step ) )
             writeSnapshotFile();
-        if ( _last_checkpoint_step != _step )
+        if ( !_outputs.checkpointAt( _step ) )
             writeCheckpoint();
         if ( !_options.quiet )
             progress.update( _step, _time, _state.numOwned(), true );
@@ -155,8 +156,8 @@ class Simulation
         summary.final_time_s = _time;
         summary.wall_s = progress.elapsedWall();
         summary.output_dir = _dir;
-        summary.last_snapshot = stepName( _dir, "snap", _last_snapshot_step );
-        summary.last_checkpoint = stepName( _dir, "checkpoint", _last_checkpoint_step );
+        summary.last_snapshot = _outputs.lastSnapshot();
+        summary.last_checkpoint = _outputs.lastCheckpoint();
         summary.diagnostics = ( fs::path( _dir ) / "diagnostics.h5" ).string();
         summary.collection = ( fs::path( _dir ) / "snapshots.xmf" ).string();
         return summary;
@@ -183,18 +184,7 @@ class Simulation
         std::string reason = "run.dt_s";
         _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
         std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
-        // A run that cannot make progress is an error, not a run of 0 steps (issue 15 item 8).
-        const double t_end = _config.getFloat( "run.t_end_s" );
-        if ( !std::isfinite( _dt ) || !( _dt > 0 ) || _dt > t_end )
-        {
-            char msg[240];
-            std::snprintf( msg, sizeof msg,
-                           "%s: the time step %.6g s (%s) is not a positive number below run.t_end_s = %.6g s: "
-                           "the run could not make progress",
-                           _config.sourceName().c_str(), _dt, reason.c_str(), t_end );
-            throw InputError( msg );
-        }
-        checkStepBudget( _config, t_end - _time, _dt, reason );
+        checkFreshTimeStep( _config, _dt, reason );
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
@@ -278,7 +268,6 @@ class Simulation
                          dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
-        _last_checkpoint_step = _step;
         // Forces and torques of the last step come from the file (not recomputed), and the contact
         // history and kept gravity from /checkpoint: bitwise resume.
         _forces->restoreFrom( data.checkpoint, _state );
@@ -291,10 +280,7 @@ class Simulation
         _branches.dropAfter( _time );
         const double every = _config.getFloat( "analysis.interval_s" );
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
-        bool final_snapshot = false;
-        _snapshots = snapshotsUpTo( _dir, _step, final_snapshot );
-        if ( final_snapshot )
-            _last_snapshot_step = _step; // a finished run resumed: its final snapshot is there
+        _outputs.resumeAt( _step );
         std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
                       static_cast<unsigned long long>( _step ), _time );
     }
@@ -339,14 +325,13 @@ class Simulation
         const RunHealth::Problem p = _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time );
         if ( p.what.empty() )
             return;
-        const std::string failed = stepName( _dir, "failed", _step );
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         saveModules( host );
-        writeSnapshot( failed, host, metadata(), &_checkpoint_extra );
+        const std::string failed = _outputs.writeFailedDump( host, metadata(), _checkpoint_extra );
         std::ostringstream os;
         os << "step " << _step << ", t = " << _time << " s: " << p.what << ". The state is in '" << failed << "'";
-        if ( _last_checkpoint_step != ~std::uint64_t( 0 ) )
-            os << "; the last good checkpoint is '" << stepName( _dir, "checkpoint", _last_checkpoint_step ) << "'";
+        if ( _outputs.anyCheckpoint() )
+            os << "; the last good checkpoint is '" << _outputs.lastCheckpoint() << "'";
         os << ". Try a smaller run.dt_s" << ( p.overlap ? " or a stiffer contact.k_n_N_m." : "." );
         throw RunError( os.str() );
     }
@@ -424,18 +409,15 @@ class Simulation
 
     void writeSnapshotFile()
     {
-        const std::string path = stepName( _dir, "snap", _step );
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         GranularRow row;
         const GranularFields* fields = _granular ? &granularPass( host, row ) : nullptr;
-        _snapshots.push_back( writeSnapshot( path, host, metadata(), nullptr,
-                                             [&]( Hdf5File& f )
-                                             {
-                                                 if ( fields )
-                                                     writeGranularFields( f, *fields, host );
-                                             } ) );
-        writeTextFileAtomic( ( fs::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
-        _last_snapshot_step = _step;
+        _outputs.writeSnapshot( host, metadata(),
+                                [&]( Hdf5File& f )
+                                {
+                                    if ( fields )
+                                        writeGranularFields( f, *fields, host );
+                                } );
     }
 
     void saveModules( const HostState& host )
@@ -450,10 +432,7 @@ class Simulation
     {
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         saveModules( host );
-        const std::string path = stepName( _dir, "checkpoint", _step );
-        writeSnapshot( path, host, metadata(), &_checkpoint_extra );
-        _last_checkpoint_step = _step;
-        keepNewestCheckpoints( _dir, 2 );
+        _outputs.writeCheckpoint( host, metadata(), _checkpoint_extra );
     }
 
     std::unique_ptr<SpinController> _spin;
@@ -464,6 +443,7 @@ class Simulation
     std::string _dir;
     Random _rng;
     FolderLock _lock; // one run per output folder, from before the first file is touched
+    RunOutputs _outputs;
     TimeSeriesTable _table;
     PhaseTimers _timers;
     SpinBranches _branches; // T_c3 branch checkpoints of a spin-up
@@ -477,10 +457,8 @@ class Simulation
     GranularFields _granular_fields;
     std::uint64_t _granular_step = ~std::uint64_t( 0 );
     CheckpointState _checkpoint_extra; // contact history and module state join here with their issues
-    std::vector<XdmfEntry> _snapshots;
     double _time = 0.0, _dt = 0.0, _initial_extent = 0.0;
     std::uint64_t _step = 0;
-    std::uint64_t _last_snapshot_step = ~std::uint64_t( 0 ), _last_checkpoint_step = ~std::uint64_t( 0 );
     bool _resumed = false;
 };
 } // namespace

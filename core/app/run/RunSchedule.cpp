@@ -40,4 +40,20 @@ void checkStepBudget( const Config& c, double remaining_s, double dt_s, const st
         throw InputError( msg );
     }
 }
+
+void checkFreshTimeStep( const Config& c, double dt_s, const std::string& reason )
+{
+    // A run that cannot make progress is an error, not a run of 0 steps (issue 15 item 8).
+    const double t_end = c.getFloat( "run.t_end_s" );
+    if ( !std::isfinite( dt_s ) || !( dt_s > 0 ) || dt_s > t_end )
+    {
+        char msg[240];
+        std::snprintf( msg, sizeof msg,
+                       "%s: the time step %.6g s (%s) is not a positive number below run.t_end_s = %.6g s: "
+                       "the run could not make progress",
+                       c.sourceName().c_str(), dt_s, reason.c_str(), t_end );
+        throw InputError( msg );
+    }
+    checkStepBudget( c, t_end, dt_s, reason );
+}
 } // namespace rubble

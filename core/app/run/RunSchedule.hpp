@@ -45,4 +45,7 @@ class OutputSchedule
 // 1e300) would grind for ever: refuses, with the figure, a run that needs more steps to reach
 // t_end than run.step_budget (issue 15 item 17). reason: where the time step came from.
 void checkStepBudget( const Config& c, double remaining_s, double dt_s, const std::string& reason );
+// A fresh run's time step: a positive number below run.t_end_s (else the run could not make
+// progress: InputError), and within the step budget from t = 0.
+void checkFreshTimeStep( const Config& c, double dt_s, const std::string& reason );
 } // namespace rubble
