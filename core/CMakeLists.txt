@@ -2,7 +2,7 @@
 #
 # The configuration parser is its own host-only target (no Kokkos, so never compiled by nvcc:
 # toml++ does not get through nvcc's front end).
-add_library(rubble_config Config.cpp ConfigSchema.cpp TomlPrescan.cpp)
+add_library(rubble_config Config.cpp ConfigText.cpp ConfigSchema.cpp TomlPrescan.cpp)
 target_include_directories(rubble_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rubble_config PRIVATE tomlplusplus::tomlplusplus)
 rubble_project_warnings(rubble_config)

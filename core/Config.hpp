@@ -77,7 +77,10 @@ class Config
     std::string _source = "<defaults>";
 };
 
-// Closest known key to a misspelt one (edit distance), or empty when nothing is close.
+// (core/ConfigText.cpp) Closest known key to a misspelt one (edit distance), or empty when nothing
+// is close; a value as TOML text; "a number", "an integer", ... for messages; Levenshtein distance.
 std::string nearestConfigKey( const std::string& key );
 std::string formatConfigValue( const ConfigValue& v );
+const char* configTypeName( ConfigType t );
+std::size_t editDistance( const std::string& a, const std::string& b );
 } // namespace rubble

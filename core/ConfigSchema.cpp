@@ -67,12 +67,11 @@ ConfigKey rowsKey( std::string name, std::size_t width, std::string unit, std::s
     k.max = hi;
     return k;
 }
-} // namespace
 
-const std::vector<ConfigKey>& configSchema()
+// [run]: the time loop.
+std::vector<ConfigKey> runKeys()
 {
-    static const std::vector<ConfigKey> schema = {
-        // [run]
+    return {
         floatKey( "run.t_end_s", 2000.0, "s", "Simulated time at which the run ends.", 0.0, inf, true ),
         floatKey( "run.dt_s", 0.0, "s",
                   "Time step. 0 chooses it: 1/50 of the shortest pair orbital time scale sqrt(r_min^3/(G m_max)); "
@@ -85,8 +84,13 @@ const std::vector<ConfigKey>& configSchema()
                 "(t_end / dt; 0 = no bound): a time step or stiffness off by orders of magnitude is an error, "
                 "not a run that never ends. The paper's 100,000-particle spin-up needs ~1e6.",
                 0, 9.2e18 ),
-        intKey( "run.seed", 20170101, "Seed of the random number generator (initial conditions).", 0, 9.2e18 ),
-        // [initial]
+        intKey( "run.seed", 20170101, "Seed of the random number generator (initial conditions).", 0, 9.2e18 ) };
+}
+
+// [initial]: initial conditions.
+std::vector<ConfigKey> initialKeys()
+{
+    return {
         stringKey( "initial.kind", "cloud",
                    "Initial condition: 'cloud' = uniform random cloud of equal spheres at rest; 'file' = particles "
                    "of an HDF5 snapshot or pile (initial.file); 'build' = build the pile of the [build] keys first "
@@ -107,34 +111,43 @@ const std::vector<ConfigKey>& configSchema()
                   "moment of inertia by rho / rho_file (shape and arrangement fixed: the paper's rho_B = 2100 M_a/M_P "
                   "of Table 4, one pile for all densities). 0 = the file's masses. Needs a pile that records "
                   "/pile bulk_density_kg_m3 (rubble build writes it).",
-                  0.0, inf ),
-        // [gravity]
-        stringKey( "gravity.method", "tree",
-                   "Self-gravity evaluation: 'tree' = linear octree with quadrupoles and a Barnes-Hut walk; "
-                   "'direct' = O(N^2) summation (exact; small N and tests); 'none' = no self-gravity (e.g. a bed "
-                   "under a uniform field).",
-                   { "tree", "direct", "none" } ),
-        floatKey( "gravity.theta", 0.5, "",
-                  "Opening angle of the tree walk (rms relative force error ~6e-4 at 0.5, ~2.4e-3 at 0.7).", 0.0, 1.5,
-                  true ),
-        intKey( "gravity.leaf_size", 16, "Particles per tree leaf (bucket).", 1, 4096 ),
-        intKey( "gravity.group_size", 64,
-                "Particles per walk group of the tree (they share one traversal and its interaction lists; at "
-                "least gravity.leaf_size).",
-                1, 4096 ),
-        intKey( "gravity.refresh_steps", 1,
-                "Evaluate self-gravity every this many steps and keep the accelerations in between (1 = every "
-                "step). Rubble piles are quasi-static: larger values trade accuracy for speed.",
-                1, 1e6 ),
-        floatKey( "gravity.external_x_m_s2", 0.0, "m/s^2", "Uniform external field, x component.", -1e308, 1e308 ),
-        floatKey( "gravity.external_y_m_s2", 0.0, "m/s^2", "Uniform external field, y component.", -1e308, 1e308 ),
-        floatKey( "gravity.external_z_m_s2", 0.0, "m/s^2",
-                  "Uniform external field, z component (-9.80665 for the paper's 1 g shaking).", -1e308, 1e308 ),
-        floatKey( "gravity.external_ramp_s", 0.0, "s",
-                  "The uniform field grows linearly from 0 to its value over this time (0 = on at once): loads a "
-                  "loose pile quasi-statically.",
-                  0.0, inf ),
-        // [contact]
+                  0.0, inf ) };
+}
+
+// [gravity]: self-gravity.
+std::vector<ConfigKey> gravityKeys()
+{
+    return { stringKey( "gravity.method", "tree",
+                        "Self-gravity evaluation: 'tree' = linear octree with quadrupoles and a Barnes-Hut walk; "
+                        "'direct' = O(N^2) summation (exact; small N and tests); 'none' = no self-gravity (e.g. a bed "
+                        "under a uniform field).",
+                        { "tree", "direct", "none" } ),
+             floatKey( "gravity.theta", 0.5, "",
+                       "Opening angle of the tree walk (rms relative force error ~6e-4 at 0.5, ~2.4e-3 at 0.7).", 0.0,
+                       1.5, true ),
+             intKey( "gravity.leaf_size", 16, "Particles per tree leaf (bucket).", 1, 4096 ),
+             intKey( "gravity.group_size", 64,
+                     "Particles per walk group of the tree (they share one traversal and its interaction lists; at "
+                     "least gravity.leaf_size).",
+                     1, 4096 ),
+             intKey( "gravity.refresh_steps", 1,
+                     "Evaluate self-gravity every this many steps and keep the accelerations in between (1 = every "
+                     "step). Rubble piles are quasi-static: larger values trade accuracy for speed.",
+                     1, 1e6 ),
+             floatKey( "gravity.external_x_m_s2", 0.0, "m/s^2", "Uniform external field, x component.", -1e308, 1e308 ),
+             floatKey( "gravity.external_y_m_s2", 0.0, "m/s^2", "Uniform external field, y component.", -1e308, 1e308 ),
+             floatKey( "gravity.external_z_m_s2", 0.0, "m/s^2",
+                       "Uniform external field, z component (-9.80665 for the paper's 1 g shaking).", -1e308, 1e308 ),
+             floatKey( "gravity.external_ramp_s", 0.0, "s",
+                       "The uniform field grows linearly from 0 to its value over this time (0 = on at once): loads a "
+                       "loose pile quasi-statically.",
+                       0.0, inf ) };
+}
+
+// [contact]: the contact law (SPEC "Contact").
+std::vector<ConfigKey> contactKeys()
+{
+    return {
         boolKey( "contact.enabled", true, "Soft-sphere contacts between particles and with walls." ),
         floatKey( "contact.k_n_N_m", 0.0, "N/m",
                   "Normal spring constant k_N. 0 chooses it so that the largest overlap stays below "
@@ -173,8 +186,13 @@ const std::vector<ConfigKey>& configSchema()
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
         floatKey( "contact.overlap_stop_fraction", 0.05, "",
                   "Stop with a checkpoint when the largest overlap exceeds this fraction of the smallest radius.", 0.0,
-                  1.0, true ),
-        // [walls]
+                  1.0, true ) };
+}
+
+// [walls]: plane walls and the shaken box.
+std::vector<ConfigKey> wallsKeys()
+{
+    return {
         stringKey( "walls.kind", "none",
                    "Rigid walls: 'none'; 'floor' = the plane z = walls.floor_z_m (particles above); 'shell' = the "
                    "inside of a sphere of walls.shell_radius_m about the origin, oscillating along z when "
@@ -189,8 +207,13 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "walls.floor_z_m", 0.0, "m", "Height of the floor plane.", -1e308, 1e308 ),
         floatKey( "walls.shell_radius_m", 1000.0, "m", "Inner radius of the spherical shell.", 0.0, inf, true ),
         floatKey( "walls.shake_amplitude_m", 0.0, "m", "Amplitude of the shell's oscillation along z.", 0.0, inf ),
-        floatKey( "walls.shake_frequency_hz", 0.0, "Hz", "Frequency of the shell's oscillation.", 0.0, inf ),
-        // [spin]
+        floatKey( "walls.shake_frequency_hz", 0.0, "Hz", "Frequency of the shell's oscillation.", 0.0, inf ) };
+}
+
+// [spin]: the spin-up path and its controller (docs/spinup.md).
+std::vector<ConfigKey> spinKeys()
+{
+    return {
         boolKey( "spin.enabled", false,
                  "Hold the main body's spin on the path below (a spin-up run) with the spin controller." ),
         floatKey( "spin.period_start_h", 5.0, "h", "T_start: period while settling (Table 5, path 1).", 0.0, inf,
@@ -229,8 +252,13 @@ const std::vector<ConfigKey>& configSchema()
         floatKey( "spin.branch_period_min_h", 0.0, "h", "Shortest period of the branch window.", 0.0, inf ),
         floatKey( "spin.branch_step_h", 0.01, "h", "Grid of the branch checkpoints (SPEC: 0.01 h).", 0.0, inf, true ),
         floatKey( "spin.stop_after_disruption_s", 0.0, "s",
-                  "End the run this long after global disruption was detected (0 = run to run.t_end_s).", 0.0, inf ),
-        // [analysis]
+                  "End the run this long after global disruption was detected (0 = run to run.t_end_s).", 0.0, inf ) };
+}
+
+// [analysis]: the granular diagnostics (eta_B, stresses).
+std::vector<ConfigKey> analysisKeys()
+{
+    return {
         boolKey( "analysis.enabled", true,
                  "Voronoi packing, coordination and stress diagnostics (Eqs. 13-21) at every diagnostics row and "
                  "per-particle fields in snapshots (needs contacts)." ),
@@ -244,8 +272,13 @@ const std::vector<ConfigKey>& configSchema()
                   "diagnostics row. 600 s keeps a 50,000-particle pass (~0.8 s) below 10% of a run at dt ~0.5 s.",
                   0.0, inf ),
         intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
-                1e9 ),
-        // [build]
+                1e9 ) };
+}
+
+// [build]: rubble-pile models (docs/builder.md).
+std::vector<ConfigKey> buildKeys()
+{
+    return {
         stringKey( "build.name", "RCP", "Name of the configuration (a Table 2 label: HCP, RCP, RCPC, PP1, PP2, PPC)." ),
         stringKey( "build.shape_file", "",
                    "Shape model to carve: Wavefront .obj, or the vertex .csv of a vertex/facet CSV pair. Empty = "
@@ -316,25 +349,46 @@ const std::vector<ConfigKey>& configSchema()
                   "Duration of settling under self-gravity (0 = 3 free-fall times of the pile).", 0.0, inf ),
         stringKey( "build.work_dir", "build-work",
                    "Folder for the packing runs (one per step; a killed build resumes from it)." ),
-        stringKey( "build.output", "pile.h5", "The rubble-pile model (HDF5 snapshot that runs start from)." ),
-        // [output]
-        stringKey( "output.dir", "output", "Directory for snapshots, checkpoints and the diagnostics table." ),
-        floatKey( "output.snapshot_interval_s", 600.0, "s",
-                  "Simulated time between snapshots (0 = first and last only).", 0.0, inf ),
-        floatKey( "output.checkpoint_interval_s", 1500.0, "s",
-                  "Simulated time between checkpoints (0 = at the end only).", 0.0, inf ),
-        floatKey( "output.checkpoint_wall_interval_s", 900.0, "s",
-                  "Also checkpoint after this much wall-clock time (0 = never on wall time).", 0.0, inf ),
-        floatKey( "output.diagnostics_interval_s", 30.0, "s", "Simulated time between rows of the diagnostics table.",
-                  0.0, inf, true ),
-        floatKey( "output.progress_interval_wall_s", 5.0, "s", "Wall-clock time between progress lines on stderr.", 0.0,
-                  inf, true ),
-        // [safety]
-        floatKey( "safety.max_distance_m", 0.0, "m",
-                  "A particle farther than this from the centre of mass stops the run with a checkpoint "
-                  "(a numerical blow-up). 0 = 1000 times the initial radius of the system.",
-                  0.0, inf ),
-    };
+        stringKey( "build.output", "pile.h5", "The rubble-pile model (HDF5 snapshot that runs start from)." ) };
+}
+
+// [output]: files and progress.
+std::vector<ConfigKey> outputKeys()
+{
+    return { stringKey( "output.dir", "output", "Directory for snapshots, checkpoints and the diagnostics table." ),
+             floatKey( "output.snapshot_interval_s", 600.0, "s",
+                       "Simulated time between snapshots (0 = first and last only).", 0.0, inf ),
+             floatKey( "output.checkpoint_interval_s", 1500.0, "s",
+                       "Simulated time between checkpoints (0 = at the end only).", 0.0, inf ),
+             floatKey( "output.checkpoint_wall_interval_s", 900.0, "s",
+                       "Also checkpoint after this much wall-clock time (0 = never on wall time).", 0.0, inf ),
+             floatKey( "output.diagnostics_interval_s", 30.0, "s",
+                       "Simulated time between rows of the diagnostics table.", 0.0, inf, true ),
+             floatKey( "output.progress_interval_wall_s", 5.0, "s", "Wall-clock time between progress lines on stderr.",
+                       0.0, inf, true ) };
+}
+
+// [safety]: health checks.
+std::vector<ConfigKey> safetyKeys()
+{
+    return { floatKey( "safety.max_distance_m", 0.0, "m",
+                       "A particle farther than this from the centre of mass stops the run with a checkpoint "
+                       "(a numerical blow-up). 0 = 1000 times the initial radius of the system.",
+                       0.0, inf ) };
+}
+} // namespace
+
+const std::vector<ConfigKey>& configSchema()
+{
+    static const std::vector<ConfigKey> schema = []
+    {
+        std::vector<ConfigKey> all;
+        for ( auto section : { runKeys, initialKeys, gravityKeys, contactKeys, wallsKeys, spinKeys, analysisKeys,
+                               buildKeys, outputKeys, safetyKeys } )
+            for ( auto& k : section() )
+                all.push_back( std::move( k ) );
+        return all;
+    }();
     return schema;
 }
 } // namespace rubble

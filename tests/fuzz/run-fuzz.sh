@@ -24,7 +24,7 @@ if ! command -v "$cxx" >/dev/null ||
 fi
 case $target in
   config)
-    sources=("$root/tests/fuzz/fuzz_config.cpp" "$root/core/Config.cpp" "$root/core/ConfigSchema.cpp"
+    sources=("$root/tests/fuzz/fuzz_config.cpp" "$root/core/Config.cpp" "$root/core/ConfigText.cpp" "$root/core/ConfigSchema.cpp"
              "$root/core/TomlPrescan.cpp")
     extra=()
     seeds=("$root"/configs/*.toml "$root"/configs/studies/*.toml) ;;
