@@ -7,6 +7,8 @@
 #include "kernels/Leapfrog.hpp"
 #include "kernels/Reductions.hpp"
 
+#include "core/Random.hpp"
+
 namespace rubble::test
 {
 using State = ParticleState<MemSpace>;
@@ -55,6 +57,33 @@ inline HostState spheres( Index n, double r, double m )
         h.mass( i ) = m;
         h.inertia( i ) = 0.4 * m * r * r;
         h.id( i ) = i;
+    }
+    return h;
+}
+// An isolated, tightly packed cluster of 200 spheres with a converging flow, random velocities and
+// spins: it stays in contact and builds contact history.
+inline HostState packedCluster()
+{
+    const Index n = 200;
+    Random rng( 12 );
+    HostState h( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        const double r = rng.uniform( 0.39, 0.41 );
+        h.radius( i ) = r;
+        h.mass( i ) = 2000.0 * 4.18879 * r * r * r;
+        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
+        h.id( i ) = 100 + 3 * i;
+        h.x( i, 0 ) = ( i % 6 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        h.x( i, 1 ) = ( ( i / 6 ) % 6 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        h.x( i, 2 ) = ( i / 36 ) * 0.83 + rng.uniform( -0.005, 0.005 );
+        for ( int d = 0; d < 3; ++d )
+        {
+            // Converging flow (about the block's centre) plus noise: the cluster stays in contact.
+            const double c = d < 2 ? 2.075 : 2.3;
+            h.v( i, d ) = -0.1 * ( h.x( i, d ) - c ) + rng.uniform( -0.005, 0.005 );
+            h.omega( i, d ) = rng.uniform( -0.5, 0.5 );
+        }
     }
     return h;
 }
