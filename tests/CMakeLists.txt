@@ -171,7 +171,7 @@ rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_pile)
-rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp LABELS physics LIBS rubble_pile)
+rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp test_granular_stress.cpp LABELS physics LIBS rubble_pile)
 # Issue 13: a settled random pile held far below failure for five rotations does not creep (~5 min).
 rubble_add_test(test_spin_hold SINGLE SOURCES test_spin_hold.cpp LABELS long LIBS rubble_pile)
 rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)
