@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""The resolution ladder (issue 14 item 2; docs/studies.md, "Resolution ladder"): a study's rows
+at several sphere counts of one configuration, against N and against the particles per radius
+R/r ~ (N / eta_B,0)^(1/3) (R: the body's equivalent radius, r: the sphere radius; exact for a
+monodisperse pile, the volume-weighted mean size otherwise).
+
+  ladder.png  kappa_1, kappa_2, kappa_3 and phi against N (top, log) and against R/r (bottom), one
+              line per configuration (rows without a value are left out of that panel); the grey
+              band is the paper's 40,000-100,000 spheres
+  ladder.md   the rows in order of N with R/r, and the change of each quantity per rung
+
+    scripts/plot-ladder.py TABLE.csv [TABLE.csv ...] [-o DIR]
+    e.g. scripts/plot-ladder.py output/studies/ladder-hcp-rcp/table.csv -o docs/results/ladder-hcp-rcp
+
+Several tables (e.g. rungs run into different --dir folders) are merged; a case named twice keeps
+its last row with a T_c3.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rubble_python  # noqa: E402
+
+rubble_python.require("matplotlib")
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
+
+QUANTITIES = [("kappa_1", r"$\kappa_1$"), ("kappa_2", r"$\kappa_2$"), ("kappa_3", r"$\kappa_3$"),
+              ("phi_deg", r"$\phi$ (deg)")]
+
+
+def num(s):
+    try:
+        return float(s)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def read_rows(paths):
+    by_case = {}
+    for p in paths:
+        if not os.path.exists(p):
+            sys.exit("plot-ladder: no file '%s' (a study's table.csv: rubble study ... --tabulate)" % p)
+        with open(p) as f:
+            for r in csv.DictReader(f):
+                n = num(r.get("n_particles"))
+                if not math.isfinite(n):
+                    continue  # a case that has not run
+                old = by_case.get(r["case"])
+                if old is None or math.isfinite(num(r.get("kappa_3"))) or not math.isfinite(num(old.get("kappa_3"))):
+                    by_case[r["case"]] = r
+    rows = sorted(by_case.values(), key=lambda r: (r["configuration"], num(r["n_particles"])))
+    for r in rows:
+        eta = num(r.get("eta_b_initial"))
+        r["per_radius"] = (num(r["n_particles"]) / eta) ** (1.0 / 3.0) if eta > 0 else math.nan
+    return rows
+
+
+def plot(rows, out):
+    configs = sorted({r["configuration"] for r in rows})
+    fig, axes = plt.subplots(2, len(QUANTITIES), figsize=(4 * len(QUANTITIES), 7), squeeze=False)
+    for col, (key, label) in enumerate(QUANTITIES):
+        for row, (xkey, xlabel) in enumerate([("n_particles", "N (spheres)"), ("per_radius", r"$R/r$")]):
+            ax = axes[row][col]
+            for c in configs:
+                pts = [(num(r[xkey]), num(r[key])) for r in rows if r["configuration"] == c]
+                pts = [(x, y) for x, y in pts if math.isfinite(x) and math.isfinite(y)]
+                if pts:
+                    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=c)
+            # The paper's models: 40,000-100,000 spheres (R/r at eta ~ 0.7).
+            lo, hi = (4e4, 1e5) if xkey == "n_particles" else ((4e4 / 0.7) ** (1 / 3), (1e5 / 0.7) ** (1 / 3))
+            ax.axvspan(lo, hi, color="0.85", label="paper's N" if col == 0 and row == 0 else None)
+            if xkey == "n_particles":
+                ax.set_xscale("log")
+                ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+                ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3, which="both")
+            if row == 0 and col == 0:
+                ax.legend(fontsize=8)
+    fig.suptitle("resolution ladder: limits against the number of spheres and the spheres per radius")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def table(rows):
+    cols = ["case", "configuration", "n_particles", "per_radius", "eta_b_initial", "t_c1_h", "t_c2_h", "t_c3_h",
+            "phi_deg", "kappa_1", "kappa_2", "kappa_3", "failure_mode"]
+    head = ["case", "config", "N", "R/r", "η_B,0", "T_c1 (h)", "T_c2 (h)", "T_c3 (h)", "φ (°)", "κ_1", "κ_2",
+            "κ_3", "failure mode"]
+
+    def cell(r, c):
+        v = r.get(c, "")
+        if c == "per_radius":
+            return "%.1f" % v if math.isfinite(v) else ""
+        return v if v not in (None, "") else "–"
+
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(cell(r, c) for c in cols) + " |" for r in rows]
+    lines += ["", "Change per rung (the next larger N of the same configuration minus this one):", ""]
+    lines += ["| from → to | Δκ_1 | Δκ_2 | Δκ_3 | Δφ (°) |", "|---|---|---|---|---|"]
+    for a, b in zip(rows, rows[1:]):
+        if a["configuration"] != b["configuration"]:
+            continue
+        d = []
+        for key, _ in QUANTITIES:
+            x, y = num(a.get(key)), num(b.get(key))
+            d.append("%+.4f" % (y - x) if math.isfinite(x) and math.isfinite(y) else "–")
+        lines.append("| %s → %s | %s |" % (a["case"], b["case"], " | ".join(d)))
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("tables", nargs="+", help="table.csv of ladder studies")
+    ap.add_argument("-o", "--out", default=".", help="folder for ladder.png and ladder.md (default: here)")
+    a = ap.parse_args()
+    rows = read_rows(a.tables)
+    if not rows:
+        sys.exit("plot-ladder: no case with a spin-up in %s" % ", ".join(a.tables))
+    os.makedirs(a.out, exist_ok=True)
+    plot(rows, os.path.join(a.out, "ladder.png"))
+    with open(os.path.join(a.out, "ladder.md"), "w") as f:
+        f.write(table(rows))
+    print("plot-ladder: %d row(s): %s, %s" % (len(rows), os.path.join(a.out, "ladder.png"),
+                                                 os.path.join(a.out, "ladder.md")))
+
+
+if __name__ == "__main__":
+    main()
