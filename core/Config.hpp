@@ -1,6 +1,7 @@
 #pragma once
 // Run configuration: a TOML file checked against a schema in which every key is documented with
-// its unit, default and accepted range (core/ConfigSchema.cpp). Unknown keys, wrong types and
+// its unit, default and accepted range (declared by each floor beside its reader, e.g.
+// core/app/run/SpinKeys.cpp; composed by installRubbleConfigSchema). Unknown keys, wrong types and
 // out-of-range values raise InputError naming the file, line, key, value and what is accepted.
 #include <cstdint>
 #include <map>
@@ -38,8 +39,11 @@ struct ConfigKey
     std::string acceptedText() const;
 };
 
-// All keys rubble knows, in documentation order.
+// All keys rubble knows, in documentation order: the schema the application installed
+// (installRubbleConfigSchema, core/app/pile; a logic_error before that). setConfigSchema refuses a
+// key declared twice.
 const std::vector<ConfigKey>& configSchema();
+void setConfigSchema( std::vector<ConfigKey> keys );
 
 class Config
 {

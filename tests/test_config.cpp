@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 using namespace rubble;
 
@@ -26,6 +29,34 @@ TEST( Config, DefaultsCoverEverySchemaKey )
         EXPECT_FALSE( k.doc.empty() ) << k.name << " is undocumented";
         EXPECT_NE( k.name.find( '.' ), std::string::npos ) << k.name << " has no section";
     }
+}
+
+TEST( Config, TheSchemaIsComposedOfEveryFloorsSectionsOnceEach )
+{
+    // The sections live beside their readers (core/app/run/*Keys.cpp, core/app/pile/BuildKeys.cpp);
+    // the composition keeps docs/config.md's section order and refuses a key declared twice.
+    std::vector<std::string> sections;
+    for ( const auto& k : configSchema() )
+    {
+        const std::string s = k.name.substr( 0, k.name.find( '.' ) );
+        if ( sections.empty() || sections.back() != s )
+            sections.push_back( s );
+    }
+    EXPECT_EQ( sections, ( std::vector<std::string>{ "run", "initial", "gravity", "contact", "walls", "spin",
+                                                     "analysis", "build", "output", "safety" } ) );
+    std::vector<ConfigKey> twice = configSchema();
+    twice.push_back( twice.front() );
+    const std::vector<ConfigKey> before = configSchema();
+    try
+    {
+        setConfigSchema( twice );
+        ADD_FAILURE() << "a key declared twice was accepted";
+    }
+    catch ( const std::logic_error& e )
+    {
+        EXPECT_NE( std::string( e.what() ).find( "'run.t_end_s' is declared twice" ), std::string::npos ) << e.what();
+    }
+    EXPECT_EQ( configSchema().size(), before.size() ); // the installed schema is kept
 }
 
 TEST( Config, ParsesValuesAndAcceptsIntegersForFloats )

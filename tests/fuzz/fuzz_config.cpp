@@ -3,10 +3,17 @@
 // a crash or a sanitizer report is a bug (each becomes a test in tests/test_config.cpp).
 #include "core/Config.hpp"
 #include "core/Error.hpp"
+#include "core/app/pile/RubbleConfigSchema.hpp"
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+extern "C" int LLVMFuzzerInitialize( int*, char*** )
+{
+    rubble::installRubbleConfigSchema();
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput( const std::uint8_t* data, std::size_t size )
 {

@@ -25,6 +25,7 @@ fi
 case $target in
   config)
     sources=("$root/tests/fuzz/fuzz_config.cpp" "$root/core/Config.cpp" "$root/core/ConfigText.cpp" "$root/core/ConfigSchema.cpp"
+             "$root"/core/app/run/*Keys.cpp "$root/core/app/pile/BuildKeys.cpp" "$root/core/app/pile/RubbleConfigSchema.cpp"
              "$root/core/TomlPrescan.cpp")
     extra=()
     seeds=("$root"/configs/*.toml "$root"/configs/studies/*.toml) ;;

@@ -5,6 +5,7 @@
 
 #include "core/CpuBudget.hpp"
 #include "core/Error.hpp"
+#include "core/app/pile/RubbleConfigSchema.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -133,6 +134,7 @@ int runGuarded( const rubble::Subcommand& command, const std::function<void()>& 
 
 int main( int argc, char* argv[] )
 {
+    rubble::installRubbleConfigSchema();
     // --kokkos-* arguments go to Kokkos, which is initialised only by the subcommands that compute.
     std::vector<char*> kokkos_args{ argv[0] }, cli_args;
     for ( int i = 0; i < argc; ++i )

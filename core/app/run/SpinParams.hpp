@@ -11,7 +11,7 @@ namespace rubble
 {
 struct SpinParams
 {
-    // (The defaults are the schema's, core/ConfigSchema.cpp; fromConfig reads every key.)
+    // (The keys, with their defaults: SpinKeys.cpp; fromConfig reads every one.)
     bool enabled = false;
     // The path: a table of (t_s, T_h) when table_file is set, else the three phases of SPEC.
     std::string table_file;
