@@ -7,6 +7,7 @@
 #include "core/CpuBudget.hpp"
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/RunParams.hpp"
 #include "core/app/run/SpinLimits.hpp"
 #include "core/app/run/SpinParams.hpp"
 
@@ -60,7 +61,7 @@ int runCommand( const RunCommandOptions& o )
     // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
     const bool fresh = o.run.restart_path.empty() &&
                        ( !o.run.resume_latest || latestCheckpoint( c.getString( "output.dir" ) ).empty() );
-    if ( c.getString( "initial.kind" ) == "build" && fresh )
+    if ( InitialParams::fromConfig( c ).kind == "build" && fresh )
     {
         if ( pileIsCurrent( c ) )
             std::cerr << "rubble: using the pile " << c.getString( "build.output" )

@@ -10,6 +10,7 @@
 #include "core/Units.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
 #include "core/app/run/InitialConditions.hpp"
+#include "core/app/run/RunParams.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -212,7 +213,7 @@ RandomPackingParams randomPackingParams( const Config& c, const RadiusDistributi
     p.shake_cycles = c.getFloat( "build.shake_cycles" );
     p.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
     p.settle_time_s = c.getFloat( "build.settle_time_s" );
-    p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
+    p.seed = RunParams::fromConfig( c ).seed;
     p.quiet = quiet;
     return p;
 }
@@ -367,8 +368,8 @@ BuildResult buildPile( const Config& c, bool quiet )
     res.summary.radius_scale = scale;
     {
         std::vector<double> radius( carved.radius.begin(), carved.radius.end() );
-        const std::string coarse = pileResolutionWarning(
-            carved.centre, radius, shape, static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) ) );
+        const std::string coarse =
+            pileResolutionWarning( carved.centre, radius, shape, AnalysisParams::fromConfig( c ).rve_particles );
         if ( !coarse.empty() )
         {
             notes.push_back( "WARNING: " + coarse );

@@ -5,6 +5,7 @@
 #include "core/Units.hpp"
 #include "core/app/run/InitialConditions.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/RunParams.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -72,7 +73,7 @@ class Stage
         if ( s.interrupted )
             throw RunError( "build interrupted in step '" + _name + "' (checkpoint '" + s.last_checkpoint +
                             "'); run the same command again to resume" );
-        rep.simulated_s = config.getFloat( "run.t_end_s" );
+        rep.simulated_s = RunParams::fromConfig( config ).t_end_s;
         rep.wall_s = s.wall_s;
         rep.steps = s.steps;
         writeTextFileAtomic( donePath(), s.last_snapshot + "\n" );

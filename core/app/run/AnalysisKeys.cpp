@@ -1,5 +1,6 @@
 // The keys of the granular diagnostics (read by GranularDiagnostics).
 #include "RunConfigSections.hpp"
+#include "RunParams.hpp"
 
 #include "core/ConfigKeys.hpp"
 
@@ -27,4 +28,13 @@ std::vector<ConfigKey> analysisConfigKeys()
                 1e9 ) };
 }
 
+AnalysisParams AnalysisParams::fromConfig( const Config& c )
+{
+    AnalysisParams p;
+    p.enabled = c.getBool( "analysis.enabled" );
+    p.interval_s = c.getFloat( "analysis.interval_s" );
+    p.internal_depth_m = c.getFloat( "analysis.internal_depth_m" );
+    p.rve_particles = static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) );
+    return p;
+}
 } // namespace rubble

@@ -1,5 +1,7 @@
 #include "GranularDiagnostics.hpp"
 
+#include "RunParams.hpp"
+
 #include "analysis/ShapeIO.hpp"
 #include "analysis/VoronoiCells.hpp"
 #include "core/Hdf5File.hpp"
@@ -14,14 +16,13 @@ namespace rubble
 {
 std::optional<TriangleMesh> pileShapeOf( const Config& c )
 {
-    const std::string kind = c.getString( "initial.kind" );
-    const std::string file = kind == "build" ? c.getString( "build.output" ) : c.getString( "initial.file" );
-    if ( kind == "cloud" || file.empty() )
+    const std::string file = InitialParams::fromConfig( c ).pile_file;
+    if ( file.empty() )
         return std::nullopt;
     if ( !Hdf5File( file, Hdf5File::Mode::Read ).exists( "/shape/vertices" ) )
     {
         // Said, not silent: the packing fraction and the depths change with the boundary.
-        if ( c.getBool( "analysis.enabled" ) )
+        if ( AnalysisParams::fromConfig( c ).enabled )
             std::fprintf( stderr,
                           "rubble: note: '%s' carries no shape model (/shape; a pile from rubble build does): the "
                           "Voronoi packing (eta_B) and the particles' depth use the sphere that holds all particles "
@@ -65,13 +66,13 @@ std::string pileResolutionWarning( const std::vector<Vec3>& x, const std::vector
 }
 
 GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<TriangleMesh> shape, const HostState& h )
-    : _shape( std::move( shape ) ), _rve_particles( static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) ) )
+    : _shape( std::move( shape ) ), _rve_particles( AnalysisParams::fromConfig( c ).rve_particles )
 {
     double r_max = 0;
     for ( Index i = 0; i < h.numOwned(); ++i )
         r_max = std::max( r_max, h.radius( i ) );
-    _internal_depth =
-        c.getFloat( "analysis.internal_depth_m" ) > 0 ? c.getFloat( "analysis.internal_depth_m" ) : 2.0 * r_max;
+    const double depth = AnalysisParams::fromConfig( c ).internal_depth_m;
+    _internal_depth = depth > 0 ? depth : 2.0 * r_max;
 }
 
 GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& forces, const SpinController* spin,

@@ -1,5 +1,7 @@
 #include "InitialConditions.hpp"
 
+#include "RunParams.hpp"
+
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
@@ -96,14 +98,14 @@ void checkMemoryFor( Index n, const std::string& key )
 
 HostState makeCloud( const Config& config, Random& rng )
 {
-    const auto n = static_cast<Index>( config.getInt( "initial.n_particles" ) );
+    const InitialParams ip = InitialParams::fromConfig( config );
+    const auto n = static_cast<Index>( ip.n_particles );
     checkMemoryFor( n, config.sourceName() + ": initial.n_particles" );
-    const double r = config.getFloat( "initial.particle_radius_m" );
-    const double m = config.getFloat( "initial.total_mass_kg" ) / double( n );
-    const double period_h = config.getFloat( "initial.spin_period_h" );
+    const double r = ip.particle_radius_m;
+    const double m = ip.total_mass_kg / double( n );
+    const double period_h = ip.spin_period_h;
     const double omega_z = period_h > 0 ? 2.0 * units::pi / ( period_h * units::hour_s ) : 0.0;
-    const std::vector<Vec3> x =
-        placeInBall( std::vector<double>( n, r ), config.getFloat( "initial.cloud_radius_m" ), rng );
+    const std::vector<Vec3> x = placeInBall( std::vector<double>( n, r ), ip.cloud_radius_m, rng );
     HostState p( n );
     for ( Index i = 0; i < n; ++i )
     {
@@ -148,7 +150,7 @@ namespace
 HostState readPile( const Config& config, const std::string& path )
 {
     HostState p = readParticleFile( path );
-    const double rho = config.getFloat( "initial.bulk_density_kg_m3" );
+    const double rho = InitialParams::fromConfig( config ).bulk_density_kg_m3;
     if ( rho > 0 )
     {
         const double s = scaleToBulkDensity( p, path, rho, config.sourceName() );
@@ -161,22 +163,23 @@ HostState readPile( const Config& config, const std::string& path )
 
 HostState makeInitialState( const Config& config, Random& rng )
 {
-    if ( config.getString( "initial.kind" ) == "build" )
+    const InitialParams ip = InitialParams::fromConfig( config );
+    if ( ip.kind == "build" )
     {
-        const std::string& path = config.getString( "build.output" );
+        const std::string& path = ip.pile_file;
         if ( !std::filesystem::exists( path ) )
             throw InputError( config.sourceName() + ": initial.kind = \"build\" but the pile build.output = '" + path +
                               "' does not exist (rubble run builds it first; or run rubble build)" );
         return readPile( config, path );
     }
-    if ( config.getString( "initial.kind" ) == "file" )
+    if ( ip.kind == "file" )
     {
-        const std::string& path = config.getString( "initial.file" );
+        const std::string& path = ip.pile_file;
         if ( path.empty() )
             throw InputError( config.sourceName() + ": initial.kind = \"file\" needs initial.file (an HDF5 snapshot)" );
         return readPile( config, path );
     }
-    if ( config.getFloat( "initial.bulk_density_kg_m3" ) > 0 )
+    if ( ip.bulk_density_kg_m3 > 0 )
         throw InputError( config.sourceName() + ": initial.bulk_density_kg_m3 scales the masses of a pile; " +
                           "initial.kind = \"cloud\" has none (set its mass with initial.total_mass_kg)" );
     return makeCloud( config, rng );

@@ -1,5 +1,6 @@
 // The keys of the initial state (read by InitialConditions).
 #include "RunConfigSections.hpp"
+#include "RunParams.hpp"
 
 #include "core/ConfigKeys.hpp"
 
@@ -34,4 +35,18 @@ std::vector<ConfigKey> initialConfigKeys()
                   0.0, inf ) };
 }
 
+InitialParams InitialParams::fromConfig( const Config& c )
+{
+    InitialParams p;
+    p.kind = c.getString( "initial.kind" );
+    p.file = c.getString( "initial.file" );
+    p.n_particles = static_cast<std::size_t>( c.getInt( "initial.n_particles" ) );
+    p.particle_radius_m = c.getFloat( "initial.particle_radius_m" );
+    p.cloud_radius_m = c.getFloat( "initial.cloud_radius_m" );
+    p.total_mass_kg = c.getFloat( "initial.total_mass_kg" );
+    p.spin_period_h = c.getFloat( "initial.spin_period_h" );
+    p.bulk_density_kg_m3 = c.getFloat( "initial.bulk_density_kg_m3" );
+    p.pile_file = p.kind == "build" ? c.getString( "build.output" ) : p.kind == "file" ? p.file : std::string();
+    return p;
+}
 } // namespace rubble

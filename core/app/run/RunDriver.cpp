@@ -7,6 +7,7 @@
 #include "RunFolder.hpp"
 #include "RunHealth.hpp"
 #include "RunOutputs.hpp"
+#include "RunParams.hpp"
 #include "RunSchedule.hpp"
 #include "SpinBranches.hpp"
 #include "SpinController.hpp"
@@ -52,8 +53,9 @@ class Simulation
 {
   public:
     Simulation( const Config& config, const RunOptions& options )
-        : _config( config ), _spin_params( SpinParams::fromConfig( config ) ), _options( options ),
-          _dir( config.getString( "output.dir" ) ), _rng( static_cast<std::uint64_t>( config.getInt( "run.seed" ) ) ),
+        : _config( config ), _spin_params( SpinParams::fromConfig( config ) ),
+          _run_params( RunParams::fromConfig( config ) ), _analysis_params( AnalysisParams::fromConfig( config ) ),
+          _options( options ), _dir( config.getString( "output.dir" ) ), _rng( _run_params.seed ),
           _lock( _dir, "rubble run" ), _outputs( _dir ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
           _branches( config, _dir, options.quiet )
@@ -74,8 +76,8 @@ class Simulation
 
     RunSummary run()
     {
-        const double t_end = _config.getFloat( "run.t_end_s" );
-        const auto max_steps = static_cast<std::uint64_t>( _config.getInt( "run.max_steps" ) );
+        const double t_end = _run_params.t_end_s;
+        const std::uint64_t max_steps = _run_params.max_steps;
         const double after_disruption = _spin_params.stop_after_disruption_s;
         Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
         OutputSchedule schedule( _config, _time );
@@ -180,7 +182,7 @@ class Simulation
         HostState host = makeInitialState( _config, _rng );
         _state = copyState<Mem>( host );
         makeForces( host );
-        const double dt_user = _config.getFloat( "run.dt_s" );
+        const double dt_user = _run_params.dt_s;
         std::string reason = "run.dt_s";
         _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
         std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
@@ -207,7 +209,7 @@ class Simulation
     {
         if ( _spin_params.enabled )
             _spin = std::make_unique<SpinController>( _config, host );
-        if ( _config.getBool( "analysis.enabled" ) && _forces->hasContacts() )
+        if ( _analysis_params.enabled && _forces->hasContacts() )
             _granular = std::make_unique<GranularDiagnostics>( _config, pileShapeOf( _config ), host );
     }
 
@@ -257,15 +259,14 @@ class Simulation
         // The checkpoint's time step, unless run.dt_s is given: a hold branched with another dt (the
         // time-step convergence check of docs/spinup.md) or a resumed run of such a hold.
         _dt = data.meta.dt_s;
-        const double dt_user = _config.getFloat( "run.dt_s" );
+        const double dt_user = _run_params.dt_s;
         if ( dt_user > 0 && dt_user != _dt )
         {
             std::fprintf( stderr, "rubble: note: time step %.9g s from run.dt_s (the checkpoint's is %.9g s)\n",
                           dt_user, _dt );
             _dt = dt_user;
         }
-        checkStepBudget( _config, _config.getFloat( "run.t_end_s" ) - _time, _dt,
-                         dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
+        checkStepBudget( _config, _run_params.t_end_s - _time, _dt, dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         // Forces and torques of the last step come from the file (not recomputed), and the contact
@@ -278,7 +279,7 @@ class Simulation
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
         _branches.dropAfter( _time );
-        const double every = _config.getFloat( "analysis.interval_s" );
+        const double every = _analysis_params.interval_s;
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
         _outputs.resumeAt( _step );
         std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
@@ -348,7 +349,7 @@ class Simulation
         const HostState host = copyState<Kokkos::HostSpace>( _state );
         const PrincipalAxes ax = computePrincipalAxes( host );
         // Analysis passes at multiples of analysis.interval_s (a function of time: a restart keeps the schedule).
-        const double every = _config.getFloat( "analysis.interval_s" );
+        const double every = _analysis_params.interval_s;
         const double slot = every > 0 ? std::floor( _time / every + 1e-9 ) : double( _table.rows() );
         const bool analyse =
             _granular && ( every <= 0 || !scheduled || _table.rows() == 0 || slot > _last_analysis_slot );
@@ -439,6 +440,8 @@ class Simulation
     std::unique_ptr<GranularDiagnostics> _granular;
     const Config& _config;
     const SpinParams _spin_params; // the spin.* keys, read once
+    const RunParams _run_params;
+    const AnalysisParams _analysis_params;
     RunOptions _options;
     std::string _dir;
     Random _rng;

@@ -1,5 +1,6 @@
 // The keys of the time loop and its files (read by RunDriver, RunSchedule, RunHealth).
 #include "RunConfigSections.hpp"
+#include "RunParams.hpp"
 
 #include "core/ConfigKeys.hpp"
 
@@ -51,4 +52,14 @@ std::vector<ConfigKey> safetyConfigKeys()
                        0.0, inf ) };
 }
 
+RunParams RunParams::fromConfig( const Config& c )
+{
+    RunParams p;
+    p.t_end_s = c.getFloat( "run.t_end_s" );
+    p.dt_s = c.getFloat( "run.dt_s" );
+    p.max_steps = static_cast<std::uint64_t>( c.getInt( "run.max_steps" ) );
+    p.step_budget = static_cast<std::uint64_t>( c.getInt( "run.step_budget" ) );
+    p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
+    return p;
+}
 } // namespace rubble

@@ -1,5 +1,7 @@
 #include "RunSchedule.hpp"
 
+#include "RunParams.hpp"
+
 #include "core/Error.hpp"
 
 #include <cstdio>
@@ -27,7 +29,7 @@ bool OutputSchedule::checkpointDue( double time_s, double eps, double wall_s )
 
 void checkStepBudget( const Config& c, double remaining_s, double dt_s, const std::string& reason )
 {
-    const double budget = double( c.getInt( "run.step_budget" ) );
+    const double budget = double( RunParams::fromConfig( c ).step_budget );
     const double steps = remaining_s > 0 ? remaining_s / dt_s : 0.0;
     if ( budget > 0 && steps > budget )
     {
@@ -44,7 +46,7 @@ void checkStepBudget( const Config& c, double remaining_s, double dt_s, const st
 void checkFreshTimeStep( const Config& c, double dt_s, const std::string& reason )
 {
     // A run that cannot make progress is an error, not a run of 0 steps (issue 15 item 8).
-    const double t_end = c.getFloat( "run.t_end_s" );
+    const double t_end = RunParams::fromConfig( c ).t_end_s;
     if ( !std::isfinite( dt_s ) || !( dt_s > 0 ) || dt_s > t_end )
     {
         char msg[240];

@@ -7,6 +7,7 @@
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/RunParams.hpp"
 #include "core/app/run/SpinParams.hpp"
 
 #include <algorithm>
@@ -72,10 +73,11 @@ SpinupSeries readSeries( const std::string& file )
 // else the pile's own.
 double pileDensity( const Config& cfg )
 {
-    if ( cfg.getFloat( "initial.bulk_density_kg_m3" ) > 0 )
-        return cfg.getFloat( "initial.bulk_density_kg_m3" );
-    const std::string& file = cfg.getString( "initial.file" );
-    if ( cfg.getString( "initial.kind" ) != "file" || !fs::exists( file ) )
+    const InitialParams ip = InitialParams::fromConfig( cfg );
+    if ( ip.bulk_density_kg_m3 > 0 )
+        return ip.bulk_density_kg_m3;
+    const std::string& file = ip.file;
+    if ( ip.kind != "file" || !fs::exists( file ) )
         return CaseResult::nan;
     Hdf5File f( file, Hdf5File::Mode::Read );
     return f.hasAttribute( "/pile", "bulk_density_kg_m3" ) ? f.readAttribute<double>( "/pile", "bulk_density_kg_m3" )
@@ -345,7 +347,7 @@ void StudyPlan::planCase( const StudyCase& c )
     };
 
     // 1. The pile (shared by the cases with the same [build] keys and seed).
-    if ( cfg.getString( "initial.kind" ) == "build" )
+    if ( InitialParams::fromConfig( cfg ).kind == "build" )
     {
         std::string pile_file;
         const StudyJob pile = pileJob( _spec, cfg, pile_file );

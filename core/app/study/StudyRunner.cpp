@@ -8,6 +8,7 @@
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/StopSignals.hpp"
+#include "core/app/run/RunParams.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -54,7 +55,7 @@ bool currentPileStage( const StudyJob& job, std::string& name, std::string& diag
             continue;
         try
         {
-            t_end = Config::fromFile( ( d / "stage.toml" ).string() ).getFloat( "run.t_end_s" );
+            t_end = RunParams::fromConfig( Config::fromFile( ( d / "stage.toml" ).string() ) ).t_end_s;
         }
         catch ( const std::exception& )
         {
@@ -255,7 +256,7 @@ class JobScheduler
             run.job = j;
             run.start = std::chrono::steady_clock::now();
             if ( j.kind != JobKind::Pile )
-                run.t_end = Config::fromString( j.config_toml, j.id ).getFloat( "run.t_end_s" );
+                run.t_end = RunParams::fromConfig( Config::fromString( j.config_toml, j.id ) ).t_end_s;
             _running[pid] = run;
             _out << "[" << static_cast<long>( elapsed() ) << " s] start " << j.id << " (" << jobKindName( j.kind )
                  << ")   log: " << ( fs::path( j.dir ) / "log.txt" ).string() << "\n";
