@@ -2,6 +2,8 @@
 add_library(rubble_run ForceField.cpp InitialConditions.cpp RunDriver.cpp RunFolder.cpp RunOutputs.cpp RunHealth.cpp RunSchedule.cpp DiagnosticsTable.cpp SpinBranches.cpp SpinParams.cpp SpinPath.cpp SpinController.cpp
             GranularDiagnostics.cpp SpinLimits.cpp
             # the configuration sections this floor reads (RunConfigSections.hpp)
-            RunKeys.cpp InitialKeys.cpp ForceFieldKeys.cpp SpinKeys.cpp AnalysisKeys.cpp)
+            RunKeys.cpp InitialKeys.cpp ForceFieldKeys.cpp SpinKeys.cpp AnalysisKeys.cpp
+            # their typed readers (RunParams.hpp: in the *Keys.cpp files; ForceFieldParams.cpp)
+            ForceFieldParams.cpp)
 target_link_libraries(rubble_run PUBLIC rubble_core rubble_kernels rubble_tree rubble_contact rubble_analysis)
 rubble_project_warnings(rubble_run)

@@ -1,4 +1,6 @@
 #include "ForceField.hpp"
+
+#include "ForceFieldParams.hpp"
 #include "SpinParams.hpp"
 
 #include "core/Error.hpp"
@@ -13,32 +15,30 @@ namespace rubble
 {
 namespace
 {
-std::vector<Wall> configuredWalls( const Config& c )
+std::vector<Wall> configuredWalls( const WallsParams& w, const std::string& source )
 {
-    const std::string& kind = c.getString( "walls.kind" );
-    if ( kind != "planes" && !c.getFloatRows( "walls.planes" ).empty() )
-        throw InputError( c.sourceName() + ": walls.planes is given but walls.kind = \"" + kind +
+    if ( w.kind != "planes" && !w.planes.empty() )
+        throw InputError( source + ": walls.planes is given but walls.kind = \"" + w.kind +
                           "\"; set walls.kind = \"planes\" to use them" );
-    if ( kind == "floor" )
-        return { Wall::plane( Vec3( 0, 0, c.getFloat( "walls.floor_z_m" ) ), Vec3( 0, 0, 1 ) ) };
-    if ( kind == "shell" )
-        return { Wall::shell( Vec3(), c.getFloat( "walls.shell_radius_m" ), c.getFloat( "walls.shake_amplitude_m" ),
-                              c.getFloat( "walls.shake_frequency_hz" ) ) };
-    if ( kind == "planes" )
+    if ( w.kind == "floor" )
+        return { Wall::plane( Vec3( 0, 0, w.floor_z_m ), Vec3( 0, 0, 1 ) ) };
+    if ( w.kind == "shell" )
+        return { Wall::shell( Vec3(), w.shell_radius_m, w.shake_amplitude_m, w.shake_frequency_hz ) };
+    if ( w.kind == "planes" )
     {
-        const FloatRows& rows = c.getFloatRows( "walls.planes" );
+        const FloatRows& rows = w.planes;
         if ( rows.empty() )
-            throw InputError( c.sourceName() + ": walls.kind = \"planes\" needs at least one row in walls.planes "
-                                               "([x_m, y_m, z_m, n_x, n_y, n_z] per plane)" );
+            throw InputError( source + ": walls.kind = \"planes\" needs at least one row in walls.planes "
+                                       "([x_m, y_m, z_m, n_x, n_y, n_z] per plane)" );
         std::vector<Wall> walls;
-        for ( std::size_t w = 0; w < rows.size(); ++w )
+        for ( std::size_t i = 0; i < rows.size(); ++i )
         {
-            const Vec3 point( rows[w][0], rows[w][1], rows[w][2] ), normal( rows[w][3], rows[w][4], rows[w][5] );
+            const Vec3 point( rows[i][0], rows[i][1], rows[i][2] ), normal( rows[i][3], rows[i][4], rows[i][5] );
             const double length = norm( normal );
             if ( !( length > 0 ) || !std::isfinite( length ) )
-                throw InputError( c.sourceName() + ": walls.planes row " + std::to_string( w + 1 ) + " has normal (" +
-                                  formatConfigValue( rows[w][3] ) + ", " + formatConfigValue( rows[w][4] ) + ", " +
-                                  formatConfigValue( rows[w][5] ) +
+                throw InputError( source + ": walls.planes row " + std::to_string( i + 1 ) + " has normal (" +
+                                  formatConfigValue( rows[i][3] ) + ", " + formatConfigValue( rows[i][4] ) + ", " +
+                                  formatConfigValue( rows[i][5] ) +
                                   "): a plane needs a normal of non-zero, finite length" );
             walls.push_back( Wall::plane( point, normal ) );
         }
@@ -46,45 +46,30 @@ std::vector<Wall> configuredWalls( const Config& c )
     }
     return {};
 }
-
-ContactMaterial configuredMaterial( const Config& c )
-{
-    ContactMaterial m;
-    m.k_n = c.getFloat( "contact.k_n_N_m" );
-    m.kt_over_kn = c.getFloat( "contact.kt_over_kn" );
-    m.eps_n = c.getFloat( "contact.eps_n" );
-    m.eps_t = c.getFloat( "contact.eps_t" );
-    m.mu_s = c.getFloat( "contact.mu_s" );
-    m.mu_t = c.getFloat( "contact.mu_t" );
-    m.mu_r = c.getFloat( "contact.mu_r" );
-    m.beta = c.getFloat( "contact.beta" );
-    m.spring_frame_pair = c.getString( "contact.spring_frame" ) == "pair";
-    return m;
-}
 } // namespace
 
 ForceField::ForceField( const Config& config, const HostState& h, std::string& log )
 {
-    _self_gravity = config.getString( "gravity.method" ) != "none";
-    _refresh = static_cast<int>( config.getInt( "gravity.refresh_steps" ) );
-    if ( config.getString( "gravity.method" ) == "tree" )
-        _tree = std::make_unique<TreeGravity<Exec>>(
-            TreeParams{ config.getFloat( "gravity.theta" ), static_cast<int>( config.getInt( "gravity.leaf_size" ) ),
-                        static_cast<int>( config.getInt( "gravity.group_size" ) ) } );
-    _g_ext = Vec3( config.getFloat( "gravity.external_x_m_s2" ), config.getFloat( "gravity.external_y_m_s2" ),
-                   config.getFloat( "gravity.external_z_m_s2" ) );
+    const ForceFieldParams fp = ForceFieldParams::fromConfig( config );
+    const GravityParams& gp = fp.gravity;
+    const ContactSettings& cp = fp.contact;
+    _self_gravity = gp.method != "none";
+    _refresh = gp.refresh_steps;
+    if ( gp.method == "tree" )
+        _tree = std::make_unique<TreeGravity<Exec>>( TreeParams{ gp.theta, gp.leaf_size, gp.group_size } );
+    _g_ext = gp.external_m_s2;
     const Index n = h.numOwned();
     _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", n );
     _phi = Kokkos::View<double*, Mem>( "rubble::gravity_phi", n );
     _v_pred = Kokkos::View<double* [3], Mem>( "rubble::v_pred", n );
     _w_pred = Kokkos::View<double* [3], Mem>( "rubble::w_pred", n );
-    if ( !config.getBool( "contact.enabled" ) || n == 0 )
+    if ( !cp.enabled || n == 0 )
         return;
 
     ContactParams params;
-    params.material = configuredMaterial( config );
-    params.skin = config.getFloat( "contact.skin_m" );
-    params.walls = configuredWalls( config );
+    params.material = cp.material;
+    params.skin = cp.skin_m;
+    params.walls = configuredWalls( fp.walls, config.sourceName() );
     // Inputs of the stiffness advisor, from the particles: the settled body is assumed at a
     // packing fraction of 0.6 of the grains' mean density.
     StiffnessInput in;
@@ -102,9 +87,9 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     const double rho_bulk = 0.6 * in.body_mass / grain_volume;
     in.body_radius = std::cbrt( in.body_mass / ( 4.0 / 3.0 * units::pi * rho_bulk ) );
     in.external_g = norm( _g_ext );
-    _g_ramp = config.getFloat( "gravity.external_ramp_s" );
-    in.load_factor = config.getFloat( "contact.load_factor" );
-    if ( config.getString( "contact.stiffness_load" ) == "impact" )
+    _g_ramp = gp.external_ramp_s;
+    in.load_factor = cp.load_factor;
+    if ( cp.stiffness_load == "impact" )
     {
         double z_lo = INFINITY, z_hi = -INFINITY;
         for ( Index i = 0; i < n; ++i )
@@ -114,12 +99,11 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
         }
         const double v_escape = _self_gravity ? std::sqrt( 2.0 * units::G * in.body_mass / in.body_radius ) : 0.0;
         const double v_fall = std::sqrt( 2.0 * in.external_g * ( z_hi - z_lo + 2.0 * in.r_max ) );
-        const double shaker = 2.0 * units::pi * config.getFloat( "walls.shake_frequency_hz" ) *
-                              config.getFloat( "walls.shake_amplitude_m" );
+        const double shaker = 2.0 * units::pi * fp.walls.shake_frequency_hz * fp.walls.shake_amplitude_m;
         in.impact_speed = std::max( { v_escape, v_fall, shaker } );
     }
-    in.overlap_fraction = config.getFloat( "contact.overlap_target_fraction" );
-    in.steps_per_collision = config.getFloat( "contact.steps_per_collision" );
+    in.overlap_fraction = cp.overlap_target_fraction;
+    in.steps_per_collision = cp.steps_per_collision;
     const StiffnessProposal proposal = proposeStiffness( in );
     _k_n_auto = !( params.material.k_n > 0 );
     if ( !_k_n_auto )

@@ -1,5 +1,7 @@
 #include "RunHealth.hpp"
 
+#include "ForceFieldParams.hpp"
+
 #include "kernels/Reductions.hpp"
 
 #include <cstdio>
@@ -8,9 +10,12 @@
 namespace rubble
 {
 RunHealth::RunHealth( const Config& c, double r_min, double max_distance_m )
-    : _r_min( r_min ), _max_distance( max_distance_m ), _warn( c.getFloat( "contact.overlap_warn_fraction" ) ),
-      _stop( c.getFloat( "contact.overlap_stop_fraction" ) ), _target( c.getFloat( "contact.overlap_target_fraction" ) )
+    : _r_min( r_min ), _max_distance( max_distance_m )
 {
+    const ContactSettings k = ForceFieldParams::fromConfig( c ).contact;
+    _warn = k.overlap_warn_fraction;
+    _stop = k.overlap_stop_fraction;
+    _target = k.overlap_target_fraction;
 }
 
 RunHealth::Problem RunHealth::check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n,
