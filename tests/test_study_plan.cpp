@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -405,6 +406,10 @@ TEST( StudyTable, SaysWhenTc3IsBelowTc2AndWhenAModelIsTooCoarse )
     EXPECT_NE( md.find( "(too coarse)" ), std::string::npos ) << md;
     EXPECT_NE( md.find( "'too coarse' (B): too coarse to mean anything: 1 internal" ), std::string::npos ) << md;
     EXPECT_EQ( formatTc3( above ), "2.6500" );
+    // A --case run writes no files; it says how to write them (the materials study's --case run
+    // printed its rows and left table.csv unwritten without a word).
+    EXPECT_NE( md.find( "--tabulate` (with the same --dir and --set) writes them" ), std::string::npos ) << md;
+    EXPECT_FALSE( std::filesystem::exists( std::filesystem::path( spec.dir ) / "table.csv" ) );
 }
 
 // Issue 14: Table 4 as the paper designed it: all six configurations at >= 4 densities, one pile per

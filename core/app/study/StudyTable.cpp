@@ -252,7 +252,10 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         rows.md + tableNotes( spec, results );
     const KappaTables kappa = kappaTables( spec, results );
     if ( !write )
-        return md + kappa.md;
+        return md + kappa.md +
+               "\n(--case: these rows only; the study's files (table.csv, holds.csv, ...) hold every case: `rubble "
+               "study " +
+               spec.source + " --tabulate` (with the same --dir and --set) writes them from the jobs finished so far.)\n";
     writeTextFileAtomic( ( dir / "table.md" ).string(), md + kappa.md );
     writeTextFileAtomic( ( dir / "table.csv" ).string(),
                          "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
