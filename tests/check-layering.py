@@ -8,6 +8,10 @@ of folders it may include. Link lines cannot catch a header-only violation; this
 Floors (README "Layout", docs/layering.md): core is the ground floor; kernels, tree, contact and
 analysis stand on core and never on each other; the application wing core/app stands on them, run
 <- pile <- study <- cli. tests and perf may include anything below them.
+
+One reader per configuration key (issue 16 item 4): outside tests/ and perf/, a key is read by name
+(Config::getFloat( "section.key" ), ...) only in a section's *Keys.cpp or *Params.cpp, whose typed
+struct the rest of the code passes around.
 """
 import os
 import re
@@ -36,6 +40,8 @@ ALLOWED = {
 }
 SOURCE = re.compile(r"\.(cpp|hpp|h|cc|inl|in)$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+KEY_READ = re.compile(r'\bget(Float|Int|Bool|String|FloatRows)\(\s*"[a-z_]+\.[A-Za-z_0-9]+"')
+KEY_READERS = re.compile(r"(Keys|Params)\.cpp$")
 
 
 def floor_of(rel):
@@ -71,8 +77,12 @@ def check(root):
                 if floor is None:
                     violations.append(f"{rel}: folder not in the layering table (tests/check-layering.py)")
                     continue
+                reads_keys = floor not in ("tests", "perf") and not KEY_READERS.search(name)
                 with open(os.path.join(root, rel), encoding="utf-8", errors="replace") as f:
                     for number, line in enumerate(f, 1):
+                        if reads_keys and KEY_READ.search(line):
+                            violations.append(f"{rel}:{number}: reads a configuration key by name outside a "
+                                              f"*Keys.cpp / *Params.cpp reader: {line.strip()}")
                         m = INCLUDE.match(line)
                         if not m:
                             continue
@@ -100,9 +110,11 @@ def plant():
             f.write('#include "core/app/run/RunDriver.hpp"\n')
         with open(os.path.join(tmp, "contact", "ContactSolver.cpp"), "a") as f:
             f.write('#include "tree/TreeGravity.hpp"\n')
+        with open(os.path.join(tmp, "core", "app", "run", "RunDriver.cpp"), "a") as f:
+            f.write('// const double t = c.getFloat( "run.t_end_s" );\n')
         found = check(tmp)
-        expected = ["core/Units.hpp", "contact/ContactSolver.cpp"]
-        ok = len(found) == 2 and all(any(v.startswith(e + ":") for v in found) for e in expected)
+        expected = ["core/Units.hpp", "contact/ContactSolver.cpp", "core/app/run/RunDriver.cpp"]
+        ok = len(found) == 3 and all(any(v.startswith(e + ":") for v in found) for e in expected)
         print(("planted violations found:\n  " if ok else "planted violations NOT all found:\n  ") +
               "\n  ".join(found))
         return 0 if ok else 1

@@ -60,11 +60,11 @@ int runCommand( const RunCommandOptions& o )
     }
     // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
     const bool fresh = o.run.restart_path.empty() &&
-                       ( !o.run.resume_latest || latestCheckpoint( c.getString( "output.dir" ) ).empty() );
+                       ( !o.run.resume_latest || latestCheckpoint( OutputParams::fromConfig( c ).dir ).empty() );
     if ( InitialParams::fromConfig( c ).kind == "build" && fresh )
     {
         if ( pileIsCurrent( c ) )
-            std::cerr << "rubble: using the pile " << c.getString( "build.output" )
+            std::cerr << "rubble: using the pile " << BuildParams::fromConfig( c ).output
                       << " (built earlier from the same [build] keys)\n";
         else
         {

@@ -1,5 +1,6 @@
 // The keys of the rubble-pile builder (read by PileBuilder and RandomPacking).
 #include "BuildKeys.hpp"
+#include "BuildParams.hpp"
 
 #include "core/ConfigKeys.hpp"
 
@@ -84,4 +85,39 @@ std::vector<ConfigKey> buildConfigKeys()
         stringKey( "build.output", "pile.h5", "The rubble-pile model (HDF5 snapshot that runs start from)." ) };
 }
 
+BuildParams BuildParams::fromConfig( const Config& c )
+{
+    BuildParams b;
+    b.source = c.sourceName();
+    b.name = c.getString( "build.name" );
+    b.shape_file = c.getString( "build.shape_file" );
+    b.shape_facets_file = c.getString( "build.shape_facets_file" );
+    b.shape_units = c.getString( "build.shape_units" );
+    b.packing = c.getString( "build.packing" );
+    b.core = c.getString( "build.core" );
+    b.work_dir = c.getString( "build.work_dir" );
+    b.output = c.getString( "build.output" );
+    b.radius_min_m = c.getFloat( "build.radius_min_m" );
+    b.radius_max_m = c.getFloat( "build.radius_max_m" );
+    b.size_exponent = c.getFloat( "build.size_exponent" );
+    b.max_particles = c.getInt( "build.max_particles" );
+    b.target_particles = c.getInt( "build.target_particles" );
+    b.core_radius_m = c.getFloat( "build.core_radius_m" );
+    b.core_density_ratio = c.getFloat( "build.core_density_ratio" );
+    b.carve_depth_radii = c.getFloat( "build.carve_depth_radii" );
+    b.hcp_gap_fraction = c.getFloat( "build.hcp_gap_fraction" );
+    b.bulk_density_kg_m3 = c.getFloat( "build.bulk_density_kg_m3" );
+    b.pile_margin_m = c.getFloat( "build.pile_margin_m" );
+    b.cloud_fill = c.getFloat( "build.cloud_fill" );
+    b.eps = c.getFloat( "build.eps" );
+    b.steps_per_collision = c.getFloat( "build.steps_per_collision" );
+    b.collapse_time_s = c.getFloat( "build.collapse_time_s" );
+    b.shake_gravity_m_s2 = c.getFloat( "build.shake_gravity_m_s2" );
+    b.shake_gamma = c.getFloat( "build.shake_gamma" );
+    b.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
+    b.shake_cycles = c.getFloat( "build.shake_cycles" );
+    b.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
+    b.settle_time_s = c.getFloat( "build.settle_time_s" );
+    return b;
+}
 } // namespace rubble

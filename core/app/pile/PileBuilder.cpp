@@ -57,7 +57,8 @@ std::string PileSummary::markdownRow() const
 TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& notes )
 {
     TriangleMesh mesh;
-    const std::string& file = config.getString( "build.shape_file" );
+    const BuildParams b = BuildParams::fromConfig( config );
+    const std::string& file = b.shape_file;
     if ( file.empty() )
     {
         mesh = makeDidymosLike();
@@ -65,8 +66,7 @@ TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& not
     }
     else
     {
-        ShapeReadResult r = readShapeModel( file, config.getString( "build.shape_units" ),
-                                            config.getString( "build.shape_facets_file" ) );
+        ShapeReadResult r = readShapeModel( file, b.shape_units, b.shape_facets_file );
         mesh = std::move( r.mesh );
         for ( auto& n : r.notes )
             notes.push_back( "shape '" + file + "': " + n );
@@ -139,7 +139,7 @@ std::string buildKeys( const std::string& toml )
 
 bool pileIsCurrent( const Config& c )
 {
-    const std::string& path = c.getString( "build.output" );
+    const std::string path = BuildParams::fromConfig( c ).output;
     if ( !fs::exists( path ) )
         return false;
     const SnapshotData pile = readSnapshot( path );
@@ -148,7 +148,12 @@ bool pileIsCurrent( const Config& c )
 
 double randomPileRadius( const Config& c, double r_circ, double r_max )
 {
-    const double margin = c.getFloat( "build.pile_margin_m" );
+    return randomPileRadius( BuildParams::fromConfig( c ), r_circ, r_max );
+}
+
+double randomPileRadius( const BuildParams& b, double r_circ, double r_max )
+{
+    const double margin = b.pile_margin_m;
     return r_circ + ( margin > 0 ? margin : 0.05 * r_circ ) + r_max;
 }
 
@@ -157,63 +162,63 @@ namespace
 // How many spheres the build would place, estimated before placing any, refused past
 // build.max_particles or this machine's memory with the figures and the likely cause (issue 15
 // item 16: a model in metres read with build.shape_units = "km" asked for ~5e13 lattice sites).
-void checkBuildSize( const Config& c, bool hcp, const RadiusDistribution& radii, double r_circ, double r_pile )
+void checkBuildSize( const BuildParams& b, bool hcp, const RadiusDistribution& radii, double r_circ, double r_pile )
 {
     const double ball = hcp ? r_circ + radii.r_min : r_pile;
     const double eta = hcp ? kHcpFraction : kRandomFraction;
     const double n = eta * ball * ball * ball / radii.mean( 3 );
-    const double bound = double( c.getInt( "build.max_particles" ) );
+    const double bound = double( b.max_particles );
     if ( bound > 0 && n > bound )
-        throw InputError( c.sourceName() + ": this build would place about " + num( "%.3g", n ) + " spheres (" +
+        throw InputError( b.source + ": this build would place about " + num( "%.3g", n ) + " spheres (" +
                           ( hcp ? "an HCP lattice" : "a random pile" ) + " of radius " + num( "%.4g", ball ) +
                           " m around the shape, spheres of " + num( "%.4g", radii.r_min ) + "-" +
                           num( "%.4g", radii.r_max ) + " m), more than build.max_particles = " + num( "%.3g", bound ) +
-                          ": check build.shape_units (\"" + c.getString( "build.shape_units" ) +
+                          ": check build.shape_units (\"" + b.shape_units +
                           "\") against the shape file's numbers, and build.radius_min_m / build.radius_max_m or "
                           "build.target_particles; raise build.max_particles (0 = no bound) to build it anyway" );
     if ( n < 9.2e18 )
-        checkMemoryFor( static_cast<Index>( n ), c.sourceName() + ": the build's estimated particle count" );
+        checkMemoryFor( static_cast<Index>( n ), b.source + ": the build's estimated particle count" );
 }
 } // namespace
 
 namespace
 {
 // The radius distribution of build.radius_*, checked against the packing (HCP needs equal radii).
-RadiusDistribution checkedRadii( const Config& c, bool hcp, const std::string& core )
+RadiusDistribution checkedRadii( const BuildParams& b, bool hcp, const std::string& core )
 {
-    RadiusDistribution radii{ c.getFloat( "build.radius_min_m" ), c.getFloat( "build.radius_max_m" ),
-                              c.getFloat( "build.size_exponent" ) };
+    RadiusDistribution radii{ b.radius_min_m, b.radius_max_m, b.size_exponent };
     if ( radii.r_max < radii.r_min )
-        throw InputError( c.sourceName() + ": build.radius_max_m = " + std::to_string( radii.r_max ) +
+        throw InputError( b.source + ": build.radius_max_m = " + std::to_string( radii.r_max ) +
                           " is below build.radius_min_m = " + std::to_string( radii.r_min ) );
     if ( ( hcp || core == "hcp" ) && !radii.monodisperse() )
-        throw InputError( c.sourceName() +
+        throw InputError( b.source +
                           ": an HCP lattice (build.packing = \"hcp\" or build.core = \"hcp\") needs "
                           "equal radii; got build.radius_min_m = " +
                           std::to_string( radii.r_min ) + ", build.radius_max_m = " + std::to_string( radii.r_max ) );
     if ( hcp && core != "none" && core != "dense" )
-        throw InputError( c.sourceName() + ": build.core = \"" + core + "\" needs build.packing = \"random\"" );
+        throw InputError( b.source + ": build.core = \"" + core + "\" needs build.packing = \"random\"" );
     return radii;
 }
 
 // The collapse-shake-settle parameters (build.* keys) of a random pile of radius r_pile.
-RandomPackingParams randomPackingParams( const Config& c, const RadiusDistribution& radii, double r_pile, bool quiet )
+RandomPackingParams randomPackingParams( const BuildParams& b, std::uint64_t seed, const RadiusDistribution& radii,
+                                         double r_pile, bool quiet )
 {
     RandomPackingParams p;
     p.radii = radii;
     p.n_particles = static_cast<std::size_t>( std::ceil( kRandomFraction * std::pow( r_pile, 3 ) / radii.mean( 3 ) ) );
-    p.grain_density = c.getFloat( "build.bulk_density_kg_m3" ) / kRandomFraction;
-    p.cloud_fill = c.getFloat( "build.cloud_fill" );
-    p.eps = c.getFloat( "build.eps" );
-    p.steps_per_collision = c.getFloat( "build.steps_per_collision" );
-    p.collapse_time_s = c.getFloat( "build.collapse_time_s" );
-    p.shake_g = c.getFloat( "build.shake_gravity_m_s2" );
-    p.shake_gamma = c.getFloat( "build.shake_gamma" );
-    p.shake_frequency_hz = c.getFloat( "build.shake_frequency_hz" );
-    p.shake_cycles = c.getFloat( "build.shake_cycles" );
-    p.shake_ramp_s = c.getFloat( "build.shake_ramp_s" );
-    p.settle_time_s = c.getFloat( "build.settle_time_s" );
-    p.seed = RunParams::fromConfig( c ).seed;
+    p.grain_density = b.bulk_density_kg_m3 / kRandomFraction;
+    p.cloud_fill = b.cloud_fill;
+    p.eps = b.eps;
+    p.steps_per_collision = b.steps_per_collision;
+    p.collapse_time_s = b.collapse_time_s;
+    p.shake_g = b.shake_gravity_m_s2;
+    p.shake_gamma = b.shake_gamma;
+    p.shake_frequency_hz = b.shake_frequency_hz;
+    p.shake_cycles = b.shake_cycles;
+    p.shake_ramp_s = b.shake_ramp_s;
+    p.settle_time_s = b.settle_time_s;
+    p.seed = seed;
     p.quiet = quiet;
     return p;
 }
@@ -304,13 +309,14 @@ BuildResult buildPile( const Config& c, bool quiet )
     const auto t0 = std::chrono::steady_clock::now();
     BuildResult res;
     std::vector<std::string> notes;
+    const BuildParams b = BuildParams::fromConfig( c );
     const TriangleMesh shape = loadBuildShape( c, notes );
     const MassProperties mp = computeMassProperties( shape );
-    const bool hcp = c.getString( "build.packing" ) == "hcp";
-    const std::string core = c.getString( "build.core" );
-    RadiusDistribution radii = checkedRadii( c, hcp, core );
+    const bool hcp = b.packing == "hcp";
+    const std::string& core = b.core;
+    RadiusDistribution radii = checkedRadii( b, hcp, core );
     // Resolution knob: the same configuration at any particle count.
-    const auto target = c.getInt( "build.target_particles" );
+    const auto target = b.target_particles;
     double scale = 1.0;
     if ( target > 0 )
     {
@@ -322,26 +328,26 @@ BuildResult buildPile( const Config& c, bool quiet )
                          " m" );
     }
     const double r_circ = circumscribedRadius( shape );
-    const double core_radius = c.getFloat( "build.core_radius_m" );
-    const double gap = c.getFloat( "build.hcp_gap_fraction" );
+    const double core_radius = b.core_radius_m;
+    const double gap = b.hcp_gap_fraction;
     if ( !quiet )
         for ( const auto& n : notes )
             std::fprintf( stderr, "rubble build: %s\n", n.c_str() );
 
-    checkBuildSize( c, hcp, radii, r_circ, hcp ? 0.0 : randomPileRadius( c, r_circ, radii.r_max ) );
+    checkBuildSize( b, hcp, radii, r_circ, hcp ? 0.0 : randomPileRadius( b, r_circ, radii.r_max ) );
     SpherePacking packing;
     if ( hcp )
         packing = hcpBall( radii.r_min, gap, r_circ + radii.r_min );
     else
     {
-        const double r_pile = randomPileRadius( c, r_circ, radii.r_max );
-        const RandomPackingParams p = randomPackingParams( c, radii, r_pile, quiet );
+        const double r_pile = randomPileRadius( b, r_circ, radii.r_max );
+        const RandomPackingParams p = randomPackingParams( b, RunParams::fromConfig( c ).seed, radii, r_pile, quiet );
         if ( !quiet )
             std::fprintf( stderr,
                           "rubble build: random pile of %zu spheres (radius %.4g m to hold the shape's "
                           "circumscribed radius %.4g m)\n",
                           p.n_particles, r_pile, r_circ );
-        RandomPackingResult r = buildRandomPacking( p, c.getString( "build.work_dir" ) );
+        RandomPackingResult r = buildRandomPacking( p, b.work_dir );
         packing = std::move( r.packing );
         res.stages = std::move( r.stages );
         const double held = radiusHolding( packing, 0.97 );
@@ -353,18 +359,17 @@ BuildResult buildPile( const Config& c, bool quiet )
             packing = withHcpCore( packing, radii.r_min, gap, core_radius );
     }
 
-    SpherePacking carved = carve( packing, shape, c.getFloat( "build.carve_depth_radii" ) );
+    SpherePacking carved = carve( packing, shape, b.carve_depth_radii );
     CarveOptions o;
-    o.bulk_density = c.getFloat( "build.bulk_density_kg_m3" );
+    o.bulk_density = b.bulk_density_kg_m3;
     o.dense_core = core == "dense";
     o.core_radius = core_radius;
-    o.core_density_ratio = c.getFloat( "build.core_density_ratio" );
+    o.core_density_ratio = b.core_density_ratio;
     std::vector<double> rho;
     res.summary = summarise( carved, shape, o, rho );
-    res.summary.name = c.getString( "build.name" );
-    res.summary.shape_source = c.getString( "build.shape_file" ).empty()
-                                   ? "embedded Didymos-like"
-                                   : fs::path( c.getString( "build.shape_file" ) ).filename().string();
+    res.summary.name = b.name;
+    res.summary.shape_source =
+        b.shape_file.empty() ? "embedded Didymos-like" : fs::path( b.shape_file ).filename().string();
     res.summary.radius_scale = scale;
     {
         std::vector<double> radius( carved.radius.begin(), carved.radius.end() );
@@ -377,7 +382,7 @@ BuildResult buildPile( const Config& c, bool quiet )
                 std::fprintf( stderr, "rubble build: WARNING: %s\n", coarse.c_str() );
         }
     }
-    res.output = c.getString( "build.output" );
+    res.output = b.output;
     writePileFile( res, carved, rho, c, shape, core == "none" ? 0.0 : core_radius );
     res.wall_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
     res.report = ( fs::path( res.output ).replace_extension( ".md" ) ).string();

@@ -3,6 +3,7 @@
 // Sec. 2.3.2, Table 2). shape -> packing (HCP directly, or the random procedure) -> core variant
 // (HCP core for RCPC, denser core for PPC) -> carve (centres r/2 inside the shape) -> grain masses for
 // the bulk density rho_B = M_a / V_shape -> the pile file, with a Table-2 row.
+#include "BuildParams.hpp"
 #include "RandomPacking.hpp"
 
 #include "analysis/ShapeModel.hpp"
@@ -54,6 +55,7 @@ PileSummary summarise( SpherePacking& carved, const TriangleMesh& shape, const C
 // (the default) means 5% of r_circ. A value, not "whether the key was given": a resolved
 // configuration, which writes every key, must build the same pile as the file it came from.
 double randomPileRadius( const Config& config, double r_circ, double r_max );
+double randomPileRadius( const BuildParams& build, double r_circ, double r_max );
 
 BuildResult buildPile( const Config& config, bool quiet = false );
 

@@ -55,8 +55,8 @@ class Simulation
     Simulation( const Config& config, const RunOptions& options )
         : _config( config ), _spin_params( SpinParams::fromConfig( config ) ),
           _run_params( RunParams::fromConfig( config ) ), _analysis_params( AnalysisParams::fromConfig( config ) ),
-          _options( options ), _dir( config.getString( "output.dir" ) ), _rng( _run_params.seed ),
-          _lock( _dir, "rubble run" ), _outputs( _dir ),
+          _output_params( OutputParams::fromConfig( config ) ), _options( options ), _dir( _output_params.dir ),
+          _rng( _run_params.seed ), _lock( _dir, "rubble run" ), _outputs( _dir ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
           _branches( config, _dir, options.quiet )
     {
@@ -68,7 +68,7 @@ class Simulation
             resumeNewestReadable();
         else
             startFresh();
-        double max_distance = config.getFloat( "safety.max_distance_m" );
+        double max_distance = _output_params.safety_max_distance_m;
         if ( max_distance == 0.0 )
             max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
         _health = std::make_unique<RunHealth>( config, _r_min, max_distance );
@@ -79,8 +79,8 @@ class Simulation
         const double t_end = _run_params.t_end_s;
         const std::uint64_t max_steps = _run_params.max_steps;
         const double after_disruption = _spin_params.stop_after_disruption_s;
-        Progress progress( _time, t_end, _config.getFloat( "output.progress_interval_wall_s" ) );
-        OutputSchedule schedule( _config, _time );
+        Progress progress( _time, t_end, _output_params.progress_interval_wall_s );
+        OutputSchedule schedule( _output_params, _time );
         const std::uint64_t first_step = _step;
         RunSummary summary;
         const double eps = 1e-9 * _dt;
@@ -442,6 +442,7 @@ class Simulation
     const SpinParams _spin_params; // the spin.* keys, read once
     const RunParams _run_params;
     const AnalysisParams _analysis_params;
+    const OutputParams _output_params;
     RunOptions _options;
     std::string _dir;
     Random _rng;

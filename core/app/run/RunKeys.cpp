@@ -62,4 +62,17 @@ RunParams RunParams::fromConfig( const Config& c )
     p.seed = static_cast<std::uint64_t>( c.getInt( "run.seed" ) );
     return p;
 }
+
+OutputParams OutputParams::fromConfig( const Config& c )
+{
+    OutputParams p;
+    p.dir = c.getString( "output.dir" );
+    p.snapshot_interval_s = c.getFloat( "output.snapshot_interval_s" );
+    p.checkpoint_interval_s = c.getFloat( "output.checkpoint_interval_s" );
+    p.checkpoint_wall_interval_s = c.getFloat( "output.checkpoint_wall_interval_s" );
+    p.diagnostics_interval_s = c.getFloat( "output.diagnostics_interval_s" );
+    p.progress_interval_wall_s = c.getFloat( "output.progress_interval_wall_s" );
+    p.safety_max_distance_m = c.getFloat( "safety.max_distance_m" );
+    return p;
+}
 } // namespace rubble

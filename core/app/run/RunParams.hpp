@@ -1,6 +1,7 @@
 #pragma once
 // Typed views of the configuration sections the run floor reads, each filled by one fromConfig
-// beside its keys (RunKeys.cpp, InitialKeys.cpp, AnalysisKeys.cpp; the spin keys: SpinParams):
+// beside its keys (RunKeys.cpp, InitialKeys.cpp, AnalysisKeys.cpp; the spin keys: SpinParams;
+// gravity, contact, walls: ForceFieldParams; build: BuildParams):
 // every key is read in one place, and code passes these structs instead of the whole Config.
 #include "core/Config.hpp"
 
@@ -16,6 +17,16 @@ struct RunParams
     double t_end_s = 0, dt_s = 0; // dt_s 0: chosen by the force field
     std::uint64_t max_steps = 0, step_budget = 0, seed = 0;
     static RunParams fromConfig( const Config& c );
+};
+
+// [output] and [safety]: the run's files and its health checks.
+struct OutputParams
+{
+    std::string dir;
+    double snapshot_interval_s = 0, checkpoint_interval_s = 0, checkpoint_wall_interval_s = 0;
+    double diagnostics_interval_s = 0, progress_interval_wall_s = 0;
+    double safety_max_distance_m = 0; // safety.max_distance_m (0: 1000 x the initial radius)
+    static OutputParams fromConfig( const Config& c );
 };
 
 // [initial]: the state a run starts from.

@@ -9,10 +9,15 @@
 namespace rubble
 {
 OutputSchedule::OutputSchedule( const Config& c, double time_s )
-    : _snap_dt( c.getFloat( "output.snapshot_interval_s" ) ), _ckpt_dt( c.getFloat( "output.checkpoint_interval_s" ) ),
-      _ckpt_wall( c.getFloat( "output.checkpoint_wall_interval_s" ) ),
-      _diag_dt( c.getFloat( "output.diagnostics_interval_s" ) ), _next_snap( next( _snap_dt, time_s ) ),
-      _next_ckpt( next( _ckpt_dt, time_s ) ), _next_diag( next( _diag_dt, time_s ) )
+    : OutputSchedule( OutputParams::fromConfig( c ), time_s )
+{
+}
+
+OutputSchedule::OutputSchedule( const OutputParams& o, double time_s )
+    : _snap_dt( o.snapshot_interval_s ), _ckpt_dt( o.checkpoint_interval_s ),
+      _ckpt_wall( o.checkpoint_wall_interval_s ), _diag_dt( o.diagnostics_interval_s ),
+      _next_snap( next( _snap_dt, time_s ) ), _next_ckpt( next( _ckpt_dt, time_s ) ),
+      _next_diag( next( _diag_dt, time_s ) )
 {
 }
 

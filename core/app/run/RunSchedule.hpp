@@ -3,6 +3,8 @@
 // a grid of simulated time, so that a restart keeps the schedule, plus a wall-clock checkpoint
 // interval) and the step budget that refuses a run that would grind for ever. (The stop signals it
 // listens to: core/StopSignals, shared with the study's job loop.)
+#include "RunParams.hpp"
+
 #include "core/Config.hpp"
 
 #include <cmath>
@@ -14,6 +16,7 @@ class OutputSchedule
 {
   public:
     OutputSchedule( const Config& c, double time_s );
+    OutputSchedule( const OutputParams& o, double time_s );
 
     // What is due at time_s (eps: the loop's tolerance); due marks move to the next grid point.
     bool diagnosticsDue( double time_s, double eps ) { return due( time_s, eps, _diag_dt, _next_diag ); }

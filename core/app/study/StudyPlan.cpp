@@ -94,7 +94,7 @@ StudyJob pileJob( const StudySpec& spec, const Config& cfg, std::string& pile_fi
             keys += line + "\n";
     StudyJob pile;
     pile.kind = JobKind::Pile;
-    pile.id = "piles/" + cfg.getString( "build.name" ) + "-" + stableHash( keys );
+    pile.id = "piles/" + BuildParams::fromConfig( cfg ).name + "-" + stableHash( keys );
     pile.dir = ( fs::path( spec.dir ) / pile.id ).string();
     pile_file = ( fs::path( pile.dir ) / "pile.h5" ).string();
     // Only what decides the pile ([build] and run.seed; defaults elsewhere), so that every case
