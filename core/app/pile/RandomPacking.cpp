@@ -4,6 +4,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/InitialConditions.hpp"
+#include "core/app/run/JobFolder.hpp"
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/RunParams.hpp"
 
@@ -38,19 +39,13 @@ class Stage
 {
   public:
     Stage( const std::string& work_dir, const std::string& name )
-        : _dir( ( fs::path( work_dir ) / name ).string() ), _name( name )
+        : _dir( ( fs::path( work_dir ) / name ).string() ), _name( name ), _folder( _dir, { "stage.toml", "done" } )
     {
         fs::create_directories( _dir );
     }
-    bool done() const { return fs::exists( donePath() ); }
+    bool done() const { return _folder.done(); }
     std::string input() const { return ( fs::path( _dir ) / "input.h5" ).string(); }
-    std::string result() const
-    {
-        std::ifstream in( donePath() );
-        std::string line;
-        std::getline( in, line );
-        return line;
-    }
+    std::string result() const { return _folder.doneText(); }
 
     StageReport run( const std::string& toml, std::size_t n, bool quiet )
     {
@@ -62,8 +57,8 @@ class Stage
             rep.skipped = true;
             return rep;
         }
-        writeTextFileAtomic( ( fs::path( _dir ) / "stage.toml" ).string(), toml );
-        const Config config = Config::fromString( toml, _dir + "/stage.toml" );
+        _folder.writeConfig( toml );
+        const Config config = Config::fromString( toml, _folder.configPath() );
         RunOptions opt;
         opt.resume_latest = true; // a killed build continues this step from its last checkpoint
         opt.quiet = quiet;
@@ -76,13 +71,13 @@ class Stage
         rep.simulated_s = RunParams::fromConfig( config ).t_end_s;
         rep.wall_s = s.wall_s;
         rep.steps = s.steps;
-        writeTextFileAtomic( donePath(), s.last_snapshot + "\n" );
+        _folder.markDone( s.last_snapshot );
         return rep;
     }
 
   private:
-    std::string donePath() const { return ( fs::path( _dir ) / "done" ).string(); }
     std::string _dir, _name;
+    JobFolder _folder;
 };
 
 std::string stageToml( const std::string& dir, const std::string& input, std::uint64_t seed, double t_end,
@@ -131,19 +126,14 @@ RandomPackingResult buildRandomPacking( const RandomPackingParams& p, const std:
            << fmt( p.shake_g ) << " " << fmt( p.shake_gamma ) << " " << fmt( p.shake_frequency_hz ) << " "
            << fmt( p.shake_cycles ) << " " << fmt( p.shake_ramp_s ) << "\nsettle " << fmt( p.settle_time_s )
            << "\nseed " << p.seed << "\n";
-        const std::string mine = os.str(), file = ( fs::path( work_dir ) / "packing-parameters.txt" ).string();
+        const std::string mine = os.str();
+        const JobFolder folder( work_dir, { "packing-parameters.txt", nullptr } );
         fs::create_directories( work_dir );
-        if ( fs::exists( file ) )
-        {
-            std::ifstream in( file );
-            const std::string theirs( ( std::istreambuf_iterator<char>( in ) ), std::istreambuf_iterator<char>() );
-            if ( theirs != mine )
-                throw InputError( "build.work_dir '" + work_dir +
-                                  "' holds the steps of a random packing with other parameters (" + file +
-                                  "); remove it or choose another build.work_dir" );
-        }
-        else
-            writeTextFileAtomic( file, mine );
+        if ( folder.ranOtherConfig( mine, /*exact=*/true ) )
+            throw InputError( "build.work_dir '" + work_dir +
+                              "' holds the steps of a random packing with other parameters (" + folder.configPath() +
+                              "); remove it or choose another build.work_dir" );
+        folder.writeConfig( mine );
     }
     Random rng( p.seed );
     Stage collapse( work_dir, "1-collapse" ), shake( work_dir, "2-shake" ), settle( work_dir, "3-settle" );

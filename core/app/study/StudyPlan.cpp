@@ -1,11 +1,10 @@
 #include "StudyPlan.hpp"
 
-#include "JobFolder.hpp"
-
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
 #include "core/app/pile/PileBuilder.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/JobFolder.hpp"
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/RunParams.hpp"
 #include "core/app/run/SpinParams.hpp"
@@ -269,7 +268,18 @@ const char* jobKindName( JobKind k )
     return "?";
 }
 
-bool jobDone( const StudyJob& job ) { return jobFolderDone( job.dir ); }
+namespace
+{
+[[noreturn]] void refuseChangedJobFolder( const std::string& id, const std::string& dir )
+{
+    throw InputError( "study job " + id + " in '" + dir +
+                      "' ran with another configuration than the study file now gives (the study file or its "
+                      "base changed since; compare its job.toml): remove that folder to rerun the job, or restore "
+                      "the study" );
+}
+} // namespace
+
+bool jobDone( const StudyJob& job ) { return JobFolder( job.dir ).done(); }
 
 bool jobFinished( const StudyJob& job )
 {
@@ -277,7 +287,7 @@ bool jobFinished( const StudyJob& job )
         return false;
     // (A pile's folder is named by the hash of its [build] keys and seed, so another build is another
     // folder; piles of earlier versions hold the whole configuration of the case that built them.)
-    if ( job.kind != JobKind::Pile && jobFolderRanOtherConfig( job.dir, job.config_toml ) )
+    if ( job.kind != JobKind::Pile && JobFolder( job.dir ).ranOtherConfig( job.config_toml ) )
         refuseChangedJobFolder( job.id, job.dir );
     return true;
 }
@@ -285,13 +295,13 @@ bool jobFinished( const StudyJob& job )
 void prepareJob( const StudyJob& job )
 {
     fs::create_directories( job.dir );
-    if ( jobFolderRanOtherConfig( job.dir, job.config_toml ) &&
-         ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() ) )
+    const JobFolder folder( job.dir );
+    if ( folder.ranOtherConfig( job.config_toml ) && ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() ) )
         refuseChangedJobFolder( job.id, job.dir );
-    writeJobConfig( job.dir, job.config_toml );
+    folder.writeConfig( job.config_toml );
 }
 
-void markJobDone( const StudyJob& job ) { markJobFolderDone( job.dir, job.id ); }
+void markJobDone( const StudyJob& job ) { JobFolder( job.dir ).markDone( job.id ); }
 
 StudyPlan::StudyPlan( StudySpec spec ) : _spec( std::move( spec ) ) {}
 

@@ -1,14 +1,15 @@
 #include "JobFolder.hpp"
 
+#include "RunFolder.hpp"
+
 #include "core/Config.hpp"
-#include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
-#include "core/app/run/RunFolder.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace fs = std::filesystem;
 
@@ -33,30 +34,41 @@ std::set<std::string> keyLines( const std::string& toml )
 std::string keyOf( const std::string& line ) { return line.substr( 0, line.find( " =" ) ); }
 } // namespace
 
-bool jobFolderDone( const std::string& dir ) { return fs::exists( fs::path( dir ) / "job.done" ); }
+JobFolder::JobFolder( std::string dir, JobFiles files ) : _dir( std::move( dir ) ), _files( files ) {}
 
-void markJobFolderDone( const std::string& dir, const std::string& id )
+bool JobFolder::done() const { return _files.done && fs::exists( fs::path( _dir ) / _files.done ); }
+
+std::string JobFolder::doneText() const
 {
-    writeTextFileAtomic( ( fs::path( dir ) / "job.done" ).string(), id + "\n" );
+    if ( !_files.done )
+        return {};
+    std::ifstream in( ( fs::path( _dir ) / _files.done ).string() );
+    std::string line;
+    std::getline( in, line );
+    return line;
 }
 
-bool jobFolderRanOtherConfig( const std::string& dir, const std::string& config_toml )
+void JobFolder::markDone( const std::string& text ) const
 {
-    const std::string conf = ( fs::path( dir ) / "job.toml" ).string();
-    return fs::exists( conf ) && !sameJobConfig( readText( conf ), config_toml );
+    if ( !_files.done )
+        throw std::logic_error( "JobFolder::markDone: '" + _dir + "' has no done marker" );
+    writeTextFileAtomic( ( fs::path( _dir ) / _files.done ).string(), text + "\n" );
 }
 
-void writeJobConfig( const std::string& dir, const std::string& config_toml )
+std::string JobFolder::configPath() const { return ( fs::path( _dir ) / _files.config ).string(); }
+
+bool JobFolder::ranOtherConfig( const std::string& config_text, bool exact ) const
 {
-    writeTextFileAtomic( ( fs::path( dir ) / "job.toml" ).string(), config_toml );
+    const std::string conf = configPath();
+    if ( !fs::exists( conf ) )
+        return false;
+    const std::string was = readText( conf );
+    return exact ? was != config_text : !sameJobConfig( was, config_text );
 }
 
-void refuseChangedJobFolder( const std::string& id, const std::string& dir )
+void JobFolder::writeConfig( const std::string& config_text ) const
 {
-    throw InputError( "study job " + id + " in '" + dir +
-                      "' ran with another configuration than the study file now gives (the study file or its "
-                      "base changed since; compare its job.toml): remove that folder to rerun the job, or restore "
-                      "the study" );
+    writeTextFileAtomic( configPath(), config_text );
 }
 
 bool sameJobConfig( const std::string& was, const std::string& now )
