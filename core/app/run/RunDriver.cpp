@@ -221,32 +221,10 @@ class Simulation
         return r;
     }
 
-    // --resume: the newest checkpoint, or, when it cannot be read (a disk that filled up, a file
-    // damaged later), the newest older one that can, with a message (issue 15 item 13). The file is
-    // read completely before any state changes, so a failed attempt leaves nothing behind.
+    // --resume: the newest readable checkpoint (resumeFromNewestReadable, RunFolder).
     void resumeNewestReadable()
     {
-        const auto files = stepFiles( _dir, "checkpoint" );
-        std::string failures;
-        for ( auto it = files.rbegin(); it != files.rend(); ++it )
-        {
-            try
-            {
-                restartFrom( it->second );
-                if ( !failures.empty() )
-                    std::fprintf(
-                        stderr,
-                        "rubble: note: resumed from the older checkpoint '%s'; newer ones could not be read:%s\n",
-                        it->second.c_str(), failures.c_str() );
-                return;
-            }
-            catch ( const IoError& e )
-            {
-                failures += "\n  " + it->second + ": " + e.what();
-            }
-        }
-        throw IoError( "no checkpoint in '" + _dir + "' can be read:" + failures +
-                       "\n(remove them, or run with --overwrite to start again)" );
+        resumeFromNewestReadable( _dir, [&]( const std::string& path ) { restartFrom( path ); } );
     }
 
     void restartFrom( const std::string& path )

@@ -158,4 +158,28 @@ std::vector<XdmfEntry> snapshotsUpTo( const std::string& dir, std::uint64_t step
     }
     return out;
 }
+
+void resumeFromNewestReadable( const std::string& dir, const std::function<void( const std::string& )>& restart )
+{
+    const auto files = stepFiles( dir, "checkpoint" );
+    std::string failures;
+    for ( auto it = files.rbegin(); it != files.rend(); ++it )
+    {
+        try
+        {
+            restart( it->second );
+            if ( !failures.empty() )
+                std::fprintf( stderr,
+                              "rubble: note: resumed from the older checkpoint '%s'; newer ones could not be read:%s\n",
+                              it->second.c_str(), failures.c_str() );
+            return;
+        }
+        catch ( const IoError& e )
+        {
+            failures += "\n  " + it->second + ": " + e.what();
+        }
+    }
+    throw IoError( "no checkpoint in '" + dir + "' can be read:" + failures +
+                   "\n(remove them, or run with --overwrite to start again)" );
+}
 } // namespace rubble

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,4 +38,9 @@ SnapshotData readCheckpointToResume( const std::string& path, const std::string&
 // A resumed run's snapshot collection: the snapshots up to `step` (later ones, from after the
 // checkpoint, are removed); final_snapshot: one at `step` itself is there.
 std::vector<XdmfEntry> snapshotsUpTo( const std::string& dir, std::uint64_t step, bool& final_snapshot );
+// --resume: restart(path) from the newest checkpoint in dir, or, when it cannot be read (a disk that
+// filled up, a file damaged later), from the newest older one that can, with a note (issue 15 item
+// 13); restart must read the file completely before it changes any state, so that a failed attempt
+// leaves nothing behind. IoError when none can be read.
+void resumeFromNewestReadable( const std::string& dir, const std::function<void( const std::string& )>& restart );
 } // namespace rubble
