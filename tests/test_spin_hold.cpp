@@ -9,6 +9,7 @@
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/SpinLimits.hpp"
 
+#include "SpinRig.hpp"
 #include "TestHelpers.hpp"
 
 #include <gtest/gtest.h>
@@ -39,21 +40,14 @@ HoldCreep hold( const std::string& pile, double period_h, const std::string& fra
 {
     const std::string dir = test::freshDir( "hold_" + name );
     const double settle = 4000.0, length = 5.0 * 3600.0 * std::min( period_h, 5.0 );
-    Config c;
-    c.set( "initial.kind=file" );
-    c.set( "initial.file=" + pile );
+    Config c = test::spinRun( dir, pile ); // (SpinRig.hpp) with tree gravity and a coarser sampling
     c.set( "gravity.method=tree" );
     c.set( "gravity.refresh_steps=5" );
-    c.set( "contact.stiffness_load=static" );
     c.set( "contact.spring_frame=" + frame );
-    c.set( "spin.enabled=true" );
     c.set( "spin.period_start_h=" + std::to_string( period_h ) );
     c.set( "spin.time_start_s=" + std::to_string( settle ) );
     c.set( "spin.hold_from_s=" + std::to_string( settle ) );
     c.set( "run.t_end_s=" + std::to_string( settle + length ) );
-    c.set( "output.dir=" + dir );
-    c.set( "output.snapshot_interval_s=0" );
-    c.set( "output.checkpoint_interval_s=0" );
     c.set( "output.diagnostics_interval_s=300" );
     c.set( "analysis.interval_s=600" );
     RunOptions o;
