@@ -333,19 +333,12 @@ class Simulation
             _granular && ( every <= 0 || !scheduled || _table.rows() == 0 || slot > _last_analysis_slot );
         GranularRow g;
         if ( analyse )
-            granularPass( host, g );
-        if ( analyse )
-            _last_analysis_slot = slot;
-        if ( _spin && scheduled )
         {
-            // Global disruption is the main body's collapse: its shape from its inertia (the
-            // equivalent ellipsoid), without the particles it shed. One sphere lifting off the tip
-            // stretches the whole system's extent a (the diagnostics' b/a) but not this.
-            const auto members = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _spin->members() );
-            const std::vector<std::uint8_t> main_body( members.data(), members.data() + members.extent( 0 ) );
-            const PrincipalAxes body = computePrincipalAxes( host, &main_body );
-            _spin->observe( _time, body.ellipsoidRatioBA(), body.ellipsoidRatioCA(), g.eta_b, analyse );
+            granularPass( host, g );
+            _last_analysis_slot = slot;
         }
+        if ( _spin && scheduled )
+            _spin->observe( _time, host, g.eta_b, analyse ); // the disruption test (main body)
         DiagnosticsInput d;
         d.time_s = _time;
         d.step = _step;

@@ -2,6 +2,7 @@
 #include "SpinParams.hpp"
 
 #include "analysis/BodyFrame.hpp"
+#include "analysis/PrincipalAxes.hpp"
 #include "core/Error.hpp"
 #include "core/Units.hpp"
 #include "kernels/RigidBody.hpp"
@@ -70,6 +71,14 @@ void SpinController::apply( const State& p, double t, double dt )
     _omega_measured = target;
     _measured_period_h = _path.periodHours( t );
     _rotation = matmul( rotationMatrix( dt * target ), _rotation );
+}
+
+void SpinController::observe( double t, const HostState& h, double eta_b, bool has_packing )
+{
+    const auto members = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _member );
+    const std::vector<std::uint8_t> main_body( members.data(), members.data() + members.extent( 0 ) );
+    const PrincipalAxes body = computePrincipalAxes( h, &main_body );
+    observe( t, body.ellipsoidRatioBA(), body.ellipsoidRatioCA(), eta_b, has_packing );
 }
 
 void SpinController::observe( double t, double ba, double ca, double eta, bool has_packing )

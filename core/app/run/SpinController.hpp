@@ -40,6 +40,11 @@ class SpinController
     // Disruption test at a diagnostics row (NaN values are ignored); has_packing: eta_b was
     // measured at this row (the first such row sets the packing reference).
     void observe( double t, double b_over_a, double c_over_a, double eta_b, bool has_packing );
+    // The same from the particles (host copy h): global disruption is the main body's collapse, so
+    // its axis ratios are those of the main body's equivalent inertia ellipsoid, without the
+    // particles it shed (one sphere lifting off a tip stretches the whole system's extent a, the
+    // diagnostics' b/a, but not this).
+    void observe( double t, const HostState& h, double eta_b, bool has_packing );
 
     const SpinPath& path() const { return _path; }
     double targetPeriodHours( double t ) const { return _path.periodHours( t ); }
