@@ -9,7 +9,7 @@ prefix=$2/prefix
 rm -rf "$2" && mkdir -p "$2"
 cmake --install "$build" --prefix "$prefix" >"$2/install.log"
 fail() { echo "FAIL: $*"; exit 1; }
-for f in bin/rubble bin/rubble-plot-theory bin/rubble-plot-spinup bin/rubble_python.py \
+for f in bin/rubble bin/rubble-plot-theory bin/rubble-plot-spinup bin/rubble-plot-ladder bin/rubble_python.py \
          share/rubble/configs/demo.toml share/rubble/configs/studies/table3-small.toml \
          share/doc/rubble/README.md share/doc/rubble/layering.md; do
   [ -e "$prefix/$f" ] || fail "not installed: $f"
