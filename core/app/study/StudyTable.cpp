@@ -255,7 +255,8 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         return md + kappa.md +
                "\n(--case: these rows only; the study's files (table.csv, holds.csv, ...) hold every case: `rubble "
                "study " +
-               spec.source + " --tabulate` (with the same --dir and --set) writes them from the jobs finished so far.)\n";
+               spec.source +
+               " --tabulate` (with the same --dir and --set) writes them from the jobs finished so far.)\n";
     writeTextFileAtomic( ( dir / "table.md" ).string(), md + kappa.md );
     writeTextFileAtomic( ( dir / "table.csv" ).string(),
                          "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
