@@ -54,10 +54,9 @@ std::string PileSummary::markdownRow() const
            num( "%.4f", packing_fraction ) + " | " + shape_source + " |\n";
 }
 
-TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& notes )
+TriangleMesh loadBuildShape( const BuildParams& b, std::vector<std::string>& notes )
 {
     TriangleMesh mesh;
-    const BuildParams b = BuildParams::fromConfig( config );
     const std::string& file = b.shape_file;
     if ( file.empty() )
     {
@@ -310,7 +309,7 @@ BuildResult buildPile( const Config& c, bool quiet )
     BuildResult res;
     std::vector<std::string> notes;
     const BuildParams b = BuildParams::fromConfig( c );
-    const TriangleMesh shape = loadBuildShape( c, notes );
+    const TriangleMesh shape = loadBuildShape( b, notes );
     const MassProperties mp = computeMassProperties( shape );
     const bool hcp = b.packing == "hcp";
     const std::string& core = b.core;

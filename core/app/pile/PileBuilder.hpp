@@ -38,7 +38,7 @@ struct BuildResult
 
 // The shape a build uses: the file of build.shape_file (validated, centred, aligned) or the embedded
 // Didymos-like body; `notes` receives what was repaired or assumed.
-TriangleMesh loadBuildShape( const Config& config, std::vector<std::string>& notes );
+TriangleMesh loadBuildShape( const BuildParams& build, std::vector<std::string>& notes );
 
 // The carved, density-scaled model from a packing (exposed for tests).
 struct CarveOptions

@@ -66,13 +66,14 @@ std::string pileResolutionWarning( const std::vector<Vec3>& x, const std::vector
 }
 
 GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<TriangleMesh> shape, const HostState& h )
-    : _shape( std::move( shape ) ), _rve_particles( AnalysisParams::fromConfig( c ).rve_particles )
+    : _shape( std::move( shape ) )
 {
+    const AnalysisParams a = AnalysisParams::fromConfig( c );
+    _rve_particles = a.rve_particles;
     double r_max = 0;
     for ( Index i = 0; i < h.numOwned(); ++i )
         r_max = std::max( r_max, h.radius( i ) );
-    const double depth = AnalysisParams::fromConfig( c ).internal_depth_m;
-    _internal_depth = depth > 0 ? depth : 2.0 * r_max;
+    _internal_depth = a.internal_depth_m > 0 ? a.internal_depth_m : 2.0 * r_max;
 }
 
 GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& forces, const SpinController* spin,

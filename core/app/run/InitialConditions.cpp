@@ -147,13 +147,14 @@ double scaleToBulkDensity( HostState& particles, const std::string& pile_file, d
 
 namespace
 {
-HostState readPile( const Config& config, const std::string& path )
+HostState readPile( const InitialParams& ip, const std::string& source )
 {
+    const std::string& path = ip.pile_file;
     HostState p = readParticleFile( path );
-    const double rho = InitialParams::fromConfig( config ).bulk_density_kg_m3;
+    const double rho = ip.bulk_density_kg_m3;
     if ( rho > 0 )
     {
-        const double s = scaleToBulkDensity( p, path, rho, config.sourceName() );
+        const double s = scaleToBulkDensity( p, path, rho, source );
         std::fprintf( stderr, "rubble: grain masses x %.9g: bulk density %.6g kg/m^3 (initial.bulk_density_kg_m3)\n", s,
                       rho );
     }
@@ -170,14 +171,14 @@ HostState makeInitialState( const Config& config, Random& rng )
         if ( !std::filesystem::exists( path ) )
             throw InputError( config.sourceName() + ": initial.kind = \"build\" but the pile build.output = '" + path +
                               "' does not exist (rubble run builds it first; or run rubble build)" );
-        return readPile( config, path );
+        return readPile( ip, config.sourceName() );
     }
     if ( ip.kind == "file" )
     {
         const std::string& path = ip.pile_file;
         if ( path.empty() )
             throw InputError( config.sourceName() + ": initial.kind = \"file\" needs initial.file (an HDF5 snapshot)" );
-        return readPile( config, path );
+        return readPile( ip, config.sourceName() );
     }
     if ( ip.bulk_density_kg_m3 > 0 )
         throw InputError( config.sourceName() + ": initial.bulk_density_kg_m3 scales the masses of a pile; " +

@@ -33,9 +33,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <limits>
 #include <sstream>
 
 namespace fs = std::filesystem;

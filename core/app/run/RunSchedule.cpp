@@ -8,11 +8,6 @@
 
 namespace rubble
 {
-OutputSchedule::OutputSchedule( const Config& c, double time_s )
-    : OutputSchedule( OutputParams::fromConfig( c ), time_s )
-{
-}
-
 OutputSchedule::OutputSchedule( const OutputParams& o, double time_s )
     : _snap_dt( o.snapshot_interval_s ), _ckpt_dt( o.checkpoint_interval_s ),
       _ckpt_wall( o.checkpoint_wall_interval_s ), _diag_dt( o.diagnostics_interval_s ),

@@ -15,7 +15,6 @@ namespace rubble
 class OutputSchedule
 {
   public:
-    OutputSchedule( const Config& c, double time_s );
     OutputSchedule( const OutputParams& o, double time_s );
 
     // What is due at time_s (eps: the loop's tolerance); due marks move to the next grid point.
