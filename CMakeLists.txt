@@ -2,7 +2,9 @@ cmake_minimum_required(VERSION 3.22)
 project(rubble VERSION 0.1.0 LANGUAGES C CXX)
 
 # ---- options ---------------------------------------------------------------------------------
-option(RUBBLE_ENABLE_MPI "Build with MPI (domain decomposition; needs Open MPI)" OFF)
+# MPI (docs/parallel.md): AUTO = on where an MPI (Open MPI) is found, ON = required, OFF = one rank only.
+set(RUBBLE_ENABLE_MPI AUTO CACHE STRING "Build with MPI: AUTO, ON or OFF")
+set_property(CACHE RUBBLE_ENABLE_MPI PROPERTY STRINGS AUTO ON OFF)
 option(RUBBLE_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(RUBBLE_ENABLE_PERF "Build the Google Benchmark suite in perf/" ON)
 option(RUBBLE_WARNINGS_AS_ERRORS "Treat warnings in rubble's own code as errors" ON)
@@ -39,9 +41,16 @@ endif()
 find_package(CLI11 2 REQUIRED)
 find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
 find_library(VORO_LIBRARY voro++ REQUIRED)
-if(RUBBLE_ENABLE_MPI)
+if(RUBBLE_ENABLE_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+  set(RUBBLE_WITH_MPI ${MPI_CXX_FOUND})
+elseif(RUBBLE_ENABLE_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+  set(RUBBLE_WITH_MPI ON)
+else()
+  set(RUBBLE_WITH_MPI OFF)
 endif()
+message(STATUS "rubble: MPI ${RUBBLE_WITH_MPI} (RUBBLE_ENABLE_MPI=${RUBBLE_ENABLE_MPI})")
 
 include(RubbleBackends)   # RUBBLE_TEST_BACKENDS from the Kokkos build
 include(RubbleWarnings)   # rubble_project_warnings(target)

@@ -5,6 +5,11 @@
 // and the slot's force and torques; the gather then sums, per particle and in a fixed order, the
 // slots it owns, those it is partner of and its wall slots. No atomics: the result does not depend
 // on the thread count (bitwise).
+//
+// Ownership mask (a run on several MPI ranks, docs/parallel.md): with a non-empty `mine` a rank
+// evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
+// evaluated on both, with the same inputs and so the same bits), counts a pair where it owns the
+// pair's first particle, and gathers only its own particles. Empty mask: every particle.
 #include "ContactGeometry.hpp"
 #include "NeighbourList.hpp"
 #include "WallList.hpp"
@@ -22,13 +27,14 @@ struct ContactCounts
 template <class Model, class Out, class Active>
 KOKKOS_INLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt, ContactHistory& hist,
                                           const Out& out, const Active& active, Index s, double& max_overlap,
-                                          Index& touching )
+                                          Index& touching, bool counted = true )
 {
     if ( cp.overlap > 0.0 )
     {
         out( s ) = model.evaluate( cp, dt, hist );
         active( s ) = 1;
-        ++touching;
+        if ( counted )
+            ++touching;
         if ( cp.overlap > max_overlap )
             max_overlap = cp.overlap;
     }
@@ -39,11 +45,22 @@ KOKKOS_INLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint
     }
 }
 
+template <class MemSpace>
+using OwnedMask = Kokkos::View<std::uint8_t*, MemSpace>;
+
+// Whether particle i is this rank's (every particle when the mask is empty).
+template <class Mask>
+KOKKOS_INLINE_FUNCTION bool isMine( const Mask& mine, Index i )
+{
+    return mine.extent( 0 ) == 0 || mine( i ) != 0;
+}
+
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                  const Kokkos::View<double* [3], MemSpace>& v,
-                                 const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt )
+                                 const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
+                                 const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
 {
     auto x = p.x;
     auto r = p.radius;
@@ -58,9 +75,12 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
         "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.slots.size ),
         KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
             const Index i = si( s ), j = sj( s );
+            const bool own_i = isMine( mine, i );
+            if ( !own_i && !isMine( mine, j ) )
+                return; // another rank's pair (its slot stays inactive here)
             const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
                                                  load3( v, i ), load3( v, j ), load3( w, i ), load3( w, j ) );
-            evaluateSlot( model, cp, dt, hist( s ), out, active, s, mo, nt );
+            evaluateSlot( model, cp, dt, hist( s ), out, active, s, mo, nt, own_i );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -72,7 +92,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w,
                                  const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
-                                 double dt )
+                                 double dt, const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
 {
     ContactCounts c;
     if ( list.slots.size == 0 )
@@ -88,6 +108,8 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
     Kokkos::parallel_reduce(
         "rubble::ContactSolver::forces::walls", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
         KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
+            if ( !isMine( mine, i ) )
+                return;
             for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
             {
                 const Wall& wall = walls( wslot_wall( s ) );
@@ -106,7 +128,8 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 // Adds each owned particle's contact forces and torques to p.force, p.torque; count(k) = its contacts.
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
-                          const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count )
+                          const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count,
+                          const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
@@ -121,6 +144,8 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     Kokkos::parallel_for(
         "rubble::ContactSolver::forces::gather", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
         KOKKOS_LAMBDA( const Index k ) {
+            if ( !isMine( mine, k ) )
+                return; // its rank sums it
             Vec3 fk, tk;
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )

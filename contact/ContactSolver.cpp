@@ -84,12 +84,12 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     }
     const ScopedPhase timed( _timers, Phase::ContactForces );
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
-    const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt );
-    const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt );
+    const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt, _mine );
+    const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _mine );
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
-    gatherContactForces( space, p, _pairs, _wall_list, _contact_count );
+    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _mine );
 }
 
 template <class ExecSpace>

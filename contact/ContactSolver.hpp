@@ -68,6 +68,10 @@ class ContactSolver
     // The particles were reordered or replaced: rebuild (carrying history by id) at the next call.
     void invalidate() { _valid = false; }
 
+    // Several ranks (docs/parallel.md): evaluate and gather only the contacts of the particles with
+    // mine(i) != 0 (ContactForces.hpp); an empty View restores "every particle".
+    void setOwnedMask( const Kokkos::View<std::uint8_t*, MemSpace>& mine ) { _mine = mine; }
+
     const ContactStats& stats() const { return _stats; }
     const ContactMaterial& material() const { return _params.material; }
     void setMaterial( const ContactMaterial& m ) { _params.material = m; }
@@ -111,5 +115,6 @@ class ContactSolver
     WallList<ExecSpace> _wall_list;
     ContactHistoryStore<ExecSpace> _history;
     Kokkos::View<int*, MemSpace> _contact_count;
+    Kokkos::View<std::uint8_t*, MemSpace> _mine; // empty: every particle is this rank's
 };
 } // namespace rubble

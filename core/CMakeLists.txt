@@ -11,6 +11,7 @@ if(Kokkos_ENABLE_CUDA)
 endif()
 
 add_library(rubble_core
+  Comm.cpp
   CpuBudget.cpp
   FolderLock.cpp
   Hdf5File.cpp
@@ -25,7 +26,7 @@ target_include_directories(rubble_core PUBLIC
 target_include_directories(rubble_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 add_dependencies(rubble_core rubble_version) # Snapshot.cpp, TimeSeries.cpp include the version header
 target_link_libraries(rubble_core PUBLIC rubble_config Kokkos::kokkos ${HDF5_C_LIBRARIES})
-if(RUBBLE_ENABLE_MPI)
+if(RUBBLE_WITH_MPI)
   target_link_libraries(rubble_core PUBLIC MPI::MPI_CXX)
   target_compile_definitions(rubble_core PUBLIC RUBBLE_HAVE_MPI=1)
 endif()

@@ -195,3 +195,17 @@ set_tests_properties(layering layering_finds_planted PROPERTIES LABELS unit)
 add_test(NAME install_tree COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
                                    ${PROJECT_BINARY_DIR}/test-scratch/install)
 set_tests_properties(install_tree PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
+
+# Several MPI ranks (docs/parallel.md): real mpirun on 2 and 3 ranks gives one rank's files bit for
+# bit (contacts with walls, direct and tree gravity, the spin-up with its analysis, a restart from 2
+# ranks onto 3), and the demo spin-up's T_c1 and T_c2 on 2 ranks equal 1 rank's.
+if(RUBBLE_WITH_MPI)
+  add_test(NAME mpi_ranks_equal_one
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py $<TARGET_FILE:rubble>
+                   ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/test-scratch/mpi_ranks)
+  add_test(NAME mpi_spinup_limits
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_ranks.py $<TARGET_FILE:rubble>
+                   ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/test-scratch/mpi_limits --limits-only)
+  set_tests_properties(mpi_ranks_equal_one mpi_spinup_limits PROPERTIES LABELS mpi SKIP_RETURN_CODE 77
+                       PROCESSORS 2 TIMEOUT 1200)
+endif()

@@ -10,16 +10,17 @@ namespace rubble
 {
 // Writes, for every owned particle i, the acceleration acc(i) and the potential phi(i) due to all
 // other particles (owned and ghosts). acc and phi must hold at least numOwned() entries.
+// Only the targets i in [first, last) (a rank's share; docs/parallel.md).
 template <class ExecSpace, class MemSpace, class AccView, class PhiView>
-void directGravity( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc, const PhiView& phi,
-                    const GravityLaw law = GravityLaw{} )
+void directGravityOf( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc, const PhiView& phi,
+                      Index first, Index last, const GravityLaw law = GravityLaw{} )
 {
     auto x = p.x;
     auto m = p.mass;
     auto r = p.radius;
     const Index n_src = p.size();
     Kokkos::parallel_for(
-        "rubble::DirectGravity::evaluate", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
+        "rubble::DirectGravity::evaluate", Kokkos::RangePolicy<ExecSpace>( space, first, last ),
         KOKKOS_LAMBDA( const Index i ) {
             const Vec3 xi = load3( x, i );
             const double ri = r( i );
@@ -35,6 +36,13 @@ void directGravity( const ExecSpace& space, const ParticleState<MemSpace>& p, co
             store3( acc, i, a );
             phi( i ) = ph;
         } );
+}
+
+template <class ExecSpace, class MemSpace, class AccView, class PhiView>
+void directGravity( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc, const PhiView& phi,
+                    const GravityLaw law = GravityLaw{} )
+{
+    directGravityOf( space, p, acc, phi, 0, p.numOwned(), law );
 }
 
 // Adds m_i * acc(i) to the force of every owned particle.

@@ -7,8 +7,10 @@
 
 #include <Kokkos_Sort.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <vector>
 
 namespace rubble
 {
@@ -321,7 +323,9 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
 {
     const Index n = _n;
     TreeWalkKernel<ExecSpace> kernel;
-    kernel.groups = _groups;
+    std::vector<std::size_t> slot_offset;
+    const bool shared = _comm && _comm->parallel();
+    kernel.groups = shared ? rankGroups( slot_offset ) : _groups;
     kernel.begin = _begin;
     kernel.end = _end;
     kernel.first_child = _first_child;
@@ -341,7 +345,9 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
     kernel.phi_s = ScalarView( "rubble::tree::phi_sorted", n );
     double interactions = 0;
     Kokkos::parallel_reduce( "rubble::TreeGravity::walk", kernel.policy( space ), kernel, interactions );
-    _stats.interactions = interactions;
+    _stats.interactions = interactions; // this rank's
+    if ( shared )
+        gatherSorted( kernel.acc_s, kernel.phi_s, slot_offset );
     auto order = _order;
     auto acc_s = kernel.acc_s;
     auto phi_s = kernel.phi_s;
@@ -356,6 +362,65 @@ void TreeGravity<ExecSpace>::walk( const ExecSpace& space, const ParticleState<M
                 phi( i ) = phi_s( k );
             }
         } );
+}
+
+template <class ExecSpace>
+typename TreeGravity<ExecSpace>::IndexView TreeGravity<ExecSpace>::rankGroups( std::vector<std::size_t>& offset ) const
+{
+    // Groups in slot order (they cover [0, n) without overlap), then cut where the running count of
+    // particles passes r n / P: rank r walks the groups whose first slot lies in its share.
+    auto groups = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _groups );
+    auto begin = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _begin );
+    std::vector<Index> by_slot( groups.data(), groups.data() + groups.extent( 0 ) );
+    std::sort( by_slot.begin(), by_slot.end(), [&]( Index a, Index b ) { return begin( a ) < begin( b ); } );
+    const int ranks = _comm->size(), me = _comm->rank();
+    offset.assign( ranks + 1, _n );
+    offset[0] = 0;
+    std::vector<Index> mine;
+    int r = 0;
+    for ( const Index g : by_slot )
+    {
+        const std::size_t b = begin( g );
+        while ( r + 1 < ranks && b >= ( std::size_t( _n ) * std::size_t( r + 1 ) ) / std::size_t( ranks ) )
+            offset[++r] = b;
+        if ( r == me )
+            mine.push_back( g );
+    }
+    for ( int k = r + 1; k < ranks; ++k )
+        offset[k] = _n;
+    IndexView out( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::tree::rank_groups" ), mine.size() );
+    auto h = Kokkos::create_mirror_view( out );
+    std::copy( mine.begin(), mine.end(), h.data() );
+    Kokkos::deep_copy( out, h );
+    return out;
+}
+
+template <class ExecSpace>
+void TreeGravity<ExecSpace>::gatherSorted( const Vec3View& acc_s, const ScalarView& phi_s,
+                                           const std::vector<std::size_t>& offset ) const
+{
+    // Host rows (a_x, a_y, a_z, phi per slot), gathered in place by slot ranges.
+    auto a = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), acc_s );
+    auto p = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), phi_s );
+    std::vector<double> rows( 4 * std::size_t( _n ) );
+    for ( std::size_t k = 0; k < std::size_t( _n ); ++k )
+    {
+        for ( int d = 0; d < 3; ++d )
+            rows[4 * k + d] = a( k, d );
+        rows[4 * k + 3] = p( k );
+    }
+    std::vector<std::size_t> offset4( offset.size() );
+    for ( std::size_t k = 0; k < offset.size(); ++k )
+        offset4[k] = 4 * offset[k];
+    _comm->allgatherInPlace( rows.data(), offset4 );
+    for ( std::size_t k = 0; k < std::size_t( _n ); ++k )
+    {
+        for ( int d = 0; d < 3; ++d )
+            a( k, d ) = rows[4 * k + d];
+        p( k ) = rows[4 * k + 3];
+    }
+    Kokkos::deep_copy( acc_s, a );
+    Kokkos::deep_copy( phi_s, p );
 }
 
 template <class ExecSpace>

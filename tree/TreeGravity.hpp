@@ -11,6 +11,7 @@
 // depend on the thread count.
 #include "GravityLaw.hpp"
 
+#include "core/Comm.hpp"
 #include "core/ParticleState.hpp"
 
 namespace rubble
@@ -49,6 +50,11 @@ class TreeGravity
     void compute( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& acc,
                   const ScalarView& phi );
 
+    // Several ranks with the same particles (docs/parallel.md): each builds the same tree, walks the
+    // groups of its share of the Morton order (equal particle counts) and the accelerations and
+    // potentials are gathered, so every rank ends with every particle's, the same bits as one rank.
+    void setComm( const Comm* comm ) { _comm = comm; }
+
     const TreeStats& stats() const { return _stats; }
     const TreeParams& params() const { return _params; }
 
@@ -78,5 +84,11 @@ class TreeGravity
     Vec3View _com;
     Kokkos::View<double* [6], MemSpace> _quad; // xx, yy, zz, xy, xz, yz
     IndexView _groups;                         // walk groups (nodes), in node order
+    const Comm* _comm = nullptr;
+
+  public:
+    // This rank's groups and the sorted-slot range [first, last) of every rank (size + 1 entries).
+    IndexView rankGroups( std::vector<std::size_t>& slot_offset ) const;
+    void gatherSorted( const Vec3View& acc_s, const ScalarView& phi_s, const std::vector<std::size_t>& offset ) const;
 };
 } // namespace rubble

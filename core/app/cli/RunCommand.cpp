@@ -3,6 +3,7 @@
 // for a spin-up, T_c1 and T_c2.
 #include "Subcommand.hpp"
 
+#include "core/Comm.hpp"
 #include "core/Config.hpp"
 #include "core/CpuBudget.hpp"
 #include "core/app/pile/PileBuilder.hpp"
@@ -46,7 +47,10 @@ int runCommand( const RunCommandOptions& o )
     std::cerr << "rubble " << kVersion << " (" << kGitDescribe
               << "): " << ( o.config.empty() ? "embedded default configuration" : o.config ) << ", Kokkos "
               << Kokkos::DefaultExecutionSpace::name() << " with " << Kokkos::DefaultExecutionSpace::concurrency()
-              << " thread(s)\n";
+              << " thread(s)"
+              << ( Comm::world().parallel() ? " on each of " + std::to_string( Comm::world().size() ) + " MPI ranks"
+                                            : std::string() )
+              << "\n";
     if ( std::is_same_v<Kokkos::DefaultExecutionSpace, Kokkos::DefaultHostExecutionSpace> )
     {
         const std::string busy = oversubscriptionWarning( Kokkos::DefaultExecutionSpace::concurrency(), usableCores(),
@@ -61,7 +65,8 @@ int runCommand( const RunCommandOptions& o )
     // A pile to build unless the run resumes (--resume with no checkpoint yet starts fresh).
     const bool fresh = o.run.restart_path.empty() &&
                        ( !o.run.resume_latest || latestCheckpoint( OutputParams::fromConfig( c ).dir ).empty() );
-    if ( InitialParams::fromConfig( c ).kind == "build" && fresh )
+    const Comm& world = Comm::world();
+    if ( InitialParams::fromConfig( c ).kind == "build" && fresh && world.writes() )
     {
         if ( pileIsCurrent( c ) )
             std::cerr << "rubble: using the pile " << BuildParams::fromConfig( c ).output
@@ -73,7 +78,10 @@ int runCommand( const RunCommandOptions& o )
                       << PileSummary::markdownHeader() << b.summary.markdownRow();
         }
     }
+    world.barrier(); // the pile rank 0 built is there for every rank
     const auto s = runSimulation( c, o.run );
+    if ( !world.writes() )
+        return s.interrupted ? 130 : 0;
     std::cout << ( s.interrupted ? "interrupted" : "finished" ) << ": " << s.steps << " steps in " << s.wall_s
               << " s wall; t = " << s.final_time_s << " s (step " << s.final_step << ")\n"
               << "outputs in " << s.output_dir << "/:\n"
@@ -101,6 +109,6 @@ Subcommand addRunCommand( CLI::App& app )
         ->excludes( restart );
     run->add_flag( "--overwrite", o->run.overwrite, "Replace an earlier run's files in output.dir" );
     run->add_flag( "--quiet,-q", o->run.quiet, "No progress lines" );
-    return { run, true, [o] { return runCommand( *o ); } };
+    return { run, true, [o] { return runCommand( *o ); }, true };
 }
 } // namespace rubble

@@ -13,6 +13,7 @@ struct Subcommand
     CLI::App* cli = nullptr;     // the subcommand on the parser (chosen when *cli is true)
     bool needs_kokkos = false;   // Kokkos is initialised first (only the subcommands that compute)
     std::function<int()> action; // runs it; returns the exit status
+    bool uses_mpi = false;       // MPI is initialised after Kokkos (`rubble run` under mpirun)
 };
 
 Subcommand addRunCommand( CLI::App& app );     // RunCommand.cpp

@@ -3,6 +3,7 @@
 // into one "rubble: ..." line and the documented exit code (README "Exit codes").
 #include "Subcommand.hpp"
 
+#include "core/Comm.hpp"
 #include "core/CpuBudget.hpp"
 #include "core/Error.hpp"
 #include "core/app/pile/RubbleConfigSchema.hpp"
@@ -83,7 +84,7 @@ int plannedHostThreads( const std::vector<char*>& kokkos_args )
 }
 
 // Runs the chosen subcommand; every exception becomes one line and an exit code.
-int runGuarded( const rubble::Subcommand& command, const std::function<void()>& init_kokkos )
+int runCaught( const rubble::Subcommand& command, const std::function<void()>& init_kokkos )
 {
     try
     {
@@ -129,6 +130,44 @@ int runGuarded( const rubble::Subcommand& command, const std::function<void()>& 
         std::cerr << "rubble: internal error: unknown exception (please report it with the command line)\n";
         return 3;
     }
+}
+
+// Ranks other than 0 print nothing: every rank runs the same steps and would print the same lines,
+// errors included (only rank 0 writes files). RUBBLE_ALL_RANKS_PRINT=1 lets every rank print.
+void quietOtherRanks()
+{
+    if ( rubble::Comm::world().rank() == 0 || std::getenv( "RUBBLE_ALL_RANKS_PRINT" ) != nullptr )
+        return;
+    std::fflush( stderr );
+    if ( FILE* null = std::fopen( "/dev/null", "w" ) )
+    {
+        dup2( fileno( null ), 1 );
+        dup2( fileno( null ), 2 );
+        std::fclose( null );
+    }
+}
+
+// The subcommand with its errors caught. On several ranks an error ends every rank (a rank that
+// stopped alone would leave the others waiting in a collective); MPI is finalised after a normal end.
+int runGuarded( const rubble::Subcommand& command, const std::function<void()>& init_kokkos )
+{
+    std::function<void()> init = init_kokkos;
+    if ( command.uses_mpi )
+        init = [&]
+        {
+            init_kokkos(); // first: it may start the program again (the wait policy)
+            rubble::Comm::initialise( nullptr, nullptr );
+            quietOtherRanks();
+        };
+    const int code = runCaught( command, init );
+    if ( command.uses_mpi && rubble::Comm::world().parallel() && code != 0 && code != 130 )
+    {
+        std::fflush( nullptr );
+        rubble::Comm::abortAll( code );
+    }
+    if ( command.uses_mpi )
+        rubble::Comm::finalise();
+    return code;
 }
 } // namespace
 

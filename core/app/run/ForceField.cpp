@@ -55,8 +55,14 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     const ContactSettings& cp = fp.contact;
     _self_gravity = gp.method != "none";
     _refresh = gp.refresh_steps;
+    if ( Comm::world().parallel() )
+        _comm = &Comm::world();
+    _rebalance = cp.rank_rebalance_imbalance;
     if ( gp.method == "tree" )
+    {
         _tree = std::make_unique<TreeGravity<Exec>>( TreeParams{ gp.theta, gp.leaf_size, gp.group_size } );
+        _tree->setComm( _comm );
+    }
     _g_ext = gp.external_m_s2;
     const Index n = h.numOwned();
     _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", n );
@@ -165,8 +171,203 @@ void ForceField::evaluateGravity( const State& p )
 {
     if ( _tree )
         _tree->compute( Exec(), p, _acc, _phi );
-    else
+    else if ( !_comm )
         directGravity( Exec(), p, _acc, _phi );
+    else
+    {
+        // Rank r sums the targets [r n / P, (r + 1) n / P), then every rank gets every row.
+        const Index n = p.numOwned();
+        const int ranks = _comm->size();
+        std::vector<std::vector<Index>> rows( ranks );
+        for ( int r = 0; r < ranks; ++r )
+            for ( Index i = n * r / ranks; i < n * ( r + 1 ) / ranks; ++i )
+                rows[r].push_back( i );
+        const auto& own = rows[_comm->rank()];
+        directGravityOf( Exec(), p, _acc, _phi, own.empty() ? 0 : own.front(), own.empty() ? 0 : own.back() + 1 );
+        auto a = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _acc );
+        auto f = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _phi );
+        _comm->exchangeRows(
+            rows, 4,
+            [&]( Index i, double* row )
+            {
+                for ( int d = 0; d < 3; ++d )
+                    row[d] = a( i, d );
+                row[3] = f( i );
+            },
+            [&]( Index i, const double* row )
+            {
+                for ( int d = 0; d < 3; ++d )
+                    a( i, d ) = row[d];
+                f( i ) = row[3];
+            } );
+        Kokkos::deep_copy( _acc, a );
+        Kokkos::deep_copy( _phi, f );
+    }
+}
+
+void ForceField::shareContacts( const State& p, double t )
+{
+    Exec space;
+    if ( _partitioned && !_contacts->needsRebuild( space, p, t ) )
+        return;
+    // Cost of a particle: 1 + its contacts at the last evaluation (every rank has every count).
+    const Index n = p.numOwned();
+    std::vector<double> cost( n, 1.0 );
+    if ( _count_all.extent( 0 ) >= n )
+    {
+        auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _count_all );
+        for ( Index i = 0; i < n; ++i )
+            cost[i] += c( i );
+    }
+    if ( _partitioned && _partition.imbalance( cost ) <= _rebalance )
+        return; // the list is rebuilt (ContactSolver), the partition kept
+    auto hx = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), p.x );
+    auto hid = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), p.id );
+    std::vector<double> x( 3 * n );
+    std::vector<std::uint64_t> ids( n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+            x[3 * i + d] = hx( i, d );
+        ids[i] = hid( i );
+    }
+    if ( _partitioned )
+    {
+        // Pairs change hands: every rank's touching history, merged, seeds the rebuild (as a
+        // checkpoint's does), so a spring follows its pair to the rank that evaluates it now.
+        PairHistoryTable pairs;
+        WallHistoryTable walls;
+        gatherHistory( pairs, walls );
+        _contacts->importHistory( pairs, walls );
+    }
+    _partition = RankPartition( _comm->size(), x, ids, cost );
+    _ids_host = ids;
+    _mine = Kokkos::View<std::uint8_t*, Mem>( "rubble::ForceField::mine", n );
+    auto m = Kokkos::create_mirror_view( _mine );
+    for ( Index i = 0; i < n; ++i )
+        m( i ) = _partition.owner( i ) == _comm->rank() ? 1 : 0;
+    Kokkos::deep_copy( _mine, m );
+    _contacts->setOwnedMask( _mine );
+    _contacts->invalidate();
+    _partitioned = true;
+}
+
+void ForceField::exchangeForces( const State& p )
+{
+    const Index n = p.numOwned();
+    auto f = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), p.force );
+    auto tq = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), p.torque );
+    if ( _count_all.extent( 0 ) < n )
+        _count_all = Kokkos::View<int*, Mem>( "rubble::ForceField::count_all", n );
+    const auto first_n = Kokkos::make_pair( Index( 0 ), n );
+    Kokkos::deep_copy( Kokkos::subview( _count_all, first_n ), Kokkos::subview( _contacts->contactCount(), first_n ) );
+    auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _count_all );
+    std::vector<std::vector<Index>> rows( _comm->size() );
+    for ( int r = 0; r < _comm->size(); ++r )
+        rows[r] = _partition.particlesOf( r );
+    // One collective a step: every rank's rows, and its contact counts and largest overlap after them.
+    const ContactStats& local = _contacts->stats();
+    std::vector<double> tails;
+    _comm->exchangeRows(
+        rows, 7,
+        [&]( Index i, double* row )
+        {
+            for ( int d = 0; d < 3; ++d )
+            {
+                row[d] = f( i, d );
+                row[3 + d] = tq( i, d );
+            }
+            row[6] = c( i );
+        },
+        [&]( Index i, const double* row )
+        {
+            for ( int d = 0; d < 3; ++d )
+            {
+                f( i, d ) = row[d];
+                tq( i, d ) = row[3 + d];
+            }
+            c( i ) = static_cast<int>( row[6] );
+        },
+        { double( local.pair_contacts ), double( local.wall_contacts ), local.max_overlap }, &tails );
+    Kokkos::deep_copy( p.force, f );
+    Kokkos::deep_copy( p.torque, tq );
+    Kokkos::deep_copy( _count_all, c );
+    _stats_all = local;
+    _stats_all.pair_contacts = _stats_all.wall_contacts = 0;
+    _stats_all.max_overlap = 0;
+    for ( std::size_t k = 0; k + 3 <= tails.size(); k += 3 )
+    {
+        _stats_all.pair_contacts += static_cast<std::size_t>( tails[k] );
+        _stats_all.wall_contacts += static_cast<std::size_t>( tails[k + 1] );
+        _stats_all.max_overlap = std::max( _stats_all.max_overlap, tails[k + 2] );
+    }
+}
+
+namespace
+{
+// The union of every rank's rows of a history table, each contact once (a pair across two ranks'
+// particles is in both ranks' tables, with the same bits), in the one-rank order.
+PairHistoryTable mergePairTables( const Comm& comm, const PairHistoryTable& t )
+{
+    const auto ids = comm.allgather( t.id_pair );
+    std::vector<double> mine;
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
+            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
+    const auto values = comm.allgather( mine );
+    std::vector<std::size_t> order( ids.size() / 2 );
+    for ( std::size_t k = 0; k < order.size(); ++k )
+        order[k] = k;
+    auto key = [&]( std::size_t k ) { return std::make_pair( ids[2 * k], ids[2 * k + 1] ); };
+    std::stable_sort( order.begin(), order.end(), [&]( std::size_t a, std::size_t b ) { return key( a ) < key( b ); } );
+    PairHistoryTable out;
+    for ( std::size_t q = 0; q < order.size(); ++q )
+    {
+        const std::size_t k = order[q];
+        if ( q > 0 && key( order[q - 1] ) == key( k ) )
+            continue;
+        out.id_pair.insert( out.id_pair.end(), { ids[2 * k], ids[2 * k + 1] } );
+        std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
+        for ( int f = 0; f < 4; ++f )
+            dst[f]->insert( dst[f]->end(), values.begin() + 12 * k + 3 * f, values.begin() + 12 * k + 3 * f + 3 );
+    }
+    return out;
+}
+
+WallHistoryTable mergeWallTables( const Comm& comm, const WallHistoryTable& t )
+{
+    const auto walls = comm.allgather( t.wall_index );
+    const auto ids = comm.allgather( t.particle_id );
+    std::vector<double> mine;
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
+            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
+    const auto values = comm.allgather( mine );
+    std::vector<std::size_t> order( ids.size() );
+    for ( std::size_t k = 0; k < order.size(); ++k )
+        order[k] = k;
+    // One rank's order: by wall, then particle id (ContactHistoryStore::touchingOrder). A particle's
+    // wall contacts are evaluated on its rank only, so there are no duplicates.
+    std::sort( order.begin(), order.end(),
+               [&]( std::size_t a, std::size_t b )
+               { return walls[a] != walls[b] ? walls[a] < walls[b] : ids[a] < ids[b]; } );
+    WallHistoryTable out;
+    for ( const std::size_t k : order )
+    {
+        out.wall_index.push_back( walls[k] );
+        out.particle_id.push_back( ids[k] );
+        std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
+        for ( int f = 0; f < 4; ++f )
+            dst[f]->insert( dst[f]->end(), values.begin() + 12 * k + 3 * f, values.begin() + 12 * k + 3 * f + 3 );
+    }
+    return out;
+}
+} // namespace
+
+void ForceField::gatherHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const
+{
+    pairs = mergePairTables( *_comm, _contacts->exportPairHistory() );
+    walls = mergeWallTables( *_comm, _contacts->exportWallHistory() );
 }
 
 void ForceField::compute( const State& p, double t, double dt, std::uint64_t step )
@@ -185,7 +386,13 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     if ( norm2( _g_ext ) > 0 ) // ramped linearly from 0 over gravity.external_ramp_s (quasi-static loading)
         addUniformField( space, p, ( _g_ramp > 0 && t < _g_ramp ? t / _g_ramp : 1.0 ) * _g_ext );
     if ( _contacts )
+    {
+        if ( _comm )
+            shareContacts( p, t );
         _contacts->addForces( space, p, _v_pred, _w_pred, t, dt );
+        if ( _comm )
+            exchangeForces( p );
+    }
 }
 
 double ForceField::potentialEnergy( const State& p ) const
@@ -195,15 +402,22 @@ double ForceField::potentialEnergy( const State& p ) const
 
 Kokkos::View<int*, ForceField::Mem> ForceField::contactCount() const
 {
-    return _contacts ? _contacts->contactCount() : Kokkos::View<int*, Mem>();
+    if ( !_contacts )
+        return Kokkos::View<int*, Mem>();
+    return _comm ? _count_all : _contacts->contactCount();
 }
 
 void ForceField::saveTo( CheckpointState& c ) const
 {
     if ( _contacts )
     {
-        c.contacts = _contacts->exportPairHistory();
-        c.walls = _contacts->exportWallHistory();
+        if ( _comm )
+            gatherHistory( c.contacts, c.walls );
+        else
+        {
+            c.contacts = _contacts->exportPairHistory();
+            c.walls = _contacts->exportWallHistory();
+        }
         c.modules["contact"] = { _k_n };
     }
     if ( _self_gravity && _refresh > 1 )
@@ -243,9 +457,36 @@ std::vector<PairForce> ForceField::pairForces() const
     if ( !_contacts )
         return out;
     const auto t = _contacts->exportPairForces();
+    if ( _comm )
+        return mergePairForces( t );
     out.reserve( t.i.size() );
     for ( std::size_t k = 0; k < t.i.size(); ++k )
         out.push_back( { t.i[k], t.j[k], Vec3( t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] ) } );
+    return out;
+}
+
+// Several ranks: each touching pair from the rank of its first particle, every rank's, in the one-rank
+// order (by the id pair; ContactHistoryStore::touchingOrder).
+std::vector<PairForce> ForceField::mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const
+{
+    std::vector<double> mine;
+    for ( std::size_t k = 0; k < t.i.size(); ++k )
+        if ( _partition.owner( t.i[k] ) == _comm->rank() )
+            mine.insert( mine.end(), { double( t.i[k] ), double( t.j[k] ), t.force_i[3 * k], t.force_i[3 * k + 1],
+                                       t.force_i[3 * k + 2] } );
+    const auto all = _comm->allgather( mine );
+    std::vector<PairForce> out;
+    for ( std::size_t k = 0; k + 5 <= all.size(); k += 5 )
+        out.push_back( { Index( all[k] ), Index( all[k + 1] ), Vec3( all[k + 2], all[k + 3], all[k + 4] ) } );
+    if ( _ids_host.size() < _partition.size() )
+        throw std::logic_error( "ForceField::mergePairForces: no particle ids" );
+    std::sort( out.begin(), out.end(),
+               [&]( const PairForce& a, const PairForce& b )
+               {
+                   const auto ka = std::make_pair( _ids_host[a.i], _ids_host[a.j] );
+                   const auto kb = std::make_pair( _ids_host[b.i], _ids_host[b.j] );
+                   return ka < kb;
+               } );
     return out;
 }
 } // namespace rubble

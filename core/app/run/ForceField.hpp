@@ -2,6 +2,13 @@
 // Everything that makes forces in a run: self-gravity (optionally refreshed every k steps), a
 // uniform external field, and contacts with particles and walls, assembled from the configuration.
 // Owns their state, exports it to checkpoints and restores it, so a resumed run is bitwise the same.
+//
+// On several MPI ranks (docs/parallel.md) every rank holds every particle; the ranks share out the
+// work (gravity targets by the tree's Morton order, contacts by RankPartition) and exchange the
+// results, so that every rank ends a compute() with every particle's force and torque: the same
+// bits as one rank.
+#include "RankPartition.hpp"
+
 #include "analysis/GranularStress.hpp"
 #include "contact/ContactSolver.hpp"
 #include "contact/StiffnessAdvisor.hpp"
@@ -38,7 +45,10 @@ class ForceField
     // Whether the contact lists hold this state's contacts: false after a restore until the first
     // step (the checkpoint keeps the history, not the per-particle counts and pair forces).
     bool contactsEvaluated( Index n ) const { return _contacts && contactCount().extent( 0 ) >= std::size_t( n ); }
-    const ContactStats* contactStats() const { return _contacts ? &_contacts->stats() : nullptr; }
+    const ContactStats* contactStats() const
+    {
+        return _contacts ? ( _comm ? &_stats_all : &_contacts->stats() ) : nullptr;
+    }
     Kokkos::View<int*, Mem> contactCount() const;
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
@@ -50,6 +60,19 @@ class ForceField
 
   private:
     void evaluateGravity( const State& p );
+    // Several ranks: the contact partition at a list rebuild, and the exchange after the forces.
+    void shareContacts( const State& p, double t );
+    void exchangeForces( const State& p );
+    void gatherHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const;
+    std::vector<PairForce> mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const;
+    const Comm* _comm = nullptr; // several ranks; null on one
+    RankPartition _partition;
+    bool _partitioned = false;
+    double _rebalance = 1.05;
+    Kokkos::View<std::uint8_t*, Mem> _mine;
+    Kokkos::View<int*, Mem> _count_all; // contacts per particle, every rank's
+    ContactStats _stats_all;
+    std::vector<std::uint64_t> _ids_host; // particle ids (the one-rank order of the pair forces)
     PhaseTimers* _timers = nullptr;
     bool _self_gravity = true;
     int _refresh = 1;

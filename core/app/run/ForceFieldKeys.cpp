@@ -72,6 +72,11 @@ std::vector<ConfigKey> contactConfigKeys()
                    "frame-indifferent: a rigidly spinning, stuck pile keeps its contact forces); 'normal' = only "
                    "projected onto the new tangent plane (the update before the fix; a spinning pile creeps).",
                    { "pair", "normal" } ),
+        floatKey( "contact.rank_rebalance_imbalance", 1.05, "",
+                  "Runs on several MPI ranks (docs/parallel.md): at a neighbour-list rebuild the contacts are "
+                  "shared out anew when the busiest rank's cost exceeds the mean by this factor (1 = at every "
+                  "rebuild). One rank: unused.",
+                  1.0, 1e6 ),
         floatKey( "contact.skin_m", 0.0, "m",
                   "Neighbour-list skin; the list is rebuilt when a particle has moved half of it. 0 = 0.2 r_min.", 0.0,
                   inf ),

@@ -27,6 +27,7 @@ struct ContactSettings
     std::string stiffness_load; // "static", "impact"
     double load_factor = 1, overlap_target_fraction = 0.01, steps_per_collision = 40;
     double overlap_warn_fraction = 0, overlap_stop_fraction = 0;
+    double rank_rebalance_imbalance = 1.05; // several ranks: repartition above this max/mean cost
 };
 
 struct WallsParams

@@ -15,6 +15,7 @@
 
 #include "analysis/PrincipalAxes.hpp"
 #include "analysis/VoronoiCells.hpp"
+#include "core/Comm.hpp"
 #include "core/Error.hpp"
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
@@ -46,6 +47,13 @@ using Exec = Kokkos::DefaultExecutionSpace;
 using Mem = Exec::memory_space;
 using DeviceState = ParticleState<Mem>;
 
+// Only rank 0 locks and writes the run's folder (docs/parallel.md); the other ranks keep the same
+// books without touching it.
+std::unique_ptr<FolderLock> lockIfWriter( const std::string& dir )
+{
+    return Comm::world().writes() ? std::make_unique<FolderLock>( dir, "rubble run" ) : nullptr;
+}
+
 class Simulation
 {
   public:
@@ -53,12 +61,13 @@ class Simulation
         : _config( config ), _spin_params( SpinParams::fromConfig( config ) ),
           _run_params( RunParams::fromConfig( config ) ), _analysis_params( AnalysisParams::fromConfig( config ) ),
           _output_params( OutputParams::fromConfig( config ) ), _options( options ), _dir( _output_params.dir ),
-          _rng( _run_params.seed ), _lock( _dir, "rubble run" ), _outputs( _dir ),
+          _rng( _run_params.seed ), _lock( lockIfWriter( _dir ) ), _outputs( _dir ),
           _table( ( fs::path( _dir ) / "diagnostics.h5" ).string(), diagnosticColumns(), config.resolvedToml() ),
           _branches( config, _dir, options.quiet )
     {
         // (_lock has created the folder.)
-        removeStaleTemporaries( _dir );
+        if ( _comm.writes() )
+            removeStaleTemporaries( _dir );
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
@@ -69,6 +78,7 @@ class Simulation
         if ( max_distance == 0.0 )
             max_distance = 1000.0 * std::max( _initial_extent, 1.0 );
         _health = std::make_unique<RunHealth>( config, _r_min, max_distance );
+        _comm.barrier(); // every rank has read what it needed before rank 0 writes
     }
 
     RunSummary run()
@@ -113,14 +123,19 @@ class Simulation
                 const ScopedPhase output( &_timers, Phase::Output );
                 if ( schedule.snapshotDue( _time, eps ) )
                     writeSnapshotFile();
-                if ( schedule.checkpointDue( _time, eps, progress.elapsedWall() ) )
+                // A decision that reads the clock or a signal is taken by every rank at once: a
+                // checkpoint when rank 0's clock says so, a stop when any rank got the signal.
+                bool due[2] = { _comm.writes() && schedule.checkpointDue( _time, eps, progress.elapsedWall() ),
+                                StopSignals::stopRequested() };
+                _comm.anyOf( due, 2 );
+                if ( due[0] )
                 {
                     writeCheckpoint();
                     schedule.checkpointWritten( progress.elapsedWall() );
                 }
                 if ( !_options.quiet )
                     progress.update( _step, _time, _state.numOwned() );
-                if ( StopSignals::stopRequested() )
+                if ( due[1] )
                 {
                     summary.interrupted = true;
                     break;
@@ -147,6 +162,7 @@ class Simulation
             writeSnapshotFile();
         if ( !_outputs.checkpointAt( _step ) )
             writeCheckpoint();
+        _comm.barrier(); // the files are complete when any rank returns
         if ( !_options.quiet )
             progress.update( _step, _time, _state.numOwned(), true );
         if ( !_options.quiet && summary.steps > 0 )
@@ -168,9 +184,9 @@ class Simulation
     {
         const double n = static_cast<double>( _state.numOwned() );
         std::fprintf( stderr,
-                      "rubble: Loop time of %.6g s on %d thread(s) for %llu steps with %.0f particles: %.4g "
-                      "particle-steps/s\n%s",
-                      s.loop_s, Exec().concurrency(), static_cast<unsigned long long>( s.steps ), n,
+                      "rubble: Loop time of %.6g s on %d rank(s) x %d thread(s) for %llu steps with %.0f particles: "
+                      "%.4g particle-steps/s\n%s",
+                      s.loop_s, _comm.size(), Exec().concurrency(), static_cast<unsigned long long>( s.steps ), n,
                       s.loop_s > 0 ? n * double( s.steps ) / s.loop_s : 0.0, _timers.report( s.loop_s ).c_str() );
     }
 
@@ -189,7 +205,8 @@ class Simulation
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
         _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
-        clearEarlierRun( _dir, _options.overwrite, _options.resume_latest );
+        if ( _comm.writes() )
+            clearEarlierRun( _dir, _options.overwrite, _options.resume_latest );
     }
 
     void makeForces( const HostState& host )
@@ -253,10 +270,16 @@ class Simulation
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
-        _branches.dropAfter( _time );
+        if ( _comm.writes() )
+            _branches.dropAfter( _time );
         const double every = _analysis_params.interval_s;
         _last_analysis_slot = every > 0 ? std::floor( _time / every + 1e-9 ) : -1.0;
-        _outputs.resumeAt( _step );
+        // Rank 0 removes the snapshots after the checkpoint first; the others then list the same.
+        if ( _comm.writes() )
+            _outputs.resumeAt( _step );
+        _comm.barrier();
+        if ( !_comm.writes() )
+            _outputs.resumeAt( _step );
         std::fprintf( stderr, "rubble: resuming from '%s' at step %llu, t = %.9g s\n", path.c_str(),
                       static_cast<unsigned long long>( _step ), _time );
     }
@@ -285,7 +308,8 @@ class Simulation
                                  {
                                      const HostState host = copyState<Kokkos::HostSpace>( _state );
                                      saveModules( host );
-                                     writeSnapshot( path, host, metadata(), &_checkpoint_extra );
+                                     if ( _comm.writes() )
+                                         writeSnapshot( path, host, metadata(), &_checkpoint_extra );
                                  } );
         }
     }
@@ -352,7 +376,8 @@ class Simulation
         if ( _spin && _forces->kNAutomatic() && d.contacts )
             _health->noteOverlapAboveTarget( d.time_s, d.contacts->max_overlap, _forces->kN(),
                                              _spin_params.time_start_s );
-        _table.flush();
+        if ( _comm.writes() )
+            _table.flush();
     }
 
     // The analysis pass of the current step, run once and shared by the diagnostics row and the
@@ -414,7 +439,8 @@ class Simulation
     RunOptions _options;
     std::string _dir;
     Random _rng;
-    FolderLock _lock; // one run per output folder, from before the first file is touched
+    const Comm& _comm = Comm::world();
+    std::unique_ptr<FolderLock> _lock; // one run per output folder, from before the first file is touched
     RunOutputs _outputs;
     TimeSeriesTable _table;
     PhaseTimers _timers;

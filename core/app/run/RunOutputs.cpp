@@ -2,12 +2,15 @@
 
 #include "RunFolder.hpp"
 
+#include "core/Comm.hpp"
 #include "core/Hdf5File.hpp"
 
 #include <filesystem>
 
 namespace rubble
 {
+RunOutputs::RunOutputs( std::string dir ) : _dir( std::move( dir ) ), _writes( Comm::world().writes() ) {}
+
 void RunOutputs::resumeAt( std::uint64_t step )
 {
     _last_checkpoint_step = step;
@@ -20,6 +23,9 @@ void RunOutputs::resumeAt( std::uint64_t step )
 void RunOutputs::writeSnapshot( const HostState& host, const RunMetadata& meta,
                                 const std::function<void( Hdf5File& )>& extra )
 {
+    _last_snapshot_step = meta.step;
+    if ( !_writes )
+        return;
     _snapshots.push_back( rubble::writeSnapshot( stepName( _dir, "snap", meta.step ), host, meta, nullptr, extra ) );
     writeTextFileAtomic( ( std::filesystem::path( _dir ) / "snapshots.xmf" ).string(), xdmfCollection( _snapshots ) );
     _last_snapshot_step = meta.step;
@@ -27,8 +33,10 @@ void RunOutputs::writeSnapshot( const HostState& host, const RunMetadata& meta,
 
 void RunOutputs::writeCheckpoint( const HostState& host, const RunMetadata& meta, const CheckpointState& modules )
 {
-    rubble::writeSnapshot( stepName( _dir, "checkpoint", meta.step ), host, meta, &modules );
     _last_checkpoint_step = meta.step;
+    if ( !_writes )
+        return;
+    rubble::writeSnapshot( stepName( _dir, "checkpoint", meta.step ), host, meta, &modules );
     keepNewestCheckpoints( _dir, 2 );
 }
 
@@ -36,7 +44,8 @@ std::string RunOutputs::writeFailedDump( const HostState& host, const RunMetadat
                                          const CheckpointState& modules ) const
 {
     const std::string path = stepName( _dir, "failed", meta.step );
-    rubble::writeSnapshot( path, host, meta, &modules );
+    if ( _writes )
+        rubble::writeSnapshot( path, host, meta, &modules );
     return path;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The files a run writes as it goes (docs/file-formats.md): step-numbered snapshots and their XDMF
 // collection, checkpoints (the newest two kept), and the dump of a run stopped by a health check.
-// Every file is written atomically (writeSnapshot); the folder is the run's, locked by it.
+// Every file is written atomically (writeSnapshot); the folder is the run's, locked by it. On
+// several ranks only rank 0 writes; the others keep the same books (which step was written last).
 #include "core/Snapshot.hpp"
 
 #include <cstdint>
@@ -14,7 +15,7 @@ namespace rubble
 class RunOutputs
 {
   public:
-    explicit RunOutputs( std::string dir ) : _dir( std::move( dir ) ) {}
+    explicit RunOutputs( std::string dir );
 
     // A run resumed from a checkpoint of `step` in this folder: snapshots after it are removed,
     // the collection lists the ones up to it.
@@ -40,5 +41,6 @@ class RunOutputs
     std::string _dir;
     std::vector<XdmfEntry> _snapshots;
     std::uint64_t _last_snapshot_step = kNone, _last_checkpoint_step = kNone;
+    bool _writes = true;
 };
 } // namespace rubble

@@ -3,6 +3,7 @@
 #include "SpinController.hpp"
 #include "SpinParams.hpp"
 
+#include "core/Comm.hpp"
 #include "core/Hdf5File.hpp"
 
 #include <algorithm>
@@ -39,7 +40,9 @@ void SpinBranches::afterStep( const SpinController& spin, double t_before, doubl
     char name[64];
     std::snprintf( name, sizeof name, "branch_T%.4fh.h5", m );
     const std::string path = ( fs::path( _dir ) / name ).string();
-    write_checkpoint( path );
+    write_checkpoint( path ); // (collective on several ranks: every rank calls it, rank 0 writes)
+    if ( !Comm::world().writes() )
+        return;
     const std::string index = ( fs::path( _dir ) / "branches.csv" ).string();
     std::string text;
     if ( fs::exists( index ) )

@@ -1,0 +1,248 @@
+#include "Comm.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#ifdef RUBBLE_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace rubble
+{
+Comm& Comm::world()
+{
+    static Comm comm;
+    return comm;
+}
+
+bool Comm::launchedByMpi()
+{
+    for ( const char* v : { "OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK", "MPI_LOCALNRANKS" } )
+        if ( std::getenv( v ) != nullptr )
+            return true;
+    return false;
+}
+
+void Comm::initialise( int* argc, char*** argv )
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( !launchedByMpi() )
+        return; // a plain start: one rank, no MPI_Init (no singleton start-up)
+    int started = 0;
+    MPI_Initialized( &started );
+    if ( !started )
+        MPI_Init( argc, argv );
+    Comm& w = world();
+    MPI_Comm_rank( MPI_COMM_WORLD, &w._rank );
+    MPI_Comm_size( MPI_COMM_WORLD, &w._size );
+#else
+    (void)argc;
+    (void)argv;
+#endif
+}
+
+void Comm::finalise()
+{
+#ifdef RUBBLE_HAVE_MPI
+    int started = 0, ended = 0;
+    MPI_Initialized( &started );
+    MPI_Finalized( &ended );
+    if ( started && !ended )
+        MPI_Finalize();
+#endif
+}
+
+void Comm::abortAll( int code )
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( world().parallel() )
+        MPI_Abort( MPI_COMM_WORLD, code );
+#endif
+    std::exit( code );
+}
+
+namespace
+{
+#ifdef RUBBLE_HAVE_MPI
+template <class T>
+MPI_Datatype mpiType();
+template <>
+MPI_Datatype mpiType<double>()
+{
+    return MPI_DOUBLE;
+}
+template <>
+MPI_Datatype mpiType<std::uint64_t>()
+{
+    return MPI_UINT64_T;
+}
+#endif
+
+template <class T>
+std::vector<T> gatherAll( const Comm& c, const std::vector<T>& mine )
+{
+    if ( !c.parallel() )
+        return mine;
+#ifdef RUBBLE_HAVE_MPI
+    const int n = c.size();
+    long long count = static_cast<long long>( mine.size() );
+    std::vector<long long> counts( n );
+    MPI_Allgather( &count, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD );
+    std::vector<int> icounts( n ), displs( n );
+    long long total = 0;
+    for ( int r = 0; r < n; ++r )
+    {
+        if ( total + counts[r] > 2147483647LL )
+            throw std::runtime_error( "Comm::allgather: more than 2^31 values in one gather" );
+        icounts[r] = static_cast<int>( counts[r] );
+        displs[r] = static_cast<int>( total );
+        total += counts[r];
+    }
+    std::vector<T> all( static_cast<std::size_t>( total ) );
+    MPI_Allgatherv( mine.data(), icounts[c.rank()], mpiType<T>(), all.data(), icounts.data(), displs.data(),
+                    mpiType<T>(), MPI_COMM_WORLD );
+    return all;
+#else
+    return mine;
+#endif
+}
+} // namespace
+
+std::vector<double> Comm::allgather( const std::vector<double>& mine ) const { return gatherAll( *this, mine ); }
+
+std::vector<std::uint64_t> Comm::allgather( const std::vector<std::uint64_t>& mine ) const
+{
+    return gatherAll( *this, mine );
+}
+
+void Comm::allgatherInPlace( double* out, const std::vector<std::size_t>& offset ) const
+{
+    if ( !parallel() )
+        return;
+#ifdef RUBBLE_HAVE_MPI
+    std::vector<int> counts( _size ), displs( _size );
+    for ( int r = 0; r < _size; ++r )
+    {
+        if ( offset[r + 1] > 2147483647ULL )
+            throw std::runtime_error( "Comm::allgatherInPlace: more than 2^31 values in one gather" );
+        displs[r] = static_cast<int>( offset[r] );
+        counts[r] = static_cast<int>( offset[r + 1] - offset[r] );
+    }
+    MPI_Allgatherv( MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, out, counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD );
+#else
+    (void)out;
+    (void)offset;
+#endif
+}
+
+std::vector<double> Comm::allgather( const std::vector<double>& mine, const std::vector<std::size_t>& counts ) const
+{
+    if ( !parallel() )
+        return mine;
+    std::vector<double> all;
+#ifdef RUBBLE_HAVE_MPI
+    std::vector<int> icounts( _size ), displs( _size );
+    std::size_t total = 0;
+    for ( int r = 0; r < _size; ++r )
+    {
+        if ( total + counts[r] > 2147483647ULL )
+            throw std::runtime_error( "Comm::allgather: more than 2^31 values in one gather" );
+        icounts[r] = static_cast<int>( counts[r] );
+        displs[r] = static_cast<int>( total );
+        total += counts[r];
+    }
+    if ( mine.size() != counts[_rank] )
+        throw std::logic_error( "Comm::allgather: this rank has " + std::to_string( mine.size() ) + " values, " +
+                                std::to_string( counts[_rank] ) + " announced" );
+    all.resize( total );
+    MPI_Allgatherv( mine.data(), icounts[_rank], MPI_DOUBLE, all.data(), icounts.data(), displs.data(), MPI_DOUBLE,
+                    MPI_COMM_WORLD );
+#else
+    (void)counts;
+#endif
+    return all;
+}
+
+void Comm::anyOf( bool* flags, int n ) const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+    {
+        std::vector<int> in( n ), out( n );
+        for ( int k = 0; k < n; ++k )
+            in[k] = flags[k] ? 1 : 0;
+        MPI_Allreduce( in.data(), out.data(), n, MPI_INT, MPI_MAX, MPI_COMM_WORLD );
+        for ( int k = 0; k < n; ++k )
+            flags[k] = out[k] != 0;
+    }
+#else
+    (void)flags;
+    (void)n;
+#endif
+}
+
+double Comm::maxOf( double v ) const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+    {
+        double r = v;
+        MPI_Allreduce( &v, &r, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD );
+        return r;
+    }
+#endif
+    return v;
+}
+
+std::uint64_t Comm::sumOf( std::uint64_t v ) const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+    {
+        std::uint64_t r = v;
+        MPI_Allreduce( &v, &r, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD );
+        return r;
+    }
+#endif
+    return v;
+}
+
+bool Comm::anyOf( bool v ) const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+    {
+        int in = v ? 1 : 0, out = 0;
+        MPI_Allreduce( &in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD );
+        return out != 0;
+    }
+#endif
+    return v;
+}
+
+bool Comm::fromRoot( bool v ) const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+    {
+        int b = v ? 1 : 0;
+        MPI_Bcast( &b, 1, MPI_INT, 0, MPI_COMM_WORLD );
+        return b != 0;
+    }
+#endif
+    return v;
+}
+
+void Comm::barrier() const
+{
+#ifdef RUBBLE_HAVE_MPI
+    if ( parallel() )
+        MPI_Barrier( MPI_COMM_WORLD );
+#endif
+}
+
+std::string Comm::label() const
+{
+    return parallel() ? "rank " + std::to_string( _rank ) + " of " + std::to_string( _size ) : std::string();
+}
+} // namespace rubble

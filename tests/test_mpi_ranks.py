@@ -1,0 +1,123 @@
+#!/usr/bin/python3
+"""Runs on 2 and 3 MPI ranks (real mpirun) must give one rank's files bit for bit (docs/parallel.md):
+every snapshot, checkpoint (contact history included) and diagnostics row. The ranks share the work
+and re-share it at every neighbour-list rebuild (contact.rank_rebalance_imbalance = 1), so pairs
+change hands many times and their springs must follow them. Cases:
+  contacts  a cloud of 300 spheres falling on a floor under a uniform field: pair and wall contacts
+  direct    the same cloud collapsing under direct-sum self-gravity, no walls
+  demo      the embedded demo (HCP Didymos pile: tree gravity, spin-up, Voronoi/RVE analysis)
+  restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
+  limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's
+Usage: test_mpi_ranks.py RUBBLE MPIEXEC SCRATCH_DIR [--limits]"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+try:
+    import h5py  # noqa: F401
+except ImportError as e:
+    print(f"SKIP: {e}")
+    sys.exit(77)
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+compare_runs = __import__("compare-runs")
+import h5py  # noqa: E402,F811
+
+rubble, mpiexec, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
+limits = "--limits" in sys.argv[4:] or "--limits-only" in sys.argv[4:]
+only_limits = "--limits-only" in sys.argv[4:]
+shutil.rmtree(scratch, ignore_errors=True)
+os.makedirs(scratch)
+env = dict(os.environ, OMP_NUM_THREADS="1", OMP_PROC_BIND="false", OMPI_ALLOW_RUN_AS_ROOT="1",
+           OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+mpi = [mpiexec, "--oversubscribe", "--bind-to", "none"]
+
+cloud = ["--set", "initial.kind=\"cloud\"", "--set", "spin.enabled=false", "--set", "initial.n_particles=300",
+         "--set", "initial.cloud_radius_m=60", "--set", "initial.particle_radius_m=5",
+         "--set", "initial.total_mass_kg=2e11", "--set", "output.diagnostics_interval_s=25",
+         "--set", "output.snapshot_interval_s=100", "--set", "output.checkpoint_interval_s=0",
+         "--set", "contact.overlap_stop_fraction=0.5", "--set", "contact.overlap_warn_fraction=0.5"]
+cases = {
+    "contacts": cloud + ["--set", "gravity.method=\"none\"", "--set", "gravity.external_z_m_s2=-0.02",
+                         "--set", "walls.kind=\"floor\"", "--set", "walls.floor_z_m=-66", "--set", "run.t_end_s=200"],
+    "direct": cloud + ["--set", "gravity.method=\"direct\"", "--set", "run.t_end_s=200"],
+    "demo": ["--set", "run.t_end_s=400", "--set", "output.snapshot_interval_s=200"],
+}
+
+
+def run(ranks, args, out, extra=()):
+    cmd = ([*mpi, "-np", str(ranks)] if ranks > 1 else []) + [rubble, "run", "-q", "--kokkos-threads=1", *args,
+                                                              "--set", "contact.rank_rebalance_imbalance=1",
+                                                              "-o", out, *extra]
+    p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if p.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-3000:]}")
+    return p.stdout
+
+
+def same(a, b, files=None):
+    names = files or sorted(f for f in os.listdir(a) if f.endswith(".h5"))
+    others = sorted(f for f in os.listdir(b) if f.endswith(".h5"))
+    problems = [f"{f}: only in {a}" for f in names if f not in others]
+    if files is None:
+        problems += [f"{f}: only in {b}" for f in others if f not in names]
+    for f in names:
+        if f in others:
+            with h5py.File(os.path.join(a, f), "r") as x, h5py.File(os.path.join(b, f), "r") as y:
+                compare_runs.compare(x, y, problems, f)
+    return problems, len(names)
+
+
+def contacts_in(d):
+    with h5py.File(os.path.join(d, "diagnostics.h5"), "r") as f:
+        g = f["diagnostics"]
+        return int(g["pair_contacts"][-1]), int(g["wall_contacts"][-1]) if "wall_contacts" in g else 0
+
+
+failed = False
+for name, args in ({} if only_limits else cases).items():
+    one = os.path.join(scratch, f"{name}-1")
+    run(1, args, one)
+    for ranks in (2, 3):
+        d = os.path.join(scratch, f"{name}-{ranks}")
+        run(ranks, args, d)
+        problems, n = same(one, d)
+        if problems:
+            failed = True
+            print(f"FAIL: {name} on {ranks} ranks differs from 1 rank:\n  " + "\n  ".join(problems[:10]))
+        else:
+            print(f"PASS: {name} on {ranks} ranks: {n} files identical to 1 rank's "
+                  f"(pair, wall contacts at the end: {contacts_in(one)})")
+
+def restart_check():
+    """Restart at another rank count: 2 ranks for 200 steps, then 3 ranks from its checkpoint to 400 s."""
+    split = os.path.join(scratch, "restart-2-3")
+    run(2, cases["demo"] + ["--set", "run.max_steps=200"], split)
+    run(3, cases["demo"], split, ["--resume"])
+    straight = os.path.join(scratch, "demo-1")
+    final = sorted(f for f in os.listdir(straight) if f.startswith("checkpoint_") and f.endswith(".h5"))[-1]
+    problems, _ = same(straight, split, [final, final.replace("checkpoint_", "snap_")])
+    if problems:
+        print("FAIL: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
+        return False
+    print(f"PASS: 2 ranks for 200 steps, resumed on 3 to 400 s: {final} and its snapshot identical to 1 rank's")
+    return True
+
+
+if not only_limits and not restart_check():
+    failed = True
+
+if limits:
+    def tc(out):
+        m = re.search(r"critical spin limits.*", out, re.S)
+        return m.group(0) if m else "(no limits printed)"
+    a = tc(run(1, [], os.path.join(scratch, "spinup-1")))
+    b = tc(run(2, [], os.path.join(scratch, "spinup-2")))
+    if a != b:
+        failed = True
+        print(f"FAIL: the demo spin-up's limits differ:\n1 rank:\n{a}\n2 ranks:\n{b}")
+    else:
+        print(f"PASS: the demo spin-up's limits on 2 ranks equal 1 rank's:\n{a}")
+sys.exit(1 if failed else 0)
