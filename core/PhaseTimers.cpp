@@ -9,9 +9,9 @@ namespace rubble
 namespace
 {
 // In the order of enum Phase.
-constexpr const char* kPhaseNames[] = { "contact lists",        "contact forces", "gravity",
-                                        "integration",          "spin control",   "health checks",
-                                        "diagnostics+analysis", "output" };
+constexpr const char* kPhaseNames[] = { "contact lists", "contact forces",       "gravity",
+                                        "rank exchange", "integration",          "spin control",
+                                        "health checks", "diagnostics+analysis", "output" };
 static_assert( sizeof( kPhaseNames ) / sizeof( kPhaseNames[0] ) == static_cast<int>( Phase::Count ),
                "a name for every phase" );
 } // namespace
@@ -36,7 +36,8 @@ std::string PhaseTimers::report( double loop_s ) const
         out += line;
     };
     for ( int p = 0; p < static_cast<int>( Phase::Count ); ++p )
-        row( phaseName( static_cast<Phase>( p ) ), _seconds[p] );
+        if ( p != static_cast<int>( Phase::RankExchange ) || _seconds[p] > 0 ) // (one rank: no row)
+            row( phaseName( static_cast<Phase>( p ) ), _seconds[p] );
     row( "other", std::max( 0.0, loop_s - total() ) );
     return out;
 }

@@ -14,6 +14,7 @@ enum class Phase : int
     ContactLists,  // cell list, neighbour and wall lists, history carried over (contact/)
     ContactForces, // the contact law on every slot and the gather into F, T
     Gravity,       // tree build and walk (or direct sum), gravity added to F
+    RankExchange,  // several MPI ranks: forces exchanged each step, contacts re-shared (docs/parallel.md)
     Integration,   // the rest of a step: kicks, drift, velocity prediction, external field
     SpinControl,   // spin path and controller, T_c3 branch checkpoints
     HealthChecks,  // per-step NaN, distance and overlap checks

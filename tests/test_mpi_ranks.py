@@ -7,6 +7,7 @@ change hands many times and their springs must follow them. Cases:
   direct    the same cloud collapsing under direct-sum self-gravity, no walls
   demo      the embedded demo (HCP Didymos pile: tree gravity, spin-up, Voronoi/RVE analysis)
   restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
+  study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2: 1 rank's tables
   limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's
 Usage: test_mpi_ranks.py RUBBLE MPIEXEC SCRATCH_DIR [--limits]"""
 import os
@@ -107,6 +108,30 @@ def restart_check():
 
 
 if not only_limits and not restart_check():
+    failed = True
+
+
+def study_check():
+    """The tiny study, every spin-up and hold on 2 ranks (rubble study --ranks-per-job 2): the same tables."""
+    study = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs", "studies", "tiny.toml")
+    tables = {}
+    for ranks in (1, 2):
+        d = os.path.join(scratch, f"study-{ranks}")
+        cmd = [rubble, "study", study, "--dir", d, "-j", "1", "--ranks-per-job", str(ranks), "--status-interval", "0",
+               "--mpi-launcher", " ".join(mpi + ["-np"])]
+        p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            print(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-3000:]}")
+            return False
+        tables[ranks] = [open(os.path.join(d, f)).read() for f in ("table.csv", "holds.csv")]
+    if tables[1] != tables[2]:
+        print("FAIL: the tiny study's table.csv/holds.csv with 2 ranks per job differ from 1 rank's")
+        return False
+    print("PASS: the tiny study with 2 ranks per job: table.csv and holds.csv identical to 1 rank's")
+    return True
+
+
+if not only_limits and not study_check():
     failed = True
 
 if limits:

@@ -45,6 +45,8 @@ int runStudyCommand( const StudyCommandOptions& o, std::ostream& out )
     ro.study_file = o.file;
     ro.parallel_jobs = o.parallel_jobs;
     ro.threads_per_job = o.threads_per_job;
+    ro.ranks_per_job = o.ranks_per_job;
+    ro.mpi_launcher = o.mpi_launcher;
     ro.only = o.cases;
     ro.piles_only = o.piles_only;
     ro.dry_run = o.dry_run;
@@ -72,6 +74,14 @@ Subcommand addStudyCommand( CLI::App& app )
         ->check( CLI::PositiveNumber );
     study->add_option( "--threads-per-job", o->threads_per_job, "Threads of each job (default: the study file's)" )
         ->check( CLI::PositiveNumber );
+    study
+        ->add_option( "--ranks-per-job", o->ranks_per_job,
+                      "MPI ranks of each spin-up and hold (default: the study file's ranks_per_job, 1; "
+                      "docs/parallel.md)" )
+        ->check( CLI::PositiveNumber );
+    study->add_option( "--mpi-launcher", o->mpi_launcher,
+                       "How a run starts on R ranks: these words, then R, then the rubble command (default: "
+                       "'mpirun --bind-to none -np'; Slurm scripts use 'srun --cpu-bind=none --ntasks')" );
     study->add_option( "--case", o->cases, "Only this case (repeatable)" );
     study->add_option( "--set", o->sets,
                        "Override a key of every case, after the study file's own: section.key=value (repeatable; "

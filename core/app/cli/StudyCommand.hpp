@@ -9,7 +9,8 @@ namespace rubble
 struct StudyCommandOptions
 {
     std::string file;
-    int parallel_jobs = 0, threads_per_job = 0; // 0: the study file's
+    int parallel_jobs = 0, threads_per_job = 0, ranks_per_job = 0; // 0: the study file's
+    std::string mpi_launcher;
     double status_interval_s = 60;
     std::vector<std::string> cases;
     std::vector<std::string> sets; // --set, applied to every case last

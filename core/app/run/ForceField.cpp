@@ -388,10 +388,16 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     if ( _contacts )
     {
         if ( _comm )
+        {
+            const ScopedPhase timed( _timers, Phase::RankExchange );
             shareContacts( p, t );
+        }
         _contacts->addForces( space, p, _v_pred, _w_pred, t, dt );
         if ( _comm )
+        {
+            const ScopedPhase timed( _timers, Phase::RankExchange );
             exchangeForces( p );
+        }
     }
 }
 

@@ -183,10 +183,13 @@ class Simulation
     void printTiming( const RunSummary& s ) const
     {
         const double n = static_cast<double>( _state.numOwned() );
+        const std::string on = _comm.parallel() ? std::to_string( _comm.size() ) + " rank(s) x " +
+                                                      std::to_string( Exec().concurrency() ) + " thread(s)"
+                                                : std::to_string( Exec().concurrency() ) + " thread(s)";
         std::fprintf( stderr,
-                      "rubble: Loop time of %.6g s on %d rank(s) x %d thread(s) for %llu steps with %.0f particles: "
-                      "%.4g particle-steps/s\n%s",
-                      s.loop_s, _comm.size(), Exec().concurrency(), static_cast<unsigned long long>( s.steps ), n,
+                      "rubble: Loop time of %.6g s on %s for %llu steps with %.0f particles: %.4g "
+                      "particle-steps/s\n%s",
+                      s.loop_s, on.c_str(), static_cast<unsigned long long>( s.steps ), n,
                       s.loop_s > 0 ? n * double( s.steps ) / s.loop_s : 0.0, _timers.report( s.loop_s ).c_str() );
     }
 
@@ -317,7 +320,7 @@ class Simulation
     double forcePhaseSeconds() const
     {
         return _timers.seconds( Phase::ContactLists ) + _timers.seconds( Phase::ContactForces ) +
-               _timers.seconds( Phase::Gravity );
+               _timers.seconds( Phase::Gravity ) + _timers.seconds( Phase::RankExchange );
     }
 
     void checkHealth()

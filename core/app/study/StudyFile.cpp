@@ -17,8 +17,8 @@ namespace rubble
 namespace
 {
 const std::set<std::string> kStudyKeys = {
-    "name",   "base",         "dir",          "parallel_jobs", "threads_per_job", "set",         "search_tc3",
-    "hold_s", "search_min_h", "search_max_h", "search_step_h", "fit_period_h",    "batch_header" };
+    "name",       "base",   "dir",          "parallel_jobs", "threads_per_job", "ranks_per_job", "set",
+    "search_tc3", "hold_s", "search_min_h", "search_max_h",  "search_step_h",   "fit_period_h",  "batch_header" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 
 std::string listOf( const std::set<std::string>& keys )
@@ -223,6 +223,7 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     s.base = Config::fromFile( s.base_config );
     s.parallel_jobs = r.integer( "parallel_jobs", 1, 1 );
     s.threads_per_job = r.integer( "threads_per_job", 1, 1 );
+    s.ranks_per_job = r.integer( "ranks_per_job", 1, 1 );
     s.sets = r.strings( "set" );
     s.search_tc3 = r.boolean( "search_tc3", true );
     s.hold_s = r.num( "hold_s", s.hold_s, 0.0, true );

@@ -37,6 +37,7 @@ struct StudySpec
     std::string base_config; // run configuration every case starts from (path as resolved)
     Config base;             // ... as read once, when the study file is
     int parallel_jobs = 1, threads_per_job = 1;
+    int ranks_per_job = 1;         // MPI ranks of each spin-up and hold (docs/parallel.md)
     std::vector<std::string> sets; // overrides applied to every case before its own
     StudyOverrides command_line;   // already applied: study.* to the fields above, the rest in caseConfig
     bool search_tc3 = true;

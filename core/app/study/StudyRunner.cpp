@@ -23,6 +23,7 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -127,11 +128,33 @@ std::string progressLine( Running& r, double wall_now )
     return line + "\n";
 }
 
-pid_t spawnJob( const StudyJob& job, const std::string& exe, int threads )
+// How a job is started: its threads, and for runs (spin-ups, holds) its MPI ranks and launcher.
+struct JobLaunch
 {
-    std::vector<std::string> args = { exe };
+    int threads = 1, ranks = 1;
+    std::string launcher; // words before the rank count, e.g. "mpirun --bind-to none -np"
+};
+
+std::vector<std::string> jobArgs( const StudyJob& job, const std::string& exe, const JobLaunch& l )
+{
+    std::vector<std::string> args;
+    if ( l.ranks > 1 && job.kind != JobKind::Pile ) // (a pile is built by one process)
+    {
+        std::istringstream words( l.launcher.empty() ? "mpirun --bind-to none -np" : l.launcher );
+        for ( std::string w; words >> w; )
+            args.push_back( w );
+        args.push_back( std::to_string( l.ranks ) );
+    }
+    args.push_back( exe );
     args.insert( args.end(), job.args.begin(), job.args.end() );
-    args.push_back( "--kokkos-threads=" + std::to_string( threads ) );
+    args.push_back( "--kokkos-threads=" + std::to_string( l.threads ) );
+    return args;
+}
+
+pid_t spawnJob( const StudyJob& job, const std::string& exe, const JobLaunch& launch )
+{
+    const std::vector<std::string> args = jobArgs( job, exe, launch );
+    const int threads = launch.threads;
     const std::string log = ( fs::path( job.dir ) / "log.txt" ).string();
     const pid_t pid = fork();
     if ( pid < 0 )
@@ -153,19 +176,19 @@ pid_t spawnJob( const StudyJob& job, const std::string& exe, int threads )
             argv.push_back( const_cast<char*>( a.c_str() ) );
         argv.push_back( nullptr );
         std::fprintf( stderr, "rubble study: %s\n", job.id.c_str() );
-        execv( exe.c_str(), argv.data() );
-        std::fprintf( stderr, "rubble study: cannot execute '%s': %s\n", exe.c_str(), std::strerror( errno ) );
+        execvp( args[0].c_str(), argv.data() );
+        std::fprintf( stderr, "rubble study: cannot execute '%s': %s\n", args[0].c_str(), std::strerror( errno ) );
         _exit( 127 );
     }
     return pid;
 }
 
-std::string commandLine( const StudyJob& job, const std::string& exe, int threads )
+std::string commandLine( const StudyJob& job, const std::string& exe, const JobLaunch& launch )
 {
-    std::string s = exe;
-    for ( const auto& a : job.args )
-        s += " " + a;
-    return s + " --kokkos-threads=" + std::to_string( threads );
+    std::string s;
+    for ( const auto& a : jobArgs( job, exe, launch ) )
+        s += ( s.empty() ? "" : " " ) + a;
+    return s;
 }
 } // namespace
 
@@ -177,8 +200,8 @@ namespace
 class JobScheduler
 {
   public:
-    JobScheduler( const StudyRunOptions& o, StudyPlan& plan, int slots, int threads, std::ostream& out )
-        : _o( o ), _plan( plan ), _slots( slots ), _threads( threads ), _out( out ),
+    JobScheduler( const StudyRunOptions& o, StudyPlan& plan, int slots, const JobLaunch& launch, std::ostream& out )
+        : _o( o ), _plan( plan ), _slots( slots ), _launch( launch ), _out( out ),
           _t0( std::chrono::steady_clock::now() )
     {
     }
@@ -251,7 +274,7 @@ class JobScheduler
                               [&]( const auto& r ) { return r.second.job.id == j.id; } ) )
                 continue;
             prepareJob( j );
-            const pid_t pid = spawnJob( j, _o.executable, _threads );
+            const pid_t pid = spawnJob( j, _o.executable, _launch );
             Running run;
             run.job = j;
             run.start = std::chrono::steady_clock::now();
@@ -311,7 +334,8 @@ class JobScheduler
 
     const StudyRunOptions& _o;
     StudyPlan& _plan;
-    const int _slots, _threads;
+    const int _slots;
+    const JobLaunch _launch;
     std::ostream& _out;
     const std::chrono::steady_clock::time_point _t0;
     std::map<pid_t, Running> _running;
@@ -328,12 +352,15 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     const int cores = usableCores();
     const int asked_slots = o.parallel_jobs > 0 ? o.parallel_jobs : spec.parallel_jobs;
     const int asked_threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
-    const int threads = std::min( asked_threads, cores );
-    const int slots = jobSlotsThatFit( asked_slots, threads, cores );
+    const int ranks = o.ranks_per_job > 0 ? o.ranks_per_job : spec.ranks_per_job;
+    const int threads = std::min( asked_threads, std::max( 1, cores / ranks ) );
+    const int slots = jobSlotsThatFit( asked_slots, threads * ranks, cores );
     if ( threads != asked_threads || slots != asked_slots )
-        out << "study " << spec.name << ": " << asked_slots << " job(s) of " << asked_threads
-            << " thread(s) would need " << asked_slots * asked_threads << " cores; this machine lets rubble use "
-            << cores << ": running " << slots << " job(s) of " << threads << " thread(s)\n";
+        out << "study " << spec.name << ": " << asked_slots << " job(s) of " << ranks << " rank(s) x " << asked_threads
+            << " thread(s) would need " << asked_slots * ranks * asked_threads
+            << " cores; this machine lets rubble use " << cores << ": running " << slots << " job(s) of " << threads
+            << " thread(s)\n";
+    const JobLaunch launch{ threads, ranks, o.mpi_launcher };
     StudyPlan plan( spec );
     fs::create_directories( spec.dir );
     if ( o.dry_run || o.tabulate_only )
@@ -346,7 +373,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
             for ( const auto& j : plan.ready() )
                 if ( JobScheduler::selectable( o, j ) )
                     out << "  " << j.id << " (" << jobKindName( j.kind )
-                        << "): " << commandLine( j, o.executable, threads ) << "\n";
+                        << "): " << commandLine( j, o.executable, launch ) << "\n";
             return 0;
         }
         out << writeStudyTables( spec, plan.results(), o.only.empty() );
@@ -357,7 +384,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     out << "study " << spec.name << ": " << ( o.only.empty() ? spec.cases.size() : o.only.size() ) << " case(s) in "
         << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side\n";
     out.flush();
-    JobScheduler jobs( o, plan, slots, threads, out );
+    JobScheduler jobs( o, plan, slots, launch, out );
     bool completed = false;
     {
         const StopSignals signals( StopSignals::BlockingCalls::Interrupt );
@@ -392,6 +419,7 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
 std::string emitBatchScripts( const StudySpec& spec, const StudyRunOptions& o )
 {
     const int threads = o.threads_per_job > 0 ? o.threads_per_job : spec.threads_per_job;
+    const int ranks = o.ranks_per_job > 0 ? o.ranks_per_job : spec.ranks_per_job;
     const fs::path dir = fs::absolute( fs::path( spec.dir ) / "batch" );
     fs::create_directories( dir );
     const std::string exe = fs::absolute( o.executable ).string(), study = fs::absolute( o.study_file ).string(),
@@ -400,6 +428,7 @@ std::string emitBatchScripts( const StudySpec& spec, const StudyRunOptions& o )
     {
         std::string h = "#!/bin/bash\n#SBATCH --job-name=rubble-" + spec.name + "-" + job +
                         "\n#SBATCH --cpus-per-task=" + std::to_string( threads ) +
+                        ( ranks > 1 ? "\n#SBATCH --ntasks=" + std::to_string( ranks ) : std::string() ) +
                         "\n#SBATCH --output=" + ( dir / ( job + "-%A_%a.out" ) ).string() + "\n" + extra;
         for ( const auto& l : spec.batch_header )
             h += l + "\n";
@@ -422,8 +451,12 @@ std::string emitBatchScripts( const StudySpec& spec, const StudyRunOptions& o )
         same += " --set " + quoted( a );
     if ( !spec.command_line.dir.empty() )
         same += " --dir " + quoted( fs::absolute( spec.command_line.dir ).string() );
+    // Runs on several ranks start with srun inside the allocation (one task per rank).
+    const std::string ranked =
+        ranks > 1 ? " --ranks-per-job " + std::to_string( ranks ) + " --mpi-launcher 'srun --cpu-bind=none --ntasks'"
+                  : std::string();
     const std::string run =
-        exe + same + " --threads-per-job \"${SLURM_CPUS_PER_TASK:-" + std::to_string( threads ) + "}\"";
+        exe + same + " --threads-per-job \"${SLURM_CPUS_PER_TASK:-" + std::to_string( threads ) + "}\"" + ranked;
     writeTextFileAtomic( ( dir / "piles.sbatch" ).string(),
                          header( "piles", "" ) +
                              "# 1. every pile of the study (cases that share [build] keys share one)\n" + run +

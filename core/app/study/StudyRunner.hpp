@@ -17,6 +17,8 @@ struct StudyRunOptions
     std::string study_file;        // for the batch scripts
     int parallel_jobs = 0;         // 0: the study file's
     int threads_per_job = 0;       // 0: the study file's
+    int ranks_per_job = 0;         // MPI ranks of each spin-up and hold run; 0: the study file's
+    std::string mpi_launcher;      // how a run starts on R ranks: "<launcher> R rubble run ..." (empty: mpirun)
     std::vector<std::string> only; // case names (empty: all)
     bool piles_only = false;       // stop after the piles (the batch scripts' first stage)
     bool dry_run = false;          // print the jobs that would start now, run nothing
