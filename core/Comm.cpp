@@ -135,11 +135,14 @@ void Comm::allgatherInPlace( double* out, const std::vector<std::size_t>& offset
 #endif
 }
 
-std::vector<double> Comm::allgather( const std::vector<double>& mine, const std::vector<std::size_t>& counts ) const
+void Comm::allgather( const std::vector<double>& mine, const std::vector<std::size_t>& counts,
+                      std::vector<double>& all ) const
 {
     if ( !parallel() )
-        return mine;
-    std::vector<double> all;
+    {
+        all = mine;
+        return;
+    }
 #ifdef RUBBLE_HAVE_MPI
     std::vector<int> icounts( _size ), displs( _size );
     std::size_t total = 0;
@@ -160,7 +163,6 @@ std::vector<double> Comm::allgather( const std::vector<double>& mine, const std:
 #else
     (void)counts;
 #endif
-    return all;
 }
 
 void Comm::anyOf( bool* flags, int n ) const

@@ -7,6 +7,7 @@
 // never need an #ifdef.
 #include "Types.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,8 +37,10 @@ class Comm
     // Concatenation, in rank order, of every rank's `mine` (any lengths): the result on every rank.
     std::vector<double> allgather( const std::vector<double>& mine ) const;
     std::vector<std::uint64_t> allgather( const std::vector<std::uint64_t>& mine ) const;
-    // The same with every rank's count known to all (counts[r] values from rank r): one collective.
-    std::vector<double> allgather( const std::vector<double>& mine, const std::vector<std::size_t>& counts ) const;
+    // The same with every rank's count known to all (counts[r] values from rank r): one collective,
+    // into `all` (resized; a buffer kept by the caller is not allocated and faulted in again).
+    void allgather( const std::vector<double>& mine, const std::vector<std::size_t>& counts,
+                    std::vector<double>& all ) const;
     // Every rank's contribution to out, in place: rank r's values are out[offset[r], offset[r+1])
     // (offsets known to all ranks; out already holds this rank's own part).
     void allgatherInPlace( double* out, const std::vector<std::size_t>& offset ) const;
@@ -66,15 +69,19 @@ class Comm
     void exchangeRows( const std::vector<std::vector<Index>>& rows_of, int width, Pack&& pack, Unpack&& unpack,
                        const std::vector<double>& tail, std::vector<double>* tails ) const
     {
+        // (The buffers are kept between calls: a run exchanges the same sizes every step, and fresh
+        // megabyte buffers cost page faults that made one rank wait for the other, 4 ms a step at 20k.)
         const auto& own = rows_of[_rank];
-        std::vector<double> mine( own.size() * width );
+        std::vector<double>& mine = _send;
+        mine.resize( own.size() * width + tail.size() );
         for ( std::size_t k = 0; k < own.size(); ++k )
             pack( own[k], &mine[k * width] );
-        mine.insert( mine.end(), tail.begin(), tail.end() );
+        std::copy( tail.begin(), tail.end(), mine.begin() + own.size() * width );
         std::vector<std::size_t> counts( _size );
         for ( int r = 0; r < _size; ++r )
             counts[r] = rows_of[r].size() * width + tail.size();
-        const std::vector<double> all = allgather( mine, counts );
+        std::vector<double>& all = _receive;
+        allgather( mine, counts, all );
         std::size_t at = 0;
         if ( tails )
             tails->clear();
@@ -94,5 +101,6 @@ class Comm
 
   private:
     int _rank = 0, _size = 1;
+    mutable std::vector<double> _send, _receive; // exchangeRows's buffers
 };
 } // namespace rubble

@@ -402,7 +402,8 @@ void TreeGravity<ExecSpace>::gatherSorted( const Vec3View& acc_s, const ScalarVi
     // Host rows (a_x, a_y, a_z, phi per slot), gathered in place by slot ranges.
     auto a = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), acc_s );
     auto p = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), phi_s );
-    std::vector<double> rows( 4 * std::size_t( _n ) );
+    std::vector<double>& rows = _gather_rows; // kept: a fresh megabyte buffer a refresh costs page faults
+    rows.resize( 4 * std::size_t( _n ) );
     for ( std::size_t k = 0; k < std::size_t( _n ); ++k )
     {
         for ( int d = 0; d < 3; ++d )

@@ -14,6 +14,8 @@
 #include "core/Comm.hpp"
 #include "core/ParticleState.hpp"
 
+#include <vector>
+
 namespace rubble
 {
 struct TreeParams
@@ -85,6 +87,7 @@ class TreeGravity
     Kokkos::View<double* [6], MemSpace> _quad; // xx, yy, zz, xy, xz, yz
     IndexView _groups;                         // walk groups (nodes), in node order
     const Comm* _comm = nullptr;
+    mutable std::vector<double> _gather_rows;
 
   public:
     // This rank's groups and the sorted-slot range [first, last) of every rank (size + 1 entries).
