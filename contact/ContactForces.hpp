@@ -6,7 +6,7 @@
 // slots it owns, those it is partner of and its wall slots. No atomics: the result does not depend
 // on the thread count (bitwise).
 //
-// Ownership mask (a run on several MPI ranks, docs/parallel.md): with a non-empty `mine` a rank
+// Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
 // evaluated on both, with the same inputs and so the same bits), counts a pair where it owns the
 // pair's first particle, and gathers only its own particles. Empty mask: every particle.
@@ -55,12 +55,24 @@ KOKKOS_INLINE_FUNCTION bool isMine( const Mask& mine, Index i )
     return mine.extent( 0 ) == 0 || mine( i ) != 0;
 }
 
+// This rank's share of the work on several ranks: its particles (the mask) and, listed, the pair
+// slots that touch one of them and the particles themselves, so that no rank walks the others'
+// (ContactSolver builds the lists with the neighbour list). An empty mask: one rank, everything.
+template <class MemSpace>
+struct RankShare
+{
+    OwnedMask<MemSpace> mine;
+    Kokkos::View<Index*, MemSpace> pair_slots; // ascending
+    Kokkos::View<Index*, MemSpace> particles;  // ascending
+    bool all() const { return mine.extent( 0 ) == 0; }
+};
+
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
-                                 const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
+                                 const RankShare<MemSpace>& share = RankShare<MemSpace>() )
 {
     auto x = p.x;
     auto r = p.radius;
@@ -71,13 +83,16 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     auto active = list.slots.active;
     auto out = list.slots.out;
     ContactCounts c;
+    const auto mine = share.mine;
+    const auto listed = share.pair_slots;
+    const bool all = share.all();
+    const Index count = all ? list.slots.size : listed.extent( 0 );
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.slots.size ),
-        KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
+        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, count ),
+        KOKKOS_LAMBDA( const Index k, double& mo, Index& nt ) {
+            const Index s = all ? k : listed( k ); // (the other ranks' slots stay inactive here)
             const Index i = si( s ), j = sj( s );
             const bool own_i = isMine( mine, i );
-            if ( !own_i && !isMine( mine, j ) )
-                return; // another rank's pair (its slot stays inactive here)
             const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
                                                  load3( v, i ), load3( v, j ), load3( w, i ), load3( w, j ) );
             evaluateSlot( model, cp, dt, hist( s ), out, active, s, mo, nt, own_i );
@@ -92,7 +107,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w,
                                  const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
-                                 double dt, const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
+                                 double dt, const RankShare<MemSpace>& share = RankShare<MemSpace>() )
 {
     ContactCounts c;
     if ( list.slots.size == 0 )
@@ -105,11 +120,13 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
     auto wactive = list.slots.active;
     auto wout = list.slots.out;
     auto woff = list.offset;
+    const auto listed = share.particles;
+    const bool all = share.all();
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::walls", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
-        KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
-            if ( !isMine( mine, i ) )
-                return;
+        "rubble::ContactSolver::forces::walls",
+        Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
+        KOKKOS_LAMBDA( const Index k, double& mo, Index& nt ) {
+            const Index i = all ? k : listed( k );
             for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
             {
                 const Wall& wall = walls( wslot_wall( s ) );
@@ -129,7 +146,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
                           const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count,
-                          const OwnedMask<MemSpace>& mine = OwnedMask<MemSpace>() )
+                          const RankShare<MemSpace>& share = RankShare<MemSpace>() )
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
@@ -141,11 +158,13 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto wout = walls.slots.out;
     auto f = p.force;
     auto tq = p.torque;
+    const auto listed = share.particles; // (the others' particles: their ranks sum them)
+    const bool all = share.all();
     Kokkos::parallel_for(
-        "rubble::ContactSolver::forces::gather", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
-        KOKKOS_LAMBDA( const Index k ) {
-            if ( !isMine( mine, k ) )
-                return; // its rank sums it
+        "rubble::ContactSolver::forces::gather",
+        Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
+        KOKKOS_LAMBDA( const Index q ) {
+            const Index k = all ? q : listed( q );
             Vec3 fk, tk;
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )

@@ -1,11 +1,10 @@
 #include "ContactSolver.hpp"
 
-#include "ContactForces.hpp"
-
 #include "core/DeviceAlgorithms.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace rubble
 {
@@ -56,6 +55,8 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
     _history.apply( space, _pairs.slots, _wall_list.slots );
+    if ( !_share.all() )
+        listSharedSlots( space );
     // Slots start inactive until evaluated.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
     Kokkos::deep_copy( space,
@@ -74,6 +75,48 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
 }
 
 template <class ExecSpace>
+void ContactSolver<ExecSpace>::setOwnedMask( const Kokkos::View<std::uint8_t*, MemSpace>& mine )
+{
+    _share.mine = mine;
+    if ( mine.extent( 0 ) == 0 )
+        return;
+    auto h = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), mine );
+    std::vector<Index> own;
+    for ( Index i = 0; i < h.extent( 0 ); ++i )
+        if ( h( i ) )
+            own.push_back( i );
+    _share.particles =
+        IndexView( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::mine" ), own.size() );
+    auto hp = Kokkos::create_mirror_view( _share.particles );
+    std::copy( own.begin(), own.end(), hp.data() );
+    Kokkos::deep_copy( _share.particles, hp );
+    _valid = false; // the slot list follows at the rebuild
+}
+
+template <class ExecSpace>
+void ContactSolver<ExecSpace>::listSharedSlots( const ExecSpace& space )
+{
+    // count -> scan -> fill, ascending: the slots with one of this rank's particles.
+    const Index m = _pairs.slots.size;
+    IndexView flag( "rubble::ContactSolver::share_flag", m + 1 ), at( "rubble::ContactSolver::share_at", m + 1 );
+    auto mine = _share.mine;
+    auto si = _pairs.slot_i;
+    auto sj = _pairs.slot_j;
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::share::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
+        KOKKOS_LAMBDA( const Index s ) { flag( s ) = ( mine( si( s ) ) || mine( sj( s ) ) ) ? 1 : 0; } );
+    const Index count = exclusiveScan( space, flag, at, m );
+    IndexView list( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::share_slots" ), count );
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::share::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
+        KOKKOS_LAMBDA( const Index s ) {
+            if ( flag( s ) )
+                list( at( s ) ) = s;
+        } );
+    _share.pair_slots = list;
+}
+
+template <class ExecSpace>
 void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const Vec3View& v,
                                           const Vec3View& w, double t, double dt )
 {
@@ -84,12 +127,12 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     }
     const ScopedPhase timed( _timers, Phase::ContactForces );
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
-    const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt, _mine );
-    const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _mine );
+    const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share );
+    const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _share );
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
-    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _mine );
+    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share );
 }
 
 template <class ExecSpace>

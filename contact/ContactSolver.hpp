@@ -14,6 +14,7 @@
 // count (bitwise). History is keyed by stable ids and never dropped: every list is sized exactly
 // by its count pass and grows as needed.
 #include "CellList.hpp"
+#include "ContactForces.hpp"
 #include "ContactHistoryStore.hpp"
 #include "NeighbourList.hpp"
 #include "SpringDashpotSlider.hpp"
@@ -70,7 +71,7 @@ class ContactSolver
 
     // Several ranks (docs/parallel.md): evaluate and gather only the contacts of the particles with
     // mine(i) != 0 (ContactForces.hpp); an empty View restores "every particle".
-    void setOwnedMask( const Kokkos::View<std::uint8_t*, MemSpace>& mine ) { _mine = mine; }
+    void setOwnedMask( const Kokkos::View<std::uint8_t*, MemSpace>& mine );
 
     const ContactStats& stats() const { return _stats; }
     const ContactMaterial& material() const { return _params.material; }
@@ -99,6 +100,7 @@ class ContactSolver
   public: // phases (public: nvcc's extended lambdas may not live in private member functions)
     bool needsRebuild( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
+    void listSharedSlots( const ExecSpace& space );
 
   private:
     ContactParams _params;
@@ -115,6 +117,6 @@ class ContactSolver
     WallList<ExecSpace> _wall_list;
     ContactHistoryStore<ExecSpace> _history;
     Kokkos::View<int*, MemSpace> _contact_count;
-    Kokkos::View<std::uint8_t*, MemSpace> _mine; // empty: every particle is this rank's
+    RankShare<MemSpace> _share; // empty mask: every particle is this rank's
 };
 } // namespace rubble
