@@ -78,27 +78,36 @@ MPI_Datatype mpiType<std::uint64_t>()
 }
 #endif
 
+#ifdef RUBBLE_HAVE_MPI
+// MPI's int counts and displacements of a gather of counts[r] values from rank r, and the total.
+std::size_t gatherLayout( const std::vector<std::size_t>& counts, std::vector<int>& icounts, std::vector<int>& displs )
+{
+    icounts.assign( counts.size(), 0 );
+    displs.assign( counts.size(), 0 );
+    std::size_t total = 0;
+    for ( std::size_t r = 0; r < counts.size(); ++r )
+    {
+        if ( total + counts[r] > 2147483647ULL )
+            throw std::runtime_error( "Comm::allgather: more than 2^31 values in one gather" );
+        icounts[r] = static_cast<int>( counts[r] );
+        displs[r] = static_cast<int>( total );
+        total += counts[r];
+    }
+    return total;
+}
+#endif
+
 template <class T>
 std::vector<T> gatherAll( const Comm& c, const std::vector<T>& mine )
 {
     if ( !c.parallel() )
         return mine;
 #ifdef RUBBLE_HAVE_MPI
-    const int n = c.size();
-    long long count = static_cast<long long>( mine.size() );
-    std::vector<long long> counts( n );
-    MPI_Allgather( &count, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD );
-    std::vector<int> icounts( n ), displs( n );
-    long long total = 0;
-    for ( int r = 0; r < n; ++r )
-    {
-        if ( total + counts[r] > 2147483647LL )
-            throw std::runtime_error( "Comm::allgather: more than 2^31 values in one gather" );
-        icounts[r] = static_cast<int>( counts[r] );
-        displs[r] = static_cast<int>( total );
-        total += counts[r];
-    }
-    std::vector<T> all( static_cast<std::size_t>( total ) );
+    unsigned long long count = mine.size();
+    std::vector<unsigned long long> received( c.size() );
+    MPI_Allgather( &count, 1, MPI_UNSIGNED_LONG_LONG, received.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD );
+    std::vector<int> icounts, displs;
+    std::vector<T> all( gatherLayout( std::vector<std::size_t>( received.begin(), received.end() ), icounts, displs ) );
     MPI_Allgatherv( mine.data(), icounts[c.rank()], mpiType<T>(), all.data(), icounts.data(), displs.data(),
                     mpiType<T>(), MPI_COMM_WORLD );
     return all;
@@ -144,16 +153,8 @@ void Comm::allgather( const std::vector<double>& mine, const std::vector<std::si
         return;
     }
 #ifdef RUBBLE_HAVE_MPI
-    std::vector<int> icounts( _size ), displs( _size );
-    std::size_t total = 0;
-    for ( int r = 0; r < _size; ++r )
-    {
-        if ( total + counts[r] > 2147483647ULL )
-            throw std::runtime_error( "Comm::allgather: more than 2^31 values in one gather" );
-        icounts[r] = static_cast<int>( counts[r] );
-        displs[r] = static_cast<int>( total );
-        total += counts[r];
-    }
+    std::vector<int> icounts, displs;
+    const std::size_t total = gatherLayout( counts, icounts, displs );
     if ( mine.size() != counts[_rank] )
         throw std::logic_error( "Comm::allgather: this rank has " + std::to_string( mine.size() ) + " values, " +
                                 std::to_string( counts[_rank] ) + " announced" );

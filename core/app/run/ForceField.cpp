@@ -305,16 +305,32 @@ void ForceField::exchangeForces( const State& p )
 
 namespace
 {
+// Every rank's springs of a history table (pairs or walls), 12 values per contact, in rank order.
+template <class Table>
+std::vector<double> gatheredSprings( const Comm& comm, const Table& t )
+{
+    std::vector<double> mine;
+    for ( std::size_t k = 0; k < t.size(); ++k )
+        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
+            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
+    return comm.allgather( mine );
+}
+
+// Appends contact k of gatheredSprings's values to a table.
+template <class Table>
+void appendSprings( Table& out, const std::vector<double>& values, std::size_t k )
+{
+    std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
+    for ( int f = 0; f < 4; ++f )
+        dst[f]->insert( dst[f]->end(), values.begin() + 12 * k + 3 * f, values.begin() + 12 * k + 3 * f + 3 );
+}
+
 // The union of every rank's rows of a history table, each contact once (a pair across two ranks'
 // particles is in both ranks' tables, with the same bits), in the one-rank order.
 PairHistoryTable mergePairTables( const Comm& comm, const PairHistoryTable& t )
 {
     const auto ids = comm.allgather( t.id_pair );
-    std::vector<double> mine;
-    for ( std::size_t k = 0; k < t.size(); ++k )
-        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
-            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
-    const auto values = comm.allgather( mine );
+    const auto values = gatheredSprings( comm, t );
     std::vector<std::size_t> order( ids.size() / 2 );
     for ( std::size_t k = 0; k < order.size(); ++k )
         order[k] = k;
@@ -327,9 +343,7 @@ PairHistoryTable mergePairTables( const Comm& comm, const PairHistoryTable& t )
         if ( q > 0 && key( order[q - 1] ) == key( k ) )
             continue;
         out.id_pair.insert( out.id_pair.end(), { ids[2 * k], ids[2 * k + 1] } );
-        std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
-        for ( int f = 0; f < 4; ++f )
-            dst[f]->insert( dst[f]->end(), values.begin() + 12 * k + 3 * f, values.begin() + 12 * k + 3 * f + 3 );
+        appendSprings( out, values, k );
     }
     return out;
 }
@@ -338,11 +352,7 @@ WallHistoryTable mergeWallTables( const Comm& comm, const WallHistoryTable& t )
 {
     const auto walls = comm.allgather( t.wall_index );
     const auto ids = comm.allgather( t.particle_id );
-    std::vector<double> mine;
-    for ( std::size_t k = 0; k < t.size(); ++k )
-        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
-            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
-    const auto values = comm.allgather( mine );
+    const auto values = gatheredSprings( comm, t );
     std::vector<std::size_t> order( ids.size() );
     for ( std::size_t k = 0; k < order.size(); ++k )
         order[k] = k;
@@ -356,9 +366,7 @@ WallHistoryTable mergeWallTables( const Comm& comm, const WallHistoryTable& t )
     {
         out.wall_index.push_back( walls[k] );
         out.particle_id.push_back( ids[k] );
-        std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
-        for ( int f = 0; f < 4; ++f )
-            dst[f]->insert( dst[f]->end(), values.begin() + 12 * k + 3 * f, values.begin() + 12 * k + 3 * f + 3 );
+        appendSprings( out, values, k );
     }
     return out;
 }
