@@ -51,7 +51,7 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
 
     _cells.build( space, p, _params.skin );
     _stats.r_min = _cells.r_min;
-    _pairs.build( space, p, _cells );
+    _pairs.build( space, p, _cells, _share.mine ); // several ranks: this rank's share of the pairs
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
     _history.apply( space, _pairs.slots, _wall_list.slots );

@@ -67,17 +67,24 @@ PairList<ExecSpace>::PairList()
 
 template <class ExecSpace>
 void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<MemSpace>& p,
-                                 const CellList<ExecSpace>& cells )
+                                 const CellList<ExecSpace>& cells, const Kokkos::View<std::uint8_t*, MemSpace>& mine )
 {
     const Index n = p.numOwned();
     const PairSearch<MemSpace> search{ p.x, p.radius, p.id, cells.offset, cells.particles, cells.hash(), cells.skin };
+    const bool all = mine.extent( 0 ) == 0;
+    // (A pair with neither particle this rank's gets no slot here; every particle: all.)
     // count -> scan -> fill
     IndexView count( "rubble::ContactSolver::pair_count", n + 1 );
     Kokkos::parallel_for(
         "rubble::ContactSolver::pairs::count", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index i ) {
             Index c = 0;
-            search.forEach( i, [&]( Index ) { ++c; } );
+            search.forEach( i,
+                            [&]( Index j )
+                            {
+                                if ( all || mine( i ) || mine( j ) )
+                                    ++c;
+                            } );
             count( i ) = c;
         } );
     ensureSize( own_offset, n + 1, "rubble::ContactSolver::own_offset" );
@@ -97,6 +104,8 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
             search.forEach( i,
                             [&]( Index j )
                             {
+                                if ( !( all || mine( i ) || mine( j ) ) )
+                                    return;
                                 si( s ) = i;
                                 sj( s ) = j;
                                 ++s;

@@ -22,7 +22,10 @@ struct PairList
     ContactSlots<MemSpace> slots;    // key (id_i, id_j), history, touching, force
 
     PairList();
-    // Rebuilds the slots of p's owned particles from the cell list (keys set; history not).
-    void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells );
+    // Rebuilds the slots of p's owned particles from the cell list (keys set; history not). With a
+    // non-empty `mine` (several MPI ranks, docs/parallel.md) only the pairs with a particle of this
+    // rank get a slot: each rank stores its share of the list, not all of it.
+    void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells,
+                const Kokkos::View<std::uint8_t*, MemSpace>& mine = Kokkos::View<std::uint8_t*, MemSpace>() );
 };
 } // namespace rubble
