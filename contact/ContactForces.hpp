@@ -55,15 +55,14 @@ KOKKOS_INLINE_FUNCTION bool isMine( const Mask& mine, Index i )
     return mine.extent( 0 ) == 0 || mine( i ) != 0;
 }
 
-// This rank's share of the work on several ranks: its particles (the mask) and, listed, the pair
-// slots that touch one of them and the particles themselves, so that no rank walks the others'
-// (ContactSolver builds the lists with the neighbour list). An empty mask: one rank, everything.
+// This rank's share of the work on several ranks: its particles (the mask, and listed, so that no
+// rank walks the others'). Its pair list holds only the pairs with one of them (PairList::build).
+// An empty mask: one rank, everything.
 template <class MemSpace>
 struct RankShare
 {
     OwnedMask<MemSpace> mine;
-    Kokkos::View<Index*, MemSpace> pair_slots; // ascending
-    Kokkos::View<Index*, MemSpace> particles;  // ascending
+    Kokkos::View<Index*, MemSpace> particles; // ascending
     bool all() const { return mine.extent( 0 ) == 0; }
 };
 
@@ -84,13 +83,9 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     auto out = list.slots.out;
     ContactCounts c;
     const auto mine = share.mine;
-    const auto listed = share.pair_slots;
-    const bool all = share.all();
-    const Index count = all ? list.slots.size : listed.extent( 0 );
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, count ),
-        KOKKOS_LAMBDA( const Index k, double& mo, Index& nt ) {
-            const Index s = all ? k : listed( k ); // (the other ranks' slots stay inactive here)
+        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.slots.size ),
+        KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
             const Index i = si( s ), j = sj( s );
             const bool own_i = isMine( mine, i );
             const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),

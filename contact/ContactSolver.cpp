@@ -55,8 +55,6 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
     _history.apply( space, _pairs.slots, _wall_list.slots );
-    if ( !_share.all() )
-        listSharedSlots( space );
     // Slots start inactive until evaluated.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
     Kokkos::deep_copy( space,
@@ -90,30 +88,7 @@ void ContactSolver<ExecSpace>::setOwnedMask( const Kokkos::View<std::uint8_t*, M
     auto hp = Kokkos::create_mirror_view( _share.particles );
     std::copy( own.begin(), own.end(), hp.data() );
     Kokkos::deep_copy( _share.particles, hp );
-    _valid = false; // the slot list follows at the rebuild
-}
-
-template <class ExecSpace>
-void ContactSolver<ExecSpace>::listSharedSlots( const ExecSpace& space )
-{
-    // count -> scan -> fill, ascending: the slots with one of this rank's particles.
-    const Index m = _pairs.slots.size;
-    IndexView flag( "rubble::ContactSolver::share_flag", m + 1 ), at( "rubble::ContactSolver::share_at", m + 1 );
-    auto mine = _share.mine;
-    auto si = _pairs.slot_i;
-    auto sj = _pairs.slot_j;
-    Kokkos::parallel_for(
-        "rubble::ContactSolver::share::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
-        KOKKOS_LAMBDA( const Index s ) { flag( s ) = ( mine( si( s ) ) || mine( sj( s ) ) ) ? 1 : 0; } );
-    const Index count = exclusiveScan( space, flag, at, m );
-    IndexView list( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::share_slots" ), count );
-    Kokkos::parallel_for(
-        "rubble::ContactSolver::share::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
-        KOKKOS_LAMBDA( const Index s ) {
-            if ( flag( s ) )
-                list( at( s ) ) = s;
-        } );
-    _share.pair_slots = list;
+    _valid = false; // the pair list keeps this rank's pairs from the rebuild on
 }
 
 template <class ExecSpace>

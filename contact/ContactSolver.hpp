@@ -100,7 +100,6 @@ class ContactSolver
   public: // phases (public: nvcc's extended lambdas may not live in private member functions)
     bool needsRebuild( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t );
-    void listSharedSlots( const ExecSpace& space );
 
   private:
     ContactParams _params;

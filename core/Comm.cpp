@@ -184,58 +184,6 @@ void Comm::anyOf( bool* flags, int n ) const
 #endif
 }
 
-double Comm::maxOf( double v ) const
-{
-#ifdef RUBBLE_HAVE_MPI
-    if ( parallel() )
-    {
-        double r = v;
-        MPI_Allreduce( &v, &r, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD );
-        return r;
-    }
-#endif
-    return v;
-}
-
-std::uint64_t Comm::sumOf( std::uint64_t v ) const
-{
-#ifdef RUBBLE_HAVE_MPI
-    if ( parallel() )
-    {
-        std::uint64_t r = v;
-        MPI_Allreduce( &v, &r, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD );
-        return r;
-    }
-#endif
-    return v;
-}
-
-bool Comm::anyOf( bool v ) const
-{
-#ifdef RUBBLE_HAVE_MPI
-    if ( parallel() )
-    {
-        int in = v ? 1 : 0, out = 0;
-        MPI_Allreduce( &in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD );
-        return out != 0;
-    }
-#endif
-    return v;
-}
-
-bool Comm::fromRoot( bool v ) const
-{
-#ifdef RUBBLE_HAVE_MPI
-    if ( parallel() )
-    {
-        int b = v ? 1 : 0;
-        MPI_Bcast( &b, 1, MPI_INT, 0, MPI_COMM_WORLD );
-        return b != 0;
-    }
-#endif
-    return v;
-}
-
 void Comm::barrier() const
 {
 #ifdef RUBBLE_HAVE_MPI
@@ -244,8 +192,4 @@ void Comm::barrier() const
 #endif
 }
 
-std::string Comm::label() const
-{
-    return parallel() ? "rank " + std::to_string( _rank ) + " of " + std::to_string( _size ) : std::string();
-}
 } // namespace rubble

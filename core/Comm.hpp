@@ -45,17 +45,9 @@ class Comm
     // (offsets known to all ranks; out already holds this rank's own part).
     void allgatherInPlace( double* out, const std::vector<std::size_t>& offset ) const;
 
-    double maxOf( double v ) const;
-    std::uint64_t sumOf( std::uint64_t v ) const;
-    bool anyOf( bool v ) const;
     // Several flags in one reduction: flags[k] = whether any rank's flags[k] is set.
     void anyOf( bool* flags, int n ) const;
-    // Rank 0's value on every rank (a decision that reads a clock or a signal must be one decision).
-    bool fromRoot( bool v ) const;
     void barrier() const;
-
-    // "rank r of n" for messages; empty on one rank.
-    std::string label() const;
 
     // Every rank's rows on every rank: rows_of[r] lists rank r's rows (the same lists on all ranks);
     // pack(i, row) writes this rank's row i (width doubles), unpack(i, row) stores another rank's.

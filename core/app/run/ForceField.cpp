@@ -262,9 +262,7 @@ void ForceField::exchangeForces( const State& p )
     const auto first_n = Kokkos::make_pair( Index( 0 ), n );
     Kokkos::deep_copy( Kokkos::subview( _count_all, first_n ), Kokkos::subview( _contacts->contactCount(), first_n ) );
     auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _count_all );
-    std::vector<std::vector<Index>> rows( _comm->size() );
-    for ( int r = 0; r < _comm->size(); ++r )
-        rows[r] = _partition.particlesOf( r );
+    const auto& rows = _partition.particlesByRank();
     // One collective a step: every rank's rows, and its contact counts and largest overlap after them.
     const ContactStats& local = _contacts->stats();
     std::vector<double> tails;

@@ -22,8 +22,8 @@ class RankPartition
     int ranks() const { return _ranks; }
     std::size_t size() const { return _owner.size(); }
     int owner( std::size_t i ) const { return _owner[i]; }
-    // The particles of rank r, ascending.
-    const std::vector<Index>& particlesOf( int r ) const { return _particles[r]; }
+    // The particles of each rank, ascending (Comm::exchangeRows's rows).
+    const std::vector<std::vector<Index>>& particlesByRank() const { return _particles; }
 
     // max over ranks of the rank's cost / the mean cost, for these costs (1 = balanced).
     double imbalance( const std::vector<double>& cost ) const;
