@@ -25,7 +25,7 @@ struct ContactCounts
 // One slot: the model where the contact touches (its force, touching, the overlap counted), else
 // its springs are gone (the contact ended).
 template <class Model, class Out, class Active>
-KOKKOS_INLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt, ContactHistory& hist,
+KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt, ContactHistory& hist,
                                           const Out& out, const Active& active, Index s, double& max_overlap,
                                           Index& touching, bool counted = true )
 {

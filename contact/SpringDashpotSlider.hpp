@@ -15,7 +15,7 @@ namespace rubble
 // Keeps a spring in the current tangent plane with its length preserved: project out the normal
 // part, then restore the length. This alone is contact.spring_frame = "normal" (the update before
 // the frame-indifference fix): it follows a change of n but not a turn of the pair about n.
-KOKKOS_INLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
+KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
 {
     const double len2 = norm2( delta );
     if ( len2 == 0.0 )
@@ -72,7 +72,7 @@ struct PairTurn
         return t;
     }
 
-    KOKKOS_INLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
+    KOKKOS_FORCEINLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
     {
         if ( norm2( delta ) == 0.0 )
             return delta;
@@ -95,7 +95,7 @@ struct PairTurn
 //    takes "the vector of least magnitude" of the two, so the dashpot can never push a contact
 //    past its Coulomb (or twisting/rolling) limit. (When delta = 0, e.g. at the first touch, the
 //    direction of the capped force is that of k delta + c rate.)
-KOKKOS_INLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& delta, const Vec3& rate, double limit )
+KOKKOS_FORCEINLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& delta, const Vec3& rate, double limit )
 {
     const double spring = k * norm( delta );
     if ( spring >= limit )
@@ -123,7 +123,7 @@ struct SpringDashpotSlider
 
     // Advances the history by dt (0 for an evaluation that does not advance time) and returns the
     // forces and torques. c.overlap must be > 0.
-    KOKKOS_INLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
+    KOKKOS_FORCEINLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
     {
         ContactResult out;
         // Normal (Eq. 2): F_N = -k_N x n + C_N u_n.
