@@ -25,9 +25,9 @@ struct ContactCounts
 // One slot: the model where the contact touches (its force, touching, the overlap counted), else
 // its springs are gone (the contact ended).
 template <class Model, class Out, class Active>
-KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt, ContactHistory& hist,
-                                          const Out& out, const Active& active, Index s, double& max_overlap,
-                                          Index& touching, bool counted = true )
+KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt,
+                                               ContactHistory& hist, const Out& out, const Active& active, Index s,
+                                               double& max_overlap, Index& touching, bool counted = true )
 {
     if ( cp.overlap > 0.0 )
     {
