@@ -1,14 +1,17 @@
 #pragma once
 // The persistent state of one contact (SPEC "History"): the tangential spring delta_S (m), the
-// twisting and rolling angular displacements delta_T, delta_R (rad), and the contact normal of the
-// previous evaluation (for the twisting frame update). It belongs to the pair of stable ids.
+// rolling angular displacement delta_R (rad), the contact normal of the previous evaluation (for
+// the springs' turn with the pair), and the twisting angle: delta_T is always along the normal
+// (SPEC: "twist kept along n"), so it is stored as the scalar delta_t with delta_T = delta_t n
+// (80 bytes per contact instead of 96). It belongs to the pair of stable ids.
 #include "core/Types.hpp"
 
 namespace rubble
 {
 struct ContactHistory
 {
-    Vec3 delta_s, delta_t, delta_r, normal_prev;
+    Vec3 delta_s, delta_r, normal_prev;
+    double delta_t = 0.0; // rad, along normal_prev
 };
 
 // A contact's identity: (id of the owner i, id of the partner j) for particle pairs, and

@@ -7,7 +7,10 @@
 #include <Kokkos_UnorderedMap.hpp>
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace rubble
 {
@@ -27,16 +30,6 @@ void lookupHistory( const ExecSpace& space, const Map& map, const Slots& slots, 
         } );
 }
 
-template <class T, class View>
-std::vector<T> toHost( const View& v, Index n )
-{
-    std::vector<T> out( n );
-    auto h = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), v );
-    for ( Index k = 0; k < n; ++k )
-        out[k] = h( k );
-    return out;
-}
-
 void pushVec3( std::vector<double>& out, const Vec3& a ) { out.insert( out.end(), { a.x, a.y, a.z } ); }
 Vec3 readVec3( const std::vector<double>& v, std::size_t k ) { return Vec3( v[3 * k], v[3 * k + 1], v[3 * k + 2] ); }
 
@@ -44,9 +37,24 @@ template <class T>
 void pushHistory( T& table, const ContactHistory& h )
 {
     pushVec3( table.delta_s, h.delta_s );
-    pushVec3( table.delta_t, h.delta_t );
+    pushVec3( table.delta_t, h.delta_t * h.normal_prev ); // (the vector, for readers of the file)
     pushVec3( table.delta_r, h.delta_r );
     pushVec3( table.normal_prev, h.normal_prev );
+    table.twist.push_back( h.delta_t );
+}
+
+// Row k of a history table: the exact twist where the table has it, else (a checkpoint written
+// before the twist was stored as a scalar) delta_T projected on the previous normal.
+template <class T>
+ContactHistory readHistory( const T& table, std::size_t k )
+{
+    ContactHistory h;
+    h.delta_s = readVec3( table.delta_s, k );
+    h.delta_r = readVec3( table.delta_r, k );
+    h.normal_prev = readVec3( table.normal_prev, k );
+    h.delta_t =
+        table.twist.size() == table.size() ? table.twist[k] : dot( readVec3( table.delta_t, k ), h.normal_prev );
+    return h;
 }
 } // namespace
 
@@ -57,14 +65,14 @@ void ContactHistoryStore<ExecSpace>::collect( const ExecSpace& space, const Cont
     if ( import_pending )
         return;
     const Index np = pairs.size, nw = walls.size;
-    Kokkos::View<Index*, MemSpace> flag( "rubble::ContactSolver::carry_flag", np + nw + 1 );
     auto pa = pairs.active;
     auto wa = walls.active;
-    Kokkos::parallel_for(
-        "rubble::ContactSolver::carry::flag", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
-        KOKKOS_LAMBDA( const Index s ) { flag( s ) = s < np ? pa( s ) : wa( s - np ); } );
-    Kokkos::View<Index*, MemSpace> pos( "rubble::ContactSolver::carry_pos", np + nw + 1 );
-    const Index c = exclusiveScan( space, flag, pos, np + nw );
+    // Count, then copy in slot order with a scan (no per-slot scratch arrays: the carry is the
+    // rebuild's memory peak, docs/performance.md "Memory").
+    Index c = 0;
+    Kokkos::parallel_reduce(
+        "rubble::ContactSolver::carry::count", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
+        KOKKOS_LAMBDA( const Index s, Index& sum ) { sum += ( s < np ? pa( s ) : wa( s - np ) ) != 0 ? 1 : 0; }, c );
     Kokkos::View<ContactKey*, MemSpace> ck( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::carry_key" ), c );
     Kokkos::View<ContactHistory*, MemSpace> ch( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::carry_hist" ),
                                                 c );
@@ -72,13 +80,17 @@ void ContactHistoryStore<ExecSpace>::collect( const ExecSpace& space, const Cont
     auto ph = pairs.hist;
     auto wk = walls.key;
     auto wh = walls.hist;
-    Kokkos::parallel_for(
+    Kokkos::parallel_scan(
         "rubble::ContactSolver::carry::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
-        KOKKOS_LAMBDA( const Index s ) {
-            if ( !flag( s ) )
+        KOKKOS_LAMBDA( const Index s, Index& pos, const bool final ) {
+            if ( ( s < np ? pa( s ) : wa( s - np ) ) == 0 )
                 return;
-            ck( pos( s ) ) = s < np ? pk( s ) : wk( s - np );
-            ch( pos( s ) ) = s < np ? ph( s ) : wh( s - np );
+            if ( final )
+            {
+                ck( pos ) = s < np ? pk( s ) : wk( s - np );
+                ch( pos ) = s < np ? ph( s ) : wh( s - np );
+            }
+            ++pos;
         } );
     key = ck;
     hist = ch;
@@ -89,12 +101,18 @@ void ContactHistoryStore<ExecSpace>::apply( const ExecSpace& space, ContactSlots
                                             ContactSlots<MemSpace>& walls ) const
 {
     const Index c = key.extent( 0 );
-    Kokkos::UnorderedMap<ContactKey, Index, MemSpace> map( 2 * c + 16 );
+    if ( c > Index( std::numeric_limits<std::uint32_t>::max() ) )
+        throw std::runtime_error(
+            "rubble: " + std::to_string( c ) +
+            " touching contacts on one rank to carry over; at most 2^32 - 1 (run on more MPI ranks)" );
+    // A chained hash map (Kokkos::UnorderedMap): a load factor of 0.8 costs little and 28 bytes
+    // per entry (key, 32-bit value, chain links) instead of 2 x that at half load.
+    Kokkos::UnorderedMap<ContactKey, std::uint32_t, MemSpace> map( c + c / 4 + 64 );
     auto ck = key;
     auto ch = hist;
     Kokkos::parallel_for(
         "rubble::ContactSolver::history::insert", Kokkos::RangePolicy<ExecSpace>( space, 0, c ),
-        KOKKOS_LAMBDA( const Index k ) { map.insert( ck( k ), k ); } );
+        KOKKOS_LAMBDA( const Index k ) { map.insert( ck( k ), static_cast<std::uint32_t>( k ) ); } );
     space.fence();
     if ( map.failed_insert() )
         throw std::runtime_error( "rubble internal error: contact-history map overflow" );
@@ -111,14 +129,12 @@ void ContactHistoryStore<ExecSpace>::seed( const PairHistoryTable& pairs, const 
     for ( Index k = 0; k < np; ++k )
     {
         hk( k ) = ContactKey{ pairs.id_pair[2 * k], pairs.id_pair[2 * k + 1] };
-        hh( k ) = ContactHistory{ readVec3( pairs.delta_s, k ), readVec3( pairs.delta_t, k ),
-                                  readVec3( pairs.delta_r, k ), readVec3( pairs.normal_prev, k ) };
+        hh( k ) = readHistory( pairs, k );
     }
     for ( Index k = 0; k < nw; ++k )
     {
         hk( np + k ) = ContactKey{ walls.particle_id[k], kWallKeyTag + walls.wall_index[k] };
-        hh( np + k ) = ContactHistory{ readVec3( walls.delta_s, k ), readVec3( walls.delta_t, k ),
-                                       readVec3( walls.delta_r, k ), readVec3( walls.normal_prev, k ) };
+        hh( np + k ) = readHistory( walls, k );
     }
     key = Kokkos::create_mirror_view_and_copy( MemSpace(), hk );
     hist = Kokkos::create_mirror_view_and_copy( MemSpace(), hh );
@@ -127,21 +143,23 @@ void ContactHistoryStore<ExecSpace>::seed( const PairHistoryTable& pairs, const 
 
 template <class ExecSpace>
 std::vector<Index> ContactHistoryStore<ExecSpace>::touchingOrder( const ContactSlots<MemSpace>& slots, bool wall_order,
-                                                                  std::vector<ContactKey>& key_out )
+                                                                  HostKeys& key_out )
 {
     const Index m = slots.size;
     std::vector<Index> order;
     if ( m == 0 )
         return order;
-    key_out = toHost<ContactKey>( slots.key, m );
-    const auto active = toHost<std::uint8_t>( slots.active, m );
+    // (Mirrors: on a host backend the lists themselves, so that a checkpoint of a large run does
+    // not copy every slot: docs/performance.md, "Memory".)
+    key_out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.key );
+    const auto active = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.active );
     for ( Index s = 0; s < m; ++s )
-        if ( active[s] )
+        if ( active( s ) )
             order.push_back( s );
     std::sort( order.begin(), order.end(),
                [&]( Index x, Index y )
                {
-                   const ContactKey &a = key_out[x], &b = key_out[y];
+                   const ContactKey &a = key_out( x ), &b = key_out( y );
                    if ( wall_order )
                        return a.b != b.b ? a.b < b.b : a.a < b.a;
                    return a.a != b.a ? a.a < b.a : a.b < b.b;
@@ -151,17 +169,27 @@ std::vector<Index> ContactHistoryStore<ExecSpace>::touchingOrder( const ContactS
 
 namespace
 {
-// f(key, history) for each touching slot, in canonical order.
-template <class Store, class Slots, class F>
-void forEachTouching( const Slots& slots, bool wall_order, F&& f )
+// The table's columns sized for n contacts (no reallocation while it fills).
+template <class T>
+void reserveHistory( T& table, std::size_t n )
 {
-    std::vector<ContactKey> key;
+    for ( auto* v : { &table.delta_s, &table.delta_t, &table.delta_r, &table.normal_prev } )
+        v->reserve( 3 * n );
+    table.twist.reserve( n );
+}
+
+// f(key, history) for each touching slot, in canonical order; reserve(count) first.
+template <class Store, class Slots, class R, class F>
+void forEachTouching( const Slots& slots, bool wall_order, R&& reserve, F&& f )
+{
+    typename Store::HostKeys key;
     const auto order = Store::touchingOrder( slots, wall_order, key );
     if ( order.empty() )
         return;
-    const auto hist = toHost<ContactHistory>( slots.hist, slots.size );
+    reserve( order.size() );
+    const auto hist = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.hist );
     for ( Index s : order )
-        f( key[s], hist[s] );
+        f( key( s ), hist( s ) );
 }
 } // namespace
 
@@ -169,12 +197,18 @@ template <class ExecSpace>
 PairHistoryTable ContactHistoryStore<ExecSpace>::pairTable( const ContactSlots<MemSpace>& pairs )
 {
     PairHistoryTable t;
-    forEachTouching<ContactHistoryStore>( pairs, false,
-                                          [&]( const ContactKey& k, const ContactHistory& h )
-                                          {
-                                              t.id_pair.insert( t.id_pair.end(), { k.a, k.b } );
-                                              pushHistory( t, h );
-                                          } );
+    forEachTouching<ContactHistoryStore>(
+        pairs, false,
+        [&]( std::size_t n )
+        {
+            t.id_pair.reserve( 2 * n );
+            reserveHistory( t, n );
+        },
+        [&]( const ContactKey& k, const ContactHistory& h )
+        {
+            t.id_pair.insert( t.id_pair.end(), { k.a, k.b } );
+            pushHistory( t, h );
+        } );
     return t;
 }
 
@@ -182,13 +216,20 @@ template <class ExecSpace>
 WallHistoryTable ContactHistoryStore<ExecSpace>::wallTable( const ContactSlots<MemSpace>& walls )
 {
     WallHistoryTable t;
-    forEachTouching<ContactHistoryStore>( walls, true,
-                                          [&]( const ContactKey& k, const ContactHistory& h )
-                                          {
-                                              t.wall_index.push_back( k.b - kWallKeyTag );
-                                              t.particle_id.push_back( k.a );
-                                              pushHistory( t, h );
-                                          } );
+    forEachTouching<ContactHistoryStore>(
+        walls, true,
+        [&]( std::size_t n )
+        {
+            t.wall_index.reserve( n );
+            t.particle_id.reserve( n );
+            reserveHistory( t, n );
+        },
+        [&]( const ContactKey& k, const ContactHistory& h )
+        {
+            t.wall_index.push_back( k.b - kWallKeyTag );
+            t.particle_id.push_back( k.a );
+            pushHistory( t, h );
+        } );
     return t;
 }
 

@@ -26,12 +26,19 @@ struct ContactHistoryStore
     void collect( const ExecSpace& space, const ContactSlots<MemSpace>& pairs, const ContactSlots<MemSpace>& walls );
     // After a rebuild: each slot's history from the carried set by key, or zero.
     void apply( const ExecSpace& space, ContactSlots<MemSpace>& pairs, ContactSlots<MemSpace>& walls ) const;
+    // After apply: the carried set is in the slots; free it (it is collected anew at the next build).
+    void release()
+    {
+        key = Kokkos::View<ContactKey*, MemSpace>();
+        hist = Kokkos::View<ContactHistory*, MemSpace>();
+    }
     // A checkpoint's tables seed the next build.
     void seed( const PairHistoryTable& pairs, const WallHistoryTable& walls );
 
-    // The touching slots of a list in canonical order (host copies of its keys in `key_out`).
-    static std::vector<Index> touchingOrder( const ContactSlots<MemSpace>& slots, bool wall_order,
-                                             std::vector<ContactKey>& key_out );
+    // The slots' keys readable on the host (the same memory, no copy, when the list lives there).
+    using HostKeys = typename Kokkos::View<ContactKey*, MemSpace>::HostMirror;
+    // The touching slots of a list in canonical order (its keys on the host in `key_out`).
+    static std::vector<Index> touchingOrder( const ContactSlots<MemSpace>& slots, bool wall_order, HostKeys& key_out );
     // Checkpoint tables of the touching contacts, in canonical order.
     static PairHistoryTable pairTable( const ContactSlots<MemSpace>& pairs );
     static WallHistoryTable wallTable( const ContactSlots<MemSpace>& walls );

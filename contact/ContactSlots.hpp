@@ -4,6 +4,8 @@
 #include "ContactGeometry.hpp"
 #include "ContactHistory.hpp"
 
+#include "core/DeviceAlgorithms.hpp"
+
 #include <Kokkos_Core.hpp>
 
 #include <cstdint>
@@ -26,7 +28,7 @@ struct ContactSlots
     {
         if ( key.extent( 0 ) < m )
         {
-            const Index cap = m + m / 2 + 16;
+            const Index cap = grownCapacity( m );
             auto grow = [cap]( auto& v, const char* label ) {
                 v = std::decay_t<decltype( v )>(
                     Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );

@@ -55,14 +55,16 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
     _history.apply( space, _pairs.slots, _wall_list.slots );
+    _history.release();
     // Slots start inactive until evaluated.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
     Kokkos::deep_copy( space,
                        Kokkos::subview( _pairs.slots.active, Kokkos::make_pair( Index( 0 ), _pairs.slots.size ) ), 0 );
     Kokkos::deep_copy(
         space, Kokkos::subview( _wall_list.slots.active, Kokkos::make_pair( Index( 0 ), _wall_list.slots.size ) ), 0 );
-    _x_built =
-        Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::x_built" ), p.size() );
+    if ( _x_built.extent( 0 ) != p.size() ) // (not reallocated at every build: no second copy at the peak)
+        _x_built =
+            Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::x_built" ), p.size() );
     Kokkos::deep_copy( space, _x_built,
                        Kokkos::subview( p.x, Kokkos::make_pair( Index( 0 ), p.size() ), Kokkos::ALL ) );
     _t_built = t;
@@ -133,7 +135,7 @@ template <class ExecSpace>
 typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::exportPairForces() const
 {
     PairForceTable t;
-    std::vector<ContactKey> key;
+    typename ContactHistoryStore<ExecSpace>::HostKeys key;
     const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, false, key );
     if ( order.empty() )
         return t;
@@ -159,7 +161,10 @@ bool ContactSolver<ExecSpace>::findPairHistory( ParticleId a, ParticleId b, Cont
         if ( ( t.id_pair[2 * k] == a && t.id_pair[2 * k + 1] == b ) ||
              ( t.id_pair[2 * k] == b && t.id_pair[2 * k + 1] == a ) )
         {
-            h = ContactHistory{ at( t.delta_s, k ), at( t.delta_t, k ), at( t.delta_r, k ), at( t.normal_prev, k ) };
+            h.delta_s = at( t.delta_s, k );
+            h.delta_r = at( t.delta_r, k );
+            h.normal_prev = at( t.normal_prev, k );
+            h.delta_t = t.twist[k];
             return true;
         }
     return false;

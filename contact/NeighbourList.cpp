@@ -4,6 +4,10 @@
 
 #include "core/DeviceAlgorithms.hpp"
 
+#include <limits>
+#include <stdexcept>
+#include <string>
+
 namespace rubble
 {
 namespace
@@ -70,6 +74,11 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                                  const CellList<ExecSpace>& cells, const Kokkos::View<std::uint8_t*, MemSpace>& mine )
 {
     const Index n = p.numOwned();
+    constexpr Index kMaxIndex = std::numeric_limits<SlotIndex>::max();
+    if ( p.size() > kMaxIndex )
+        throw std::runtime_error( "rubble: " + std::to_string( p.size() ) +
+                                  " particles on one rank; the contact lists index at most " +
+                                  std::to_string( kMaxIndex ) + " (run on more MPI ranks)" );
     const PairSearch<MemSpace> search{ p.x, p.radius, p.id, cells.offset, cells.particles, cells.hash(), cells.skin };
     const bool all = mine.extent( 0 ) == 0;
     // (A pair with neither particle this rank's gets no slot here; every particle: all.)
@@ -89,6 +98,10 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         } );
     ensureSize( own_offset, n + 1, "rubble::ContactSolver::own_offset" );
     const Index m = exclusiveScan( space, count, own_offset, n );
+    if ( m > kMaxIndex )
+        throw std::runtime_error(
+            "rubble: " + std::to_string( m ) + " candidate pairs on one rank; the contact lists index at most " +
+            std::to_string( kMaxIndex ) + " (run on more MPI ranks, or a smaller contact.skin_m)" );
     ensureSize( slot_i, m, "rubble::ContactSolver::slot_i" );
     ensureSize( slot_j, m, "rubble::ContactSolver::slot_j" );
     slots.resize( m );
@@ -106,8 +119,8 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                             {
                                 if ( !( all || mine( i ) || mine( j ) ) )
                                     return;
-                                si( s ) = i;
-                                sj( s ) = j;
+                                si( s ) = static_cast<SlotIndex>( i );
+                                sj( s ) = static_cast<SlotIndex>( j );
                                 ++s;
                             } );
             // Canonical order (by partner id): the force sums then do not depend on when or from
@@ -136,7 +149,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         KOKKOS_LAMBDA( const Index s ) {
             const Index j = sj( s );
             if ( j < n )
-                rslots( rev( j ) + Kokkos::atomic_fetch_add( &count( j ), Index( 1 ) ) ) = s;
+                rslots( rev( j ) + Kokkos::atomic_fetch_add( &count( j ), Index( 1 ) ) ) = static_cast<SlotIndex>( s );
         } );
     Kokkos::parallel_for(
         "rubble::ContactSolver::reverse::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),

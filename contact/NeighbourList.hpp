@@ -4,7 +4,8 @@
 // 2 r_i + skin in the cell list (a radius ratio of 8 costs each sphere ~(r_i / r_min)^3 cells, not
 // (r_max / r_min)^3). Stored as a per-owner CSR of slots (count -> scan -> fill), each owner's
 // partners sorted by id, and a reverse CSR (partner -> its slots, sorted by owner id) so that the
-// force gather sums every particle's contacts in a fixed order without atomics.
+// force gather sums every particle's contacts in a fixed order without atomics. Slot and particle
+// indices in the lists are 32-bit (4 bytes less per slot and array; a rank holds < 2^32 of each).
 #include "CellList.hpp"
 #include "ContactSlots.hpp"
 
@@ -15,11 +16,14 @@ struct PairList
 {
     using MemSpace = typename ExecSpace::memory_space;
     using IndexView = Kokkos::View<Index*, MemSpace>;
+    using SlotIndex = std::uint32_t;
+    using SlotIndexView = Kokkos::View<SlotIndex*, MemSpace>;
 
-    IndexView own_offset; // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
-    IndexView slot_i, slot_j;
-    IndexView rev_offset, rev_slots; // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
-    ContactSlots<MemSpace> slots;    // key (id_i, id_j), history, touching, force
+    IndexView own_offset;         // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
+    SlotIndexView slot_i, slot_j; // the slot's particles
+    IndexView rev_offset;         // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
+    SlotIndexView rev_slots;
+    ContactSlots<MemSpace> slots; // key (id_i, id_j), history, touching, force
 
     PairList();
     // Rebuilds the slots of p's owned particles from the cell list (keys set; history not). With a

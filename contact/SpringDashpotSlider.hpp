@@ -105,6 +105,17 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& 
     return mag > limit ? ( limit / mag ) * out : out;
 }
 
+// The same element for a displacement along a fixed axis (twisting about n): scalars, the same
+// rules (slip when k |delta| >= limit; output capped at limit).
+KOKKOS_FORCEINLINE_FUNCTION double springDashpotSlider( double k, double c, double& delta, double rate, double limit )
+{
+    const double spring = k * Kokkos::Experimental::fabs( delta );
+    if ( spring >= limit )
+        delta = spring > 0.0 ? ( limit / spring ) * delta : 0.0;
+    const double out = k * delta + c * rate;
+    return Kokkos::Experimental::fabs( out ) > limit ? ( out > 0.0 ? limit : -limit ) : out;
+}
+
 // The full model: linear spring-dashpot normal force, tangential stick-slip, twisting and rolling
 // spring-dashpot-sliders with Jiang et al.'s (2015) beta parameters.
 struct SpringDashpotSlider
@@ -145,12 +156,13 @@ struct SpringDashpotSlider
 
         const double bR = m.beta * c.R;
         const double bR2 = bR * bR;
-        // Twisting (Eqs. 3-5, 11-12): omega_T along n; delta_T kept along the new normal.
-        const Vec3 w_t = dot( c.dw, c.n ) * c.n;
-        h.delta_t = dot( h.delta_t, h.normal_prev ) * c.n;
-        h.delta_t += dt * w_t;
+        // Twisting (Eqs. 3-5, 11-12): omega_T = (dw.n) n; delta_T = delta_t n stays along the
+        // normal (a scalar: it turns with n by construction).
+        const double w_tn = dot( c.dw, c.n );
+        const Vec3 w_t = w_tn * c.n;
+        h.delta_t += dt * w_tn;
         const Vec3 m_t =
-            springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_t, m.mu_t * bR * m.mu_s * fn );
+            springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_tn, m.mu_t * bR * m.mu_s * fn ) * c.n;
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );

@@ -42,11 +42,16 @@ Index exclusiveScan( const ExecSpace& space, const View& counts, const View& off
     return total;
 }
 
+// The capacity an array grows to when it must hold n entries: 1/16 of headroom, so that a list
+// whose size drifts up by a few percent between rebuilds is not reallocated each time, without
+// the 50% a doubling-style policy would hold in reserve (docs/performance.md, "Memory").
+inline std::size_t grownCapacity( std::size_t n ) { return n + n / 16 + 64; }
+
 // Grows v to hold at least n entries (uninitialised, with headroom); never shrinks.
 template <class View>
 void ensureSize( View& v, std::size_t n, const char* label )
 {
     if ( v.extent( 0 ) < n )
-        v = View( Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), n + n / 2 + 16 );
+        v = View( Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), grownCapacity( n ) );
 }
 } // namespace rubble

@@ -63,6 +63,29 @@ std::vector<double> readVec3Table( const Hdf5File& f, const std::string& name, s
         throw nonFinite( f, name );
     return v;
 }
+
+// The exact twisting angles (M; written when the table has them, one per contact).
+void writeTwist( Hdf5File& f, const std::string& name, const std::vector<double>& twist, std::size_t rows )
+{
+    if ( twist.size() == rows && rows > 0 )
+        f.writeDataset( name, twist, { rows } );
+}
+
+// The twisting angles if the file has them (checkpoints before 2026-12-21 hold only delta_t, M x 3:
+// empty, and the history import takes delta_t . normal_prev).
+std::vector<double> readTwist( const Hdf5File& f, const std::string& name, std::size_t rows )
+{
+    if ( !f.exists( name ) )
+        return {};
+    std::vector<std::uint64_t> dims;
+    auto v = f.readDataset<double>( name, &dims );
+    if ( dims.size() != 1 || dims[0] != rows )
+        throw IoError( "'" + f.path() + "': dataset '" + name + "' should hold " + std::to_string( rows ) +
+                       " values (one per contact)" );
+    if ( !allFinite( v ) )
+        throw nonFinite( f, name );
+    return v;
+}
 } // namespace
 
 namespace
@@ -183,6 +206,7 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
             writeVec3Table( f, "/checkpoint/contacts/delta_t", c.contacts.delta_t );
             writeVec3Table( f, "/checkpoint/contacts/delta_r", c.contacts.delta_r );
             writeVec3Table( f, "/checkpoint/contacts/normal_prev", c.contacts.normal_prev );
+            writeTwist( f, "/checkpoint/contacts/twist", c.contacts.twist, c.contacts.size() );
             f.createGroup( "/checkpoint/walls" );
             f.writeDataset( "/checkpoint/walls/wall_index", c.walls.wall_index, { c.walls.size() } );
             f.writeDataset( "/checkpoint/walls/particle_id", c.walls.particle_id, { c.walls.size() } );
@@ -190,6 +214,7 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
             writeVec3Table( f, "/checkpoint/walls/delta_t", c.walls.delta_t );
             writeVec3Table( f, "/checkpoint/walls/delta_r", c.walls.delta_r );
             writeVec3Table( f, "/checkpoint/walls/normal_prev", c.walls.normal_prev );
+            writeTwist( f, "/checkpoint/walls/twist", c.walls.twist, c.walls.size() );
             f.createGroup( "/checkpoint/modules" );
             for ( const auto& [name, values] : c.modules )
                 f.writeDataset( "/checkpoint/modules/" + name, values, { values.size() } );
@@ -277,6 +302,7 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
         c.contacts.delta_t = readVec3Table( f, "/checkpoint/contacts/delta_t", m );
         c.contacts.delta_r = readVec3Table( f, "/checkpoint/contacts/delta_r", m );
         c.contacts.normal_prev = readVec3Table( f, "/checkpoint/contacts/normal_prev", m );
+        c.contacts.twist = readTwist( f, "/checkpoint/contacts/twist", m );
         c.walls.wall_index = f.readDataset<std::uint64_t>( "/checkpoint/walls/wall_index" );
         c.walls.particle_id = f.readDataset<std::uint64_t>( "/checkpoint/walls/particle_id" );
         const std::size_t w = c.walls.size();
@@ -287,6 +313,7 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
         c.walls.delta_t = readVec3Table( f, "/checkpoint/walls/delta_t", w );
         c.walls.delta_r = readVec3Table( f, "/checkpoint/walls/delta_r", w );
         c.walls.normal_prev = readVec3Table( f, "/checkpoint/walls/normal_prev", w );
+        c.walls.twist = readTwist( f, "/checkpoint/walls/twist", w );
         for ( const auto& object : f.listObjects() )
             if ( object.rfind( "/checkpoint/modules/", 0 ) == 0 )
                 c.modules[object.substr( 20 )] = f.readDataset<double>( object );

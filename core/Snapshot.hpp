@@ -8,8 +8,8 @@
 //   /particles/<f>    one dataset per field of ParticleState::forEachField (N or N x 3)
 //   /checkpoint       only in checkpoints: everything needed to resume bitwise
 //     attrs           rng_state (4 x uint64 in /checkpoint/rng_state)
-//     contacts/       id_pair (M x 2 uint64), delta_s, delta_t, delta_r, normal_prev (M x 3)
-//     walls/          wall_index, particle_id (M), delta_s, delta_t, delta_r, normal_prev (M x 3)
+//     contacts/       id_pair (M x 2 uint64), delta_s, delta_t, delta_r, normal_prev (M x 3), twist (M)
+//     walls/          wall_index, particle_id (M), delta_s, delta_t, delta_r, normal_prev (M x 3), twist (M)
 //     modules/<name>  float64 state vectors of stateful modules (spin controller, shaker, ...)
 //   /analysis         only in snapshots of runs with analysis (kAnalysisFields, RVE tables)
 //
@@ -41,12 +41,13 @@ struct RunMetadata
 struct PairHistoryTable
 {
     std::vector<std::uint64_t> id_pair;                         // 2 per contact: (id_i, id_j), id_i < id_j
-    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact
+    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact (delta_t = twist normal_prev)
+    std::vector<double> twist; // 1 per contact: the twisting angle along normal_prev (rad), exact; or empty
     std::size_t size() const { return id_pair.size() / 2; }
     bool operator==( const PairHistoryTable& o ) const
     {
         return id_pair == o.id_pair && delta_s == o.delta_s && delta_t == o.delta_t && delta_r == o.delta_r &&
-               normal_prev == o.normal_prev;
+               normal_prev == o.normal_prev && twist == o.twist;
     }
 };
 
@@ -54,12 +55,13 @@ struct PairHistoryTable
 struct WallHistoryTable
 {
     std::vector<std::uint64_t> wall_index, particle_id;
-    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact
+    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact (delta_t = twist normal_prev)
+    std::vector<double> twist;                                  // 1 per contact, as for pairs
     std::size_t size() const { return particle_id.size(); }
     bool operator==( const WallHistoryTable& o ) const
     {
         return wall_index == o.wall_index && particle_id == o.particle_id && delta_s == o.delta_s &&
-               delta_t == o.delta_t && delta_r == o.delta_r && normal_prev == o.normal_prev;
+               delta_t == o.delta_t && delta_r == o.delta_r && normal_prev == o.normal_prev && twist == o.twist;
     }
 };
 

@@ -98,6 +98,7 @@ TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
     h.x( 1, 0 ) = 1.999; // overlap 1 mm: 10 N at k = 1e4 N/m, they stay in contact
     h.x( 2, 0 ) = 50.0;  // a bystander, so that re-sorting really moves indices
     h.v( 1, 1 ) = 1e-3;
+    h.omega( 1, 0 ) = 0.05; // spin about the line of centres: the twisting spring loads too
     h.id( 0 ) = 40;
     h.id( 1 ) = 10;
     h.id( 2 ) = 20;
@@ -138,6 +139,20 @@ TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
         for ( int d = 0; d < 3; ++d )
             EXPECT_EQ( f1.force( i, d ), f2.force( i, d ) );
     EXPECT_TRUE( fresh.exportPairHistory() == rig.solver.exportPairHistory() );
+
+    // A checkpoint written before the twist was stored as a scalar (no `twist` column): the
+    // import takes delta_T . normal_prev, the same angle to round-off.
+    ASSERT_GT( std::abs( after.delta_t ), 0.0 );
+    PairHistoryTable older = rig.solver.exportPairHistory();
+    ASSERT_EQ( older.twist.size(), older.size() );
+    older.twist.clear();
+    ContactSolver<ExecSpace> from_older( params( 1e4, 0.1 ) );
+    from_older.importHistory( older, rig.solver.exportWallHistory() );
+    zeroForces( space, rig.p );
+    from_older.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 0.0 );
+    ContactHistory read_back;
+    ASSERT_TRUE( from_older.findPairHistory( 10, 40, read_back ) );
+    EXPECT_NEAR( read_back.delta_t, after.delta_t, 1e-14 * std::abs( after.delta_t ) );
 }
 
 TEST( ContactDetection, GrowingListsNeverDropAContact )

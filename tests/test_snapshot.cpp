@@ -111,6 +111,7 @@ TEST( Snapshot, CheckpointKeepsHistoryAndModuleState )
             c.contacts.delta_r.push_back( rng.uniform() );
             c.contacts.normal_prev.push_back( rng.uniform() );
         }
+        c.contacts.twist.push_back( rng.uniform() ); // (the walls' table has none: an older checkpoint's)
     }
     c.walls.wall_index = { 0 };
     c.walls.particle_id = { 3 };
