@@ -9,16 +9,16 @@ namespace rubble
 // Geometry and kinematics of one contact, seen from particle i.
 struct ContactPoint
 {
-    Vec3 n;             // unit normal from i towards j (towards the wall)
-    double overlap = 0; // x = r_i + r_j - |x_j - x_i| > 0
-    double l_i = 0;     // lever arm r_i - x/2 (contact point at the middle of the overlap)
-    double l_j = 0;     // lever arm r_j - x/2 (unused for walls)
-    double inv_l_j = 0; // 1 / l_j; 0 for a wall (infinite radius)
-    double R = 0;       // effective radius r_i r_j / (r_i + r_j); r_i for a wall
-    double mu = 0;      // reduced mass m_i m_j / (m_i + m_j); m_i for a wall
-    Vec3 v_c;           // velocity of j's contact point relative to i's
-    Vec3 dw;            // omega_j - omega_i
-    double spin_n = 0;  // the pair's mean spin about n, 1/2 (omega_i + omega_j).n; omega_i.n for a wall
+    Vec3 n;                // unit normal from i towards j (towards the wall)
+    double overlap = 0;    // x = r_i + r_j - |x_j - x_i| > 0
+    double l_i = 0;        // lever arm r_i - x/2 (contact point at the middle of the overlap)
+    double l_j = 0;        // lever arm r_j - x/2 (unused for walls)
+    double roll_lever = 0; // 1/2 (1/l_i - 1/l_j) of Eq. 7 (1/l_j = 0 for a wall: infinite radius)
+    double R = 0;          // effective radius r_i r_j / (r_i + r_j); r_i for a wall
+    double mu = 0;         // reduced mass m_i m_j / (m_i + m_j); m_i for a wall
+    Vec3 v_c;              // velocity of j's contact point relative to i's
+    Vec3 dw;               // omega_j - omega_i
+    double spin_n = 0;     // the pair's mean spin about n, 1/2 (omega_i + omega_j).n; omega_i.n for a wall
 };
 
 struct ContactResult
@@ -40,7 +40,7 @@ KOKKOS_INLINE_FUNCTION ContactPoint pairContact( const Vec3& xi, const Vec3& xj,
     c.overlap = ri + rj - dist;
     c.l_i = ri - 0.5 * c.overlap;
     c.l_j = rj - 0.5 * c.overlap;
-    c.inv_l_j = 1.0 / c.l_j;
+    c.roll_lever = 0.5 * ( c.l_j - c.l_i ) / ( c.l_i * c.l_j ); // (one division)
     c.R = ri * rj / ( ri + rj );
     c.mu = mi * mj / ( mi + mj );
     c.v_c = ( vj - c.l_j * cross( wj, c.n ) ) - ( vi + c.l_i * cross( wi, c.n ) );
@@ -59,7 +59,7 @@ KOKKOS_INLINE_FUNCTION ContactPoint wallContact( const Vec3& n, double gap, doub
     c.overlap = ri - gap;
     c.l_i = ri - 0.5 * c.overlap;
     c.l_j = 0.0;
-    c.inv_l_j = 0.0;
+    c.roll_lever = 0.5 / c.l_i;
     c.R = ri;
     c.mu = mi;
     c.v_c = v_wall - ( vi + c.l_i * cross( wi, c.n ) );

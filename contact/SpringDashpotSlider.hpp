@@ -34,9 +34,9 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3&
 // a spinning body turns under it (first order in Omega dt, and it accumulates). Rigid motion of the
 // pair with the spin along n is followed exactly; with a general spin the composition matches the
 // rigid rotation to second order per step (tests/test_contact_laws.cpp). The turn is set up once
-// per contact (one sin, one cos) and applied to delta_S and delta_R; the final projection onto the
-// tangent plane at the spring's length removes round-off. Under contact.spring_frame = "normal"
-// (not frame-indifferent) only that projection is applied.
+// per contact (one sin, one cos) and applied to delta_S and delta_R; a final projection onto the
+// tangent plane removes round-off. Under contact.spring_frame = "normal" (not frame-indifferent),
+// and where the normal flipped, only the projection at the spring's length (rotateIntoPlane) is applied.
 struct PairTurn
 {
     Vec3 n;                      // this step's normal
@@ -53,11 +53,12 @@ struct PairTurn
         t.n = n_now;
         return t;
     }
-    // The "pair" update. A new contact has n_prev = 0: nothing to follow.
+    // The "pair" update. A new contact has n_prev = 0: nothing to follow (projection at length).
     KOKKOS_INLINE_FUNCTION static PairTurn withPair( const Vec3& n_prev, const Vec3& n_now, double phi )
     {
         PairTurn t = projectionOnly( n_now );
-        if ( dot( n_prev, n_now ) > -0.5 )
+        // (n_prev = 0: a new contact, or springs set without a normal: no plane to follow from.)
+        if ( dot( n_prev, n_now ) > -0.5 && norm2( n_prev ) > 0.0 )
         {
             t.follow_normal = true;
             t.s = cross( n_prev, n_now );
@@ -66,25 +67,44 @@ struct PairTurn
         if ( phi != 0.0 )
         {
             t.spin = true;
-            t.cos_phi = Kokkos::Experimental::cos( phi );
-            t.sin_phi = Kokkos::Experimental::sin( phi );
+            // The turn per step is small (Omega dt ~ 1e-4 rad in a spin-up): below 1e-2 rad the
+            // series to phi^6 / phi^7 is exact in double precision (the next terms < 3e-21
+            // relative), where libm's sincos took 5% of the contact kernel's time.
+            if ( Kokkos::Experimental::fabs( phi ) < 1e-2 )
+            {
+                const double p2 = phi * phi;
+                t.cos_phi = 1.0 - 0.5 * p2 * ( 1.0 - p2 * ( 1.0 / 12.0 ) * ( 1.0 - p2 * ( 1.0 / 30.0 ) ) );
+                t.sin_phi =
+                    phi * ( 1.0 - p2 * ( 1.0 / 6.0 ) * ( 1.0 - p2 * ( 1.0 / 20.0 ) * ( 1.0 - p2 * ( 1.0 / 42.0 ) ) ) );
+            }
+            else
+            {
+                t.cos_phi = Kokkos::Experimental::cos( phi );
+                t.sin_phi = Kokkos::Experimental::sin( phi );
+            }
         }
         return t;
     }
 
     KOKKOS_FORCEINLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
     {
-        if ( norm2( delta ) == 0.0 )
-            return delta;
-        Vec3 d = delta;
-        if ( follow_normal )
+        if ( !follow_normal ) // (a new contact, a flipped normal, or the "normal" update)
         {
-            const Vec3 sv = cross( s, d );
-            d = d + sv + inv_one_plus_dot * cross( s, sv );
+            Vec3 d = delta;
+            if ( spin )
+                d = cos_phi * d + sin_phi * cross( n, d ) + ( ( 1.0 - cos_phi ) * dot( n, d ) ) * n;
+            return rotateIntoPlane( d, n );
         }
+        // delta lies in the plane of n_prev (it was projected there, and its increments u_t dt,
+        // omega_R dt are tangential); the rotation n_prev -> n takes it into the plane of n and
+        // keeps its length, the turn about n keeps both (so its part along n, zero to round-off,
+        // is left out). What is left off the plane is round-off: project it out; the length
+        // changes by its square, below round-off, so it is not restored (no square root).
+        const Vec3 sv = cross( s, delta );
+        Vec3 d = delta + sv + inv_one_plus_dot * cross( s, sv );
         if ( spin )
-            d = cos_phi * d + sin_phi * cross( n, d ) + ( ( 1.0 - cos_phi ) * dot( n, d ) ) * n;
-        return rotateIntoPlane( d, n );
+            d = cos_phi * d + sin_phi * cross( n, d );
+        return d - dot( d, n ) * n;
     }
 };
 
@@ -137,13 +157,14 @@ struct SpringDashpotSlider
     KOKKOS_FORCEINLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
     {
         ContactResult out;
-        // Normal (Eq. 2): F_N = -k_N x n + C_N u_n.
-        const Vec3 u_n = dot( c.v_c, c.n ) * c.n;
-        const Vec3 u_t = c.v_c - u_n;
+        // Normal (Eq. 2): F_N = -k_N x n + C_N u_n = (-k_N x + C_N u_n.n) n, |F_N| = |-k_N x + C_N u_n.n|.
+        const double v_n = dot( c.v_c, c.n );
+        const Vec3 u_t = c.v_c - v_n * c.n;
         const double sqrt_k_mu = Kokkos::Experimental::sqrt( m.k_n * c.mu );
         const double c_n = c_hat_n * sqrt_k_mu;
-        const Vec3 f_n = ( -m.k_n * c.overlap ) * c.n + c_n * u_n;
-        const double fn = norm( f_n );
+        const double f_n_along = -m.k_n * c.overlap + c_n * v_n;
+        const Vec3 f_n = f_n_along * c.n;
+        const double fn = Kokkos::Experimental::fabs( f_n_along );
 
         // Tangential (Eq. 2): delta_S turned with the pair (PairTurn), advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
@@ -165,7 +186,7 @@ struct SpringDashpotSlider
             springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_tn, m.mu_t * bR * m.mu_s * fn ) * c.n;
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
-        const Vec3 w_r = ( c.dw - w_t ) + ( 0.5 * ( 1.0 / c.l_i - c.inv_l_j ) ) * cross( c.n, u_t );
+        const Vec3 w_r = ( c.dw - w_t ) + c.roll_lever * cross( c.n, u_t );
         h.delta_r = turn.apply( h.delta_r );
         h.delta_r += dt * w_r;
         const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
