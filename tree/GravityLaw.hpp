@@ -16,8 +16,11 @@ namespace rubble
 KOKKOS_INLINE_FUNCTION void softenedPairTerm( double dx, double dy, double dz, double s, double gm, bool self,
                                               double& ax, double& ay, double& az, double& ph )
 {
+    // `self` selects only the mass: its d = 0 gives D = s > 0, a finite term times g = 0. (A select of D2 as well kept
+    // GCC from if-converting the tree walk's particle loops: they ran scalar, ~2x slower.)
     const double d2 = dx * dx + dy * dy + dz * dz;
-    const double D2 = self ? 1.0 : ( d2 > s * s ? d2 : s * s );
+    const double s2 = s * s;
+    const double D2 = d2 > s2 ? d2 : s2;
     const double g = self ? 0.0 : gm;
     const double inv_D = 1.0 / Kokkos::Experimental::sqrt( D2 );
     const double gm_D3 = g * inv_D * inv_D * inv_D;

@@ -225,9 +225,10 @@ struct TreeWalkKernel
             for ( int u = 0; u < kLanes; ++u )
             {
                 const Index q = j + u;
+                const double rq = part( 3 * kParts + q );
                 softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
-                                  part( 3 * kParts + q ) < rk ? part( 3 * kParts + q ) : rk, part( 4 * kParts + q ),
-                                  part( 5 * kParts + q ) == kd, ax[u], ay[u], az[u], ph[u] );
+                                  rq < rk ? rq : rk, part( 4 * kParts + q ), part( 5 * kParts + q ) == kd, ax[u], ay[u],
+                                  az[u], ph[u] );
             }
         for ( Index q = np_main; q < np; ++q )
             softenedPairTerm( part( q ) - xk, part( kParts + q ) - yk, part( 2 * kParts + q ) - zk,
