@@ -37,7 +37,15 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
     double wall_d = 0.0;
     for ( const auto& w : _params.walls )
         wall_d = std::max( wall_d, norm( w.offset( t ) - w.offset( _t_built ) ) );
-    const double d = std::sqrt( max_d2 );
+    double d = std::sqrt( max_d2 );
+    // Without walls only pair distances matter: the displacement other than the pile's rigid motion
+    // since the build bounds them as well (RigidMotionFit.hpp), and a spinning pile keeps its list.
+    if ( _params.walls.empty() && 2.0 * d >= _cells.skin )
+    {
+        const RigidMotion motion = _fit.fit( space, x0, x, p.size() );
+        if ( motion.valid )
+            d = std::min( d, RigidMotionFit<ExecSpace>::maxResidual( space, x0, x, p.size(), motion ) );
+    }
     // Two particles approach by at most 2d, a particle and a wall by d + wall_d.
     return 2.0 * d >= _cells.skin || d + wall_d >= _cells.skin;
 }

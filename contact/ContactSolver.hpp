@@ -2,7 +2,8 @@
 // Contact detection and forces for spheres and walls (SPEC "Contact"), the solver that runs the
 // rooms of contact/:
 //
-//   build (when some particle moved more than half the skin, or the order changed):
+//   build (when some particle moved more than half the skin, or the order changed; without walls,
+//   moved other than with the pile's best-fit rigid motion: RigidMotionFit.hpp):
 //     CellList (hashed cells of 2 r_min + skin) -> PairList (candidate pairs, CSR by owner and
 //     reverse CSR by partner; NeighbourList.hpp) -> WallList (particle-wall slots) -> history
 //     carried over by id pair (ContactHistoryStore).
@@ -17,6 +18,7 @@
 #include "ContactForces.hpp"
 #include "ContactHistoryStore.hpp"
 #include "NeighbourList.hpp"
+#include "RigidMotionFit.hpp"
 #include "SpringDashpotSlider.hpp"
 #include "WallList.hpp"
 #include "Walls.hpp"
@@ -110,6 +112,7 @@ class ContactSolver
     Index _n_built = 0, _n_all_built = 0;
     double _t_built = 0.0;
     Vec3View _x_built;
+    RigidMotionFit<ExecSpace> _fit; // the rebuild test's rigid motion since the build
 
     CellList<ExecSpace> _cells;
     PairList<ExecSpace> _pairs;

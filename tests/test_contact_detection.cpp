@@ -1,5 +1,6 @@
 // Contact detection and history: the neighbour list equals an O(N^2) search on polydisperse sets
-// (radius ratio 8), history survives rebuilds, re-sorting and checkpoints, and the result does
+// (radius ratio 8), history survives rebuilds, re-sorting and checkpoints, a pile turning as a
+// rigid body keeps its list (and still finds every contact when it deforms), and the result does
 // not depend on the execution space.
 #include "ContactRig.hpp"
 
@@ -153,6 +154,113 @@ TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
     ContactHistory read_back;
     ASSERT_TRUE( from_older.findPairHistory( 10, 40, read_back ) );
     EXPECT_NEAR( read_back.delta_t, after.delta_t, 1e-14 * std::abs( after.delta_t ) );
+}
+
+namespace
+{
+// A rotation by angle a about the unit axis u (Rodrigues), as rows.
+void rotationMatrix( const Vec3& u, double a, double R[3][3] )
+{
+    const double c = std::cos( a ), s = std::sin( a ), k = 1.0 - c;
+    const double ux = u.x, uy = u.y, uz = u.z;
+    const double M[3][3] = { { c + ux * ux * k, ux * uy * k - uz * s, ux * uz * k + uy * s },
+                             { uy * ux * k + uz * s, c + uy * uy * k, uy * uz * k - ux * s },
+                             { uz * ux * k - uy * s, uz * uy * k + ux * s, c + uz * uz * k } };
+    for ( int r = 0; r < 3; ++r )
+        for ( int q = 0; q < 3; ++q )
+            R[r][q] = M[r][q];
+}
+
+// Writes x = R (x0 - p) + p + shift into the device state.
+void placeRigidly( ContactRig& rig, const HostState& h0, const double R[3][3], const Vec3& p, const Vec3& shift )
+{
+    auto hx = Kokkos::create_mirror_view( rig.p.x );
+    for ( Index i = 0; i < h0.numOwned(); ++i )
+    {
+        const Vec3 a = load3( h0.x, i ) - p;
+        for ( int r = 0; r < 3; ++r )
+            hx( i, r ) = R[r][0] * a.x + R[r][1] * a.y + R[r][2] * a.z + p[r] + shift[r];
+    }
+    Kokkos::deep_copy( rig.p.x, hx );
+}
+} // namespace
+
+TEST( ContactDetection, RigidMotionFitRecoversARotation )
+{
+    HostState h = polydisperse( 700, 1.0, 4.0, 60.0, 21 );
+    Vec3View x0( "x0", h.numOwned() ), x( "x", h.numOwned() );
+    double R[3][3];
+    const Vec3 u = Vec3( 0.3, -0.5, 0.8 ) * ( 1.0 / norm( Vec3( 0.3, -0.5, 0.8 ) ) );
+    rotationMatrix( u, 1.1, R );
+    auto h0 = Kokkos::create_mirror_view( x0 );
+    auto h1 = Kokkos::create_mirror_view( x );
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( int r = 0; r < 3; ++r )
+        {
+            h0( i, r ) = h.x( i, r ) + 1000.0; // far from the origin: the sums' reference point matters
+            h1( i, r ) = R[r][0] * h.x( i, 0 ) + R[r][1] * h.x( i, 1 ) + R[r][2] * h.x( i, 2 ) - 250.0 * r;
+        }
+    Kokkos::deep_copy( x0, h0 );
+    Kokkos::deep_copy( x, h1 );
+    RigidMotionFit<ExecSpace> fit;
+    const RigidMotion m = fit.fit( ExecSpace(), x0, x, h.numOwned() );
+    ASSERT_TRUE( m.valid );
+    for ( int r = 0; r < 3; ++r )
+        for ( int q = 0; q < 3; ++q )
+            EXPECT_NEAR( m.R[r][q], R[r][q], 1e-12 ) << r << q;
+    EXPECT_LT( RigidMotionFit<ExecSpace>::maxResidual( ExecSpace(), x0, x, h.numOwned(), m ), 1e-9 );
+    // One particle moved off the rigid motion by 0.5 m: the residual sees it (the others' fit is barely disturbed).
+    h1( 17, 1 ) += 0.5;
+    Kokkos::deep_copy( x, h1 );
+    const RigidMotion m2 = fit.fit( ExecSpace(), x0, x, h.numOwned() );
+    EXPECT_NEAR( RigidMotionFit<ExecSpace>::maxResidual( ExecSpace(), x0, x, h.numOwned(), m2 ), 0.5, 0.01 );
+    // A planar set has no unique rotation: not valid (the plain test is used).
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        h0( i, 2 ) = h1( i, 2 ) = 3.0;
+    Kokkos::deep_copy( x0, h0 );
+    Kokkos::deep_copy( x, h1 );
+    EXPECT_FALSE( fit.fit( ExecSpace(), x0, x, h.numOwned() ).valid );
+}
+
+TEST( ContactDetection, ARigidlyTurningPileKeepsItsListAndFindsEveryContactWhenItDeforms )
+{
+    // A dense polydisperse clump (no walls) turned and moved as a rigid body through 1.2 rad, its
+    // far side sweeping ~40 m through a skin of 0.3 m: pair distances do not change, so the first
+    // list stays complete and is never rebuilt (the plain displacement test rebuilt it at every
+    // step here).
+    HostState h = polydisperse( 800, 0.5, 2.0, 22.0, 4 );
+    const double skin = 0.3;
+    ContactRig rig( h, params( 1e6, skin ) );
+    const auto expected = touchingBruteForce( h );
+    ASSERT_GT( expected.size(), 200u );
+    const std::size_t builds0 = rig.solver.stats().builds;
+    const Vec3 u = Vec3( 1.0, 2.0, 2.0 ) * ( 1.0 / 3.0 ), pivot( 10.0, -4.0, 7.0 );
+    double R[3][3];
+    for ( int k = 1; k <= 60; ++k )
+    {
+        rotationMatrix( u, 0.02 * k, R );
+        placeRigidly( rig, h, R, pivot, Vec3( 0.05 * k, 0.0, -0.02 * k ) );
+        rig.forces( 0.0 );
+        ASSERT_EQ( touchingFound( rig.solver ), expected ) << "frame " << k;
+    }
+    EXPECT_EQ( rig.solver.stats().builds, builds0 );
+
+    // The same turn with every particle also jittered off the rigid motion (up to 0.06 m per
+    // frame, random directions, accumulating): the list must be rebuilt in time and find exactly
+    // the contacts of an O(N^2) search at every frame.
+    Random rng( 77 );
+    HostState moved = h;
+    for ( int k = 1; k <= 60; ++k )
+    {
+        for ( Index i = 0; i < moved.numOwned(); ++i )
+            for ( int d = 0; d < 3; ++d )
+                moved.x( i, d ) += rng.uniform( -0.035, 0.035 );
+        rotationMatrix( u, 0.02 * k, R );
+        placeRigidly( rig, moved, R, pivot, Vec3() );
+        rig.forces( 0.0 );
+        ASSERT_EQ( touchingFound( rig.solver ), touchingBruteForce( rig.host() ) ) << "jittered frame " << k;
+    }
+    EXPECT_GT( rig.solver.stats().builds, builds0 + 1 );
 }
 
 TEST( ContactDetection, GrowingListsNeverDropAContact )

@@ -78,8 +78,10 @@ std::vector<ConfigKey> contactConfigKeys()
                   "rebuild). One rank: unused.",
                   1.0, 1e6 ),
         floatKey( "contact.skin_m", 0.0, "m",
-                  "Neighbour-list skin; the list is rebuilt when a particle has moved half of it. 0 = 0.2 r_min.", 0.0,
-                  inf ),
+                  "Neighbour-list skin; the list is rebuilt when a particle has moved half of it (without walls: moved "
+                  "other than with the pile's best-fit rigid motion, so a spinning pile keeps its list). 0 = 0.2 "
+                  "r_min.",
+                  0.0, inf ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
         floatKey( "contact.overlap_stop_fraction", 0.05, "",

@@ -106,6 +106,7 @@ class Simulation
             };
             _forces->setTimers( &_timers );
             const auto loop_start = std::chrono::steady_clock::now();
+            const std::size_t builds_start = _forces->contactStats() ? _forces->contactStats()->builds : 0;
             while ( _time < t_end - eps && ( max_steps == 0 || _step - first_step < max_steps ) && !disruptionStop() )
             {
                 // The last step is shortened to end exactly at t_end (KDK with a variable step stays
@@ -149,6 +150,8 @@ class Simulation
                 }
             }
             summary.loop_s = std::chrono::duration<double>( std::chrono::steady_clock::now() - loop_start ).count();
+            if ( _forces->contactStats() )
+                summary.list_builds = _forces->contactStats()->builds - builds_start;
             _forces->setTimers( nullptr );
         }
         summary.steps = _step - first_step;
@@ -191,6 +194,10 @@ class Simulation
                       "particle-steps/s\n%s",
                       s.loop_s, on.c_str(), static_cast<unsigned long long>( s.steps ), n,
                       s.loop_s > 0 ? n * double( s.steps ) / s.loop_s : 0.0, _timers.report( s.loop_s ).c_str() );
+        if ( _forces->contactStats() )
+            std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps)\n",
+                          static_cast<unsigned long long>( s.list_builds ),
+                          s.list_builds > 0 ? double( s.steps ) / double( s.list_builds ) : double( s.steps ) );
     }
 
     void startFresh()

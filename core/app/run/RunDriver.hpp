@@ -24,7 +24,8 @@ struct RunSummary
     std::uint64_t final_step = 0;
     double final_time_s = 0.0;
     double wall_s = 0.0;
-    double loop_s = 0.0; // the step loop alone (no set-up, no final writes), s
+    double loop_s = 0.0;           // the step loop alone (no set-up, no final writes), s
+    std::uint64_t list_builds = 0; // neighbour-list builds in the loop
     std::string output_dir, last_snapshot, last_checkpoint, diagnostics, collection;
     bool interrupted = false; // stopped by SIGINT/SIGTERM after writing a checkpoint
 };

@@ -1,0 +1,50 @@
+#pragma once
+// The neighbour list's displacement test with the pile's rigid motion factored out.
+//
+// A list built at positions x0 holds every pair within r_i + r_j + skin; it stays complete while
+// no pair has approached by the skin. Distances do not change under a rigid motion, so for any
+// rotation R and points c0, c the mapped positions y_i = R^T (x_i - c) + c0 have the same pair
+// distances as x_i, and two particles have approached by at most 2 max_i |y_i - x0_i|. With R = I
+// that is the plain displacement test; with the best-fit rotation of the particles since the build
+// (Kabsch: the polar factor of sum (x0_i - c0)(x_i - c)^T, c0 and c the centroids) a pile spinning
+// as a body no longer rebuilds every few steps because its surface sweeps through the skin
+// (at T = 2.3 h a 400-m pile's equator moves 0.3 m per second). Both bounds are safe, whatever R
+// is; the fit only decides how long the list lasts. Walls do not turn with the pile: a solver with
+// walls uses the plain test only (ContactSolver::needsRebuild).
+//
+// The sums are taken in blocks of kBlock particles, each block in index order, and the blocks are
+// added in order on the host: the fit, and so the rebuild steps, are the same bits for any thread
+// count (docs/physics.md, "Determinism").
+#include "core/ParticleState.hpp"
+
+namespace rubble
+{
+struct RigidMotion
+{
+    double R[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }; // x - c ~ R (x0 - c0)
+    Vec3 c0, c;                                                 // centroids at the build and now
+    bool valid = false; // false: too few particles or a degenerate (planar, collinear) set
+};
+
+// The first-moment and cross-moment sums of n particle pairs (x0_i, x_i), relative to the
+// reference point o (which keeps the cancellation small): s0 = sum (x0 - o), s = sum (x - o),
+// m = sum (x0 - o)(x - o)^T. Returns the best-fit rotation (RigidMotionFit.cpp).
+RigidMotion rigidMotionFromSums( double n, const Vec3& o, const double s0[3], const double s[3], const double m[3][3] );
+
+template <class ExecSpace>
+struct RigidMotionFit
+{
+    using MemSpace = typename ExecSpace::memory_space;
+    using Vec3View = Kokkos::View<double* [3], MemSpace>;
+    static constexpr Index kBlock = 512;
+
+    // The best-fit rigid motion taking x0(0..n-1) to x(0..n-1).
+    RigidMotion fit( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n );
+
+    // max_i |R^T (x_i - c) - (x0_i - c0)|: how far a particle moved other than with the body.
+    static double maxResidual( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n,
+                               const RigidMotion& motion );
+
+    Kokkos::View<double* [18], MemSpace> _blocks; // per block: s0[3], s[3], m[9], and the reference point o
+};
+} // namespace rubble
