@@ -1,5 +1,5 @@
 // The run driver end to end: outputs, energy, restart against no restart (bitwise), refusal to
-// overwrite, and the safety stop with a checkpoint.
+// overwrite, the safety stop with a checkpoint, and the gravity refresh in seconds.
 #include "core/Error.hpp"
 #include "core/FolderLock.hpp"
 #include "core/Hdf5File.hpp"
@@ -325,6 +325,41 @@ TEST( Run, ABadParticleFileIsRefusedWithTheParticleNamed )
     EXPECT_NE( e.find( "same id as particle" ), std::string::npos ) << e;
     e = attempt( []( HostState& h ) { h.x( 1, 0 ) = 0.0; } );
     EXPECT_NE( e.find( "same position as particle" ), std::string::npos ) << e;
+}
+
+TEST( Run, GravityRefreshInSecondsIsWholeStepsOfTheTimeStep )
+{
+    // gravity.refresh_s = 23 s at dt = 5 s is every floor(23 / 5) = 4 steps: the same bits as
+    // gravity.refresh_steps = 4, also across a restart between refreshes (the kept field is restored
+    // only if the refresh is known before the checkpoint is read); every step is another trajectory.
+    RunOptions o;
+    o.quiet = true;
+    auto finalParticles = [&]( const std::string& name, const std::string& key, bool split )
+    {
+        const auto dir = freshDir( name );
+        Config c = smallRun( dir );
+        c.set( key );
+        if ( split )
+        {
+            Config first = c;
+            first.set( "run.max_steps=45" ); // steps 46 and 47 use the field kept from step 44
+            runSimulation( first, o );
+            RunOptions resume = o;
+            resume.resume_latest = true;
+            runSimulation( c, resume );
+        }
+        else
+            runSimulation( c, o );
+        return readSnapshot( dir + "/snap_0000000080.h5" ).particles;
+    };
+    const HostState steps4 = finalParticles( "refresh_steps4", "gravity.refresh_steps=4", false );
+    expectSameParticles( finalParticles( "refresh_s23", "gravity.refresh_s=23", false ), steps4 );
+    expectSameParticles( finalParticles( "refresh_s23_split", "gravity.refresh_s=23", true ), steps4 );
+    const HostState every = finalParticles( "refresh_s1", "gravity.refresh_s=1", false ); // floor < 1: every step
+    bool differs = false;
+    for ( Index i = 0; i < every.numOwned() && !differs; ++i )
+        differs = every.x( i, 0 ) != steps4.x( i, 0 );
+    EXPECT_TRUE( differs );
 }
 
 TEST( Run, ARestartTakesAGivenTimeStepElseTheCheckpoints )

@@ -55,6 +55,7 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     const ContactSettings& cp = fp.contact;
     _self_gravity = gp.method != "none";
     _refresh = gp.refresh_steps;
+    _refresh_s = gp.refresh_s;
     if ( Comm::world().parallel() )
         _comm = &Comm::world();
     _rebalance = cp.rank_rebalance_imbalance;
@@ -412,6 +413,18 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
             exchangeForces( p );
         }
     }
+}
+
+std::string ForceField::setTimeStep( double dt )
+{
+    if ( !( _refresh_s > 0.0 ) || !_self_gravity || !( dt > 0.0 ) )
+        return "";
+    const double steps = std::floor( _refresh_s / dt * ( 1.0 + 1e-12 ) );
+    _refresh = steps < 1.0 ? 1 : ( steps > 1e6 ? 1000000 : static_cast<int>( steps ) );
+    char line[200];
+    std::snprintf( line, sizeof line, "self-gravity every %d steps (%.4g s; gravity.refresh_s = %g s)", _refresh,
+                   _refresh * dt, _refresh_s );
+    return line;
 }
 
 double ForceField::potentialEnergy( const State& p ) const

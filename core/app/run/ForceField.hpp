@@ -39,6 +39,10 @@ class ForceField
 
     // A time step that resolves both gravity and contacts, with its reason.
     double suggestedTimeStep( const HostState& initial, std::string& reason ) const;
+    // The run's time step: with gravity.refresh_s, the steps between gravity evaluations follow from
+    // it. Returns a line saying so (empty when gravity.refresh_steps is used as given).
+    std::string setTimeStep( double dt );
+    int gravityRefreshSteps() const { return _refresh; }
 
     double potentialEnergy( const State& p ) const; // of the last gravity evaluation
     bool hasContacts() const { return static_cast<bool>( _contacts ); }
@@ -76,6 +80,7 @@ class ForceField
     PhaseTimers* _timers = nullptr;
     bool _self_gravity = true;
     int _refresh = 1;
+    double _refresh_s = 0.0; // gravity.refresh_s
     Vec3 _g_ext;
     double _g_ramp = 0.0;
     double _k_n = 0.0, _contact_dt = 0.0;

@@ -27,6 +27,13 @@ std::vector<ConfigKey> gravityConfigKeys()
                      "Evaluate self-gravity every this many steps and keep the accelerations in between (1 = every "
                      "step). Rubble piles are quasi-static: larger values trade accuracy for speed.",
                      1, 1e6 ),
+             floatKey( "gravity.refresh_s", 0.0, "s",
+                       "Evaluate self-gravity every this much simulated time instead of gravity.refresh_steps: "
+                       "floor(refresh_s / dt) steps (at least 1) of the run's time step, so that the refresh does not "
+                       "follow dt (a polydisperse pile's step is ~20x a monodisperse one's smaller). 0 = use "
+                       "gravity.refresh_steps. The limits were the same with gravity kept for up to 20 s "
+                       "(docs/performance.md, \"Gravity refresh\").",
+                       0.0, inf ),
              floatKey( "gravity.external_x_m_s2", 0.0, "m/s^2", "Uniform external field, x component.", -1e308, 1e308 ),
              floatKey( "gravity.external_y_m_s2", 0.0, "m/s^2", "Uniform external field, y component.", -1e308, 1e308 ),
              floatKey( "gravity.external_z_m_s2", 0.0, "m/s^2",

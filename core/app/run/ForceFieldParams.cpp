@@ -8,6 +8,7 @@ ForceFieldParams ForceFieldParams::fromConfig( const Config& c )
     GravityParams& g = p.gravity;
     g.method = c.getString( "gravity.method" );
     g.refresh_steps = static_cast<int>( c.getInt( "gravity.refresh_steps" ) );
+    g.refresh_s = c.getFloat( "gravity.refresh_s" );
     g.theta = c.getFloat( "gravity.theta" );
     g.leaf_size = static_cast<int>( c.getInt( "gravity.leaf_size" ) );
     g.group_size = static_cast<int>( c.getInt( "gravity.group_size" ) );

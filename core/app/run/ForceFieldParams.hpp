@@ -13,6 +13,7 @@ struct GravityParams
 {
     std::string method; // "tree", "direct", "none"
     int refresh_steps = 1;
+    double refresh_s = 0; // > 0: refresh_steps from the time step (ForceField::setTimeStep)
     double theta = 0.5;
     int leaf_size = 16, group_size = 64;
     Vec3 external_m_s2;

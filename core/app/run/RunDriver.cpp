@@ -210,6 +210,7 @@ class Simulation
         _dt = dt_user > 0 ? dt_user : _forces->suggestedTimeStep( host, reason );
         std::fprintf( stderr, "rubble: time step %.6g s (%s)\n", _dt, reason.c_str() );
         checkFreshTimeStep( _config, _dt, reason );
+        announceGravityRefresh();
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
@@ -217,6 +218,13 @@ class Simulation
         _initial_extent = computePrincipalAxes( host ).extent[0];
         if ( _comm.writes() )
             clearEarlierRun( _dir, _options.overwrite, _options.resume_latest );
+    }
+
+    void announceGravityRefresh()
+    {
+        const std::string line = _forces->setTimeStep( _dt );
+        if ( !line.empty() )
+            std::fprintf( stderr, "rubble: %s\n", line.c_str() );
     }
 
     void makeForces( const HostState& host )
@@ -269,6 +277,7 @@ class Simulation
             _dt = dt_user;
         }
         checkStepBudget( _config, _run_params.t_end_s - _time, _dt, dt_user > 0 ? "run.dt_s" : "the checkpoint's" );
+        announceGravityRefresh(); // (before the restore: a kept field is read when gravity is not refreshed every step)
         _rng.setState( data.checkpoint.rng_state );
         _resumed = true;
         // Forces and torques of the last step come from the file (not recomputed), and the contact
