@@ -37,14 +37,12 @@ template <class T>
 void pushHistory( T& table, const ContactHistory& h )
 {
     pushVec3( table.delta_s, h.delta_s );
-    pushVec3( table.delta_t, h.delta_t * h.normal_prev ); // (the vector, for readers of the file)
     pushVec3( table.delta_r, h.delta_r );
     pushVec3( table.normal_prev, h.normal_prev );
     table.twist.push_back( h.delta_t );
 }
 
-// Row k of a history table: the exact twist where the table has it, else (a checkpoint written
-// before the twist was stored as a scalar) delta_T projected on the previous normal.
+// Row k of a history table (a file without the twist column gets it from its delta_t in readSnapshot).
 template <class T>
 ContactHistory readHistory( const T& table, std::size_t k )
 {
@@ -52,8 +50,7 @@ ContactHistory readHistory( const T& table, std::size_t k )
     h.delta_s = readVec3( table.delta_s, k );
     h.delta_r = readVec3( table.delta_r, k );
     h.normal_prev = readVec3( table.normal_prev, k );
-    h.delta_t =
-        table.twist.size() == table.size() ? table.twist[k] : dot( readVec3( table.delta_t, k ), h.normal_prev );
+    h.delta_t = table.twist[k];
     return h;
 }
 } // namespace
@@ -124,6 +121,14 @@ template <class ExecSpace>
 void ContactHistoryStore<ExecSpace>::seed( const PairHistoryTable& pairs, const WallHistoryTable& walls )
 {
     const Index np = pairs.size(), nw = walls.size();
+    auto complete = []( const auto& t )
+    {
+        return t.delta_s.size() == 3 * t.size() && t.delta_r.size() == 3 * t.size() &&
+               t.normal_prev.size() == 3 * t.size() && t.twist.size() == t.size();
+    };
+    if ( !complete( pairs ) || !complete( walls ) )
+        throw std::invalid_argument( "rubble internal error: a contact-history table's columns differ in length "
+                                     "(delta_s, delta_r, normal_prev: 3 per contact; twist: 1)" );
     Kokkos::View<ContactKey*, Kokkos::HostSpace> hk( "rubble::import_key", np + nw );
     Kokkos::View<ContactHistory*, Kokkos::HostSpace> hh( "rubble::import_hist", np + nw );
     for ( Index k = 0; k < np; ++k )
@@ -173,7 +178,7 @@ namespace
 template <class T>
 void reserveHistory( T& table, std::size_t n )
 {
-    for ( auto* v : { &table.delta_s, &table.delta_t, &table.delta_r, &table.normal_prev } )
+    for ( auto* v : { &table.delta_s, &table.delta_r, &table.normal_prev } )
         v->reserve( 3 * n );
     table.twist.reserve( n );
 }

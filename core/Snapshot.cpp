@@ -64,19 +64,40 @@ std::vector<double> readVec3Table( const Hdf5File& f, const std::string& name, s
     return v;
 }
 
-// The exact twisting angles (M; written when the table has them, one per contact).
-void writeTwist( Hdf5File& f, const std::string& name, const std::vector<double>& twist, std::size_t rows )
+// The twisting springs of a table in the file: `twist` (M, exact: a restart reads it) and `delta_t`
+// (M x 3, twist x normal_prev: the spring as a vector, for readers of the file).
+void writeTwist( Hdf5File& f, const std::string& group, const std::vector<double>& twist,
+                 const std::vector<double>& normal_prev, std::size_t rows )
 {
-    if ( twist.size() == rows && rows > 0 )
-        f.writeDataset( name, twist, { rows } );
+    if ( twist.size() != rows || normal_prev.size() != 3 * rows )
+        throw IoError( "'" + f.path() + "': " + group + " history table holds " + std::to_string( twist.size() ) +
+                       " twists and " + std::to_string( normal_prev.size() / 3 ) + " normals for " +
+                       std::to_string( rows ) + " contacts" );
+    std::vector<double> delta_t( 3 * rows );
+    for ( std::size_t k = 0; k < 3 * rows; ++k )
+        delta_t[k] = twist[k / 3] * normal_prev[k];
+    writeVec3Table( f, group + "/delta_t", delta_t );
+    if ( rows > 0 )
+        f.writeDataset( group + "/twist", twist, { rows } );
 }
 
-// The twisting angles if the file has them (checkpoints before 2026-12-21 hold only delta_t, M x 3:
-// empty, and the history import takes delta_t . normal_prev).
-std::vector<double> readTwist( const Hdf5File& f, const std::string& name, std::size_t rows )
+// The twisting angles: `twist` where the file has it, else (checkpoints before 2026-12-21 hold only
+// delta_t, M x 3) delta_t . normal_prev.
+std::vector<double> readTwist( const Hdf5File& f, const std::string& group, const std::vector<double>& normal_prev,
+                               std::size_t rows )
 {
+    const std::string name = group + "/twist";
     if ( !f.exists( name ) )
-        return {};
+    {
+        const auto delta_t = readVec3Table( f, group + "/delta_t", rows );
+        std::vector<double> twist( rows );
+        for ( std::size_t k = 0; k < rows; ++k )
+            twist[k] = delta_t[3 * k] * normal_prev[3 * k] + delta_t[3 * k + 1] * normal_prev[3 * k + 1] +
+                       delta_t[3 * k + 2] * normal_prev[3 * k + 2];
+        if ( !allFinite( twist ) ) // (finite factors, an overflowing product)
+            throw nonFinite( f, group + "/delta_t" );
+        return twist;
+    }
     std::vector<std::uint64_t> dims;
     auto v = f.readDataset<double>( name, &dims );
     if ( dims.size() != 1 || dims[0] != rows )
@@ -203,18 +224,16 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
             f.createGroup( "/checkpoint/contacts" );
             f.writeDataset( "/checkpoint/contacts/id_pair", c.contacts.id_pair, { c.contacts.size(), 2 } );
             writeVec3Table( f, "/checkpoint/contacts/delta_s", c.contacts.delta_s );
-            writeVec3Table( f, "/checkpoint/contacts/delta_t", c.contacts.delta_t );
             writeVec3Table( f, "/checkpoint/contacts/delta_r", c.contacts.delta_r );
             writeVec3Table( f, "/checkpoint/contacts/normal_prev", c.contacts.normal_prev );
-            writeTwist( f, "/checkpoint/contacts/twist", c.contacts.twist, c.contacts.size() );
+            writeTwist( f, "/checkpoint/contacts", c.contacts.twist, c.contacts.normal_prev, c.contacts.size() );
             f.createGroup( "/checkpoint/walls" );
             f.writeDataset( "/checkpoint/walls/wall_index", c.walls.wall_index, { c.walls.size() } );
             f.writeDataset( "/checkpoint/walls/particle_id", c.walls.particle_id, { c.walls.size() } );
             writeVec3Table( f, "/checkpoint/walls/delta_s", c.walls.delta_s );
-            writeVec3Table( f, "/checkpoint/walls/delta_t", c.walls.delta_t );
             writeVec3Table( f, "/checkpoint/walls/delta_r", c.walls.delta_r );
             writeVec3Table( f, "/checkpoint/walls/normal_prev", c.walls.normal_prev );
-            writeTwist( f, "/checkpoint/walls/twist", c.walls.twist, c.walls.size() );
+            writeTwist( f, "/checkpoint/walls", c.walls.twist, c.walls.normal_prev, c.walls.size() );
             f.createGroup( "/checkpoint/modules" );
             for ( const auto& [name, values] : c.modules )
                 f.writeDataset( "/checkpoint/modules/" + name, values, { values.size() } );
@@ -299,10 +318,9 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
                            "': dataset '/checkpoint/contacts/id_pair' should be M x 2 (one row per contact)" );
         const std::size_t m = c.contacts.size();
         c.contacts.delta_s = readVec3Table( f, "/checkpoint/contacts/delta_s", m );
-        c.contacts.delta_t = readVec3Table( f, "/checkpoint/contacts/delta_t", m );
         c.contacts.delta_r = readVec3Table( f, "/checkpoint/contacts/delta_r", m );
         c.contacts.normal_prev = readVec3Table( f, "/checkpoint/contacts/normal_prev", m );
-        c.contacts.twist = readTwist( f, "/checkpoint/contacts/twist", m );
+        c.contacts.twist = readTwist( f, "/checkpoint/contacts", c.contacts.normal_prev, m );
         c.walls.wall_index = f.readDataset<std::uint64_t>( "/checkpoint/walls/wall_index" );
         c.walls.particle_id = f.readDataset<std::uint64_t>( "/checkpoint/walls/particle_id" );
         const std::size_t w = c.walls.size();
@@ -310,10 +328,9 @@ SnapshotData readSnapshot( const std::string& path, bool require_checkpoint )
             throw IoError( "'" + path + "': /checkpoint/walls/wall_index and particle_id differ in length (" +
                            std::to_string( c.walls.wall_index.size() ) + " and " + std::to_string( w ) + ")" );
         c.walls.delta_s = readVec3Table( f, "/checkpoint/walls/delta_s", w );
-        c.walls.delta_t = readVec3Table( f, "/checkpoint/walls/delta_t", w );
         c.walls.delta_r = readVec3Table( f, "/checkpoint/walls/delta_r", w );
         c.walls.normal_prev = readVec3Table( f, "/checkpoint/walls/normal_prev", w );
-        c.walls.twist = readTwist( f, "/checkpoint/walls/twist", w );
+        c.walls.twist = readTwist( f, "/checkpoint/walls", c.walls.normal_prev, w );
         for ( const auto& object : f.listObjects() )
             if ( object.rfind( "/checkpoint/modules/", 0 ) == 0 )
                 c.modules[object.substr( 20 )] = f.readDataset<double>( object );

@@ -40,14 +40,15 @@ struct RunMetadata
 // History of persistent pair contacts, keyed by stable ids (contact/ fills and reads it).
 struct PairHistoryTable
 {
-    std::vector<std::uint64_t> id_pair;                         // 2 per contact: (id_i, id_j), id_i < id_j
-    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact (delta_t = twist normal_prev)
-    std::vector<double> twist; // 1 per contact: the twisting angle along normal_prev (rad), exact; or empty
+    std::vector<std::uint64_t> id_pair;                // 2 per contact: (id_i, id_j), id_i < id_j
+    std::vector<double> delta_s, delta_r, normal_prev; // 3 per contact
+    std::vector<double> twist; // 1 per contact: the twisting angle along normal_prev (rad); the file's delta_t
+                               // dataset is twist x normal_prev, for readers (writeSnapshot)
     std::size_t size() const { return id_pair.size() / 2; }
     bool operator==( const PairHistoryTable& o ) const
     {
-        return id_pair == o.id_pair && delta_s == o.delta_s && delta_t == o.delta_t && delta_r == o.delta_r &&
-               normal_prev == o.normal_prev && twist == o.twist;
+        return id_pair == o.id_pair && delta_s == o.delta_s && delta_r == o.delta_r && normal_prev == o.normal_prev &&
+               twist == o.twist;
     }
 };
 
@@ -55,13 +56,13 @@ struct PairHistoryTable
 struct WallHistoryTable
 {
     std::vector<std::uint64_t> wall_index, particle_id;
-    std::vector<double> delta_s, delta_t, delta_r, normal_prev; // 3 per contact (delta_t = twist normal_prev)
-    std::vector<double> twist;                                  // 1 per contact, as for pairs
+    std::vector<double> delta_s, delta_r, normal_prev; // 3 per contact
+    std::vector<double> twist;                         // 1 per contact, as for pairs
     std::size_t size() const { return particle_id.size(); }
     bool operator==( const WallHistoryTable& o ) const
     {
         return wall_index == o.wall_index && particle_id == o.particle_id && delta_s == o.delta_s &&
-               delta_t == o.delta_t && delta_r == o.delta_r && normal_prev == o.normal_prev && twist == o.twist;
+               delta_r == o.delta_r && normal_prev == o.normal_prev && twist == o.twist;
     }
 };
 

@@ -141,19 +141,14 @@ TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
             EXPECT_EQ( f1.force( i, d ), f2.force( i, d ) );
     EXPECT_TRUE( fresh.exportPairHistory() == rig.solver.exportPairHistory() );
 
-    // A checkpoint written before the twist was stored as a scalar (no `twist` column): the
-    // import takes delta_T . normal_prev, the same angle to round-off.
+    // The twist is loaded (a spring about the line of centres), and a table with a column missing is
+    // refused, not read past its end (older files without `twist` are completed by readSnapshot: test_snapshot).
     ASSERT_GT( std::abs( after.delta_t ), 0.0 );
-    PairHistoryTable older = rig.solver.exportPairHistory();
-    ASSERT_EQ( older.twist.size(), older.size() );
-    older.twist.clear();
-    ContactSolver<ExecSpace> from_older( params( 1e4, 0.1 ) );
-    from_older.importHistory( older, rig.solver.exportWallHistory() );
-    zeroForces( space, rig.p );
-    from_older.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 0.0 );
-    ContactHistory read_back;
-    ASSERT_TRUE( from_older.findPairHistory( 10, 40, read_back ) );
-    EXPECT_NEAR( read_back.delta_t, after.delta_t, 1e-14 * std::abs( after.delta_t ) );
+    PairHistoryTable damaged = rig.solver.exportPairHistory();
+    ASSERT_EQ( damaged.twist.size(), damaged.size() );
+    damaged.twist.clear();
+    ContactSolver<ExecSpace> refuses( params( 1e4, 0.1 ) );
+    EXPECT_THROW( refuses.importHistory( damaged, rig.solver.exportWallHistory() ), std::invalid_argument );
 }
 
 namespace

@@ -104,21 +104,21 @@ TEST( Snapshot, CheckpointKeepsHistoryAndModuleState )
     for ( int k = 0; k < 5; ++k )
     {
         c.contacts.id_pair.insert( c.contacts.id_pair.end(), { std::uint64_t( k ), std::uint64_t( k + 10 ) } );
+        const Vec3 n( rng.uniform( -1, 1 ), rng.uniform( -1, 1 ), 0.5 );
         for ( int d = 0; d < 3; ++d )
         {
             c.contacts.delta_s.push_back( rng.uniform() * 1e-3 );
-            c.contacts.delta_t.push_back( rng.uniform() );
             c.contacts.delta_r.push_back( rng.uniform() );
-            c.contacts.normal_prev.push_back( rng.uniform() );
+            c.contacts.normal_prev.push_back( n[d] / norm( n ) );
         }
-        c.contacts.twist.push_back( rng.uniform() ); // (the walls' table has none: an older checkpoint's)
+        c.contacts.twist.push_back( rng.uniform() );
     }
     c.walls.wall_index = { 0 };
     c.walls.particle_id = { 3 };
     c.walls.delta_s = { 1, 2, 3 };
-    c.walls.delta_t = { 4, 5, 6 };
     c.walls.delta_r = { 7, 8, 9 };
     c.walls.normal_prev = { 0, 0, 1 };
+    c.walls.twist = { -0.25 };
     c.modules["spin_controller"] = { 1.0, 2.5, 1e-300 };
     writeSnapshot( dir + "/c.h5", p, { 10.0, 100, 0.5, "" }, &c );
     const SnapshotData back = readSnapshot( dir + "/c.h5", true );
@@ -128,6 +128,28 @@ TEST( Snapshot, CheckpointKeepsHistoryAndModuleState )
     Random resumed( 0 );
     resumed.setState( back.checkpoint.rng_state );
     EXPECT_EQ( resumed.next(), continued.next() );
+
+    // The file also holds each twisting spring as a vector, delta_t = twist x normal_prev (M x 3), for
+    // readers; a checkpoint written before the twist was stored (delta_t only) restarts from
+    // delta_t . normal_prev.
+    {
+        Hdf5File f( dir + "/c.h5", Hdf5File::Mode::Read );
+        const auto delta_t = f.readDataset<double>( "/checkpoint/contacts/delta_t" );
+        ASSERT_EQ( delta_t.size(), 15u );
+        for ( std::size_t k = 0; k < 15; ++k )
+            EXPECT_EQ( delta_t[k], c.contacts.twist[k / 3] * c.contacts.normal_prev[k] );
+        EXPECT_EQ( f.readDataset<double>( "/checkpoint/walls/delta_t" ), std::vector<double>( { 0, 0, -0.25 } ) );
+    }
+    hid_t file = H5Fopen( ( dir + "/c.h5" ).c_str(), H5F_ACC_RDWR, H5P_DEFAULT );
+    ASSERT_GE( file, 0 );
+    H5Ldelete( file, "/checkpoint/contacts/twist", H5P_DEFAULT );
+    H5Ldelete( file, "/checkpoint/walls/twist", H5P_DEFAULT );
+    H5Fclose( file );
+    const SnapshotData older = readSnapshot( dir + "/c.h5", true );
+    ASSERT_EQ( older.checkpoint.contacts.twist.size(), 5u );
+    for ( std::size_t k = 0; k < 5; ++k )
+        EXPECT_NEAR( older.checkpoint.contacts.twist[k], c.contacts.twist[k], 1e-15 );
+    EXPECT_EQ( older.checkpoint.walls.twist, c.walls.twist );
 }
 
 namespace
@@ -239,8 +261,9 @@ TEST( Snapshot, DamagedCheckpointsAreRefusedByName )
     const auto dir = test::scratchDir( "damaged" );
     CheckpointState c;
     c.contacts.id_pair = { 0, 1 };
-    c.contacts.delta_s = c.contacts.delta_t = c.contacts.delta_r = { 1e-3, 0, 0 };
+    c.contacts.delta_s = c.contacts.delta_r = { 1e-3, 0, 0 };
     c.contacts.normal_prev = { 0, 0, 1 };
+    c.contacts.twist = { 1e-3 };
     const std::string good = dir + "/good.h5";
     writeSnapshot( good, randomState( 4, 5 ), { 0, 0, 1, "" }, &c );
     auto damage = [&]( const std::string& name, const std::function<void( hid_t )>& edit )
@@ -282,18 +305,18 @@ TEST( Snapshot, DamagedCheckpointsAreRefusedByName )
     const auto huge = damage( "huge",
                               []( hid_t file )
                               {
-                                  H5Ldelete( file, "/checkpoint/contacts/delta_t", H5P_DEFAULT );
+                                  H5Ldelete( file, "/checkpoint/contacts/delta_r", H5P_DEFAULT );
                                   const hsize_t dims[2] = { hsize_t( 1 ) << 50, 3 }, chunk[2] = { 1024, 3 };
                                   hid_t space = H5Screate_simple( 2, dims, nullptr );
                                   hid_t plist = H5Pcreate( H5P_DATASET_CREATE );
                                   H5Pset_chunk( plist, 2, chunk );
-                                  hid_t d = H5Dcreate2( file, "/checkpoint/contacts/delta_t", H5T_NATIVE_DOUBLE, space,
+                                  hid_t d = H5Dcreate2( file, "/checkpoint/contacts/delta_r", H5T_NATIVE_DOUBLE, space,
                                                         H5P_DEFAULT, plist, H5P_DEFAULT );
                                   H5Dclose( d );
                                   H5Pclose( plist );
                                   H5Sclose( space );
                               } );
-    EXPECT_NE( refusal( huge ).find( "'/checkpoint/contacts/delta_t' declares more elements than fit" ),
+    EXPECT_NE( refusal( huge ).find( "'/checkpoint/contacts/delta_r' declares more elements than fit" ),
                std::string::npos )
         << refusal( huge );
     const auto nan = damage( "nan",

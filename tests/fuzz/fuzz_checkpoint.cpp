@@ -167,12 +167,16 @@ void writeFuzzedFile( FuzzedDataProvider& in, const std::string& path )
         fuzzDataset( in, f, "/checkpoint/contacts/id_pair", m, 2, 6 );
         for ( const char* t : { "delta_s", "delta_t", "delta_r", "normal_prev" } )
             fuzzDataset( in, f, std::string( "/checkpoint/contacts/" ) + t, m, 3 );
+        if ( in.ConsumeBool() ) // (older checkpoints have no twist: it comes from delta_t)
+            fuzzDataset( in, f, "/checkpoint/contacts/twist", m, 0 );
         f.createGroup( "/checkpoint/walls" );
         const std::uint64_t w = fuzzCount( in );
         fuzzDataset( in, f, "/checkpoint/walls/wall_index", w, 0, 6 );
         fuzzDataset( in, f, "/checkpoint/walls/particle_id", w, 0, 6 );
         for ( const char* t : { "delta_s", "delta_t", "delta_r", "normal_prev" } )
             fuzzDataset( in, f, std::string( "/checkpoint/walls/" ) + t, w, 3 );
+        if ( in.ConsumeBool() )
+            fuzzDataset( in, f, "/checkpoint/walls/twist", w, 0 );
         f.createGroup( "/checkpoint/modules" );
         const int modules = in.ConsumeIntegralInRange<int>( 0, 3 );
         for ( int k = 0; k < modules; ++k )
@@ -192,12 +196,15 @@ void checkConsistent( const rubble::SnapshotData& d )
     {
         const auto& c = d.checkpoint.contacts;
         const auto& w = d.checkpoint.walls;
-        ok = ok && c.id_pair.size() == 2 * c.size() && c.delta_s.size() == 3 * c.size() &&
-             c.delta_t.size() == 3 * c.size() && c.delta_r.size() == 3 * c.size() &&
-             c.normal_prev.size() == 3 * c.size() && w.wall_index.size() == w.size() &&
-             w.delta_s.size() == 3 * w.size() && w.normal_prev.size() == 3 * w.size();
+        ok = ok && c.id_pair.size() == 2 * c.size() && c.delta_s.size() == 3 * c.size() && c.twist.size() == c.size() &&
+             c.delta_r.size() == 3 * c.size() && c.normal_prev.size() == 3 * c.size() &&
+             w.wall_index.size() == w.size() && w.delta_s.size() == 3 * w.size() &&
+             w.normal_prev.size() == 3 * w.size() && w.twist.size() == w.size();
         for ( double x : c.delta_s )
             ok = ok && std::isfinite( x );
+        for ( const auto* t : { &c.twist, &w.twist } )
+            for ( double x : *t )
+                ok = ok && std::isfinite( x );
     }
     if ( !ok )
         std::abort(); // a read that returned an inconsistent state

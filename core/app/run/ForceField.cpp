@@ -304,16 +304,16 @@ void ForceField::exchangeForces( const State& p )
 
 namespace
 {
-// Every rank's springs of a history table (pairs or walls; exported, so with the twist), 13 values
-// per contact, in rank order.
-constexpr std::size_t kSpringValues = 13;
+// Every rank's springs of a history table (pairs or walls): delta_s, delta_r, normal_prev and the
+// twist, 10 values per contact, in rank order.
+constexpr std::size_t kSpringValues = 10;
 template <class Table>
 std::vector<double> gatheredSprings( const Comm& comm, const Table& t )
 {
     std::vector<double> mine;
     for ( std::size_t k = 0; k < t.size(); ++k )
     {
-        for ( const auto* v : { &t.delta_s, &t.delta_t, &t.delta_r, &t.normal_prev } )
+        for ( const auto* v : { &t.delta_s, &t.delta_r, &t.normal_prev } )
             mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
         mine.push_back( t.twist[k] );
     }
@@ -324,11 +324,11 @@ std::vector<double> gatheredSprings( const Comm& comm, const Table& t )
 template <class Table>
 void appendSprings( Table& out, const std::vector<double>& values, std::size_t k )
 {
-    std::vector<double>* dst[4] = { &out.delta_s, &out.delta_t, &out.delta_r, &out.normal_prev };
+    std::vector<double>* dst[3] = { &out.delta_s, &out.delta_r, &out.normal_prev };
     const auto row = values.begin() + kSpringValues * k;
-    for ( int f = 0; f < 4; ++f )
+    for ( int f = 0; f < 3; ++f )
         dst[f]->insert( dst[f]->end(), row + 3 * f, row + 3 * f + 3 );
-    out.twist.push_back( row[12] );
+    out.twist.push_back( row[9] );
 }
 
 // The union of every rank's rows of a history table, each contact once (a pair across two ranks'
