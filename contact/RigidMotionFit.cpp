@@ -87,7 +87,7 @@ RigidMotion RigidMotionFit<ExecSpace>::fit( const ExecSpace& space, const Vec3Vi
     if ( n < 3 )
         return RigidMotion{};
     const Index nb = ( n + kBlock - 1 ) / kBlock;
-    if ( _blocks.extent( 0 ) < nb )
+    if ( _blocks.extent( 0 ) != nb ) // (exactly nb rows: the host copy below is then of a contiguous View)
         _blocks = Kokkos::View<double* [18], MemSpace>(
             Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::RigidMotionFit::blocks" ), nb );
     auto blocks = _blocks;
@@ -114,8 +114,7 @@ RigidMotion RigidMotionFit<ExecSpace>::fit( const ExecSpace& space, const Vec3Vi
             for ( int d = 0; d < 3; ++d )
                 blocks( b, 15 + d ) = o[d];
         } );
-    auto hb = Kokkos::create_mirror_view_and_copy(
-        Kokkos::HostSpace(), Kokkos::subview( _blocks, Kokkos::make_pair( Index( 0 ), nb ), Kokkos::ALL ) );
+    auto hb = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _blocks );
     double s0[3] = {}, s[3] = {}, m[3][3] = {};
     for ( Index b = 0; b < nb; ++b ) // in block order: the same bits for any thread count
         for ( int d = 0; d < 3; ++d )
