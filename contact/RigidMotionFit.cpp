@@ -74,6 +74,15 @@ RigidMotion rigidMotionFromSums( double n, const Vec3& o, const double s0[3], co
     }
     if ( !( det3( X ) > 0.5 ) ) // a reflection, or not converged
         return motion;
+    // Distances are kept only by an orthogonal R: accept the factor if X^T X = I to 1e-12 (a pair
+    // 1 km apart then maps to within 1e-9 m of its distance, far inside any skin).
+    for ( int r = 0; r < 3; ++r )
+        for ( int c = 0; c < 3; ++c )
+        {
+            const double g = X[0][r] * X[0][c] + X[1][r] * X[1][c] + X[2][r] * X[2][c];
+            if ( !( std::abs( g - ( r == c ? 1.0 : 0.0 ) ) < 1e-12 ) )
+                return motion;
+        }
     for ( int r = 0; r < 3; ++r )
         for ( int c = 0; c < 3; ++c )
             motion.R[r][c] = X[r][c];
