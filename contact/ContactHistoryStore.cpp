@@ -121,12 +121,7 @@ template <class ExecSpace>
 void ContactHistoryStore<ExecSpace>::seed( const PairHistoryTable& pairs, const WallHistoryTable& walls )
 {
     const Index np = pairs.size(), nw = walls.size();
-    auto complete = []( const auto& t )
-    {
-        return t.delta_s.size() == 3 * t.size() && t.delta_r.size() == 3 * t.size() &&
-               t.normal_prev.size() == 3 * t.size() && t.twist.size() == t.size();
-    };
-    if ( !complete( pairs ) || !complete( walls ) )
+    if ( !pairs.columnsAgree() || !walls.columnsAgree() )
         throw std::invalid_argument( "rubble internal error: a contact-history table's columns differ in length "
                                      "(delta_s, delta_r, normal_prev: 3 per contact; twist: 1)" );
     Kokkos::View<ContactKey*, Kokkos::HostSpace> hk( "rubble::import_key", np + nw );

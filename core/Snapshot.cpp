@@ -69,10 +69,6 @@ std::vector<double> readVec3Table( const Hdf5File& f, const std::string& name, s
 void writeTwist( Hdf5File& f, const std::string& group, const std::vector<double>& twist,
                  const std::vector<double>& normal_prev, std::size_t rows )
 {
-    if ( twist.size() != rows || normal_prev.size() != 3 * rows )
-        throw IoError( "'" + f.path() + "': " + group + " history table holds " + std::to_string( twist.size() ) +
-                       " twists and " + std::to_string( normal_prev.size() / 3 ) + " normals for " +
-                       std::to_string( rows ) + " contacts" );
     std::vector<double> delta_t( 3 * rows );
     for ( std::size_t k = 0; k < 3 * rows; ++k )
         delta_t[k] = twist[k / 3] * normal_prev[k];
@@ -191,6 +187,10 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
                          const CheckpointState* checkpoint, const std::function<void( Hdf5File& )>& extra )
 {
     const std::uint64_t n = particles.numOwned();
+    if ( checkpoint && ( !checkpoint->contacts.columnsAgree() || !checkpoint->walls.columnsAgree() ) )
+        throw IoError( "'" + path +
+                       "': not written: a contact-history table's columns differ in length "
+                       "(an internal error)" );
     bool analysis = false;
     {
         Hdf5File f( path, Hdf5File::Mode::WriteAtomic );

@@ -45,6 +45,13 @@ struct PairHistoryTable
     std::vector<double> twist; // 1 per contact: the twisting angle along normal_prev (rad); the file's delta_t
                                // dataset is twist x normal_prev, for readers (writeSnapshot)
     std::size_t size() const { return id_pair.size() / 2; }
+    // Every column holds size() rows.
+    bool columnsAgree() const
+    {
+        const std::size_t m = size();
+        return id_pair.size() == 2 * m && delta_s.size() == 3 * m && delta_r.size() == 3 * m &&
+               normal_prev.size() == 3 * m && twist.size() == m;
+    }
     bool operator==( const PairHistoryTable& o ) const
     {
         return id_pair == o.id_pair && delta_s == o.delta_s && delta_r == o.delta_r && normal_prev == o.normal_prev &&
@@ -59,6 +66,12 @@ struct WallHistoryTable
     std::vector<double> delta_s, delta_r, normal_prev; // 3 per contact
     std::vector<double> twist;                         // 1 per contact, as for pairs
     std::size_t size() const { return particle_id.size(); }
+    bool columnsAgree() const
+    {
+        const std::size_t m = size();
+        return wall_index.size() == m && delta_s.size() == 3 * m && delta_r.size() == 3 * m &&
+               normal_prev.size() == 3 * m && twist.size() == m;
+    }
     bool operator==( const WallHistoryTable& o ) const
     {
         return wall_index == o.wall_index && particle_id == o.particle_id && delta_s == o.delta_s &&

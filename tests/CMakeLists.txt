@@ -168,7 +168,8 @@ set_tests_properties(run_signal_resume PROPERTIES LABELS unit SKIP_RETURN_CODE 7
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
 
 rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp LABELS physics LIBS rubble_contact rubble_kernels)
-rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels)
+rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels
+                rubble_analysis)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_shape SINGLE SOURCES test_shape.cpp LABELS physics LIBS rubble_analysis)
 rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS rubble_pile)

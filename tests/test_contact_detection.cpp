@@ -4,10 +4,12 @@
 // not depend on the execution space.
 #include "ContactRig.hpp"
 
+#include "analysis/BodyFrame.hpp"
 #include "core/Random.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <set>
 
@@ -153,28 +155,16 @@ TEST( ContactDetection, HistorySurvivesRebuildsResortingAndCheckpoints )
 
 namespace
 {
-// A rotation by angle a about the unit axis u (Rodrigues), as rows.
-void rotationMatrix( const Vec3& u, double a, double R[3][3] )
-{
-    const double c = std::cos( a ), s = std::sin( a ), k = 1.0 - c;
-    const double ux = u.x, uy = u.y, uz = u.z;
-    const double M[3][3] = { { c + ux * ux * k, ux * uy * k - uz * s, ux * uz * k + uy * s },
-                             { uy * ux * k + uz * s, c + uy * uy * k, uy * uz * k - ux * s },
-                             { uz * ux * k - uy * s, uz * uy * k + ux * s, c + uz * uz * k } };
-    for ( int r = 0; r < 3; ++r )
-        for ( int q = 0; q < 3; ++q )
-            R[r][q] = M[r][q];
-}
-
 // Writes x = R (x0 - p) + p + shift into the device state.
-void placeRigidly( ContactRig& rig, const HostState& h0, const double R[3][3], const Vec3& p, const Vec3& shift )
+void placeRigidly( ContactRig& rig, const HostState& h0, const std::array<double, 9>& R, const Vec3& p,
+                   const Vec3& shift )
 {
     auto hx = Kokkos::create_mirror_view( rig.p.x );
     for ( Index i = 0; i < h0.numOwned(); ++i )
     {
         const Vec3 a = load3( h0.x, i ) - p;
         for ( int r = 0; r < 3; ++r )
-            hx( i, r ) = R[r][0] * a.x + R[r][1] * a.y + R[r][2] * a.z + p[r] + shift[r];
+            hx( i, r ) = R[3 * r] * a.x + R[3 * r + 1] * a.y + R[3 * r + 2] * a.z + p[r] + shift[r];
     }
     Kokkos::deep_copy( rig.p.x, hx );
 }
@@ -184,16 +174,15 @@ TEST( ContactDetection, RigidMotionFitRecoversARotation )
 {
     HostState h = polydisperse( 700, 1.0, 4.0, 60.0, 21 );
     Vec3View x0( "x0", h.numOwned() ), x( "x", h.numOwned() );
-    double R[3][3];
     const Vec3 u = Vec3( 0.3, -0.5, 0.8 ) * ( 1.0 / norm( Vec3( 0.3, -0.5, 0.8 ) ) );
-    rotationMatrix( u, 1.1, R );
+    const std::array<double, 9> R = rotationMatrix( 1.1 * u ); // (analysis/BodyFrame: Rodrigues, rows)
     auto h0 = Kokkos::create_mirror_view( x0 );
     auto h1 = Kokkos::create_mirror_view( x );
     for ( Index i = 0; i < h.numOwned(); ++i )
         for ( int r = 0; r < 3; ++r )
         {
             h0( i, r ) = h.x( i, r ) + 1000.0; // far from the origin: the sums' reference point matters
-            h1( i, r ) = R[r][0] * h.x( i, 0 ) + R[r][1] * h.x( i, 1 ) + R[r][2] * h.x( i, 2 ) - 250.0 * r;
+            h1( i, r ) = R[3 * r] * h.x( i, 0 ) + R[3 * r + 1] * h.x( i, 1 ) + R[3 * r + 2] * h.x( i, 2 ) - 250.0 * r;
         }
     Kokkos::deep_copy( x0, h0 );
     Kokkos::deep_copy( x, h1 );
@@ -202,7 +191,7 @@ TEST( ContactDetection, RigidMotionFitRecoversARotation )
     ASSERT_TRUE( m.valid );
     for ( int r = 0; r < 3; ++r )
         for ( int q = 0; q < 3; ++q )
-            EXPECT_NEAR( m.R[r][q], R[r][q], 1e-12 ) << r << q;
+            EXPECT_NEAR( m.R[r][q], R[3 * r + q], 1e-12 ) << r << q;
     EXPECT_LT( RigidMotionFit<ExecSpace>::maxResidual( ExecSpace(), x0, x, h.numOwned(), m ), 1e-9 );
     // One particle moved off the rigid motion by 0.5 m: the residual sees it (the others' fit is barely disturbed).
     h1( 17, 1 ) += 0.5;
@@ -230,11 +219,9 @@ TEST( ContactDetection, ARigidlyTurningPileKeepsItsListAndFindsEveryContactWhenI
     ASSERT_GT( expected.size(), 200u );
     const std::size_t builds0 = rig.solver.stats().builds;
     const Vec3 u = Vec3( 1.0, 2.0, 2.0 ) * ( 1.0 / 3.0 ), pivot( 10.0, -4.0, 7.0 );
-    double R[3][3];
     for ( int k = 1; k <= 60; ++k )
     {
-        rotationMatrix( u, 0.02 * k, R );
-        placeRigidly( rig, h, R, pivot, Vec3( 0.05 * k, 0.0, -0.02 * k ) );
+        placeRigidly( rig, h, rotationMatrix( 0.02 * k * u ), pivot, Vec3( 0.05 * k, 0.0, -0.02 * k ) );
         rig.forces( 0.0 );
         ASSERT_EQ( touchingFound( rig.solver ), expected ) << "frame " << k;
     }
@@ -250,8 +237,7 @@ TEST( ContactDetection, ARigidlyTurningPileKeepsItsListAndFindsEveryContactWhenI
         for ( Index i = 0; i < moved.numOwned(); ++i )
             for ( int d = 0; d < 3; ++d )
                 moved.x( i, d ) += rng.uniform( -0.035, 0.035 );
-        rotationMatrix( u, 0.02 * k, R );
-        placeRigidly( rig, moved, R, pivot, Vec3() );
+        placeRigidly( rig, moved, rotationMatrix( 0.02 * k * u ), pivot, Vec3() );
         rig.forces( 0.0 );
         ASSERT_EQ( touchingFound( rig.solver ), touchingBruteForce( rig.host() ) ) << "jittered frame " << k;
     }
