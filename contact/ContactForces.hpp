@@ -1,10 +1,9 @@
 #pragma once
 // The generic force kernels, templated on the contact model (SpringDashpotSlider is the first; a
 // model is a copyable type with KOKKOS_INLINE_FUNCTION ContactResult evaluate(const ContactPoint&,
-// double dt, ContactHistory&) const). One kernel per list evaluates each slot's geometry, the model
-// and the slot's force and torques; the gather then sums, per particle and in a fixed order, the
-// slots it owns, those it is partner of and its wall slots. No atomics: the result does not depend
-// on the thread count (bitwise).
+// double dt, ContactHistory&) const). One kernel per list evaluates each slot's geometry and the
+// model; the gather then sums, per particle and in a fixed order, the slots it owns, those it is
+// partner of and its wall slots. No atomics: the result does not depend on the thread count (bitwise).
 //
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
@@ -66,7 +65,10 @@ struct RankShare
     bool all() const { return mine.extent( 0 ) == 0; }
 };
 
-// Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt.
+// Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. One owner per
+// thread, its slots in order: it sums its own share (list.owned) and leaves the partner's per slot
+// (list.partner), so the gather adds the same terms in the same order as a sum over every slot's
+// force and torques would, at two thirds of the bytes per slot.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                  const Kokkos::View<double* [3], MemSpace>& v,
@@ -76,21 +78,45 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     auto x = p.x;
     auto r = p.radius;
     auto mass = p.mass;
-    auto si = list.slot_i;
+    auto own = list.own_offset;
     auto sj = list.slot_j;
     auto hist = list.slots.hist;
     auto active = list.slots.active;
-    auto out = list.slots.out;
+    auto partner = list.partner;
+    auto owned = list.owned;
     ContactCounts c;
     const auto mine = share.mine;
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.slots.size ),
-        KOKKOS_LAMBDA( const Index s, double& mo, Index& nt ) {
-            const Index i = si( s ), j = sj( s );
+        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.n_owners ),
+        KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
             const bool own_i = isMine( mine, i );
-            const ContactPoint cp = pairContact( load3( x, i ), load3( x, j ), r( i ), r( j ), mass( i ), mass( j ),
-                                                 load3( v, i ), load3( v, j ), load3( w, i ), load3( w, j ) );
-            evaluateSlot( model, cp, dt, hist( s ), out, active, s, mo, nt, own_i );
+            const Vec3 xi = load3( x, i ), vi = load3( v, i ), wi = load3( w, i );
+            const double ri = r( i ), mi = mass( i );
+            OwnedShare sum;
+            for ( Index s = own( i ); s < own( i + 1 ); ++s )
+            {
+                const Index j = sj( s );
+                const ContactPoint cp =
+                    pairContact( xi, load3( x, j ), ri, r( j ), mi, mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
+                if ( cp.overlap > 0.0 )
+                {
+                    const ContactResult out = model.evaluate( cp, dt, hist( s ) );
+                    sum.force += out.force_i;
+                    sum.torque += out.torque_i;
+                    partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                    active( s ) = 1;
+                    if ( own_i )
+                        ++nt;
+                    if ( cp.overlap > mo )
+                        mo = cp.overlap;
+                }
+                else
+                {
+                    hist( s ) = ContactHistory(); // the contact ended: its springs are gone
+                    active( s ) = 0;
+                }
+            }
+            owned( i ) = sum;
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -113,7 +139,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
     auto wslot_wall = list.wall;
     auto whist = list.slots.hist;
     auto wactive = list.slots.active;
-    auto wout = list.slots.out;
+    auto wout = list.out;
     auto woff = list.offset;
     const auto listed = share.particles;
     const bool all = share.all();
@@ -147,10 +173,11 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto rev = pairs.rev_offset;
     auto rslots = pairs.rev_slots;
     auto active = pairs.slots.active;
-    auto out = pairs.slots.out;
+    auto partner = pairs.partner;
+    auto owned = pairs.owned;
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
-    auto wout = walls.slots.out;
+    auto wout = walls.out;
     auto f = p.force;
     auto tq = p.torque;
     const auto listed = share.particles; // (the others' particles: their ranks sum them)
@@ -160,22 +187,17 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
         Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
         KOKKOS_LAMBDA( const Index q ) {
             const Index k = all ? q : listed( q );
-            Vec3 fk, tk;
+            Vec3 fk = owned( k ).force, tk = owned( k ).torque; // its own slots, summed in order
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )
-                if ( active( s ) )
-                {
-                    fk += out( s ).force_i;
-                    tk += out( s ).torque_i;
-                    ++c;
-                }
+                c += active( s );
             for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
             {
                 const Index s = rslots( a );
                 if ( active( s ) )
                 {
-                    fk -= out( s ).force_i;
-                    tk += out( s ).torque_j;
+                    fk -= partner( s ).force_i;
+                    tk += partner( s ).torque_j;
                     ++c;
                 }
             }

@@ -28,6 +28,21 @@ struct ContactResult
     Vec3 torque_j; // l_j n x F_S - M_T - M_R
 };
 
+// What a pair's evaluation leaves for its partner j (i sums its own share as it evaluates: PairList).
+struct PartnerShare
+{
+    Vec3 force_i; // j gets -force_i
+    Vec3 torque_j;
+};
+
+// A particle's force and torque from the pairs it owns, summed in slot order (the gather goes on
+// from here with the pairs where it is the partner, then its walls).
+struct OwnedShare
+{
+    Vec3 force;
+    Vec3 torque;
+};
+
 // Pair of spheres: SPEC "Contact" definitions.
 KOKKOS_INLINE_FUNCTION ContactPoint pairContact( const Vec3& xi, const Vec3& xj, double ri, double rj, double mi,
                                                  double mj, const Vec3& vi, const Vec3& vj, const Vec3& wi,

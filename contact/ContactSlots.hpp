@@ -1,6 +1,6 @@
 #pragma once
-// The per-contact arrays of a contact list (pairs, walls): key, history, whether it touched at the
-// last evaluation, and the evaluated force and torques.
+// The per-contact arrays of a contact list (pairs, walls): key, history and whether it touched at the
+// last evaluation. (What an evaluation leaves for the gather is the list's own: PairList, WallList.)
 #include "ContactGeometry.hpp"
 #include "ContactHistory.hpp"
 
@@ -21,7 +21,6 @@ struct ContactSlots
     Kokkos::View<ContactKey*, MemSpace> key;
     Kokkos::View<ContactHistory*, MemSpace> hist;
     Kokkos::View<std::uint8_t*, MemSpace> active;
-    Kokkos::View<ContactResult*, MemSpace> out;
     Index size = 0;
 
     void resize( Index m )
@@ -36,7 +35,6 @@ struct ContactSlots
             grow( key, "rubble::ContactSlots::key" );
             grow( hist, "rubble::ContactSlots::hist" );
             grow( active, "rubble::ContactSlots::active" );
-            grow( out, "rubble::ContactSlots::out" );
         }
         size = m;
     }

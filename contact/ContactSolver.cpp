@@ -147,7 +147,7 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, false, key );
     if ( order.empty() )
         return t;
-    auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slots.out );
+    auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
     auto si = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_i );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )

@@ -105,6 +105,9 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
     ensureSize( slot_i, m, "rubble::ContactSolver::slot_i" );
     ensureSize( slot_j, m, "rubble::ContactSolver::slot_j" );
     slots.resize( m );
+    ensureSize( partner, m, "rubble::ContactSolver::partner_share" );
+    ensureSize( owned, n, "rubble::ContactSolver::owned_share" );
+    n_owners = n;
     auto own = own_offset;
     auto si = slot_i;
     auto sj = slot_j;

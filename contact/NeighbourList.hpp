@@ -6,6 +6,8 @@
 // partners sorted by id, and a reverse CSR (partner -> its slots, sorted by owner id) so that the
 // force gather sums every particle's contacts in a fixed order without atomics. Slot and particle
 // indices in the lists are 32-bit (4 bytes less per slot and array; a rank holds < 2^32 of each).
+// An evaluation (ContactForces.hpp) runs per owner: it sums the owner's share as it goes and keeps
+// per slot only the partner's (48 bytes, not the 72 of force and both torques).
 #include "CellList.hpp"
 #include "ContactSlots.hpp"
 
@@ -23,7 +25,10 @@ struct PairList
     SlotIndexView slot_i, slot_j; // the slot's particles
     IndexView rev_offset;         // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
     SlotIndexView rev_slots;
-    ContactSlots<MemSpace> slots; // key (id_i, id_j), history, touching, force
+    ContactSlots<MemSpace> slots;                  // key (id_i, id_j), history, touching
+    Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
+    Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots
+    Index n_owners = 0;                            // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
     // Rebuilds the slots of p's owned particles from the cell list (keys set; history not). With a

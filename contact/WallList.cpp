@@ -39,6 +39,7 @@ void WallList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
     const Index m = exclusiveScan( space, count, offset, n );
     ensureSize( wall, m, "rubble::ContactSolver::wslot_wall" );
     slots.resize( m );
+    ensureSize( out, m, "rubble::ContactSolver::wall_result" );
     auto off = offset;
     auto ww = wall;
     auto wk = slots.key;

@@ -210,4 +210,16 @@ ParticleState<DstSpace> copyState( const ParticleState<SrcSpace>& src )
         dst, src );
     return dst;
 }
+// The owned particles to read on the host (output, analysis): where the state already lives in host
+// memory, the state itself (its Views shared, no copy: a copy is 156 bytes per particle at every
+// snapshot, checkpoint and diagnostics row; docs/performance.md, "Memory"), else a copy. Callers
+// read it only, and do not keep it past the step (it changes with the state).
+template <class SrcSpace>
+ParticleState<Kokkos::HostSpace> hostState( const ParticleState<SrcSpace>& src )
+{
+    if constexpr ( std::is_same_v<SrcSpace, Kokkos::HostSpace> )
+        return src;
+    else
+        return copyState<Kokkos::HostSpace>( src );
+}
 } // namespace rubble

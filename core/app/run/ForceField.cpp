@@ -66,12 +66,14 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     }
     _g_ext = gp.external_m_s2;
     const Index n = h.numOwned();
-    _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", n );
-    _phi = Kokkos::View<double*, Mem>( "rubble::gravity_phi", n );
-    _v_pred = Kokkos::View<double* [3], Mem>( "rubble::v_pred", n );
-    _w_pred = Kokkos::View<double* [3], Mem>( "rubble::w_pred", n );
+    // (Only what the run uses: 32 bytes per particle of gravity, 48 of predicted velocities.)
+    const Index n_gravity = _self_gravity ? n : 0;
+    _acc = Kokkos::View<double* [3], Mem>( "rubble::gravity_acc", n_gravity );
+    _phi = Kokkos::View<double*, Mem>( "rubble::gravity_phi", n_gravity );
     if ( !cp.enabled || n == 0 )
         return;
+    _v_pred = Kokkos::View<double* [3], Mem>( "rubble::v_pred", n );
+    _w_pred = Kokkos::View<double* [3], Mem>( "rubble::w_pred", n );
 
     ContactParams params;
     params.material = cp.material;

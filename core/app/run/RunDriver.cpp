@@ -204,6 +204,7 @@ class Simulation
     {
         HostState host = makeInitialState( _config, _rng );
         _state = copyState<Mem>( host );
+        host = hostState( _state ); // (on a host backend: the state itself, not a second copy at the first list build)
         makeForces( host );
         const double dt_user = _run_params.dt_s;
         std::string reason = "run.dt_s";
@@ -325,7 +326,7 @@ class Simulation
             _branches.afterStep( *_spin, _time - h, _time, _step,
                                  [&]( const std::string& path )
                                  {
-                                     const HostState host = copyState<Kokkos::HostSpace>( _state );
+                                     const HostState host = hostState( _state );
                                      saveModules( host );
                                      if ( _comm.writes() )
                                          writeSnapshot( path, host, metadata(), &_checkpoint_extra );
@@ -344,7 +345,7 @@ class Simulation
         const RunHealth::Problem p = _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time );
         if ( p.what.empty() )
             return;
-        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        const HostState host = hostState( _state );
         saveModules( host );
         const std::string failed = _outputs.writeFailedDump( host, metadata(), _checkpoint_extra );
         std::ostringstream os;
@@ -364,7 +365,7 @@ class Simulation
         const Moments mom = computeMoments( Exec(), _state );
         const double pe = _forces->potentialEnergy( _state );
         const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
-        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        const HostState host = hostState( _state );
         const PrincipalAxes ax = computePrincipalAxes( host );
         // Analysis passes at multiples of analysis.interval_s (a function of time: a restart keeps the schedule).
         const double every = _analysis_params.interval_s;
@@ -422,7 +423,7 @@ class Simulation
 
     void writeSnapshotFile()
     {
-        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        const HostState host = hostState( _state );
         GranularRow row;
         const GranularFields* fields = _granular ? &granularPass( host, row ) : nullptr;
         _outputs.writeSnapshot( host, metadata(),
@@ -443,7 +444,7 @@ class Simulation
 
     void writeCheckpoint()
     {
-        const HostState host = copyState<Kokkos::HostSpace>( _state );
+        const HostState host = hostState( _state );
         saveModules( host );
         _outputs.writeCheckpoint( host, metadata(), _checkpoint_extra );
     }
