@@ -17,10 +17,10 @@ namespace rubble
 namespace
 {
 // New slots take the history of the same key from the carried set, or start from zero.
-template <class ExecSpace, class Map, class Slots, class Hist>
-void lookupHistory( const ExecSpace& space, const Map& map, const Slots& slots, const Hist& carried, const char* label )
+template <class ExecSpace, class Map, class Slots, class Keys, class Hist>
+void lookupHistory( const ExecSpace& space, const Map& map, const Slots& slots, const Keys& keys, const Hist& carried,
+                    const char* label )
 {
-    auto keys = slots.key;
     auto hist = slots.hist;
     const Index m = slots.size;
     Kokkos::parallel_for(
@@ -57,7 +57,8 @@ ContactHistory readHistory( const T& table, std::size_t k )
 
 template <class ExecSpace>
 void ContactHistoryStore<ExecSpace>::collect( const ExecSpace& space, const ContactSlots<MemSpace>& pairs,
-                                              const ContactSlots<MemSpace>& walls )
+                                              const PairKeys<MemSpace>& pk, const ContactSlots<MemSpace>& walls,
+                                              const WallKeys<MemSpace>& wk )
 {
     if ( import_pending )
         return;
@@ -73,9 +74,7 @@ void ContactHistoryStore<ExecSpace>::collect( const ExecSpace& space, const Cont
     Kokkos::View<ContactKey*, MemSpace> ck( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::carry_key" ), c );
     Kokkos::View<ContactHistory*, MemSpace> ch( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::carry_hist" ),
                                                 c );
-    auto pk = pairs.key;
     auto ph = pairs.hist;
-    auto wk = walls.key;
     auto wh = walls.hist;
     Kokkos::parallel_scan(
         "rubble::ContactSolver::carry::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, np + nw ),
@@ -95,7 +94,8 @@ void ContactHistoryStore<ExecSpace>::collect( const ExecSpace& space, const Cont
 
 template <class ExecSpace>
 void ContactHistoryStore<ExecSpace>::apply( const ExecSpace& space, ContactSlots<MemSpace>& pairs,
-                                            ContactSlots<MemSpace>& walls ) const
+                                            const PairKeys<MemSpace>& pair_keys, ContactSlots<MemSpace>& walls,
+                                            const WallKeys<MemSpace>& wall_keys ) const
 {
     const Index c = key.extent( 0 );
     if ( c > Index( std::numeric_limits<std::uint32_t>::max() ) )
@@ -113,8 +113,8 @@ void ContactHistoryStore<ExecSpace>::apply( const ExecSpace& space, ContactSlots
     space.fence();
     if ( map.failed_insert() )
         throw std::runtime_error( "rubble internal error: contact-history map overflow" );
-    lookupHistory( space, map, pairs, ch, "rubble::ContactSolver::history::pairs" );
-    lookupHistory( space, map, walls, ch, "rubble::ContactSolver::history::walls" );
+    lookupHistory( space, map, pairs, pair_keys, ch, "rubble::ContactSolver::history::pairs" );
+    lookupHistory( space, map, walls, wall_keys, ch, "rubble::ContactSolver::history::walls" );
 }
 
 template <class ExecSpace>
@@ -141,32 +141,6 @@ void ContactHistoryStore<ExecSpace>::seed( const PairHistoryTable& pairs, const 
     import_pending = true;
 }
 
-template <class ExecSpace>
-std::vector<Index> ContactHistoryStore<ExecSpace>::touchingOrder( const ContactSlots<MemSpace>& slots, bool wall_order,
-                                                                  HostKeys& key_out )
-{
-    const Index m = slots.size;
-    std::vector<Index> order;
-    if ( m == 0 )
-        return order;
-    // (Mirrors: on a host backend the lists themselves, so that a checkpoint of a large run does
-    // not copy every slot: docs/performance.md, "Memory".)
-    key_out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.key );
-    const auto active = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.active );
-    for ( Index s = 0; s < m; ++s )
-        if ( active( s ) )
-            order.push_back( s );
-    std::sort( order.begin(), order.end(),
-               [&]( Index x, Index y )
-               {
-                   const ContactKey &a = key_out( x ), &b = key_out( y );
-                   if ( wall_order )
-                       return a.b != b.b ? a.b < b.b : a.a < b.a;
-                   return a.a != b.a ? a.a < b.a : a.b < b.b;
-               } );
-    return order;
-}
-
 namespace
 {
 // The table's columns sized for n contacts (no reallocation while it fills).
@@ -179,26 +153,27 @@ void reserveHistory( T& table, std::size_t n )
 }
 
 // f(key, history) for each touching slot, in canonical order; reserve(count) first.
-template <class Store, class Slots, class R, class F>
-void forEachTouching( const Slots& slots, bool wall_order, R&& reserve, F&& f )
+template <class Store, class Slots, class Keys, class R, class F>
+void forEachTouching( const Slots& slots, const Keys& device_keys, bool wall_order, R&& reserve, F&& f )
 {
-    typename Store::HostKeys key;
-    const auto order = Store::touchingOrder( slots, wall_order, key );
+    const auto keys = onHost( device_keys );
+    const auto order = Store::touchingOrder( slots, keys, wall_order );
     if ( order.empty() )
         return;
     reserve( order.size() );
     const auto hist = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.hist );
     for ( Index s : order )
-        f( key( s ), hist( s ) );
+        f( keys( s ), hist( s ) );
 }
 } // namespace
 
 template <class ExecSpace>
-PairHistoryTable ContactHistoryStore<ExecSpace>::pairTable( const ContactSlots<MemSpace>& pairs )
+PairHistoryTable ContactHistoryStore<ExecSpace>::pairTable( const ContactSlots<MemSpace>& pairs,
+                                                            const PairKeys<MemSpace>& keys )
 {
     PairHistoryTable t;
     forEachTouching<ContactHistoryStore>(
-        pairs, false,
+        pairs, keys, false,
         [&]( std::size_t n )
         {
             t.id_pair.reserve( 2 * n );
@@ -213,11 +188,12 @@ PairHistoryTable ContactHistoryStore<ExecSpace>::pairTable( const ContactSlots<M
 }
 
 template <class ExecSpace>
-WallHistoryTable ContactHistoryStore<ExecSpace>::wallTable( const ContactSlots<MemSpace>& walls )
+WallHistoryTable ContactHistoryStore<ExecSpace>::wallTable( const ContactSlots<MemSpace>& walls,
+                                                            const WallKeys<MemSpace>& keys )
 {
     WallHistoryTable t;
     forEachTouching<ContactHistoryStore>(
-        walls, true,
+        walls, keys, true,
         [&]( std::size_t n )
         {
             t.wall_index.reserve( n );

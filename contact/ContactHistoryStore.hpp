@@ -9,6 +9,7 @@
 
 #include "core/Snapshot.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace rubble
@@ -23,9 +24,11 @@ struct ContactHistoryStore
     bool import_pending = false; // key/hist hold an imported checkpoint: keep them at the next build
 
     // Before a rebuild: the touching pair and wall slots (unless an import is pending).
-    void collect( const ExecSpace& space, const ContactSlots<MemSpace>& pairs, const ContactSlots<MemSpace>& walls );
+    void collect( const ExecSpace& space, const ContactSlots<MemSpace>& pairs, const PairKeys<MemSpace>& pair_keys,
+                  const ContactSlots<MemSpace>& walls, const WallKeys<MemSpace>& wall_keys );
     // After a rebuild: each slot's history from the carried set by key, or zero.
-    void apply( const ExecSpace& space, ContactSlots<MemSpace>& pairs, ContactSlots<MemSpace>& walls ) const;
+    void apply( const ExecSpace& space, ContactSlots<MemSpace>& pairs, const PairKeys<MemSpace>& pair_keys,
+                ContactSlots<MemSpace>& walls, const WallKeys<MemSpace>& wall_keys ) const;
     // After apply: the carried set is in the slots; free it (it is collected anew at the next build).
     void release()
     {
@@ -35,12 +38,40 @@ struct ContactHistoryStore
     // A checkpoint's tables seed the next build.
     void seed( const PairHistoryTable& pairs, const WallHistoryTable& walls );
 
-    // The slots' keys readable on the host (the same memory, no copy, when the list lives there).
-    using HostKeys = typename Kokkos::View<ContactKey*, MemSpace>::HostMirror;
-    // The touching slots of a list in canonical order (its keys on the host in `key_out`).
-    static std::vector<Index> touchingOrder( const ContactSlots<MemSpace>& slots, bool wall_order, HostKeys& key_out );
+    // The touching slots of a list in canonical order (pairs by (id_i, id_j), walls by (wall, id)),
+    // given its keys on the host.
+    template <class HostKeys>
+    static std::vector<Index> touchingOrder( const ContactSlots<MemSpace>& slots, const HostKeys& keys,
+                                             bool wall_order );
     // Checkpoint tables of the touching contacts, in canonical order.
-    static PairHistoryTable pairTable( const ContactSlots<MemSpace>& pairs );
-    static WallHistoryTable wallTable( const ContactSlots<MemSpace>& walls );
+    static PairHistoryTable pairTable( const ContactSlots<MemSpace>& pairs, const PairKeys<MemSpace>& keys );
+    static WallHistoryTable wallTable( const ContactSlots<MemSpace>& walls, const WallKeys<MemSpace>& keys );
 };
+
+template <class ExecSpace>
+template <class HostKeys>
+inline std::vector<Index> ContactHistoryStore<ExecSpace>::touchingOrder( const ContactSlots<MemSpace>& slots,
+                                                                         const HostKeys& keys, bool wall_order )
+{
+    const Index m = slots.size;
+    std::vector<Index> order;
+    if ( m == 0 )
+        return order;
+    // (A mirror: on a host backend the list itself, so that a checkpoint of a large run does not
+    // copy every slot: docs/performance.md, "Memory".)
+    const auto active = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), slots.active );
+    for ( Index s = 0; s < m; ++s )
+        if ( active( s ) )
+            order.push_back( s );
+    std::sort( order.begin(), order.end(),
+               [&]( Index x, Index y )
+               {
+                   const ContactKey a = keys( x ), b = keys( y );
+                   if ( wall_order )
+                       return a.b != b.b ? a.b < b.b : a.a < b.a;
+                   return a.a != b.a ? a.a < b.a : a.b < b.b;
+               } );
+    return order;
+}
+
 } // namespace rubble

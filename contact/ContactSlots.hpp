@@ -1,6 +1,8 @@
 #pragma once
-// The per-contact arrays of a contact list (pairs, walls): key, history and whether it touched at the
-// last evaluation. (What an evaluation leaves for the gather is the list's own: PairList, WallList.)
+// The per-contact arrays of a contact list (pairs, walls): history and whether it touched at the
+// last evaluation, and each list's slot -> key (what a contact's history belongs to across
+// rebuilds and checkpoints). What an evaluation leaves for the gather is the list's own
+// (PairList, WallList).
 #include "ContactGeometry.hpp"
 #include "ContactHistory.hpp"
 
@@ -18,21 +20,19 @@ namespace rubble
 template <class MemSpace>
 struct ContactSlots
 {
-    Kokkos::View<ContactKey*, MemSpace> key;
     Kokkos::View<ContactHistory*, MemSpace> hist;
     Kokkos::View<std::uint8_t*, MemSpace> active;
     Index size = 0;
 
     void resize( Index m )
     {
-        if ( key.extent( 0 ) < m )
+        if ( hist.extent( 0 ) < m )
         {
             const Index cap = grownCapacity( m );
             auto grow = [cap]( auto& v, const char* label ) {
                 v = std::decay_t<decltype( v )>(
                     Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
             };
-            grow( key, "rubble::ContactSlots::key" );
             grow( hist, "rubble::ContactSlots::hist" );
             grow( active, "rubble::ContactSlots::active" );
         }
@@ -40,4 +40,51 @@ struct ContactSlots
     }
 };
 
+// A pair slot's key (id_i, id_j), from its particles and the ids they had when the list was built
+// (held with the list, so a reorder or a new state since the build does not change it): no stored
+// key, 16 bytes less per slot.
+template <class SlotView, class IdView>
+struct PairKeysOf
+{
+    SlotView si, sj;
+    IdView id;
+    KOKKOS_INLINE_FUNCTION ContactKey operator()( Index s ) const { return ContactKey{ id( si( s ) ), id( sj( s ) ) }; }
+};
+
+// A wall slot's key (particle id, kWallKeyTag + wall index), stored at the build.
+template <class KeyView>
+struct StoredKeysOf
+{
+    KeyView key;
+    KOKKOS_INLINE_FUNCTION ContactKey operator()( Index s ) const { return key( s ); }
+};
+
+template <class MemSpace>
+using PairKeys = PairKeysOf<Kokkos::View<std::uint32_t*, MemSpace>, Kokkos::View<ParticleId*, MemSpace>>;
+template <class MemSpace>
+using WallKeys = StoredKeysOf<Kokkos::View<ContactKey*, MemSpace>>;
+// The same keys readable on the host (no copy where the list lives there).
+template <class MemSpace>
+using HostPairKeys = PairKeysOf<typename Kokkos::View<std::uint32_t*, MemSpace>::HostMirror,
+                                typename Kokkos::View<ParticleId*, MemSpace>::HostMirror>;
+template <class MemSpace>
+using HostWallKeys = StoredKeysOf<typename Kokkos::View<ContactKey*, MemSpace>::HostMirror>;
+
+template <class MemSpace>
+HostPairKeys<MemSpace> onHost( const PairKeys<MemSpace>& k )
+{
+    HostPairKeys<MemSpace> h;
+    h.si = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.si );
+    h.sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.sj );
+    h.id = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.id );
+    return h;
+}
+
+template <class MemSpace>
+HostWallKeys<MemSpace> onHost( const WallKeys<MemSpace>& k )
+{
+    HostWallKeys<MemSpace> h;
+    h.key = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.key );
+    return h;
+}
 } // namespace rubble

@@ -54,7 +54,7 @@ template <class ExecSpace>
 void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t )
 {
     // History to carry: an imported checkpoint if one is pending, else the touching contacts now.
-    _history.collect( space, _pairs.slots, _wall_list.slots );
+    _history.collect( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
     _history.import_pending = false;
 
     _cells.build( space, p, _params.skin );
@@ -62,7 +62,7 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _pairs.build( space, p, _cells, _share.mine ); // several ranks: this rank's share of the pairs
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
-    _history.apply( space, _pairs.slots, _wall_list.slots );
+    _history.apply( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
     _history.release();
     // Slots start inactive until evaluated.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
@@ -123,13 +123,13 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
 template <class ExecSpace>
 PairHistoryTable ContactSolver<ExecSpace>::exportPairHistory() const
 {
-    return ContactHistoryStore<ExecSpace>::pairTable( _pairs.slots );
+    return ContactHistoryStore<ExecSpace>::pairTable( _pairs.slots, _pairs.keys() );
 }
 
 template <class ExecSpace>
 WallHistoryTable ContactSolver<ExecSpace>::exportWallHistory() const
 {
-    return ContactHistoryStore<ExecSpace>::wallTable( _wall_list.slots );
+    return ContactHistoryStore<ExecSpace>::wallTable( _wall_list.slots, _wall_list.keys() );
 }
 
 template <class ExecSpace>
@@ -143,8 +143,7 @@ template <class ExecSpace>
 typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::exportPairForces() const
 {
     PairForceTable t;
-    typename ContactHistoryStore<ExecSpace>::HostKeys key;
-    const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, false, key );
+    const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, onHost( _pairs.keys() ), false );
     if ( order.empty() )
         return t;
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );

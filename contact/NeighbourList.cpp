@@ -111,7 +111,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
     auto own = own_offset;
     auto si = slot_i;
     auto sj = slot_j;
-    auto key = slots.key;
+    built_id = p.id;
     auto id = p.id;
     Kokkos::parallel_for(
         "rubble::ContactSolver::pairs::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
@@ -129,8 +129,6 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
             // Canonical order (by partner id): the force sums then do not depend on when or from
             // which positions the list was built (restart = no restart, bitwise).
             insertionSort( sj, own( i ), own( i + 1 ), [&]( Index u, Index w ) { return id( u ) < id( w ); } );
-            for ( Index a = own( i ); a < own( i + 1 ); ++a )
-                key( a ) = ContactKey{ id( i ), id( sj( a ) ) };
         } );
 
     // Reverse CSR: for each owned partner j, the slots where it is j (sorted by owner id).

@@ -25,13 +25,16 @@ struct PairList
     SlotIndexView slot_i, slot_j; // the slot's particles
     IndexView rev_offset;         // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
     SlotIndexView rev_slots;
-    ContactSlots<MemSpace> slots;                  // key (id_i, id_j), history, touching
+    ContactSlots<MemSpace> slots;                  // history, touching
+    Kokkos::View<ParticleId*, MemSpace> built_id;  // the particles' ids at the build (the slots' keys)
     Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
     Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots
     Index n_owners = 0;                            // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
-    // Rebuilds the slots of p's owned particles from the cell list (keys set; history not). With a
+    // Slot s's key (id_i, id_j).
+    PairKeys<MemSpace> keys() const { return PairKeys<MemSpace>{ slot_i, slot_j, built_id }; }
+    // Rebuilds the slots of p's owned particles from the cell list (history not set). With a
     // non-empty `mine` (several MPI ranks, docs/parallel.md) only the pairs with a particle of this
     // rank get a slot: each rank stores its share of the list, not all of it.
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells,

@@ -40,9 +40,10 @@ void WallList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
     ensureSize( wall, m, "rubble::ContactSolver::wslot_wall" );
     slots.resize( m );
     ensureSize( out, m, "rubble::ContactSolver::wall_result" );
+    ensureSize( key, m, "rubble::ContactSolver::wall_key" );
     auto off = offset;
     auto ww = wall;
-    auto wk = slots.key;
+    auto wk = key;
     Kokkos::parallel_for(
         "rubble::ContactSolver::walls::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index i ) {

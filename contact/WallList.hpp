@@ -17,9 +17,11 @@ struct WallList
     IndexView offset;                  // particle i's slots: offset(i) .. offset(i + 1) - 1
     Kokkos::View<int*, MemSpace> wall; // the wall of each slot
     ContactSlots<MemSpace> slots;
+    Kokkos::View<ContactKey*, MemSpace> key;    // per slot: (particle id, kWallKeyTag + wall index)
     Kokkos::View<ContactResult*, MemSpace> out; // per slot: the last evaluation's force and torque
 
     WallList();
+    WallKeys<MemSpace> keys() const { return WallKeys<MemSpace>{ key }; }
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const Kokkos::View<Wall*, MemSpace>& walls,
                 double skin, double t );
 };
