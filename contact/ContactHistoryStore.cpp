@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -207,6 +208,37 @@ WallHistoryTable ContactHistoryStore<ExecSpace>::wallTable( const ContactSlots<M
             pushHistory( t, h );
         } );
     return t;
+}
+
+template <class ExecSpace>
+PairHistoryBlocks ContactHistoryStore<ExecSpace>::pairBlocks( const ContactSlots<MemSpace>& pairs,
+                                                              const PairKeys<MemSpace>& device_keys )
+{
+    struct Source
+    {
+        HostPairKeys<MemSpace> keys;
+        typename Kokkos::View<ContactHistory*, MemSpace>::HostMirror hist;
+        std::vector<Index> order;
+    };
+    auto src = std::make_shared<Source>();
+    src->keys = onHost( device_keys );
+    src->order = touchingOrder( pairs, src->keys, false );
+    src->hist = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), pairs.hist );
+    PairHistoryBlocks b;
+    b.rows = src->order.size();
+    b.fill = [src]( std::size_t first, std::size_t count, PairHistoryTable& t )
+    {
+        t.id_pair.reserve( 2 * count );
+        reserveHistory( t, count );
+        for ( std::size_t k = first; k < first + count; ++k )
+        {
+            const Index s = src->order[k];
+            const ContactKey key = src->keys( s );
+            t.id_pair.insert( t.id_pair.end(), { key.a, key.b } );
+            pushHistory( t, src->hist( s ) );
+        }
+    };
+    return b;
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( ContactHistoryStore )

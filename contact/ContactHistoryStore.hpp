@@ -46,6 +46,9 @@ struct ContactHistoryStore
     // Checkpoint tables of the touching contacts, in canonical order.
     static PairHistoryTable pairTable( const ContactSlots<MemSpace>& pairs, const PairKeys<MemSpace>& keys );
     static WallHistoryTable wallTable( const ContactSlots<MemSpace>& walls, const WallKeys<MemSpace>& keys );
+    // The pair table's rows a block at a time (the canonical order is found once; valid until the
+    // list changes: write it before the next step).
+    static PairHistoryBlocks pairBlocks( const ContactSlots<MemSpace>& pairs, const PairKeys<MemSpace>& keys );
 };
 
 template <class ExecSpace>

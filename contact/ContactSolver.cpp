@@ -127,6 +127,12 @@ PairHistoryTable ContactSolver<ExecSpace>::exportPairHistory() const
 }
 
 template <class ExecSpace>
+PairHistoryBlocks ContactSolver<ExecSpace>::exportPairHistoryBlocks() const
+{
+    return ContactHistoryStore<ExecSpace>::pairBlocks( _pairs.slots, _pairs.keys() );
+}
+
+template <class ExecSpace>
 WallHistoryTable ContactSolver<ExecSpace>::exportWallHistory() const
 {
     return ContactHistoryStore<ExecSpace>::wallTable( _wall_list.slots, _wall_list.keys() );

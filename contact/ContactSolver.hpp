@@ -83,6 +83,7 @@ class ContactSolver
     Kokkos::View<int*, MemSpace> contactCount() const { return _contact_count; }
 
     // History of the touching contacts, for checkpoints; import seeds the next build.
+    PairHistoryBlocks exportPairHistoryBlocks() const; // the same rows, a block at a time (one rank)
     PairHistoryTable exportPairHistory() const;
     WallHistoryTable exportWallHistory() const;
     void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );

@@ -188,6 +188,47 @@ void Hdf5File::writeDataset( const std::string& name, const T* data, const std::
         fail( "write dataset", name );
 }
 
+template <class T>
+void Hdf5File::createDataset( const std::string& name, const std::vector<std::uint64_t>& dims )
+{
+    std::vector<hsize_t> hdims( dims.begin(), dims.end() );
+    Handle space( H5Screate_simple( static_cast<int>( hdims.size() ), hdims.data(), nullptr ), H5Sclose );
+    if ( space.id < 0 )
+        fail( "create dataspace for", name );
+    Handle dset( H5Dcreate2( _file, name.c_str(), nativeType<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT ),
+                 H5Dclose );
+    if ( dset.id < 0 )
+        fail( "create dataset", name );
+}
+
+template <class T>
+void Hdf5File::writeRows( const std::string& name, std::uint64_t first, std::uint64_t rows, const T* data )
+{
+    if ( rows == 0 )
+        return;
+    Handle dset( H5Dopen2( _file, name.c_str(), H5P_DEFAULT ), H5Dclose );
+    if ( dset.id < 0 )
+        fail( "open dataset", name );
+    Handle file_space( H5Dget_space( dset.id ), H5Sclose );
+    const int rank = file_space.id < 0 ? -1 : H5Sget_simple_extent_ndims( file_space.id );
+    if ( rank < 1 )
+        fail( "read the shape of", name );
+    std::vector<hsize_t> dims( rank );
+    H5Sget_simple_extent_dims( file_space.id, dims.data(), nullptr );
+    if ( first + rows > dims[0] )
+        fail( "write rows " + std::to_string( first ) + ".." + std::to_string( first + rows - 1 ) + " past the " +
+                  std::to_string( dims[0] ) + " rows of",
+              name );
+    std::vector<hsize_t> start( rank, 0 ), count( dims );
+    start[0] = first;
+    count[0] = rows;
+    if ( H5Sselect_hyperslab( file_space.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr ) < 0 )
+        fail( "select rows of", name );
+    Handle mem_space( H5Screate_simple( rank, count.data(), nullptr ), H5Sclose );
+    if ( mem_space.id < 0 || H5Dwrite( dset.id, nativeType<T>(), mem_space.id, file_space.id, H5P_DEFAULT, data ) < 0 )
+        fail( "write dataset", name );
+}
+
 void Hdf5File::writeString( const std::string& name, const std::string& text )
 {
     Handle type( H5Tcopy( H5T_C_S1 ), H5Tclose );
@@ -392,6 +433,8 @@ void writeTextFileAtomic( const std::string& path, const std::string& text )
 // Explicit instantiations for the element types rubble stores.
 #define RUBBLE_HDF5_INSTANTIATE( T )                                                                                   \
     template void Hdf5File::writeDataset<T>( const std::string&, const T*, const std::vector<std::uint64_t>& );        \
+    template void Hdf5File::createDataset<T>( const std::string&, const std::vector<std::uint64_t>& );                 \
+    template void Hdf5File::writeRows<T>( const std::string&, std::uint64_t, std::uint64_t, const T* );                \
     template std::vector<T> Hdf5File::readDataset<T>( const std::string&, std::vector<std::uint64_t>* ) const;         \
     template void Hdf5File::writeAttribute<T>( const std::string&, const std::string&, const T& );                     \
     template T Hdf5File::readAttribute<T>( const std::string&, const std::string& ) const;

@@ -37,6 +37,12 @@ class Hdf5File
         writeDataset( name, data.data(), dims );
     }
     void writeString( const std::string& name, const std::string& text );
+    // A dataset written a block of rows at a time: create it with its whole shape, then write rows
+    // [first, first + rows) of it (every column) from data, in any order.
+    template <class T>
+    void createDataset( const std::string& name, const std::vector<std::uint64_t>& dims );
+    template <class T>
+    void writeRows( const std::string& name, std::uint64_t first, std::uint64_t rows, const T* data );
 
     std::vector<std::uint64_t> datasetDims( const std::string& name ) const;
     std::string datasetType( const std::string& name ) const; // "float64", "uint64", "int32", "string", ...

@@ -77,6 +77,39 @@ void writeTwist( Hdf5File& f, const std::string& group, const std::vector<double
         f.writeDataset( group + "/twist", twist, { rows } );
 }
 
+// The pair history of a checkpoint from its blocks (the same datasets as writeVec3Table/writeTwist
+// write from a whole table), kBlockRows rows at a time.
+void writePairBlocks( Hdf5File& f, const std::string& group, const PairHistoryBlocks& b )
+{
+    constexpr std::size_t kBlockRows = 1 << 16;
+    const std::uint64_t n = b.rows;
+    f.createDataset<std::uint64_t>( group + "/id_pair", { n, 2 } );
+    for ( const char* name : { "/delta_s", "/delta_r", "/normal_prev", "/delta_t" } )
+        f.createDataset<double>( group + name, { n, 3 } );
+    f.createDataset<double>( group + "/twist", { n } );
+    PairHistoryTable block;
+    std::vector<double> delta_t;
+    for ( std::size_t first = 0; first < n; first += kBlockRows )
+    {
+        const std::size_t count = std::min<std::size_t>( kBlockRows, n - first );
+        block = PairHistoryTable();
+        b.fill( first, count, block );
+        if ( block.size() != count || !block.columnsAgree() )
+            throw IoError( "'" + f.path() + "': not written: a block of the contact history holds " +
+                           std::to_string( block.size() ) + " rows, not " + std::to_string( count ) +
+                           " (an internal error)" );
+        delta_t.resize( 3 * count );
+        for ( std::size_t k = 0; k < 3 * count; ++k )
+            delta_t[k] = block.twist[k / 3] * block.normal_prev[k];
+        f.writeRows( group + "/id_pair", first, count, block.id_pair.data() );
+        f.writeRows( group + "/delta_s", first, count, block.delta_s.data() );
+        f.writeRows( group + "/delta_r", first, count, block.delta_r.data() );
+        f.writeRows( group + "/normal_prev", first, count, block.normal_prev.data() );
+        f.writeRows( group + "/delta_t", first, count, delta_t.data() );
+        f.writeRows( group + "/twist", first, count, block.twist.data() );
+    }
+}
+
 // The twisting angles: `twist` where the file has it, else (checkpoints before 2026-12-21 hold only
 // delta_t, M x 3) delta_t . normal_prev.
 std::vector<double> readTwist( const Hdf5File& f, const std::string& group, const std::vector<double>& normal_prev,
@@ -222,11 +255,16 @@ XdmfEntry writeSnapshot( const std::string& path, const HostState& particles, co
             f.createGroup( "/checkpoint" );
             f.writeDataset( "/checkpoint/rng_state", c.rng_state.data(), { 4 } );
             f.createGroup( "/checkpoint/contacts" );
-            f.writeDataset( "/checkpoint/contacts/id_pair", c.contacts.id_pair, { c.contacts.size(), 2 } );
-            writeVec3Table( f, "/checkpoint/contacts/delta_s", c.contacts.delta_s );
-            writeVec3Table( f, "/checkpoint/contacts/delta_r", c.contacts.delta_r );
-            writeVec3Table( f, "/checkpoint/contacts/normal_prev", c.contacts.normal_prev );
-            writeTwist( f, "/checkpoint/contacts", c.contacts.twist, c.contacts.normal_prev, c.contacts.size() );
+            if ( c.contact_blocks.active() && c.contact_blocks.rows > 0 )
+                writePairBlocks( f, "/checkpoint/contacts", c.contact_blocks );
+            else
+            {
+                f.writeDataset( "/checkpoint/contacts/id_pair", c.contacts.id_pair, { c.contacts.size(), 2 } );
+                writeVec3Table( f, "/checkpoint/contacts/delta_s", c.contacts.delta_s );
+                writeVec3Table( f, "/checkpoint/contacts/delta_r", c.contacts.delta_r );
+                writeVec3Table( f, "/checkpoint/contacts/normal_prev", c.contacts.normal_prev );
+                writeTwist( f, "/checkpoint/contacts", c.contacts.twist, c.contacts.normal_prev, c.contacts.size() );
+            }
             f.createGroup( "/checkpoint/walls" );
             f.writeDataset( "/checkpoint/walls/wall_index", c.walls.wall_index, { c.walls.size() } );
             f.writeDataset( "/checkpoint/walls/particle_id", c.walls.particle_id, { c.walls.size() } );

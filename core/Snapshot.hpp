@@ -80,10 +80,21 @@ struct WallHistoryTable
 };
 
 // Everything beyond particle fields that a bitwise restart needs.
+// A checkpoint's pair history as blocks of the table's rows, in its order: what a run on one rank
+// hands the writer instead of the whole table (96 bytes per touching contact not held at once:
+// docs/performance.md, "Memory"). fill(first, count, block) appends rows [first, first + count).
+struct PairHistoryBlocks
+{
+    std::size_t rows = 0;
+    std::function<void( std::size_t first, std::size_t count, PairHistoryTable& block )> fill;
+    bool active() const { return static_cast<bool>( fill ); }
+};
+
 struct CheckpointState
 {
     std::array<std::uint64_t, 4> rng_state{};
     PairHistoryTable contacts;
+    PairHistoryBlocks contact_blocks; // when active, written instead of `contacts` (which is then empty)
     WallHistoryTable walls;
     std::map<std::string, std::vector<double>> modules;
     bool operator==( const CheckpointState& o ) const

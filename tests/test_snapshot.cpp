@@ -152,6 +152,62 @@ TEST( Snapshot, CheckpointKeepsHistoryAndModuleState )
     EXPECT_EQ( older.checkpoint.walls.twist, c.walls.twist );
 }
 
+// A run on one rank hands the writer its pair history in blocks (PairHistoryBlocks); the file must
+// hold exactly what the whole table gives, across several blocks of 65,536 rows and a short last one.
+TEST( Snapshot, HistoryWrittenInBlocksEqualsTheWholeTable )
+{
+    const auto dir = test::scratchDir( "checkpoint_blocks" );
+    const HostState p = randomState( 16, 3 );
+    CheckpointState whole;
+    Random rng( 7 );
+    const std::size_t rows = 3 * 65536 + 123;
+    for ( std::size_t k = 0; k < rows; ++k )
+    {
+        whole.contacts.id_pair.insert( whole.contacts.id_pair.end(),
+                                       { std::uint64_t( k ), std::uint64_t( 2 * k + 1 ) } );
+        const Vec3 n( rng.uniform( -1, 1 ), rng.uniform( -1, 1 ), 0.5 );
+        for ( int d = 0; d < 3; ++d )
+        {
+            whole.contacts.delta_s.push_back( rng.uniform() * 1e-3 );
+            whole.contacts.delta_r.push_back( rng.uniform() );
+            whole.contacts.normal_prev.push_back( n[d] / norm( n ) );
+        }
+        whole.contacts.twist.push_back( rng.uniform( -1, 1 ) );
+    }
+    CheckpointState blocks;
+    blocks.contact_blocks.rows = rows;
+    int calls = 0;
+    blocks.contact_blocks.fill = [&]( std::size_t first, std::size_t count, PairHistoryTable& t )
+    {
+        ++calls;
+        const PairHistoryTable& w = whole.contacts;
+        t.id_pair.assign( w.id_pair.begin() + 2 * first, w.id_pair.begin() + 2 * ( first + count ) );
+        t.delta_s.assign( w.delta_s.begin() + 3 * first, w.delta_s.begin() + 3 * ( first + count ) );
+        t.delta_r.assign( w.delta_r.begin() + 3 * first, w.delta_r.begin() + 3 * ( first + count ) );
+        t.normal_prev.assign( w.normal_prev.begin() + 3 * first, w.normal_prev.begin() + 3 * ( first + count ) );
+        t.twist.assign( w.twist.begin() + first, w.twist.begin() + first + count );
+    };
+    writeSnapshot( dir + "/whole.h5", p, { 1.0, 10, 0.5, "" }, &whole );
+    writeSnapshot( dir + "/blocks.h5", p, { 1.0, 10, 0.5, "" }, &blocks );
+    EXPECT_EQ( calls, 4 );
+    const SnapshotData back = readSnapshot( dir + "/blocks.h5", true );
+    EXPECT_TRUE( back.checkpoint == whole );
+    Hdf5File a( dir + "/whole.h5", Hdf5File::Mode::Read ), b( dir + "/blocks.h5", Hdf5File::Mode::Read );
+    for ( const char* name : { "delta_s", "delta_r", "normal_prev", "delta_t", "twist" } )
+    {
+        const std::string d = std::string( "/checkpoint/contacts/" ) + name;
+        EXPECT_EQ( a.datasetDims( d ), b.datasetDims( d ) ) << d;
+        EXPECT_EQ( a.readDataset<double>( d ), b.readDataset<double>( d ) ) << d;
+    }
+    EXPECT_EQ( a.readDataset<std::uint64_t>( "/checkpoint/contacts/id_pair" ),
+               b.readDataset<std::uint64_t>( "/checkpoint/contacts/id_pair" ) );
+
+    // A block that does not hold the rows asked for is refused, and nothing is left under the name.
+    blocks.contact_blocks.fill = [&]( std::size_t, std::size_t, PairHistoryTable& t ) { t.id_pair = { 1, 2 }; };
+    EXPECT_THROW( writeSnapshot( dir + "/bad.h5", p, { 1.0, 10, 0.5, "" }, &blocks ), IoError );
+    EXPECT_FALSE( std::filesystem::exists( dir + "/bad.h5" ) );
+}
+
 namespace
 {
 // Every DataItem of the sidecar must name an existing dataset of exactly the stated dimensions and

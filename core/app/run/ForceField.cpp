@@ -445,11 +445,14 @@ void ForceField::saveTo( CheckpointState& c ) const
 {
     if ( _contacts )
     {
+        c.contact_blocks = PairHistoryBlocks();
         if ( _comm )
             gatherHistory( c.contacts, c.walls );
         else
         {
-            c.contacts = _contacts->exportPairHistory();
+            // One rank: the pairs' rows go to the file a block at a time (no whole table in memory).
+            c.contacts = PairHistoryTable();
+            c.contact_blocks = _contacts->exportPairHistoryBlocks();
             c.walls = _contacts->exportWallHistory();
         }
         c.modules["contact"] = { _k_n };

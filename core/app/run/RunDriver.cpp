@@ -330,6 +330,7 @@ class Simulation
                                      saveModules( host );
                                      if ( _comm.writes() )
                                          writeSnapshot( path, host, metadata(), &_checkpoint_extra );
+                                     releaseHistory();
                                  } );
         }
     }
@@ -447,6 +448,15 @@ class Simulation
         const HostState host = hostState( _state );
         saveModules( host );
         _outputs.writeCheckpoint( host, metadata(), _checkpoint_extra );
+        releaseHistory();
+    }
+
+    // The contact history handed to a checkpoint is written: free it (a new one is taken for the next).
+    void releaseHistory()
+    {
+        _checkpoint_extra.contacts = PairHistoryTable();
+        _checkpoint_extra.contact_blocks = PairHistoryBlocks();
+        _checkpoint_extra.walls = WallHistoryTable();
     }
 
     std::unique_ptr<SpinController> _spin;
