@@ -50,5 +50,11 @@ struct CellList
 
     // Rebuilds over p's owned and ghost particles; throws std::runtime_error for a radius <= 0.
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, double skin_m );
+    // Frees the buckets (only a list build reads them; r_min, skin and cell stay).
+    void release()
+    {
+        offset = IndexView();
+        particles = IndexView();
+    }
 };
 } // namespace rubble

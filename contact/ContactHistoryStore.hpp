@@ -66,14 +66,16 @@ inline std::vector<Index> ContactHistoryStore<ExecSpace>::touchingOrder( const C
     for ( Index s = 0; s < m; ++s )
         if ( active( s ) )
             order.push_back( s );
-    std::sort( order.begin(), order.end(),
-               [&]( Index x, Index y )
-               {
-                   const ContactKey a = keys( x ), b = keys( y );
-                   if ( wall_order )
-                       return a.b != b.b ? a.b < b.b : a.a < b.a;
-                   return a.a != b.a ? a.a < b.a : a.b < b.b;
-               } );
+    const auto before = [&]( Index x, Index y )
+    {
+        const ContactKey a = keys( x ), b = keys( y );
+        if ( wall_order )
+            return a.b != b.b ? a.b < b.b : a.a < b.a;
+        return a.a != b.a ? a.a < b.a : a.b < b.b;
+    };
+    // (Pair slots are usually in this order already: owners by index, partners by id.)
+    if ( !std::is_sorted( order.begin(), order.end(), before ) )
+        std::sort( order.begin(), order.end(), before );
     return order;
 }
 

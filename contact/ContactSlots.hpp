@@ -40,15 +40,38 @@ struct ContactSlots
     }
 };
 
+// The owner of pair slot s: the i with own(i) <= s < own(i + 1) (binary search of the owners' CSR;
+// no stored slot -> owner index, 4 bytes less per slot).
+template <class OffsetView>
+KOKKOS_INLINE_FUNCTION Index ownerOfSlot( const OffsetView& own, Index n_owners, Index s )
+{
+    Index lo = 0, hi = n_owners; // own(lo) <= s < own(hi)
+    while ( hi - lo > 1 )
+    {
+        const Index mid = lo + ( hi - lo ) / 2;
+        if ( own( mid ) <= s )
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 // A pair slot's key (id_i, id_j), from its particles and the ids they had when the list was built
 // (held with the list, so a reorder or a new state since the build does not change it): no stored
 // key, 16 bytes less per slot.
-template <class SlotView, class IdView>
+template <class OffsetView, class SlotView, class IdView>
 struct PairKeysOf
 {
-    SlotView si, sj;
+    OffsetView own;
+    Index n_owners = 0;
+    SlotView sj;
     IdView id;
-    KOKKOS_INLINE_FUNCTION ContactKey operator()( Index s ) const { return ContactKey{ id( si( s ) ), id( sj( s ) ) }; }
+    KOKKOS_INLINE_FUNCTION Index owner( Index s ) const { return ownerOfSlot( own, n_owners, s ); }
+    KOKKOS_INLINE_FUNCTION ContactKey operator()( Index s ) const
+    {
+        return ContactKey{ id( owner( s ) ), id( sj( s ) ) };
+    }
 };
 
 // A wall slot's key (particle id, kWallKeyTag + wall index), stored at the build.
@@ -60,12 +83,14 @@ struct StoredKeysOf
 };
 
 template <class MemSpace>
-using PairKeys = PairKeysOf<Kokkos::View<std::uint32_t*, MemSpace>, Kokkos::View<ParticleId*, MemSpace>>;
+using PairKeys = PairKeysOf<Kokkos::View<Index*, MemSpace>, Kokkos::View<std::uint32_t*, MemSpace>,
+                            Kokkos::View<ParticleId*, MemSpace>>;
 template <class MemSpace>
 using WallKeys = StoredKeysOf<Kokkos::View<ContactKey*, MemSpace>>;
 // The same keys readable on the host (no copy where the list lives there).
 template <class MemSpace>
-using HostPairKeys = PairKeysOf<typename Kokkos::View<std::uint32_t*, MemSpace>::HostMirror,
+using HostPairKeys = PairKeysOf<typename Kokkos::View<Index*, MemSpace>::HostMirror,
+                                typename Kokkos::View<std::uint32_t*, MemSpace>::HostMirror,
                                 typename Kokkos::View<ParticleId*, MemSpace>::HostMirror>;
 template <class MemSpace>
 using HostWallKeys = StoredKeysOf<typename Kokkos::View<ContactKey*, MemSpace>::HostMirror>;
@@ -74,7 +99,8 @@ template <class MemSpace>
 HostPairKeys<MemSpace> onHost( const PairKeys<MemSpace>& k )
 {
     HostPairKeys<MemSpace> h;
-    h.si = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.si );
+    h.own = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.own );
+    h.n_owners = k.n_owners;
     h.sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.sj );
     h.id = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), k.id );
     return h;

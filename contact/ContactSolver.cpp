@@ -62,6 +62,7 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _pairs.build( space, p, _cells, _share.mine ); // several ranks: this rank's share of the pairs
     _stats.candidate_pairs = _pairs.slots.size;
     _wall_list.build( space, p, _walls, _cells.skin, t );
+    _cells.release(); // (25 bytes per particle that no step needs until the next build)
     _history.apply( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
     _history.release();
     // Slots start inactive until evaluated.
@@ -153,11 +154,11 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     if ( order.empty() )
         return t;
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
-    auto si = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_i );
+    const auto keys = onHost( _pairs.keys() );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )
     {
-        t.i.push_back( si( s ) );
+        t.i.push_back( keys.owner( s ) );
         t.j.push_back( sj( s ) );
         t.force_i.insert( t.force_i.end(), { out( s ).force_i.x, out( s ).force_i.y, out( s ).force_i.z } );
     }

@@ -102,14 +102,12 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         throw std::runtime_error(
             "rubble: " + std::to_string( m ) + " candidate pairs on one rank; the contact lists index at most " +
             std::to_string( kMaxIndex ) + " (run on more MPI ranks, or a smaller contact.skin_m)" );
-    ensureSize( slot_i, m, "rubble::ContactSolver::slot_i" );
     ensureSize( slot_j, m, "rubble::ContactSolver::slot_j" );
     slots.resize( m );
     ensureSize( partner, m, "rubble::ContactSolver::partner_share" );
     ensureSize( owned, n, "rubble::ContactSolver::owned_share" );
     n_owners = n;
     auto own = own_offset;
-    auto si = slot_i;
     auto sj = slot_j;
     built_id = p.id;
     auto id = p.id;
@@ -122,7 +120,6 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                             {
                                 if ( !( all || mine( i ) || mine( j ) ) )
                                     return;
-                                si( s ) = static_cast<SlotIndex>( i );
                                 sj( s ) = static_cast<SlotIndex>( j );
                                 ++s;
                             } );
@@ -156,7 +153,8 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         "rubble::ContactSolver::reverse::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index j ) {
             insertionSort( rslots, rev( j ), rev( j + 1 ),
-                           [&]( Index u, Index w ) { return id( si( u ) ) < id( si( w ) ); } );
+                           [&]( Index u, Index w )
+                           { return id( ownerOfSlot( own, n, u ) ) < id( ownerOfSlot( own, n, w ) ); } );
         } );
 }
 

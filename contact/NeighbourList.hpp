@@ -21,9 +21,9 @@ struct PairList
     using SlotIndex = std::uint32_t;
     using SlotIndexView = Kokkos::View<SlotIndex*, MemSpace>;
 
-    IndexView own_offset;         // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
-    SlotIndexView slot_i, slot_j; // the slot's particles
-    IndexView rev_offset;         // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
+    IndexView own_offset; // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
+    SlotIndexView slot_j; // the slot's partner (its owner: keys().owner(s), from own_offset)
+    IndexView rev_offset; // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
     SlotIndexView rev_slots;
     ContactSlots<MemSpace> slots;                  // history, touching
     Kokkos::View<ParticleId*, MemSpace> built_id;  // the particles' ids at the build (the slots' keys)
@@ -33,7 +33,7 @@ struct PairList
 
     PairList();
     // Slot s's key (id_i, id_j).
-    PairKeys<MemSpace> keys() const { return PairKeys<MemSpace>{ slot_i, slot_j, built_id }; }
+    PairKeys<MemSpace> keys() const { return PairKeys<MemSpace>{ own_offset, n_owners, slot_j, built_id }; }
     // Rebuilds the slots of p's owned particles from the cell list (history not set). With a
     // non-empty `mine` (several MPI ranks, docs/parallel.md) only the pairs with a particle of this
     // rank get a slot: each rank stores its share of the list, not all of it.
