@@ -21,16 +21,16 @@ struct ContactCounts
     Index touching = 0;
 };
 
-// One slot: the model where the contact touches (its force, touching, the overlap counted), else
-// its springs are gone (the contact ended).
-template <class Model, class Out, class Active>
+// One slot: the model where the contact touches (its force to `take`, touching, the overlap
+// counted), else its springs are gone (the contact ended).
+template <class Model, class Active, class Take>
 KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const ContactPoint& cp, double dt,
-                                               ContactHistory& hist, const Out& out, const Active& active, Index s,
-                                               double& max_overlap, Index& touching, bool counted = true )
+                                               ContactHistory& hist, const Active& active, Index s, double& max_overlap,
+                                               Index& touching, bool counted, Take&& take )
 {
     if ( cp.overlap > 0.0 )
     {
-        out( s ) = model.evaluate( cp, dt, hist );
+        take( model.evaluate( cp, dt, hist ) );
         active( s ) = 1;
         if ( counted )
             ++touching;
@@ -98,23 +98,13 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
                 const Index j = sj( s );
                 const ContactPoint cp =
                     pairContact( xi, load3( x, j ), ri, r( j ), mi, mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
-                if ( cp.overlap > 0.0 )
-                {
-                    const ContactResult out = model.evaluate( cp, dt, hist( s ) );
-                    sum.force += out.force_i;
-                    sum.torque += out.torque_i;
-                    partner( s ) = PartnerShare{ out.force_i, out.torque_j };
-                    active( s ) = 1;
-                    if ( own_i )
-                        ++nt;
-                    if ( cp.overlap > mo )
-                        mo = cp.overlap;
-                }
-                else
-                {
-                    hist( s ) = ContactHistory(); // the contact ended: its springs are gone
-                    active( s ) = 0;
-                }
+                evaluateSlot( model, cp, dt, hist( s ), active, s, mo, nt, own_i,
+                              [&]( const ContactResult& out )
+                              {
+                                  sum.force += out.force_i;
+                                  sum.torque += out.torque_i;
+                                  partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                              } );
             }
             owned( i ) = sum;
         },
@@ -156,7 +146,8 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
                 wall.geometry( load3( x, i ), t, nrm, gap );
                 const ContactPoint cp =
                     wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
-                evaluateSlot( model, cp, dt, whist( s ), wout, wactive, s, mo, nt );
+                evaluateSlot( model, cp, dt, whist( s ), wactive, s, mo, nt, true,
+                              [&]( const ContactResult& out ) { wout( s ) = out; } );
             }
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );

@@ -170,17 +170,22 @@ bool Hdf5File::isGroup( const std::string& object ) const
     return info.type == H5O_TYPE_GROUP;
 }
 
-template <class T>
-void Hdf5File::writeDataset( const std::string& name, const T* data, const std::vector<std::uint64_t>& dims )
+hid_t Hdf5File::createDatasetId( const std::string& name, hid_t type, const std::vector<std::uint64_t>& dims )
 {
     std::vector<hsize_t> hdims( dims.begin(), dims.end() );
     Handle space( H5Screate_simple( static_cast<int>( hdims.size() ), hdims.data(), nullptr ), H5Sclose );
     if ( space.id < 0 )
         fail( "create dataspace for", name );
-    Handle dset( H5Dcreate2( _file, name.c_str(), nativeType<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT ),
-                 H5Dclose );
-    if ( dset.id < 0 )
+    const hid_t dset = H5Dcreate2( _file, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT );
+    if ( dset < 0 )
         fail( "create dataset", name );
+    return dset;
+}
+
+template <class T>
+void Hdf5File::writeDataset( const std::string& name, const T* data, const std::vector<std::uint64_t>& dims )
+{
+    Handle dset( createDatasetId( name, nativeType<T>(), dims ), H5Dclose );
     std::uint64_t count = 1;
     for ( auto d : dims )
         count *= d;
@@ -191,14 +196,7 @@ void Hdf5File::writeDataset( const std::string& name, const T* data, const std::
 template <class T>
 void Hdf5File::createDataset( const std::string& name, const std::vector<std::uint64_t>& dims )
 {
-    std::vector<hsize_t> hdims( dims.begin(), dims.end() );
-    Handle space( H5Screate_simple( static_cast<int>( hdims.size() ), hdims.data(), nullptr ), H5Sclose );
-    if ( space.id < 0 )
-        fail( "create dataspace for", name );
-    Handle dset( H5Dcreate2( _file, name.c_str(), nativeType<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT ),
-                 H5Dclose );
-    if ( dset.id < 0 )
-        fail( "create dataset", name );
+    Handle dset( createDatasetId( name, nativeType<T>(), dims ), H5Dclose );
 }
 
 template <class T>

@@ -69,6 +69,7 @@ class Hdf5File
 
   private:
     [[noreturn]] void fail( const std::string& what, const std::string& object ) const;
+    hid_t createDatasetId( const std::string& name, hid_t type, const std::vector<std::uint64_t>& dims ); // open
     hid_t _file = -1;
     std::string _path, _tmp_path;
     Mode _mode;
