@@ -96,8 +96,18 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
             for ( Index s = own( i ); s < own( i + 1 ); ++s )
             {
                 const Index j = sj( s );
+                const Vec3 xj = load3( x, j );
+                const double rj = r( j ), reach = ri + rj;
+                // Certainly apart (by more than round-off: the same verdict as the overlap's sign): the
+                // contact ends without the rest of its geometry (most slots of a list are apart).
+                if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
+                {
+                    hist( s ) = ContactHistory();
+                    active( s ) = 0;
+                    continue;
+                }
                 const ContactPoint cp =
-                    pairContact( xi, load3( x, j ), ri, r( j ), mi, mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
+                    pairContact( xi, xj, ri, rj, mi, mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
                 evaluateSlot( model, cp, dt, hist( s ), active, s, mo, nt, own_i,
                               [&]( const ContactResult& out )
                               {
