@@ -21,6 +21,14 @@ struct ContactCounts
     Index touching = 0;
 };
 
+// A slot whose spheres do not touch: the contact ends, its springs are gone.
+template <class Active>
+KOKKOS_FORCEINLINE_FUNCTION void endContact( ContactHistory& hist, const Active& active, Index s )
+{
+    hist = ContactHistory();
+    active( s ) = 0;
+}
+
 // One slot: the model where the contact touches (its force to `take`, touching, the overlap
 // counted), else its springs are gone (the contact ended).
 template <class Model, class Active, class Take>
@@ -38,10 +46,7 @@ KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const Contact
             max_overlap = cp.overlap;
     }
     else
-    {
-        hist = ContactHistory();
-        active( s ) = 0;
-    }
+        endContact( hist, active, s );
 }
 
 template <class MemSpace>
@@ -102,8 +107,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
                 // contact ends without the rest of its geometry (most slots of a list are apart).
                 if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
                 {
-                    hist( s ) = ContactHistory();
-                    active( s ) = 0;
+                    endContact( hist( s ), active, s );
                     continue;
                 }
                 const ContactPoint cp =

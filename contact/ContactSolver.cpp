@@ -150,11 +150,11 @@ template <class ExecSpace>
 typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::exportPairForces() const
 {
     PairForceTable t;
-    const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, onHost( _pairs.keys() ), false );
+    const auto keys = onHost( _pairs.keys() );
+    const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, keys, false );
     if ( order.empty() )
         return t;
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
-    const auto keys = onHost( _pairs.keys() );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )
     {
