@@ -80,6 +80,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
                                  const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
                                  const RankShare<MemSpace>& share = RankShare<MemSpace>() )
 {
+    list.sizeShares();
     auto x = p.x;
     auto r = p.radius;
     auto mass = p.mass;

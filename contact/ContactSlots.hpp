@@ -30,6 +30,7 @@ struct ContactSlots
         {
             const Index cap = grownCapacity( m );
             auto grow = [cap]( auto& v, const char* label ) {
+                v = std::decay_t<decltype( v )>(); // (the contents are not kept: no moment with both)
                 v = std::decay_t<decltype( v )>(
                     Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
             };

@@ -23,6 +23,8 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
 {
     if ( !_valid || p.numOwned() != _n_built || p.size() != _n_all_built )
         return true;
+    if ( _params.rebuild_every_steps > 0 && _evaluations_since_build >= _params.rebuild_every_steps )
+        return true;
     auto x = p.x;
     auto x0 = _x_built;
     double max_d2 = 0.0;
@@ -53,6 +55,7 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
 template <class ExecSpace>
 void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t )
 {
+    _pairs.releaseShares(); // (scratch until the next evaluation: not held beside the carried history)
     // History to carry: an imported checkpoint if one is pending, else the touching contacts now.
     _history.collect( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
     _history.import_pending = false;
@@ -77,6 +80,7 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     Kokkos::deep_copy( space, _x_built,
                        Kokkos::subview( p.x, Kokkos::make_pair( Index( 0 ), p.size() ), Kokkos::ALL ) );
     _t_built = t;
+    _evaluations_since_build = 0;
     _n_built = p.numOwned();
     _n_all_built = p.size();
     _valid = true;
@@ -119,6 +123,7 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
     gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share );
+    ++_evaluations_since_build;
 }
 
 template <class ExecSpace>

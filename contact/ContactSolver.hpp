@@ -36,6 +36,7 @@ struct ContactParams
 {
     ContactMaterial material;
     double skin = 0.0; // m; 0 = 0.2 r_min
+    long rebuild_every_steps = 0; // also rebuild after this many evaluations (0: by displacement only)
     std::vector<Wall> walls;
 };
 
@@ -112,6 +113,7 @@ class ContactSolver
     bool _valid = false;
     Index _n_built = 0, _n_all_built = 0;
     double _t_built = 0.0;
+    long _evaluations_since_build = 0;
     Vec3View _x_built;
     RigidMotionFit<ExecSpace> _fit; // the rebuild test's rigid motion since the build
 

@@ -104,8 +104,6 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
             std::to_string( kMaxIndex ) + " (run on more MPI ranks, or a smaller contact.skin_m)" );
     ensureSize( slot_j, m, "rubble::ContactSolver::slot_j" );
     slots.resize( m );
-    ensureSize( partner, m, "rubble::ContactSolver::partner_share" );
-    ensureSize( owned, n, "rubble::ContactSolver::owned_share" );
     n_owners = n;
     auto own = own_offset;
     auto sj = slot_j;

@@ -47,11 +47,15 @@ Index exclusiveScan( const ExecSpace& space, const View& counts, const View& off
 // the 50% a doubling-style policy would hold in reserve (docs/performance.md, "Memory").
 inline std::size_t grownCapacity( std::size_t n ) { return n + n / 16 + 64; }
 
-// Grows v to hold at least n entries (uninitialised, with headroom); never shrinks.
+// Grows v to hold at least n entries (uninitialised, with headroom); never shrinks. The old
+// contents are not kept, so they are freed before the new array is allocated (no moment with both).
 template <class View>
 void ensureSize( View& v, std::size_t n, const char* label )
 {
     if ( v.extent( 0 ) < n )
+    {
+        v = View();
         v = View( Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), grownCapacity( n ) );
+    }
 }
 } // namespace rubble

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <set>
+#include <vector>
 
 using namespace rubble;
 using namespace rubble::test;
@@ -256,6 +257,38 @@ TEST( ContactDetection, GrowingListsNeverDropAContact )
     ContactRig dense( h, params( 1e6, 0.2 ) );
     EXPECT_EQ( touchingFound( dense.solver ), touchingBruteForce( h ) );
     EXPECT_GT( dense.solver.stats().pair_contacts, 500u );
+}
+
+TEST( ContactDetection, ListsRebuiltEveryStepGiveTheSameTrajectory )
+{
+    // contact.rebuild_every_steps: when the list is rebuilt does not change the result (each
+    // particle sums its contacts by partner id, the history follows by key), so a list rebuilt at
+    // every step, every 3 steps and only by displacement give the same bits.
+    HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
+    ContactParams p = params( 1e7, 0.1 );
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ) };
+    std::vector<HostState> ends;
+    std::vector<std::size_t> builds;
+    for ( long every : { 0L, 1L, 3L } )
+    {
+        p.rebuild_every_steps = every;
+        ContactRig rig( h, p, Vec3( 0, 0, -9.81 ) );
+        for ( int k = 0; k < 400; ++k )
+            rig.step( 2e-4 );
+        EXPECT_GT( rig.solver.stats().pair_contacts, 50u );
+        ends.push_back( rig.host() );
+        builds.push_back( rig.solver.stats().builds );
+    }
+    EXPECT_LT( builds[0], 100u );          // (the falling clump moves through its skin)
+    EXPECT_EQ( builds[1], 401u );          // the first evaluation's, then one per step
+    EXPECT_GE( builds[2], 134u );          // every 3 steps at least
+    for ( std::size_t r = 1; r < ends.size(); ++r )
+        for ( Index i = 0; i < h.numOwned(); ++i )
+            for ( int d = 0; d < 3; ++d )
+            {
+                ASSERT_EQ( ends[r].x( i, d ), ends[0].x( i, d ) ) << "run " << r << ", particle " << i;
+                ASSERT_EQ( ends[r].omega( i, d ), ends[0].omega( i, d ) ) << "run " << r << ", particle " << i;
+            }
 }
 
 #if defined( KOKKOS_ENABLE_SERIAL )

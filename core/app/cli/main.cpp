@@ -25,6 +25,9 @@
 #include <vector>
 
 #include <unistd.h>
+#if defined( __GLIBC__ )
+#include <malloc.h>
+#endif
 
 namespace
 {
@@ -173,6 +176,13 @@ int runGuarded( const rubble::Subcommand& command, const std::function<void()>& 
 
 int main( int argc, char* argv[] )
 {
+#if defined( __GLIBC__ )
+    // Arrays of 1 MiB and more come from the system and go back to it when freed. glibc's adaptive
+    // threshold would put arrays of up to 32 MiB that a list rebuild frees (the cell list, the
+    // carried history) on the heap and keep them resident beside the next ones: +43 B per particle
+    // after every other rebuild of the 980k bed (docs/performance.md, "Memory").
+    mallopt( M_MMAP_THRESHOLD, 1 << 20 );
+#endif
     rubble::installRubbleConfigSchema();
     // --kokkos-* arguments go to Kokkos, which is initialised only by the subcommands that compute.
     std::vector<char*> kokkos_args{ argv[0] }, cli_args;

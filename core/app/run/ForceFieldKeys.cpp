@@ -89,6 +89,11 @@ std::vector<ConfigKey> contactConfigKeys()
                   "other than with the pile's best-fit rigid motion, so a spinning pile keeps its list). 0 = 0.2 "
                   "r_min.",
                   0.0, inf ),
+        intKey( "contact.rebuild_every_steps", 0,
+                "Also rebuild the neighbour list every this many steps (0 = only when a particle has moved half the "
+                "skin; cf. LAMMPS's neigh_modify every N check no). The trajectory does not depend on when the list "
+                "is rebuilt (the same bits); for measuring a rebuild's cost and memory.",
+                0, 1e9 ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
         floatKey( "contact.overlap_stop_fraction", 0.05, "",
