@@ -29,7 +29,8 @@ struct ContactSlots
         if ( hist.extent( 0 ) < m )
         {
             const Index cap = grownCapacity( m );
-            auto grow = [cap]( auto& v, const char* label ) {
+            auto grow = [cap]( auto& v, const char* label )
+            {
                 v = std::decay_t<decltype( v )>(); // (the contents are not kept: no moment with both)
                 v = std::decay_t<decltype( v )>(
                     Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );

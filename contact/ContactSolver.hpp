@@ -35,7 +35,7 @@ namespace rubble
 struct ContactParams
 {
     ContactMaterial material;
-    double skin = 0.0; // m; 0 = 0.2 r_min
+    double skin = 0.0;            // m; 0 = 0.2 r_min
     long rebuild_every_steps = 0; // also rebuild after this many evaluations (0: by displacement only)
     std::vector<Wall> walls;
 };

@@ -279,9 +279,9 @@ TEST( ContactDetection, ListsRebuiltEveryStepGiveTheSameTrajectory )
         ends.push_back( rig.host() );
         builds.push_back( rig.solver.stats().builds );
     }
-    EXPECT_LT( builds[0], 100u );          // (the falling clump moves through its skin)
-    EXPECT_EQ( builds[1], 401u );          // the first evaluation's, then one per step
-    EXPECT_GE( builds[2], 134u );          // every 3 steps at least
+    EXPECT_LT( builds[0], 100u ); // (the falling clump moves through its skin)
+    EXPECT_EQ( builds[1], 401u ); // the first evaluation's, then one per step
+    EXPECT_GE( builds[2], 134u ); // every 3 steps at least
     for ( std::size_t r = 1; r < ends.size(); ++r )
         for ( Index i = 0; i < h.numOwned(); ++i )
             for ( int d = 0; d < 3; ++d )
