@@ -11,8 +11,6 @@
 #include <Kokkos_Core.hpp>
 
 #include <cstdint>
-#include <string>
-#include <type_traits>
 
 namespace rubble
 {
@@ -26,18 +24,8 @@ struct ContactSlots
 
     void resize( Index m )
     {
-        if ( hist.extent( 0 ) < m )
-        {
-            const Index cap = grownCapacity( m );
-            auto grow = [cap]( auto& v, const char* label )
-            {
-                v = std::decay_t<decltype( v )>(); // (the contents are not kept: no moment with both)
-                v = std::decay_t<decltype( v )>(
-                    Kokkos::view_alloc( Kokkos::WithoutInitializing, std::string( label ) ), cap );
-            };
-            grow( hist, "rubble::ContactSlots::hist" );
-            grow( active, "rubble::ContactSlots::active" );
-        }
+        ensureSize( hist, m, "rubble::ContactSlots::hist" );
+        ensureSize( active, m, "rubble::ContactSlots::active" );
         size = m;
     }
 };
