@@ -30,13 +30,15 @@ find_package(tomlplusplus 3 REQUIRED)
 #  -fno-math-errno: no code reads errno after a math call, and the errno branch of sqrt keeps GCC
 #    from vectorising the gravity loops. Values are unchanged (IEEE sqrt either way).
 #  -ffp-contract=off: no fused multiply-adds, so vectorised and scalar code give the same bits.
-#  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt) is compiled with -march=native,
-#    the vector units of the build machine: 2.5x faster here. Only there: the contact step and the
-#    neighbour build gained nothing from it (interleaved A/B runs, 8.4 M particle-steps/s and 0.97 M
-#    particles/s either way). OFF for a binary that must run on other CPUs.
-option(RUBBLE_NATIVE "Compile the tree walk for this machine's CPU (-march=native)" ON)
+#  -fno-trapping-math: no code traps floating-point exceptions, and without it GCC will not turn the
+#    contact law's selects into branch-free code (a division it may not speculate). Values unchanged.
+#  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt) and the contact kernels
+#    (contact/CMakeLists.txt) are compiled with -march=native, the vector units of the build
+#    machine: the walk 2.5x faster here, the contact law in batches of 8 lanes (AVX2 or wider;
+#    docs/performance.md). The same bits either way. OFF for a binary that must run on other CPUs.
+option(RUBBLE_NATIVE "Compile the tree walk and the contact kernels for this machine's CPU (-march=native)" ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  add_compile_options(-fno-math-errno -ffp-contract=off)
+  add_compile_options(-fno-math-errno -ffp-contract=off -fno-trapping-math)
 endif()
 find_package(CLI11 2 REQUIRED)
 find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)

@@ -10,8 +10,11 @@
 // evaluated on both, with the same inputs and so the same bits), counts a pair where it owns the
 // pair's first particle, and gathers only its own particles. Empty mask: every particle.
 #include "ContactGeometry.hpp"
+#include "ContactLanes.hpp"
 #include "NeighbourList.hpp"
 #include "WallList.hpp"
+
+#include <type_traits>
 
 namespace rubble
 {
@@ -70,17 +73,18 @@ struct RankShare
     bool all() const { return mine.extent( 0 ) == 0; }
 };
 
-// Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. One owner per
-// thread, its slots in order: it sums its own share (list.owned) and leaves the partner's per slot
+// Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
+// slots in order: it sums its own share (list.owned) and leaves the partner's per slot
 // (list.partner), so the gather adds the same terms in the same order as a sum over every slot's
-// force and torques would, at two thirds of the bytes per slot.
+// force and torques would, at two thirds of the bytes per slot. On the host with vector lanes
+// (kHostContactLanes > 1) the touching slots of a few owners are evaluated in batches
+// (evaluatePairSlotsInLanes); else one slot at a time. The same bits either way.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
-ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
-                                 const Kokkos::View<double* [3], MemSpace>& v,
-                                 const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
-                                 const RankShare<MemSpace>& share = RankShare<MemSpace>() )
+ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                         const Kokkos::View<double* [3], MemSpace>& v,
+                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
+                                         double dt, const RankShare<MemSpace>& share )
 {
-    list.sizeShares();
     auto x = p.x;
     auto r = p.radius;
     auto mass = p.mass;
@@ -125,6 +129,124 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
+}
+
+// The same with the touching slots of kOwnersPerItem consecutive owners gathered into batches of W
+// (ContactLanes.hpp), in slot order, so that each owner's sum and each partner's share get the same
+// terms in the same order.
+template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                        const Kokkos::View<double* [3], MemSpace>& v,
+                                        const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
+                                        double dt, const RankShare<MemSpace>& share )
+{
+    constexpr int kOwnersPerItem = 16;
+    auto x = p.x;
+    auto r = p.radius;
+    auto mass = p.mass;
+    auto own = list.own_offset;
+    auto sj = list.slot_j;
+    auto hist = list.slots.hist;
+    auto active = list.slots.active;
+    auto partner = list.partner;
+    auto owned = list.owned;
+    const Index n_owners = list.n_owners;
+    ContactCounts c;
+    const auto mine = share.mine;
+    Kokkos::parallel_reduce(
+        "rubble::ContactSolver::forces::pairs",
+        Kokkos::RangePolicy<ExecSpace>( space, 0, ( n_owners + kOwnersPerItem - 1 ) / kOwnersPerItem ),
+        KOKKOS_LAMBDA( const Index item, double& mo, Index& nt ) {
+            const Index i0 = item * kOwnersPerItem;
+            const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
+            OwnedShare sums[kOwnersPerItem];
+            PairLanes<W> b;
+            Index slot[W];
+            int who[W]; // the owner, from i0
+            int n = 0;
+            const auto flush = [&]()
+            {
+                evaluateLanes( model, b, n, dt );
+                for ( int l = 0; l < n; ++l )
+                {
+                    const Index s = slot[l];
+                    if ( !( b.out.overlap[l] > 0.0 ) )
+                    {
+                        endContact( hist( s ), active, s );
+                        continue;
+                    }
+                    ContactResult out;
+                    if ( b.out.exact[l] != 0.0 )
+                    {
+                        out = b.out.get( l );
+                        hist( s ) = b.hist.get( l );
+                    }
+                    else
+                        out = model.evaluate( b.in.contact( l ), dt, hist( s ) );
+                    active( s ) = 1;
+                    if ( isMine( mine, i0 + who[l] ) )
+                        ++nt;
+                    if ( b.out.overlap[l] > mo )
+                        mo = b.out.overlap[l];
+                    sums[who[l]].force += out.force_i;
+                    sums[who[l]].torque += out.torque_i;
+                    partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                }
+                n = 0;
+            };
+            for ( Index i = i0; i < i1; ++i )
+            {
+                const Vec3 xi = load3( x, i ), vi = load3( v, i ), wi = load3( w, i );
+                const double ri = r( i ), mi = mass( i );
+                for ( Index s = own( i ); s < own( i + 1 ); ++s )
+                {
+                    const Index j = sj( s );
+                    const Vec3 xj = load3( x, j );
+                    const double rj = r( j ), reach = ri + rj;
+                    // (as evaluatePairSlotsOneByOne)
+                    if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
+                    {
+                        endContact( hist( s ), active, s );
+                        continue;
+                    }
+                    b.in.xi.put( n, xi );
+                    b.in.xj.put( n, xj );
+                    b.in.vi.put( n, vi );
+                    b.in.vj.put( n, load3( v, j ) );
+                    b.in.wi.put( n, wi );
+                    b.in.wj.put( n, load3( w, j ) );
+                    b.in.ri[n] = ri;
+                    b.in.rj[n] = rj;
+                    b.in.mi[n] = mi;
+                    b.in.mj[n] = mass( j );
+                    b.hist.put( n, hist( s ) );
+                    slot[n] = s;
+                    who[n] = int( i - i0 );
+                    if ( ++n == W )
+                        flush();
+                }
+            }
+            if ( n > 0 )
+                flush();
+            for ( Index i = i0; i < i1; ++i )
+                owned( i ) = sums[i - i0];
+        },
+        Kokkos::Max<double>( c.max_overlap ), c.touching );
+    return c;
+}
+
+template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                 const Kokkos::View<double* [3], MemSpace>& v,
+                                 const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
+                                 const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool lanes = true )
+{
+    list.sizeShares();
+    constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
+    if constexpr ( host && kHostContactLanes > 1 )
+        if ( lanes )
+            return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share );
+    return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share );
 }
 
 // Wall slots of the owned particles, walls at time t.

@@ -38,6 +38,9 @@ struct ContactParams
     double skin = 0.0;            // m; 0 = 0.2 r_min
     long rebuild_every_steps = 0; // also rebuild after this many evaluations (0: by displacement only)
     std::vector<Wall> walls;
+    // Pair contacts in batches of vector lanes where the build has them (ContactLanes.hpp); false:
+    // one by one. The same bits either way (for tests and A/B timings; not a config key).
+    bool lanes = true;
 };
 
 struct ContactStats

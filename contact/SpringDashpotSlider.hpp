@@ -4,6 +4,11 @@
 // (normal, tangential, twisting, rolling). Forces and torques are those on particle i; j gets the
 // reaction. A model is a type with evaluate(const ContactPoint&, double dt, ContactHistory&) ->
 // ContactResult (ContactGeometry.hpp); another law (Hertz-Mindlin) is another such file.
+//
+// Every case of the law is written `either<Eager>(condition, case a, case b)` (core/Types.hpp): with
+// Eager = false a branch, with Eager = true both cases computed and one selected, without branches,
+// so that ContactForces.hpp's loop over a batch of contacts runs in vector lanes (AVX2: 4 contacts
+// per instruction). The value is the same either way, bit for bit.
 #include "ContactGeometry.hpp"
 #include "ContactHistory.hpp"
 #include "ContactMaterial.hpp"
@@ -15,16 +20,19 @@ namespace rubble
 // Keeps a spring in the current tangent plane with its length preserved: project out the normal
 // part, then restore the length. This alone is contact.spring_frame = "normal" (the update before
 // the frame-indifference fix): it follows a change of n but not a turn of the pair about n.
+template <bool Eager = false>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3& n )
 {
     const double len2 = norm2( delta );
-    if ( len2 == 0.0 )
-        return delta;
-    Vec3 t = delta - dot( delta, n ) * n;
+    const Vec3 t = delta - dot( delta, n ) * n;
     const double t2 = norm2( t );
-    if ( t2 == 0.0 )
-        return Vec3();
-    return Kokkos::Experimental::sqrt( len2 / t2 ) * t;
+    return either<Eager>(
+        len2 == 0.0, [&] { return delta; },
+        [&]
+        {
+            return either<Eager>(
+                t2 == 0.0, [&] { return Vec3(); }, [&] { return Kokkos::Experimental::sqrt( len2 / t2 ) * t; } );
+        } );
 }
 
 // SPEC "Contact", tangential spring: every step the stored springs turn with the pair, their
@@ -37,6 +45,33 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3&
 // per contact (one sin, one cos) and applied to delta_S and delta_R; a final projection onto the
 // tangent plane removes round-off. Under contact.spring_frame = "normal" (not frame-indifferent),
 // and where the normal flipped, only the projection at the spring's length (rotateIntoPlane) is applied.
+// cos and sin of the turn about n, phi = spin_n dt. The turn per step is small (Omega dt ~ 1e-4
+// rad in a spin-up): below 1e-2 rad the series to phi^6 / phi^7 is exact in double precision (the
+// next terms < 3e-21 relative), where libm's sincos took 5% of the contact kernel's time. The
+// lanes use the series alone (branch-free); a contact that needs libm is evaluated on its own.
+struct TurnTrig
+{
+    double cos_phi = 1, sin_phi = 0;
+};
+KOKKOS_FORCEINLINE_FUNCTION bool turnTrigBySeries( double phi ) { return Kokkos::Experimental::fabs( phi ) < 1e-2; }
+template <bool Eager = false>
+KOKKOS_FORCEINLINE_FUNCTION TurnTrig turnTrig( double phi )
+{
+    const double p2 = phi * phi;
+    TurnTrig t;
+    if ( Eager || turnTrigBySeries( phi ) )
+    {
+        t.cos_phi = 1.0 - 0.5 * p2 * ( 1.0 - p2 * ( 1.0 / 12.0 ) * ( 1.0 - p2 * ( 1.0 / 30.0 ) ) );
+        t.sin_phi = phi * ( 1.0 - p2 * ( 1.0 / 6.0 ) * ( 1.0 - p2 * ( 1.0 / 20.0 ) * ( 1.0 - p2 * ( 1.0 / 42.0 ) ) ) );
+    }
+    else
+    {
+        t.cos_phi = Kokkos::Experimental::cos( phi );
+        t.sin_phi = Kokkos::Experimental::sin( phi );
+    }
+    return t;
+}
+
 struct PairTurn
 {
     Vec3 n;                      // this step's normal
@@ -44,67 +79,53 @@ struct PairTurn
     Vec3 s;                      //   R v = v + s x v + s x (s x v) / (1 + n_prev.n)
     double inv_one_plus_dot = 0; //   (undefined for n = -n_prev: then only the projection)
     bool spin = false;           // turn about n by phi = spin_n dt (Rodrigues)
-    double cos_phi = 1, sin_phi = 0;
+    TurnTrig trig;
 
-    // The "normal" update: the projection alone.
-    KOKKOS_INLINE_FUNCTION static PairTurn projectionOnly( const Vec3& n_now )
+    // pair: the "pair" update, else the "normal" one (the projection alone). A new contact has
+    // n_prev = 0: nothing to follow (projection at length).
+    template <bool Eager = false>
+    KOKKOS_FORCEINLINE_FUNCTION static PairTurn make( bool pair, const Vec3& n_prev, const Vec3& n_now, double phi )
     {
         PairTurn t;
-        t.n = n_now;
-        return t;
-    }
-    // The "pair" update. A new contact has n_prev = 0: nothing to follow (projection at length).
-    KOKKOS_INLINE_FUNCTION static PairTurn withPair( const Vec3& n_prev, const Vec3& n_now, double phi )
-    {
-        PairTurn t = projectionOnly( n_now );
-        // (n_prev = 0: a new contact, or springs set without a normal: no plane to follow from.)
-        if ( dot( n_prev, n_now ) > -0.5 && norm2( n_prev ) > 0.0 )
-        {
-            t.follow_normal = true;
-            t.s = cross( n_prev, n_now );
-            t.inv_one_plus_dot = 1.0 / ( 1.0 + dot( n_prev, n_now ) );
-        }
-        if ( phi != 0.0 )
-        {
-            t.spin = true;
-            // The turn per step is small (Omega dt ~ 1e-4 rad in a spin-up): below 1e-2 rad the
-            // series to phi^6 / phi^7 is exact in double precision (the next terms < 3e-21
-            // relative), where libm's sincos took 5% of the contact kernel's time.
-            if ( Kokkos::Experimental::fabs( phi ) < 1e-2 )
-            {
-                const double p2 = phi * phi;
-                t.cos_phi = 1.0 - 0.5 * p2 * ( 1.0 - p2 * ( 1.0 / 12.0 ) * ( 1.0 - p2 * ( 1.0 / 30.0 ) ) );
-                t.sin_phi =
-                    phi * ( 1.0 - p2 * ( 1.0 / 6.0 ) * ( 1.0 - p2 * ( 1.0 / 20.0 ) * ( 1.0 - p2 * ( 1.0 / 42.0 ) ) ) );
-            }
-            else
-            {
-                t.cos_phi = Kokkos::Experimental::cos( phi );
-                t.sin_phi = Kokkos::Experimental::sin( phi );
-            }
-        }
+        t.n = Vec3( n_now.x, n_now.y, n_now.z ); // (by component: an aggregate copy stops the vectoriser)
+        const double c = dot( n_prev, n_now );
+        // (n_prev = 0: a new contact, or springs set without a normal: no plane to follow from.
+        // `&`, not `&&`: no branches.)
+        t.follow_normal = pair & ( c > -0.5 ) & ( norm2( n_prev ) > 0.0 );
+        t.s = cross( n_prev, n_now );
+        t.inv_one_plus_dot = 1.0 / ( 1.0 + c );
+        t.spin = pair & ( phi != 0.0 );
+        t.trig = turnTrig<Eager>( phi );
         return t;
     }
 
+    template <bool Eager = false>
     KOKKOS_FORCEINLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
     {
-        if ( !follow_normal ) // (a new contact, a flipped normal, or the "normal" update)
-        {
-            Vec3 d = delta;
-            if ( spin )
-                d = cos_phi * d + sin_phi * cross( n, d ) + ( ( 1.0 - cos_phi ) * dot( n, d ) ) * n;
-            return rotateIntoPlane( d, n );
-        }
-        // delta lies in the plane of n_prev (it was projected there, and its increments u_t dt,
-        // omega_R dt are tangential); the rotation n_prev -> n takes it into the plane of n and
-        // keeps its length, the turn about n keeps both (so its part along n, zero to round-off,
-        // is left out). What is left off the plane is round-off: project it out; the length
-        // changes by its square, below round-off, so it is not restored (no square root).
-        const Vec3 sv = cross( s, delta );
-        Vec3 d = delta + sv + inv_one_plus_dot * cross( s, sv );
-        if ( spin )
-            d = cos_phi * d + sin_phi * cross( n, d );
-        return d - dot( d, n ) * n;
+        const double cp = trig.cos_phi, sp = trig.sin_phi;
+        return either<Eager>(
+            follow_normal,
+            [&]
+            {
+                // delta lies in the plane of n_prev (it was projected there, and its increments
+                // u_t dt, omega_R dt are tangential); the rotation n_prev -> n takes it into the plane
+                // of n and keeps its length, the turn about n keeps both (so its part along n, zero to
+                // round-off, is left out). What is left off the plane is round-off: project it out;
+                // the length changes by its square, below round-off, so it is not restored.
+                const Vec3 sv = cross( s, delta );
+                const Vec3 d = delta + sv + inv_one_plus_dot * cross( s, sv );
+                const Vec3 e = either<Eager>(
+                    spin, [&] { return cp * d + sp * cross( n, d ); }, [&] { return d; } );
+                return e - dot( e, n ) * n;
+            },
+            [&]
+            {
+                // (a new contact, a flipped normal, or the "normal" update)
+                const Vec3 d = either<Eager>(
+                    spin, [&] { return cp * delta + sp * cross( n, delta ) + ( ( 1.0 - cp ) * dot( n, delta ) ) * n; },
+                    [&] { return delta; } );
+                return rotateIntoPlane<Eager>( d, n );
+            } );
     }
 };
 
@@ -115,25 +136,40 @@ struct PairTurn
 //    takes "the vector of least magnitude" of the two, so the dashpot can never push a contact
 //    past its Coulomb (or twisting/rolling) limit. (When delta = 0, e.g. at the first touch, the
 //    direction of the capped force is that of k delta + c rate.)
+template <bool Eager = false>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 springDashpotSlider( double k, double c, Vec3& delta, const Vec3& rate, double limit )
 {
     const double spring = k * norm( delta );
-    if ( spring >= limit )
-        delta = spring > 0.0 ? ( limit / spring ) * delta : Vec3();
+    delta = either<Eager>(
+        spring >= limit,
+        [&]
+        {
+            return either<Eager>(
+                spring > 0.0, [&] { return ( limit / spring ) * delta; }, [&] { return Vec3(); } );
+        },
+        [&] { return delta; } );
     const Vec3 out = k * delta + c * rate;
     const double mag = norm( out );
-    return mag > limit ? ( limit / mag ) * out : out;
+    return either<Eager>(
+        mag > limit, [&] { return ( limit / mag ) * out; }, [&] { return out; } );
 }
 
 // The same element for a displacement along a fixed axis (twisting about n): scalars, the same
 // rules (slip when k |delta| >= limit; output capped at limit).
+template <bool Eager = false>
 KOKKOS_FORCEINLINE_FUNCTION double springDashpotSlider( double k, double c, double& delta, double rate, double limit )
 {
     const double spring = k * Kokkos::Experimental::fabs( delta );
-    if ( spring >= limit )
-        delta = spring > 0.0 ? ( limit / spring ) * delta : 0.0;
+    delta = either<Eager>(
+        spring >= limit,
+        [&]
+        {
+            return either<Eager>(
+                spring > 0.0, [&] { return ( limit / spring ) * delta; }, [&] { return 0.0; } );
+        },
+        [&] { return delta; } );
     const double out = k * delta + c * rate;
-    return Kokkos::Experimental::fabs( out ) > limit ? ( out > 0.0 ? limit : -limit ) : out;
+    return select( Kokkos::Experimental::fabs( out ) > limit, select( out > 0.0, limit, -limit ), out );
 }
 
 // The full model: linear spring-dashpot normal force, tangential stick-slip, twisting and rolling
@@ -152,8 +188,16 @@ struct SpringDashpotSlider
     {
     }
 
+    // Whether the branch-free evaluation (Eager) of this contact is its exact one: the turn's
+    // trigonometry by the series (turnTrig). Else the kernels evaluate it on its own.
+    KOKKOS_FORCEINLINE_FUNCTION bool eagerIsExact( const ContactPoint& c, double dt ) const
+    {
+        return turnTrigBySeries( c.spin_n * dt );
+    }
+
     // Advances the history by dt (0 for an evaluation that does not advance time) and returns the
-    // forces and torques. c.overlap must be > 0.
+    // forces and torques. c.overlap must be > 0. Eager: without branches (see the top of the file).
+    template <bool Eager = false>
     KOKKOS_FORCEINLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
     {
         ContactResult out;
@@ -169,11 +213,10 @@ struct SpringDashpotSlider
         // Tangential (Eq. 2): delta_S turned with the pair (PairTurn), advanced by u_t dt, Coulomb slider.
         const double k_s = m.kS();
         const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
-        const PairTurn turn = m.spring_frame_pair ? PairTurn::withPair( h.normal_prev, c.n, c.spin_n * dt )
-                                                  : PairTurn::projectionOnly( c.n );
-        h.delta_s = turn.apply( h.delta_s );
+        const PairTurn turn = PairTurn::make<Eager>( m.spring_frame_pair, h.normal_prev, c.n, c.spin_n * dt );
+        h.delta_s = turn.apply<Eager>( h.delta_s );
         h.delta_s += dt * u_t;
-        const Vec3 f_s = springDashpotSlider( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
+        const Vec3 f_s = springDashpotSlider<Eager>( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
 
         const double bR = m.beta * c.R;
         const double bR2 = bR * bR;
@@ -183,15 +226,16 @@ struct SpringDashpotSlider
         const Vec3 w_t = w_tn * c.n;
         h.delta_t += dt * w_tn;
         const Vec3 m_t =
-            springDashpotSlider( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_tn, m.mu_t * bR * m.mu_s * fn ) * c.n;
+            springDashpotSlider<Eager>( 2.0 * k_s * bR2, 2.0 * c_s * bR2, h.delta_t, w_tn, m.mu_t * bR * m.mu_s * fn ) *
+            c.n;
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + c.roll_lever * cross( c.n, u_t );
-        h.delta_r = turn.apply( h.delta_r );
+        h.delta_r = turn.apply<Eager>( h.delta_r );
         h.delta_r += dt * w_r;
-        const Vec3 m_r = springDashpotSlider( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
+        const Vec3 m_r = springDashpotSlider<Eager>( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
 
-        h.normal_prev = c.n;
+        h.normal_prev = Vec3( c.n.x, c.n.y, c.n.z ); // (by component, as in PairTurn::make)
         out.force_i = f_n + f_s;
         const Vec3 n_x_fs = cross( c.n, f_s );
         out.torque_i = c.l_i * n_x_fs + m_t + m_r;

@@ -54,6 +54,29 @@ KOKKOS_INLINE_FUNCTION Vec3 cross( const Vec3& a, const Vec3& b )
 KOKKOS_INLINE_FUNCTION double norm2( const Vec3& a ) { return dot( a, a ); }
 KOKKOS_INLINE_FUNCTION double norm( const Vec3& a ) { return Kokkos::Experimental::sqrt( dot( a, a ) ); }
 
+// c ? a : b with both computed.
+KOKKOS_FORCEINLINE_FUNCTION double select( bool c, double a, double b ) { return c ? a : b; }
+KOKKOS_FORCEINLINE_FUNCTION Vec3 select( bool c, const Vec3& a, const Vec3& b )
+{
+    return Vec3( c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z );
+}
+
+// c ? a() : b(). Eager = false: a branch, one side computed (scalar code, a GPU thread). Eager =
+// true: both sides computed, then select: branch-free, so that a loop over a batch of contacts
+// vectorises (the contact law in ContactForces.hpp's lanes). The value is the same either way.
+template <bool Eager, class A, class B>
+KOKKOS_FORCEINLINE_FUNCTION auto either( bool c, const A& a, const B& b )
+{
+    if constexpr ( Eager )
+    {
+        const auto va = a();
+        const auto vb = b();
+        return select( c, va, vb );
+    }
+    else
+        return c ? a() : b();
+}
+
 // Load/store a row of an (N x 3) View as a Vec3.
 template <class View>
 KOKKOS_INLINE_FUNCTION Vec3 load3( const View& v, Index i )

@@ -167,7 +167,12 @@ add_test(NAME run_signal_resume
 set_tests_properties(run_signal_resume PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
 
-rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp LABELS physics LIBS rubble_contact rubble_kernels)
+rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp test_contact_lanes.cpp LABELS physics
+                LIBS rubble_contact rubble_kernels)
+if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
+  # The branch-free law in the vector code that the kernels run (contact/CMakeLists.txt).
+  set_source_files_properties(test_contact_lanes.cpp PROPERTIES COMPILE_OPTIONS -march=native)
+endif()
 rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels
                 rubble_analysis)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)

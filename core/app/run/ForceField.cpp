@@ -79,6 +79,7 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     params.material = cp.material;
     params.skin = cp.skin_m;
     params.rebuild_every_steps = cp.rebuild_every_steps;
+    params.lanes = cp.lanes;
     params.walls = configuredWalls( fp.walls, config.sourceName() );
     // Inputs of the stiffness advisor, from the particles: the settled body is assumed at a
     // packing fraction of 0.6 of the grains' mean density.

@@ -94,6 +94,10 @@ std::vector<ConfigKey> contactConfigKeys()
                 "skin; cf. LAMMPS's neigh_modify every N check no). The trajectory does not depend on when the list "
                 "is rebuilt (the same bits); for measuring a rebuild's cost and memory.",
                 0, 1e9 ),
+        boolKey( "contact.lanes", true,
+                 "Evaluate the pair contacts in batches of vector lanes (8 contacts, AVX2 or wider) where the "
+                 "build has them (RUBBLE_NATIVE, the default, on such a CPU); false = one contact at a time. The "
+                 "same bits either way; for A/B timings (docs/performance.md)." ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
         floatKey( "contact.overlap_stop_fraction", 0.05, "",

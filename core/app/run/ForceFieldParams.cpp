@@ -30,6 +30,7 @@ ForceFieldParams ForceFieldParams::fromConfig( const Config& c )
     m.spring_frame_pair = c.getString( "contact.spring_frame" ) == "pair";
     k.skin_m = c.getFloat( "contact.skin_m" );
     k.rebuild_every_steps = static_cast<long>( c.getInt( "contact.rebuild_every_steps" ) );
+    k.lanes = c.getBool( "contact.lanes" );
     k.rank_rebalance_imbalance = c.getFloat( "contact.rank_rebalance_imbalance" );
     k.stiffness_load = c.getString( "contact.stiffness_load" );
     k.load_factor = c.getFloat( "contact.load_factor" );

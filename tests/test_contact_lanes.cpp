@@ -1,0 +1,150 @@
+// The contact law in vector lanes (contact/ContactLanes.hpp): its branch-free form (evaluate<true>,
+// every case computed and one selected) gives the branching form's bits on every case of the law
+// (new, followed and flipped normals; turned or not about n; sticking, slipping and capped
+// sliders; the "normal" spring frame), and says where it does not apply (a turn that needs libm's
+// trigonometry). Compiled for this machine's CPU where RUBBLE_NATIVE is on, as the kernels are.
+#include "ContactRig.hpp"
+
+#include "contact/ContactLanes.hpp"
+#include "core/Random.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace rubble;
+using namespace rubble::test;
+
+namespace
+{
+bool sameBits( const Vec3& a, const Vec3& b ) { return std::memcmp( &a, &b, sizeof( Vec3 ) ) == 0; }
+
+Vec3 unit( Random& rng )
+{
+    const Vec3 v( rng.uniform( -1, 1 ), rng.uniform( -1, 1 ), rng.uniform( -1, 1 ) );
+    return ( 1.0 / norm( v ) ) * v;
+}
+
+// Contact k of a set that visits every case of the law in turn.
+void caseOf( int k, Random& rng, ContactPoint& c, ContactHistory& h, double& dt )
+{
+    const double ri = rng.uniform( 0.5, 1.0 ), rj = rng.uniform( 0.5, 1.0 );
+    const Vec3 n = unit( rng );
+    const double x = rng.uniform( 1e-5, 1e-2 ) * ( ri + rj );
+    const Vec3 xi( 0, 0, 0 ), xj = ( ri + rj - x ) * n;
+    const double v = ( k % 5 == 0 ) ? 10.0 : 1e-2; // fast sliding: slips and caps
+    const Vec3 vi = v * unit( rng ), vj = v * unit( rng );
+    const double w = ( k % 7 == 0 ) ? 30.0 : 0.1; // fast spins: the rolling and twisting caps
+    const Vec3 wi = w * unit( rng ), wj = w * unit( rng );
+    c = pairContact( xi, xj, ri, rj, 1.0, 2.0, vi, vj, wi, wj );
+    dt = 1e-4;
+    h = ContactHistory();
+    switch ( k % 6 )
+    {
+    case 0: // a new contact: no springs, no previous normal
+        break;
+    case 1: // a flipped normal: projection at length
+        h.normal_prev = -1.0 * n;
+        h.delta_s = 1e-3 * unit( rng );
+        h.delta_r = 1e-2 * unit( rng );
+        break;
+    case 2: // no turn about n (phi = 0)
+        c.spin_n = 0.0;
+        h.normal_prev = n;
+        h.delta_s = 1e-4 * cross( n, unit( rng ) );
+        break;
+    default: // followed normal, springs of every size (k_S |delta| above and below the limit)
+        h.normal_prev = unit( rng ) + Vec3( 20 * n.x, 20 * n.y, 20 * n.z );
+        h.normal_prev = ( 1.0 / norm( h.normal_prev ) ) * h.normal_prev;
+        h.delta_s = rng.uniform( 0.0, 1.0 ) * ( k % 4 == 0 ? 1.0 : 1e-4 ) * cross( n, unit( rng ) );
+        h.delta_r = rng.uniform( 0.0, 1.0 ) * ( k % 3 == 0 ? 1.0 : 1e-3 ) * cross( n, unit( rng ) );
+        h.delta_t = rng.uniform( -1.0, 1.0 ) * ( k % 8 == 0 ? 1.0 : 1e-4 );
+        break;
+    }
+    if ( k % 11 == 0 )
+        c.spin_n = 500.0; // phi = 0.05 rad: cos and sin from libm
+}
+} // namespace
+
+TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
+{
+    for ( bool pair_frame : { true, false } )
+    {
+        ContactMaterial mat;
+        mat.k_n = 1e3;
+        mat.spring_frame_pair = pair_frame;
+        const SpringDashpotSlider model( mat );
+        Random rng( 11 );
+        int exact = 0, libm = 0, slipped = 0;
+        for ( int k = 0; k < 4000; ++k )
+        {
+            ContactPoint c;
+            ContactHistory h0;
+            double dt;
+            caseOf( k, rng, c, h0, dt );
+            ContactHistory ha = h0, hb = h0;
+            const ContactResult a = model.evaluate( c, dt, ha );
+            const ContactResult b = model.evaluate<true>( c, dt, hb );
+            if ( !model.eagerIsExact( c, dt ) )
+            {
+                ++libm;
+                ASSERT_EQ( k % 11, 0 ) << k;
+                continue;
+            }
+            ++exact;
+            slipped += norm( ha.delta_s ) < norm( h0.delta_s ) * 0.999;
+            ASSERT_TRUE( sameBits( a.force_i, b.force_i ) ) << "contact " << k;
+            ASSERT_TRUE( sameBits( a.torque_i, b.torque_i ) ) << "contact " << k;
+            ASSERT_TRUE( sameBits( a.torque_j, b.torque_j ) ) << "contact " << k;
+            ASSERT_TRUE( sameBits( ha.delta_s, hb.delta_s ) ) << "contact " << k;
+            ASSERT_TRUE( sameBits( ha.delta_r, hb.delta_r ) ) << "contact " << k;
+            ASSERT_TRUE( sameBits( ha.normal_prev, hb.normal_prev ) ) << "contact " << k;
+            ASSERT_EQ( std::memcmp( &ha.delta_t, &hb.delta_t, sizeof( double ) ), 0 ) << "contact " << k;
+        }
+        EXPECT_GT( libm, 300 ); // (every 11th, in the "normal" frame too: the lanes still check it)
+        EXPECT_GT( exact, 3000 );
+        EXPECT_GT( slipped, 100 ); // the sliders' cut was visited
+    }
+}
+
+TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
+{
+    // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
+    // 400 steps with the pair contacts in lanes and one by one: the same bits. (Where the build has
+    // no lanes, both runs are one by one.) With spins large enough that some turns need libm.
+    Random rng( 5 );
+    HostState h( 300 );
+    for ( Index i = 0; i < h.numOwned(); ++i )
+    {
+        const double r = rng.uniform( 0.5, 1.0 );
+        h.radius( i ) = r;
+        h.mass( i ) = 3000.0 * 4.18879 * r * r * r;
+        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
+        h.id( i ) = 7 * i + 3;
+        for ( int d = 0; d < 3; ++d )
+        {
+            h.x( i, d ) = rng.uniform( 0.0, 12.0 );
+            h.omega( i, d ) = rng.uniform( -80.0, 80.0 ); // |phi| up to ~1e-2 rad per step
+        }
+    }
+    ContactParams p;
+    p.material.k_n = 1e7;
+    p.skin = 0.1;
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ) };
+    std::vector<HostState> ends;
+    for ( bool lanes : { true, false } )
+    {
+        p.lanes = lanes;
+        ContactRig rig( h, p, Vec3( 0, 0, -9.81 ) );
+        for ( int k = 0; k < 400; ++k )
+            rig.step( 2e-4 );
+        EXPECT_GT( rig.solver.stats().pair_contacts, 50u );
+        ends.push_back( rig.host() );
+    }
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            ASSERT_EQ( ends[0].x( i, d ), ends[1].x( i, d ) ) << "particle " << i;
+            ASSERT_EQ( ends[0].omega( i, d ), ends[1].omega( i, d ) ) << "particle " << i;
+        }
+}
