@@ -140,7 +140,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
                                         double dt, const RankShare<MemSpace>& share )
 {
-    constexpr int kOwnersPerItem = 16;
+    constexpr int kOwnersPerItem = 16, kSortBlock = 32;
     auto x = p.x;
     auto r = p.radius;
     auto mass = p.mass;
@@ -198,32 +198,46 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
             {
                 const Vec3 xi = load3( x, i ), vi = load3( v, i ), wi = load3( w, i );
                 const double ri = r( i ), mi = mass( i );
-                for ( Index s = own( i ); s < own( i + 1 ); ++s )
+                // The owner's slots by blocks: first sorted into apart and near without a branch
+                // (whether a slot touches is a coin toss for the branch predictor), then the apart
+                // ones ended and the near ones put into lanes.
+                for ( Index s0 = own( i ); s0 < own( i + 1 ); s0 += kSortBlock )
                 {
-                    const Index j = sj( s );
-                    const Vec3 xj = load3( x, j );
-                    const double rj = r( j ), reach = ri + rj;
-                    // (as evaluatePairSlotsOneByOne)
-                    if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
+                    const Index s1 = s0 + kSortBlock < own( i + 1 ) ? s0 + kSortBlock : own( i + 1 );
+                    Index near[kSortBlock], apart[kSortBlock];
+                    int n_near = 0, n_apart = 0;
+                    for ( Index s = s0; s < s1; ++s )
                     {
-                        endContact( hist( s ), active, s );
-                        continue;
+                        const Index j = sj( s );
+                        const double reach = ri + r( j );
+                        // Certainly apart: as evaluatePairSlotsOneByOne.
+                        const bool is_apart = norm2( load3( x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
+                        near[n_near] = s;
+                        apart[n_apart] = s;
+                        n_near += is_apart ? 0 : 1;
+                        n_apart += is_apart ? 1 : 0;
                     }
-                    b.in.xi.put( n, xi );
-                    b.in.xj.put( n, xj );
-                    b.in.vi.put( n, vi );
-                    b.in.vj.put( n, load3( v, j ) );
-                    b.in.wi.put( n, wi );
-                    b.in.wj.put( n, load3( w, j ) );
-                    b.in.ri[n] = ri;
-                    b.in.rj[n] = rj;
-                    b.in.mi[n] = mi;
-                    b.in.mj[n] = mass( j );
-                    b.hist.put( n, hist( s ) );
-                    slot[n] = s;
-                    who[n] = int( i - i0 );
-                    if ( ++n == W )
-                        flush();
+                    for ( int k = 0; k < n_apart; ++k )
+                        endContact( hist( apart[k] ), active, apart[k] );
+                    for ( int k = 0; k < n_near; ++k )
+                    {
+                        const Index s = near[k], j = sj( s );
+                        b.in.xi.put( n, xi );
+                        b.in.xj.put( n, load3( x, j ) );
+                        b.in.vi.put( n, vi );
+                        b.in.vj.put( n, load3( v, j ) );
+                        b.in.wi.put( n, wi );
+                        b.in.wj.put( n, load3( w, j ) );
+                        b.in.ri[n] = ri;
+                        b.in.rj[n] = r( j );
+                        b.in.mi[n] = mi;
+                        b.in.mj[n] = mass( j );
+                        b.hist.put( n, hist( s ) );
+                        slot[n] = s;
+                        who[n] = int( i - i0 );
+                        if ( ++n == W )
+                            flush();
+                    }
                 }
             }
             if ( n > 0 )
