@@ -73,6 +73,27 @@ struct RankShare
     bool all() const { return mine.extent( 0 ) == 0; }
 };
 
+// What the pair-slot kernels read and write: the particles' state and the list's arrays (Views,
+// copied into the kernels).
+template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
+struct PairSlotViews
+{
+    typename ParticleState<MemSpace>::Vec3View x;
+    typename ParticleState<MemSpace>::ScalarView r, mass;
+    typename PairList<ExecSpace>::IndexView own;
+    typename PairList<ExecSpace>::SlotIndexView sj;
+    decltype( ContactSlots<MemSpace>::hist ) hist;
+    decltype( ContactSlots<MemSpace>::active ) active;
+    decltype( PairList<ExecSpace>::partner ) partner;
+    decltype( PairList<ExecSpace>::owned ) owned;
+
+    PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
+        : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
+          active( list.slots.active ), partner( list.partner ), owned( list.owned )
+    {
+    }
+};
+
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
 // slots in order: it sums its own share (list.owned) and leaves the partner's per slot
 // (list.partner), so the gather adds the same terms in the same order as a sum over every slot's
@@ -85,47 +106,39 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                                          const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
                                          double dt, const RankShare<MemSpace>& share )
 {
-    auto x = p.x;
-    auto r = p.radius;
-    auto mass = p.mass;
-    auto own = list.own_offset;
-    auto sj = list.slot_j;
-    auto hist = list.slots.hist;
-    auto active = list.slots.active;
-    auto partner = list.partner;
-    auto owned = list.owned;
+    const PairSlotViews<ExecSpace> d( p, list );
     ContactCounts c;
     const auto mine = share.mine;
     Kokkos::parallel_reduce(
         "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.n_owners ),
         KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
             const bool own_i = isMine( mine, i );
-            const Vec3 xi = load3( x, i ), vi = load3( v, i ), wi = load3( w, i );
-            const double ri = r( i ), mi = mass( i );
+            const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
+            const double ri = d.r( i ), mi = d.mass( i );
             OwnedShare sum;
-            for ( Index s = own( i ); s < own( i + 1 ); ++s )
+            for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
             {
-                const Index j = sj( s );
-                const Vec3 xj = load3( x, j );
-                const double rj = r( j ), reach = ri + rj;
+                const Index j = d.sj( s );
+                const Vec3 xj = load3( d.x, j );
+                const double rj = d.r( j ), reach = ri + rj;
                 // Certainly apart (by more than round-off: the same verdict as the overlap's sign): the
                 // contact ends without the rest of its geometry (most slots of a list are apart).
                 if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
                 {
-                    endContact( hist( s ), active, s );
+                    endContact( d.hist( s ), d.active, s );
                     continue;
                 }
                 const ContactPoint cp =
-                    pairContact( xi, xj, ri, rj, mi, mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
-                evaluateSlot( model, cp, dt, hist( s ), active, s, mo, nt, own_i,
+                    pairContact( xi, xj, ri, rj, mi, d.mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
+                evaluateSlot( model, cp, dt, d.hist( s ), d.active, s, mo, nt, own_i,
                               [&]( const ContactResult& out )
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                                  d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
                               } );
             }
-            owned( i ) = sum;
+            d.owned( i ) = sum;
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -141,15 +154,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                                         double dt, const RankShare<MemSpace>& share )
 {
     constexpr int kOwnersPerItem = 16, kSortBlock = 32;
-    auto x = p.x;
-    auto r = p.radius;
-    auto mass = p.mass;
-    auto own = list.own_offset;
-    auto sj = list.slot_j;
-    auto hist = list.slots.hist;
-    auto active = list.slots.active;
-    auto partner = list.partner;
-    auto owned = list.owned;
+    const PairSlotViews<ExecSpace> d( p, list );
     const Index n_owners = list.n_owners;
     ContactCounts c;
     const auto mine = share.mine;
@@ -172,67 +177,67 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                     const Index s = slot[l];
                     if ( !( b.out.overlap[l] > 0.0 ) )
                     {
-                        endContact( hist( s ), active, s );
+                        endContact( d.hist( s ), d.active, s );
                         continue;
                     }
                     ContactResult out;
                     if ( b.out.exact[l] != 0.0 )
                     {
                         out = b.out.get( l );
-                        hist( s ) = b.hist.get( l );
+                        d.hist( s ) = b.hist.get( l );
                     }
                     else
-                        out = model.evaluate( b.in.contact( l ), dt, hist( s ) );
-                    active( s ) = 1;
+                        out = model.evaluate( b.in.contact( l ), dt, d.hist( s ) );
+                    d.active( s ) = 1;
                     if ( isMine( mine, i0 + who[l] ) )
                         ++nt;
                     if ( b.out.overlap[l] > mo )
                         mo = b.out.overlap[l];
                     sums[who[l]].force += out.force_i;
                     sums[who[l]].torque += out.torque_i;
-                    partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                    d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
                 }
                 n = 0;
             };
             for ( Index i = i0; i < i1; ++i )
             {
-                const Vec3 xi = load3( x, i ), vi = load3( v, i ), wi = load3( w, i );
-                const double ri = r( i ), mi = mass( i );
+                const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
+                const double ri = d.r( i ), mi = d.mass( i );
                 // The owner's slots by blocks: first sorted into apart and near without a branch
                 // (whether a slot touches is a coin toss for the branch predictor), then the apart
                 // ones ended and the near ones put into lanes.
-                for ( Index s0 = own( i ); s0 < own( i + 1 ); s0 += kSortBlock )
+                for ( Index s0 = d.own( i ); s0 < d.own( i + 1 ); s0 += kSortBlock )
                 {
-                    const Index s1 = s0 + kSortBlock < own( i + 1 ) ? s0 + kSortBlock : own( i + 1 );
+                    const Index s1 = s0 + kSortBlock < d.own( i + 1 ) ? s0 + kSortBlock : d.own( i + 1 );
                     Index near[kSortBlock], apart[kSortBlock];
                     int n_near = 0, n_apart = 0;
                     for ( Index s = s0; s < s1; ++s )
                     {
-                        const Index j = sj( s );
-                        const double reach = ri + r( j );
+                        const Index j = d.sj( s );
+                        const double reach = ri + d.r( j );
                         // Certainly apart: as evaluatePairSlotsOneByOne.
-                        const bool is_apart = norm2( load3( x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
+                        const bool is_apart = norm2( load3( d.x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
                         near[n_near] = s;
                         apart[n_apart] = s;
                         n_near += is_apart ? 0 : 1;
                         n_apart += is_apart ? 1 : 0;
                     }
                     for ( int k = 0; k < n_apart; ++k )
-                        endContact( hist( apart[k] ), active, apart[k] );
+                        endContact( d.hist( apart[k] ), d.active, apart[k] );
                     for ( int k = 0; k < n_near; ++k )
                     {
-                        const Index s = near[k], j = sj( s );
+                        const Index s = near[k], j = d.sj( s );
                         b.in.xi.put( n, xi );
-                        b.in.xj.put( n, load3( x, j ) );
+                        b.in.xj.put( n, load3( d.x, j ) );
                         b.in.vi.put( n, vi );
                         b.in.vj.put( n, load3( v, j ) );
                         b.in.wi.put( n, wi );
                         b.in.wj.put( n, load3( w, j ) );
                         b.in.ri[n] = ri;
-                        b.in.rj[n] = r( j );
+                        b.in.rj[n] = d.r( j );
                         b.in.mi[n] = mi;
-                        b.in.mj[n] = mass( j );
-                        b.hist.put( n, hist( s ) );
+                        b.in.mj[n] = d.mass( j );
+                        b.hist.put( n, d.hist( s ) );
                         slot[n] = s;
                         who[n] = int( i - i0 );
                         if ( ++n == W )
@@ -243,7 +248,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
             if ( n > 0 )
                 flush();
             for ( Index i = i0; i < i1; ++i )
-                owned( i ) = sums[i - i0];
+                d.owned( i ) = sums[i - i0];
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;

@@ -9,6 +9,10 @@
 
 #include "core/Random.hpp"
 
+#include <gtest/gtest.h>
+
+#include <string>
+
 namespace rubble::test
 {
 using State = ParticleState<MemSpace>;
@@ -47,6 +51,17 @@ struct ContactRig
     }
     HostState host() const { return copyState<Kokkos::HostSpace>( p ); }
 };
+
+// Two runs' ends have the same positions and spins, bit for bit (what runs that must not differ share).
+inline void expectSameTrajectory( const HostState& a, const HostState& b, const std::string& what )
+{
+    for ( Index i = 0; i < a.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            ASSERT_EQ( a.x( i, d ), b.x( i, d ) ) << what << ", particle " << i;
+            ASSERT_EQ( a.omega( i, d ), b.omega( i, d ) ) << what << ", particle " << i;
+        }
+}
 
 inline HostState spheres( Index n, double r, double m )
 {

@@ -283,12 +283,7 @@ TEST( ContactDetection, ListsRebuiltEveryStepGiveTheSameTrajectory )
     EXPECT_EQ( builds[1], 401u ); // the first evaluation's, then one per step
     EXPECT_GE( builds[2], 134u ); // every 3 steps at least
     for ( std::size_t r = 1; r < ends.size(); ++r )
-        for ( Index i = 0; i < h.numOwned(); ++i )
-            for ( int d = 0; d < 3; ++d )
-            {
-                ASSERT_EQ( ends[r].x( i, d ), ends[0].x( i, d ) ) << "run " << r << ", particle " << i;
-                ASSERT_EQ( ends[r].omega( i, d ), ends[0].omega( i, d ) ) << "run " << r << ", particle " << i;
-            }
+        expectSameTrajectory( ends[r], ends[0], "run " + std::to_string( r ) );
 }
 
 #if defined( KOKKOS_ENABLE_SERIAL )

@@ -141,10 +141,5 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
         EXPECT_GT( rig.solver.stats().pair_contacts, 50u );
         ends.push_back( rig.host() );
     }
-    for ( Index i = 0; i < h.numOwned(); ++i )
-        for ( int d = 0; d < 3; ++d )
-        {
-            ASSERT_EQ( ends[0].x( i, d ), ends[1].x( i, d ) ) << "particle " << i;
-            ASSERT_EQ( ends[0].omega( i, d ), ends[1].omega( i, d ) ) << "particle " << i;
-        }
+    expectSameTrajectory( ends[0], ends[1], "lanes vs one by one" );
 }
