@@ -34,7 +34,7 @@ find_package(tomlplusplus 3 REQUIRED)
 #    contact law's selects into branch-free code (a division it may not speculate). Values unchanged.
 #  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt) and the contact kernels
 #    (contact/CMakeLists.txt) are compiled with -march=native, the vector units of the build
-#    machine: the walk 2.5x faster here, the contact law in batches of 8 lanes (AVX2 or wider;
+#    machine: the walk 2.5x faster here, the contact law in batches of 16 lanes (AVX2 or wider;
 #    docs/performance.md). The same bits either way. OFF for a binary that must run on other CPUs.
 option(RUBBLE_NATIVE "Compile the tree walk and the contact kernels for this machine's CPU (-march=native)" ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)

@@ -153,7 +153,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
                                         double dt, const RankShare<MemSpace>& share )
 {
-    constexpr int kOwnersPerItem = 16, kSortBlock = 32;
+    constexpr int kOwnersPerItem = 64, kSortBlock = 32;
     const PairSlotViews<ExecSpace> d( p, list );
     const Index n_owners = list.n_owners;
     ContactCounts c;

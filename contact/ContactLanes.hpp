@@ -12,11 +12,12 @@
 
 namespace rubble
 {
-// Contacts per batch on the host: 8 where the contact kernels are compiled for AVX2 or wider
-// (RUBBLE_NATIVE; contact/CMakeLists.txt), else 1, the one-contact kernel: with SSE2's two lanes
-// the branch-free law (both cases of every branch computed) is slower than the branches.
+// Contacts per batch on the host: 16 where the contact kernels are compiled for AVX2 or wider
+// (RUBBLE_NATIVE; contact/CMakeLists.txt; 16 was 5% faster than 8 with 64 owners per work item,
+// docs/performance.md), else 1, the one-contact kernel: with SSE2's two lanes the branch-free law
+// (both cases of every branch computed) is slower than the branches.
 #if defined( __AVX2__ )
-inline constexpr int kHostContactLanes = 8;
+inline constexpr int kHostContactLanes = 16;
 #else
 inline constexpr int kHostContactLanes = 1;
 #endif

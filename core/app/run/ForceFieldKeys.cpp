@@ -95,7 +95,7 @@ std::vector<ConfigKey> contactConfigKeys()
                 "is rebuilt (the same bits); for measuring a rebuild's cost and memory.",
                 0, 1e9 ),
         boolKey( "contact.lanes", true,
-                 "Evaluate the pair contacts in batches of vector lanes (8 contacts, AVX2 or wider) where the "
+                 "Evaluate the pair contacts in batches of vector lanes (16 contacts, AVX2 or wider) where the "
                  "build has them (RUBBLE_NATIVE, the default, on such a CPU); false = one contact at a time. The "
                  "same bits either way; for A/B timings (docs/performance.md)." ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
