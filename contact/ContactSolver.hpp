@@ -39,7 +39,7 @@ struct ContactParams
     long rebuild_every_steps = 0; // also rebuild after this many evaluations (0: by displacement only)
     std::vector<Wall> walls;
     // Pair contacts in batches of vector lanes where the build has them (ContactLanes.hpp); false:
-    // one by one. The same bits either way (for tests and A/B timings; not a config key).
+    // one by one. The same bits either way (contact.lanes; for tests and A/B timings).
     bool lanes = true;
 };
 

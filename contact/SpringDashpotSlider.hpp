@@ -35,16 +35,6 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateIntoPlane( const Vec3& delta, const Vec3&
         } );
 }
 
-// SPEC "Contact", tangential spring: every step the stored springs turn with the pair, their
-// length kept: by the smallest rotation that takes last step's normal n_prev to n, and about n by
-// the pair's mean spin (spin_n dt; paper: "adjusted based on the rotation of the contact plane
-// around the vector n"). Without the second turn a stuck spring keeps its inertial direction while
-// a spinning body turns under it (first order in Omega dt, and it accumulates). Rigid motion of the
-// pair with the spin along n is followed exactly; with a general spin the composition matches the
-// rigid rotation to second order per step (tests/test_contact_laws.cpp). The turn is set up once
-// per contact (one sin, one cos) and applied to delta_S and delta_R; a final projection onto the
-// tangent plane removes round-off. Under contact.spring_frame = "normal" (not frame-indifferent),
-// and where the normal flipped, only the projection at the spring's length (rotateIntoPlane) is applied.
 // cos and sin of the turn about n, phi = spin_n dt. The turn per step is small (Omega dt ~ 1e-4
 // rad in a spin-up): below 1e-2 rad the series to phi^6 / phi^7 is exact in double precision (the
 // next terms < 3e-21 relative), where libm's sincos took 5% of the contact kernel's time. The
@@ -72,6 +62,16 @@ KOKKOS_FORCEINLINE_FUNCTION TurnTrig turnTrig( double phi )
     return t;
 }
 
+// SPEC "Contact", tangential spring: every step the stored springs turn with the pair, their
+// length kept: by the smallest rotation that takes last step's normal n_prev to n, and about n by
+// the pair's mean spin (spin_n dt; paper: "adjusted based on the rotation of the contact plane
+// around the vector n"). Without the second turn a stuck spring keeps its inertial direction while
+// a spinning body turns under it (first order in Omega dt, and it accumulates). Rigid motion of the
+// pair with the spin along n is followed exactly; with a general spin the composition matches the
+// rigid rotation to second order per step (tests/test_contact_laws.cpp). The turn is set up once
+// per contact (one sin, one cos) and applied to delta_S and delta_R; a final projection onto the
+// tangent plane removes round-off. Under contact.spring_frame = "normal" (not frame-indifferent),
+// and where the normal flipped, only the projection at the spring's length (rotateIntoPlane) is applied.
 struct PairTurn
 {
     Vec3 n;                      // this step's normal

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace rubble::test
@@ -51,6 +53,39 @@ struct ContactRig
     }
     HostState host() const { return copyState<Kokkos::HostSpace>( p ); }
 };
+
+// dN/dr ~ r^-3 on [r_min, r_max] (SPEC "Rubble piles"), positions uniform in a cube.
+inline HostState polydisperse( Index n, double r_min, double r_max, double side, std::uint64_t seed )
+{
+    Random rng( seed );
+    HostState h( n );
+    const double a = 1.0 / ( r_min * r_min ), b = 1.0 / ( r_max * r_max );
+    for ( Index i = 0; i < n; ++i )
+    {
+        const double r = 1.0 / std::sqrt( a - rng.uniform() * ( a - b ) ); // inverse CDF
+        h.radius( i ) = r;
+        h.mass( i ) = 3000.0 * 4.18879 * r * r * r;
+        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
+        h.id( i ) = 7 * i + 3;
+        for ( int d = 0; d < 3; ++d )
+            h.x( i, d ) = rng.uniform( 0.0, side );
+    }
+    return h;
+}
+
+// The end of `steps` steps of dt from h under the uniform field g, and the solver's statistics then.
+struct RigRun
+{
+    HostState end;
+    ContactStats stats;
+};
+inline RigRun runRig( const HostState& h, const ContactParams& params, const Vec3& g, int steps, double dt )
+{
+    ContactRig rig( h, params, g );
+    for ( int k = 0; k < steps; ++k )
+        rig.step( dt );
+    return RigRun{ rig.host(), rig.solver.stats() };
+}
 
 // Two runs' ends have the same positions and spins, bit for bit (what runs that must not differ share).
 inline void expectSameTrajectory( const HostState& a, const HostState& b, const std::string& what )

@@ -19,25 +19,6 @@ using namespace rubble::test;
 
 namespace
 {
-// dN/dr ~ r^-3 on [r_min, r_max] (SPEC "Rubble piles"), positions uniform in a cube.
-HostState polydisperse( Index n, double r_min, double r_max, double side, std::uint64_t seed )
-{
-    Random rng( seed );
-    HostState h( n );
-    const double a = 1.0 / ( r_min * r_min ), b = 1.0 / ( r_max * r_max );
-    for ( Index i = 0; i < n; ++i )
-    {
-        const double r = 1.0 / std::sqrt( a - rng.uniform() * ( a - b ) ); // inverse CDF
-        h.radius( i ) = r;
-        h.mass( i ) = 3000.0 * 4.18879 * r * r * r;
-        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
-        h.id( i ) = 7 * i + 3;
-        for ( int d = 0; d < 3; ++d )
-            h.x( i, d ) = rng.uniform( 0.0, side );
-    }
-    return h;
-}
-
 std::set<std::pair<ParticleId, ParticleId>> touchingBruteForce( const HostState& h )
 {
     std::set<std::pair<ParticleId, ParticleId>> out;
@@ -272,12 +253,10 @@ TEST( ContactDetection, ListsRebuiltEveryStepGiveTheSameTrajectory )
     for ( long every : { 0L, 1L, 3L } )
     {
         p.rebuild_every_steps = every;
-        ContactRig rig( h, p, Vec3( 0, 0, -9.81 ) );
-        for ( int k = 0; k < 400; ++k )
-            rig.step( 2e-4 );
-        EXPECT_GT( rig.solver.stats().pair_contacts, 50u );
-        ends.push_back( rig.host() );
-        builds.push_back( rig.solver.stats().builds );
+        const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
+        EXPECT_GT( run.stats.pair_contacts, 50u );
+        ends.push_back( run.end );
+        builds.push_back( run.stats.builds );
     }
     EXPECT_LT( builds[0], 100u ); // (the falling clump moves through its skin)
     EXPECT_EQ( builds[1], 401u ); // the first evaluation's, then one per step

@@ -112,21 +112,11 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
     // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
     // 400 steps with the pair contacts in lanes and one by one: the same bits. (Where the build has
     // no lanes, both runs are one by one.) With spins large enough that some turns need libm.
+    HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
     Random rng( 5 );
-    HostState h( 300 );
     for ( Index i = 0; i < h.numOwned(); ++i )
-    {
-        const double r = rng.uniform( 0.5, 1.0 );
-        h.radius( i ) = r;
-        h.mass( i ) = 3000.0 * 4.18879 * r * r * r;
-        h.inertia( i ) = 0.4 * h.mass( i ) * r * r;
-        h.id( i ) = 7 * i + 3;
         for ( int d = 0; d < 3; ++d )
-        {
-            h.x( i, d ) = rng.uniform( 0.0, 12.0 );
             h.omega( i, d ) = rng.uniform( -80.0, 80.0 ); // |phi| up to ~1e-2 rad per step
-        }
-    }
     ContactParams p;
     p.material.k_n = 1e7;
     p.skin = 0.1;
@@ -135,11 +125,9 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
     for ( bool lanes : { true, false } )
     {
         p.lanes = lanes;
-        ContactRig rig( h, p, Vec3( 0, 0, -9.81 ) );
-        for ( int k = 0; k < 400; ++k )
-            rig.step( 2e-4 );
-        EXPECT_GT( rig.solver.stats().pair_contacts, 50u );
-        ends.push_back( rig.host() );
+        const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
+        EXPECT_GT( run.stats.pair_contacts, 50u );
+        ends.push_back( run.end );
     }
     expectSameTrajectory( ends[0], ends[1], "lanes vs one by one" );
 }
