@@ -242,7 +242,8 @@ TEST( Run, BlowUpStopsWithAMessageAndAState )
     RunOptions o;
     o.quiet = true;
     Config c = smallRun( dir );
-    c.set( "safety.max_distance_m=150" ); // inside the cloud: the first step trips it
+    // Inside the cloud: the initial state trips it, in the scan before the first snapshot is written.
+    c.set( "safety.max_distance_m=150" );
     try
     {
         runSimulation( c, o );
@@ -252,10 +253,10 @@ TEST( Run, BlowUpStopsWithAMessageAndAState )
     {
         const std::string msg = e.what();
         EXPECT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
-        EXPECT_NE( msg.find( "failed_0000000001.h5" ), std::string::npos ) << msg;
+        EXPECT_NE( msg.find( "failed_0000000000.h5" ), std::string::npos ) << msg;
     }
-    EXPECT_TRUE( fs::exists( dir + "/failed_0000000001.h5" ) );
-    EXPECT_TRUE( readSnapshot( dir + "/failed_0000000001.h5", true ).is_checkpoint );
+    EXPECT_TRUE( fs::exists( dir + "/failed_0000000000.h5" ) );
+    EXPECT_TRUE( readSnapshot( dir + "/failed_0000000000.h5", true ).is_checkpoint );
 }
 
 TEST( Run, OverlapBeyondTheLimitStopsWithAMessageAndAState )

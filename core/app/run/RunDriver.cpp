@@ -114,7 +114,7 @@ class Simulation
                 step( std::min( _dt, t_end - _time ) );
                 {
                     const ScopedPhase timed( &_timers, Phase::HealthChecks );
-                    checkHealth();
+                    checkHealth( _step - first_step == 1 || _step % RunHealth::kScanSteps == 0 );
                 }
                 if ( schedule.diagnosticsDue( _time, eps ) )
                 {
@@ -326,6 +326,7 @@ class Simulation
             _branches.afterStep( *_spin, _time - h, _time, _step,
                                  [&]( const std::string& path )
                                  {
+                                     checkHealth();
                                      const HostState host = hostState( _state );
                                      saveModules( host );
                                      if ( _comm.writes() )
@@ -341,9 +342,10 @@ class Simulation
                _timers.seconds( Phase::Gravity ) + _timers.seconds( Phase::RankExchange );
     }
 
-    void checkHealth()
+    void checkHealth( bool scan_state = true )
     {
-        const RunHealth::Problem p = _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time );
+        const RunHealth::Problem p =
+            _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time, scan_state );
         if ( p.what.empty() )
             return;
         const HostState host = hostState( _state );
@@ -424,6 +426,7 @@ class Simulation
 
     void writeSnapshotFile()
     {
+        checkHealth();
         const HostState host = hostState( _state );
         GranularRow row;
         const GranularFields* fields = _granular ? &granularPass( host, row ) : nullptr;
@@ -445,6 +448,7 @@ class Simulation
 
     void writeCheckpoint()
     {
+        checkHealth();
         const HostState host = hostState( _state );
         saveModules( host );
         _outputs.writeCheckpoint( host, metadata(), _checkpoint_extra );

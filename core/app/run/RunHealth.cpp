@@ -19,11 +19,12 @@ RunHealth::RunHealth( const Config& c, double r_min, double max_distance_m )
 }
 
 RunHealth::Problem RunHealth::check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n,
-                                     std::uint64_t step, double t )
+                                     std::uint64_t step, double t, bool scan_state )
 {
     using Exec = Kokkos::DefaultExecutionSpace;
-    const Moments mom = computeMoments( Exec(), s );
-    const StateHealth h = checkHealth( Exec(), s, mom.centreOfMass() );
+    StateHealth h;
+    if ( scan_state )
+        h = checkHealth( Exec(), s, computeMoments( Exec(), s ).centreOfMass() );
     const double overlap = contacts ? contacts->max_overlap / _r_min : 0.0;
     if ( overlap > _warn && overlap > 1.25 * _last_warning && overlap <= _stop )
     {

@@ -26,8 +26,14 @@ class RunHealth
         std::string what;     // empty: healthy
         bool overlap = false; // the overlap limit (the advice then names k_N)
     };
-    Problem check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n, std::uint64_t step,
-                   double t );
+    // The overlap (the contact kernels' maximum: free) every call; with scan_state also the state's
+    // scan for non-finite fields and the distance bound (two reductions over the particles).
+    Problem check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n, std::uint64_t step, double t,
+                   bool scan_state = true );
+
+    // The run loop scans the state on its first step, every kScanSteps steps and before it writes a
+    // file (a checkpoint never holds a NaN); a blow-up is caught within kScanSteps steps.
+    static constexpr std::uint64_t kScanSteps = 10;
 
     // Once per run, after spin_start_s: the largest overlap over 2x the automatic k_N's target
     // (the static-load estimate missed the pile's load; RCPC's core-shell contacts reached 4x).
