@@ -5,6 +5,7 @@
 #include "core/Hdf5File.hpp"
 #include "core/Snapshot.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/RunHealth.hpp"
 
 #include "TestHelpers.hpp"
 
@@ -257,6 +258,48 @@ TEST( Run, BlowUpStopsWithAMessageAndAState )
     }
     EXPECT_TRUE( fs::exists( dir + "/failed_0000000000.h5" ) );
     EXPECT_TRUE( readSnapshot( dir + "/failed_0000000000.h5", true ).is_checkpoint );
+}
+
+TEST( Run, ABlowUpMidRunStopsWithinTheScanInterval )
+{
+    // A cloud spun far past break-up flies apart: its spheres cross the distance bound a few steps
+    // in. The state scan runs every RunHealth::kScanSteps steps (and before every file), so the run
+    // stops at the first scan after the crossing, with that state in the dump.
+    const auto dir = freshDir( "blowup_mid_run" );
+    RunOptions o;
+    o.quiet = true;
+    Config c = smallRun( dir );
+    c.set( "gravity.method=\"none\"" );
+    c.set( "initial.spin_period_h=0.1" ); // 3.5 m/s at the cloud's 200 m edge
+    c.set( "safety.max_distance_m=230" );
+    std::string msg;
+    try
+    {
+        runSimulation( c, o );
+    }
+    catch ( const RunError& e )
+    {
+        msg = e.what();
+    }
+    ASSERT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
+    const auto beyond = [&]( const std::string& file )
+    {
+        const HostState s = readSnapshot( file ).particles;
+        double m = 0, mx[3] = { 0, 0, 0 }, far = 0;
+        for ( Index i = 0; i < s.numOwned(); ++i )
+            for ( int d = 0; d < 3; ++d )
+                mx[d] += s.mass( i ) * s.x( i, d ), m += d == 0 ? s.mass( i ) : 0.0;
+        for ( Index i = 0; i < s.numOwned(); ++i )
+            far = std::max( far,
+                            std::hypot( s.x( i, 0 ) - mx[0] / m, s.x( i, 1 ) - mx[1] / m, s.x( i, 2 ) - mx[2] / m ) );
+        return far;
+    };
+    const std::string dump = dir + "/failed_" +
+                             std::string( 10 - std::to_string( RunHealth::kScanSteps ).size(), '0' ) +
+                             std::to_string( RunHealth::kScanSteps ) + ".h5";
+    ASSERT_TRUE( fs::exists( dump ) ) << msg;
+    EXPECT_GT( beyond( dump ), 230.0 );
+    EXPECT_LT( beyond( dir + "/snap_0000000000.h5" ), 230.0 );
 }
 
 TEST( Run, OverlapBeyondTheLimitStopsWithAMessageAndAState )
