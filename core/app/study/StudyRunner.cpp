@@ -383,6 +383,12 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     const FolderLock lock( spec.dir, "rubble study" ); // one study process per study folder
     out << "study " << spec.name << ": " << ( o.only.empty() ? spec.cases.size() : o.only.size() ) << " case(s) in "
         << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side\n";
+    if ( spec.search_tc3 && slots < spec.parallel_jobs )
+        out << "study " << spec.name << ": note: each T_c3 search round holds " << spec.parallel_jobs
+            << " marks (study.parallel_jobs, so that -j does not change which marks are held); with " << slots
+            << " job slot(s) they run one after another, and once a round's first hold is decided the others are "
+               "often implied by it. A new study run this way holds fewer marks with --set study.parallel_jobs="
+            << slots << " (a study already searching keeps its value: the finished rounds are replayed)\n";
     out.flush();
     JobScheduler jobs( o, plan, slots, launch, out );
     bool completed = false;
