@@ -22,19 +22,19 @@ inline std::string freshDir( const std::string& name )
     return d.string();
 }
 
-// Runs f, expects InputError, returns its message.
-template <class F>
+// Runs f, expects an Error (InputError unless named: errorOf<RunError>(...)), returns its message.
+template <class Error = InputError, class F>
 std::string errorOf( F&& f )
 {
     try
     {
         f();
     }
-    catch ( const InputError& e )
+    catch ( const Error& e )
     {
         return e.what();
     }
-    ADD_FAILURE() << "no InputError was thrown";
+    ADD_FAILURE() << "the expected error was not thrown";
     return "";
 }
 } // namespace rubble::test

@@ -5,7 +5,9 @@
 #include "core/Hdf5File.hpp"
 #include "core/Snapshot.hpp"
 #include "core/app/run/RunDriver.hpp"
+#include "core/app/run/RunFolder.hpp"
 #include "core/app/run/RunHealth.hpp"
+#include "kernels/Reductions.hpp"
 
 #include "TestHelpers.hpp"
 
@@ -245,17 +247,9 @@ TEST( Run, BlowUpStopsWithAMessageAndAState )
     Config c = smallRun( dir );
     // Inside the cloud: the initial state trips it, in the scan before the first snapshot is written.
     c.set( "safety.max_distance_m=150" );
-    try
-    {
-        runSimulation( c, o );
-        FAIL() << "no RunError";
-    }
-    catch ( const RunError& e )
-    {
-        const std::string msg = e.what();
-        EXPECT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
-        EXPECT_NE( msg.find( "failed_0000000000.h5" ), std::string::npos ) << msg;
-    }
+    const std::string msg = test::errorOf<RunError>( [&] { runSimulation( c, o ); } );
+    EXPECT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "failed_0000000000.h5" ), std::string::npos ) << msg;
     EXPECT_TRUE( fs::exists( dir + "/failed_0000000000.h5" ) );
     EXPECT_TRUE( readSnapshot( dir + "/failed_0000000000.h5", true ).is_checkpoint );
 }
@@ -272,31 +266,15 @@ TEST( Run, ABlowUpMidRunStopsWithinTheScanInterval )
     c.set( "gravity.method=\"none\"" );
     c.set( "initial.spin_period_h=0.1" ); // 3.5 m/s at the cloud's 200 m edge
     c.set( "safety.max_distance_m=230" );
-    std::string msg;
-    try
-    {
-        runSimulation( c, o );
-    }
-    catch ( const RunError& e )
-    {
-        msg = e.what();
-    }
+    const std::string msg = test::errorOf<RunError>( [&] { runSimulation( c, o ); } );
     ASSERT_NE( msg.find( "safety.max_distance_m" ), std::string::npos ) << msg;
-    const auto beyond = [&]( const std::string& file )
+    const auto beyond = [&]( const std::string& file ) // the farthest sphere from the centre of mass
     {
         const HostState s = readSnapshot( file ).particles;
-        double m = 0, mx[3] = { 0, 0, 0 }, far = 0;
-        for ( Index i = 0; i < s.numOwned(); ++i )
-            for ( int d = 0; d < 3; ++d )
-                mx[d] += s.mass( i ) * s.x( i, d ), m += d == 0 ? s.mass( i ) : 0.0;
-        for ( Index i = 0; i < s.numOwned(); ++i )
-            far = std::max( far,
-                            std::hypot( s.x( i, 0 ) - mx[0] / m, s.x( i, 1 ) - mx[1] / m, s.x( i, 2 ) - mx[2] / m ) );
-        return far;
+        const Kokkos::DefaultHostExecutionSpace host;
+        return checkHealth( host, s, computeMoments( host, s ).centreOfMass() ).max_distance;
     };
-    const std::string dump = dir + "/failed_" +
-                             std::string( 10 - std::to_string( RunHealth::kScanSteps ).size(), '0' ) +
-                             std::to_string( RunHealth::kScanSteps ) + ".h5";
+    const std::string dump = stepName( dir, "failed", RunHealth::kScanSteps );
     ASSERT_TRUE( fs::exists( dump ) ) << msg;
     EXPECT_GT( beyond( dump ), 230.0 );
     EXPECT_LT( beyond( dir + "/snap_0000000000.h5" ), 230.0 );
@@ -311,17 +289,9 @@ TEST( Run, OverlapBeyondTheLimitStopsWithAMessageAndAState )
     c.set( "contact.k_n_N_m=2e4" ); // far too soft for 13 m/s impacts
     c.set( "run.dt_s=1e-3" );
     c.set( "contact.overlap_stop_fraction=0.05" );
-    try
-    {
-        runSimulation( c, o );
-        FAIL() << "no RunError";
-    }
-    catch ( const RunError& e )
-    {
-        const std::string msg = e.what();
-        EXPECT_NE( msg.find( "contact.overlap_stop_fraction" ), std::string::npos ) << msg;
-        EXPECT_NE( msg.find( "failed_" ), std::string::npos ) << msg;
-    }
+    const std::string msg = test::errorOf<RunError>( [&] { runSimulation( c, o ); } );
+    EXPECT_NE( msg.find( "contact.overlap_stop_fraction" ), std::string::npos ) << msg;
+    EXPECT_NE( msg.find( "failed_" ), std::string::npos ) << msg;
 }
 
 TEST( Run, ABadParticleFileIsRefusedWithTheParticleNamed )

@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -342,10 +343,15 @@ class Simulation
                _timers.seconds( Phase::Gravity ) + _timers.seconds( Phase::RankExchange );
     }
 
+    // scan_state: also scan the state (NaN, distance bound), once per step however many files the
+    // step writes.
     void checkHealth( bool scan_state = true )
     {
+        scan_state = scan_state && _scanned_step != _step;
         const RunHealth::Problem p =
             _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time, scan_state );
+        if ( scan_state )
+            _scanned_step = _step;
         if ( p.what.empty() )
             return;
         const HostState host = hostState( _state );
@@ -482,6 +488,7 @@ class Simulation
     DeviceState _state;
     std::unique_ptr<ForceField> _forces;
     std::unique_ptr<RunHealth> _health;
+    std::uint64_t _scanned_step = std::numeric_limits<std::uint64_t>::max(); // the step whose state was scanned last
     double _r_min = 1.0;
     bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
