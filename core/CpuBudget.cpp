@@ -6,16 +6,58 @@
 #include <fstream>
 #include <thread>
 
+#include <vector>
+
 #include <sched.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace rubble
 {
-int usableCores()
+cpu_set_t processCpus()
 {
     cpu_set_t set;
     CPU_ZERO( &set );
-    if ( sched_getaffinity( 0, sizeof set, &set ) == 0 )
-        return std::max( 1, CPU_COUNT( &set ) );
+#ifdef _OPENMP
+    // Under OMP_PROC_BIND (true, spread, close, ...) libgomp binds the initial thread to its first
+    // place when it loads, before main: the affinity mask then holds that place only, while the
+    // places, computed from the mask the process was started with, still hold every CPU.
+    if ( omp_get_proc_bind() != omp_proc_bind_false )
+    {
+        int any = 0;
+        for ( int place = 0; place < omp_get_num_places(); ++place )
+        {
+            std::vector<int> ids( static_cast<std::size_t>( std::max( 0, omp_get_place_num_procs( place ) ) ) );
+            if ( !ids.empty() )
+                omp_get_place_proc_ids( place, ids.data() );
+            for ( const int id : ids )
+                if ( id >= 0 && id < CPU_SETSIZE )
+                {
+                    CPU_SET( id, &set );
+                    ++any;
+                }
+        }
+        if ( any > 0 )
+            return set;
+    }
+#endif
+    if ( sched_getaffinity( 0, sizeof set, &set ) != 0 )
+        CPU_ZERO( &set );
+    return set;
+}
+
+void allowCpus( const cpu_set_t& cpus )
+{
+    if ( CPU_COUNT( &cpus ) > 0 )
+        sched_setaffinity( 0, sizeof cpus, &cpus ); // (a failure keeps the mask: nothing worse than before)
+}
+
+int usableCores()
+{
+    const cpu_set_t set = processCpus();
+    if ( CPU_COUNT( &set ) > 0 )
+        return CPU_COUNT( &set );
     return static_cast<int>( std::max( 1u, std::thread::hardware_concurrency() ) );
 }
 

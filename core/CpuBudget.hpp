@@ -6,9 +6,21 @@
 // study never starts more job threads than there are cores.
 #include <string>
 
+#include <sched.h>
+
 namespace rubble
 {
-// Cores this process may run on (its CPU affinity mask; the hardware threads where unknown).
+// The CPUs this process was started on: its affinity mask, or, where OMP_PROC_BIND has made
+// libgomp bind the initial thread to one place before main, the union of the OpenMP places (which
+// libgomp computed from the mask it was started with). Empty where unknown.
+cpu_set_t processCpus();
+
+// Sets this thread's CPU affinity to `cpus` (nothing where empty). Called before this process
+// starts another program (rubble's restart with a wait policy, a study's job), which would
+// otherwise inherit the one CPU libgomp bound this thread to.
+void allowCpus( const cpu_set_t& cpus );
+
+// Cores this process may use: processCpus() counted (the hardware threads where unknown).
 int usableCores();
 
 // Runnable processes on the machine besides this one: /proc/loadavg's running count minus one, the

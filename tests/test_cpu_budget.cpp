@@ -1,6 +1,12 @@
 // Threads against cores (issue 18 item 7): the run's warning and the study's job slots.
 #include "core/CpuBudget.hpp"
 
+#include <cstdlib>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 using namespace rubble;
@@ -40,4 +46,41 @@ TEST( CpuBudget, PassiveWaitOnlyWhereTheCoresAreShared )
     EXPECT_EQ( waitPolicyFor( 2, 2, -1 ), "" ); // load unknown: the default
     EXPECT_EQ( waitPolicyFor( 2, 2, 1 ), "passive" );
     EXPECT_EQ( waitPolicyFor( 16, 2, 0 ), "passive" );
+}
+
+// A process started under OMP_PROC_BIND=true (as Kokkos's start-up warning advises) still counts
+// every core it was given. libgomp binds the initial thread to its first place when it loads,
+// before main, so the affinity mask then holds one CPU: counted from it, `rubble run --kokkos-threads=2`
+// warned "2 threads on 1 usable core(s)", chose passive waiting and started itself again with that
+// one CPU (both threads on it: 2.2x slower on 2 cores), and `rubble study -j 2` ran one job, its
+// children inheriting that CPU.
+TEST( CpuBudget, ABoundProcessStillCountsTheCoresItWasGiven )
+{
+    if ( const char* expect = std::getenv( "RUBBLE_TEST_EXPECT_CPUS" ) ) // the child below
+    {
+        EXPECT_EQ( usableCores(), std::atoi( expect ) );
+        allowCpus( processCpus() ); // what rubble does before it starts a program
+        cpu_set_t now;
+        ASSERT_EQ( sched_getaffinity( 0, sizeof now, &now ), 0 );
+        EXPECT_EQ( CPU_COUNT( &now ), std::atoi( expect ) );
+        return;
+    }
+    const int cores = usableCores();
+    if ( cores < 2 )
+        GTEST_SKIP() << "needs 2 usable CPUs to see a binding to one";
+    const pid_t pid = fork();
+    ASSERT_GE( pid, 0 );
+    if ( pid == 0 )
+    {
+        setenv( "OMP_PROC_BIND", "true", 1 );
+        setenv( "RUBBLE_TEST_EXPECT_CPUS", std::to_string( cores ).c_str(), 1 );
+        execl( "/proc/self/exe", "test_cpu_budget",
+               "--gtest_filter=CpuBudget.ABoundProcessStillCountsTheCoresItWasGiven", static_cast<char*>( nullptr ) );
+        _exit( 127 );
+    }
+    int status = 0;
+    ASSERT_EQ( waitpid( pid, &status, 0 ), pid );
+    ASSERT_TRUE( WIFEXITED( status ) );
+    EXPECT_EQ( WEXITSTATUS( status ), 0 )
+        << "the child bound by OMP_PROC_BIND=true did not count " << cores << " cores (its output is above)";
 }

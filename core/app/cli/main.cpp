@@ -203,7 +203,10 @@ int main( int argc, char* argv[] )
         // been read or written yet; the variable is set now, so the second start goes straight on).
         if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> &&
              !rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) ).empty() )
-            execv( "/proc/self/exe", argv ); // returns only if it failed: go on with the default
+        {
+            rubble::allowCpus( rubble::processCpus() ); // (not only the CPU libgomp bound this thread to)
+            execv( "/proc/self/exe", argv );            // returns only if it failed: go on with the default
+        }
         kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() );
     };
 

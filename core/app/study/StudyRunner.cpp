@@ -156,6 +156,7 @@ pid_t spawnJob( const StudyJob& job, const std::string& exe, const JobLaunch& la
     const std::vector<std::string> args = jobArgs( job, exe, launch );
     const int threads = launch.threads;
     const std::string log = ( fs::path( job.dir ) / "log.txt" ).string();
+    const cpu_set_t cpus = processCpus(); // (read before the fork: the child only sets it)
     const pid_t pid = fork();
     if ( pid < 0 )
         throw IoError( std::string( "study: cannot start a job process: " ) + std::strerror( errno ) );
@@ -168,9 +169,11 @@ pid_t spawnJob( const StudyJob& job, const std::string& exe, const JobLaunch& la
             dup2( fd, 2 );
             close( fd );
         }
-        // Each job its own threads, unpinned (two pinned jobs would share the first cores).
+        // Each job its own threads, unpinned (two pinned jobs would share the first cores), on all
+        // the study's CPUs (under OMP_PROC_BIND this process's thread is bound to one of them).
         setenv( "OMP_NUM_THREADS", std::to_string( threads ).c_str(), 1 );
         setenv( "OMP_PROC_BIND", "false", 1 );
+        allowCpus( cpus );
         std::vector<char*> argv;
         for ( auto& a : args )
             argv.push_back( const_cast<char*>( a.c_str() ) );
