@@ -3,6 +3,7 @@
 #include "analysis/DidymosModel.hpp"
 #include "analysis/ShapeModel.hpp"
 #include "core/Error.hpp"
+#include "core/Random.hpp"
 #include "core/Units.hpp"
 #include "core/app/pile/HcpLattice.hpp"
 #include "core/app/pile/PileBuilder.hpp"
@@ -104,6 +105,65 @@ TEST( Carving, HcpBallCountFollowsVolumeAndSurfaceTerms )
         const auto n = carve( lattice, sphere, f ).size();
         EXPECT_NEAR( double( n ), expected, 0.1 * layer ) << "depth " << f << " r";
     }
+}
+
+// The builder's random piles are written along the Morton curve (docs/performance.md, "Particle
+// order"): neighbours in space are neighbours in the arrays, every sphere keeps its radius and
+// group, and the order depends on the positions only.
+TEST( SpherePacking, MortonOrderPutsNeighboursNextToEachOtherAndDependsOnPositionsOnly )
+{
+    SpherePacking lattice = hcpBall( 1.0, 0.0, 12.0 );
+    for ( std::size_t i = 0; i < lattice.size(); ++i )
+    {
+        lattice.radius[i] = 1.0 + 1e-3 * double( i % 7 ); // (a tag that must travel with its centre)
+        lattice.group[i] = int( i % 3 == 0 );
+    }
+    SpherePacking shuffled = lattice;
+    {
+        std::vector<std::size_t> order( lattice.size() );
+        for ( std::size_t i = 0; i < order.size(); ++i )
+            order[i] = i;
+        Random rng( 7 );
+        for ( std::size_t i = order.size() - 1; i > 0; --i )
+            std::swap( order[i], order[static_cast<std::size_t>( rng.uniform() * double( i + 1 ) ) % ( i + 1 )] );
+        SpherePacking s;
+        for ( const std::size_t i : order )
+            s.add( lattice.centre[i], lattice.radius[i], lattice.group[i] );
+        shuffled = s;
+    }
+    auto meanStep = []( const SpherePacking& p )
+    {
+        double sum = 0;
+        for ( std::size_t i = 1; i < p.size(); ++i )
+            sum += norm( p.centre[i] - p.centre[i - 1] );
+        return sum / double( p.size() - 1 );
+    };
+    SpherePacking a = shuffled, b = lattice;
+    sortIntoMortonOrder( a );
+    sortIntoMortonOrder( b );
+    ASSERT_EQ( a.size(), lattice.size() );
+    EXPECT_GT( meanStep( shuffled ), 8.0 ); // random order: a step is of the order of the ball's radius
+    EXPECT_LT( meanStep( a ), 3.5 );        // Morton order: ~1.5 diameters (jumps between octants included)
+    for ( std::size_t i = 0; i < a.size(); ++i )
+    {
+        EXPECT_EQ( a.centre[i][0], b.centre[i][0] ); // the same order from either input
+        EXPECT_EQ( a.centre[i][1], b.centre[i][1] );
+        EXPECT_EQ( a.centre[i][2], b.centre[i][2] );
+        EXPECT_EQ( a.radius[i], b.radius[i] );
+        EXPECT_EQ( a.group[i], b.group[i] );
+    }
+    // Every sphere is there once, with its own radius and group.
+    std::vector<std::size_t> seen( lattice.size(), 0 );
+    for ( std::size_t i = 0; i < a.size(); ++i )
+        for ( std::size_t k = 0; k < lattice.size(); ++k )
+            if ( norm( a.centre[i] - lattice.centre[k] ) < 1e-9 )
+            {
+                ++seen[k];
+                EXPECT_EQ( a.radius[i], lattice.radius[k] );
+                EXPECT_EQ( a.group[i], lattice.group[k] );
+            }
+    for ( const std::size_t s : seen )
+        EXPECT_EQ( s, 1u );
 }
 
 TEST( PileBuilder, ACoarsePileIsFlaggedAndAFineOneIsNot )

@@ -359,6 +359,8 @@ BuildResult buildPile( const Config& c, bool quiet )
     }
 
     SpherePacking carved = carve( packing, shape, b.carve_depth_radii );
+    if ( !hcp ) // (a lattice is written row by row, already in order: its piles keep their bits)
+        sortIntoMortonOrder( carved );
     CarveOptions o;
     o.bulk_density = b.bulk_density_kg_m3;
     o.dense_core = core == "dense";

@@ -1,6 +1,7 @@
 #include "SpherePacking.hpp"
 
 #include "core/Units.hpp"
+#include "tree/Morton.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +44,49 @@ HostState stateFromPacking( const SpherePacking& p, const std::vector<double>& r
         s.group( i ) = p.group[i];
     }
     return s;
+}
+
+void sortIntoMortonOrder( SpherePacking& p )
+{
+    const std::size_t n = p.size();
+    if ( n < 2 )
+        return;
+    Vec3 lo = p.centre[0], hi = p.centre[0];
+    for ( const Vec3& x : p.centre )
+        for ( int d = 0; d < 3; ++d )
+        {
+            lo[d] = std::min( lo[d], x[d] );
+            hi[d] = std::max( hi[d], x[d] );
+        }
+    const double side = std::max( { hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] } );
+    const double inv = side > 0 ? 1.0 / side : 0.0;
+    std::vector<std::uint64_t> code( n );
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        const Vec3& x = p.centre[i];
+        code[i] = mortonCode( mortonCoordinate( x[0], lo[0], inv ), mortonCoordinate( x[1], lo[1], inv ),
+                              mortonCoordinate( x[2], lo[2], inv ) );
+    }
+    std::vector<std::size_t> order( n );
+    std::iota( order.begin(), order.end(), std::size_t( 0 ) );
+    std::sort( order.begin(), order.end(),
+               [&]( std::size_t a, std::size_t b )
+               {
+                   if ( code[a] != code[b] )
+                       return code[a] < code[b];
+                   const Vec3 &xa = p.centre[a], &xb = p.centre[b];
+                   for ( int d = 0; d < 3; ++d )
+                       if ( xa[d] != xb[d] )
+                           return xa[d] < xb[d];
+                   return p.radius[a] < p.radius[b];
+               } );
+    SpherePacking sorted;
+    sorted.centre.reserve( n );
+    sorted.radius.reserve( n );
+    sorted.group.reserve( n );
+    for ( const std::size_t i : order )
+        sorted.add( p.centre[i], p.radius[i], p.group[i] );
+    p = std::move( sorted );
 }
 
 void recentre( SpherePacking& p )

@@ -29,6 +29,13 @@ SpherePacking packingFromState( const HostState& s );
 // A state at rest with masses from grain densities rho[group], ids 0..N-1 in packing order.
 HostState stateFromPacking( const SpherePacking& p, const std::vector<double>& grain_density );
 
+// Reorders the spheres along the Morton curve of their centres (21 bits per axis of the bounding
+// cube; ties by the coordinates), so that neighbours in space are neighbours in the arrays. The
+// result depends on the positions only, not on the order given. A random packing comes out of the
+// procedure in the random order of its cloud, which costs the contact kernels up to ~1.4x on
+// 100,000 spheres (docs/performance.md, "Particle order"); the builder writes its random piles so.
+void sortIntoMortonOrder( SpherePacking& p );
+
 // Moves the centroid of the sphere volumes to the origin.
 void recentre( SpherePacking& p );
 
