@@ -95,8 +95,12 @@ std::string stageToml( const std::string& dir, const std::string& input, std::ui
     return os.str();
 }
 
-void writeInput( const std::string& path, const SpherePacking& p, double rho )
+// A step's input, in Morton order of the centres (neighbours in space next to each other in the
+// arrays: the contact kernels of a large packing run up to ~2x faster than in the cloud's random
+// order, docs/performance.md "Particle order at 100,000 spheres").
+void writeInput( const std::string& path, SpherePacking p, double rho )
 {
+    sortIntoMortonOrder( p );
     writeSnapshot( path, stateFromPacking( p, { rho, rho } ), RunMetadata{} );
 }
 
