@@ -1,9 +1,12 @@
 #include "CpuBudget.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <vector>
@@ -53,12 +56,105 @@ void allowCpus( const cpu_set_t& cpus )
         sched_setaffinity( 0, sizeof cpus, &cpus ); // (a failure keeps the mask: nothing worse than before)
 }
 
+namespace
+{
+std::string readSmallFile( const std::string& path )
+{
+    std::ifstream in( path );
+    std::string text, line;
+    while ( std::getline( in, line ) )
+        text += line + "\n";
+    return text;
+}
+
+// A positive whole number at the start of `text` (after blanks); -1 for anything else ("max", "-1").
+long long leadingCount( const std::string& text, std::size_t* used = nullptr )
+{
+    std::size_t i = text.find_first_not_of( " \t\n" );
+    if ( i == std::string::npos || !std::isdigit( static_cast<unsigned char>( text[i] ) ) )
+        return -1;
+    long long v = 0;
+    for ( ; i < text.size() && std::isdigit( static_cast<unsigned char>( text[i] ) ); ++i )
+        v = v * 10 + ( text[i] - '0' );
+    if ( used )
+        *used = i;
+    return v;
+}
+} // namespace
+
+double cpuLimitFromCfs( const std::string& quota_us, const std::string& period_us )
+{
+    const long long q = leadingCount( quota_us ), p = leadingCount( period_us );
+    return q > 0 && p > 0 ? double( q ) / double( p ) : 0.0;
+}
+
+double cpuLimitFromCpuMax( const std::string& cpu_max )
+{
+    std::size_t used = 0;
+    const long long q = leadingCount( cpu_max, &used );
+    if ( q <= 0 )
+        return 0.0; // "max ...": no limit
+    const long long p = leadingCount( cpu_max.substr( used ) );
+    return p > 0 ? double( q ) / double( p ) : 0.0;
+}
+
+double cgroupCpuLimit( const std::string& proc_self_cgroup, const std::string& cgroup_root )
+{
+    // Lines "hierarchy:controllers:path": v2 is "0::/path", v1's CPU controller lists "cpu".
+    double tightest = 0.0;
+    auto consider = [&]( double limit )
+    {
+        if ( limit > 0 && ( tightest == 0.0 || limit < tightest ) )
+            tightest = limit;
+    };
+    std::istringstream lines( proc_self_cgroup );
+    for ( std::string line; std::getline( lines, line ); )
+    {
+        const auto a = line.find( ':' ), b = a == std::string::npos ? a : line.find( ':', a + 1 );
+        if ( b == std::string::npos )
+            continue;
+        const std::string controllers = line.substr( a + 1, b - a - 1 );
+        std::string path = line.substr( b + 1 );
+        bool v1_cpu = false;
+        {
+            std::istringstream names( controllers );
+            for ( std::string n; std::getline( names, n, ',' ); )
+                v1_cpu = v1_cpu || n == "cpu";
+        }
+        if ( !controllers.empty() && !v1_cpu )
+            continue;
+        // The group and its ancestors (a limit set on a parent applies to its children).
+        for ( ;; )
+        {
+            if ( controllers.empty() )
+                consider( cpuLimitFromCpuMax( readSmallFile( cgroup_root + path + "/cpu.max" ) ) );
+            else
+                for ( const char* dir : { "/cpu", "/cpu,cpuacct", "/cpuacct,cpu" } )
+                {
+                    const std::string d = cgroup_root + dir + path;
+                    consider( cpuLimitFromCfs( readSmallFile( d + "/cpu.cfs_quota_us" ),
+                                               readSmallFile( d + "/cpu.cfs_period_us" ) ) );
+                }
+            if ( path.empty() || path == "/" )
+                break;
+            const auto slash = path.find_last_of( '/' );
+            path = slash == 0 || slash == std::string::npos ? "/" : path.substr( 0, slash );
+        }
+    }
+    return tightest;
+}
+
+double cgroupCpuLimit() { return cgroupCpuLimit( readSmallFile( "/proc/self/cgroup" ), "/sys/fs/cgroup" ); }
+
 int usableCores()
 {
     const cpu_set_t set = processCpus();
-    if ( CPU_COUNT( &set ) > 0 )
-        return CPU_COUNT( &set );
-    return static_cast<int>( std::max( 1u, std::thread::hardware_concurrency() ) );
+    int cores = CPU_COUNT( &set ) > 0 ? CPU_COUNT( &set )
+                                      : static_cast<int>( std::max( 1u, std::thread::hardware_concurrency() ) );
+    const double limit = cgroupCpuLimit();
+    if ( limit > 0 )
+        cores = std::min( cores, std::max( 1, static_cast<int>( std::floor( limit + 1e-9 ) ) ) );
+    return cores;
 }
 
 namespace

@@ -20,7 +20,20 @@ cpu_set_t processCpus();
 // otherwise inherit the one CPU libgomp bound this thread to.
 void allowCpus( const cpu_set_t& cpus );
 
-// Cores this process may use: processCpus() counted (the hardware threads where unknown).
+// The CPU time a control group lets its processes use, in cores, from Linux's CPU bandwidth
+// control: cgroup v2 `cpu.max` ("200000 100000" = 2 cores, "max 100000" = no limit), v1
+// `cpu.cfs_quota_us` / `cpu.cfs_period_us` (quota -1 = no limit). 0 = no limit or unreadable.
+double cpuLimitFromCpuMax( const std::string& cpu_max );
+double cpuLimitFromCfs( const std::string& quota_us, const std::string& period_us );
+
+// The tightest CPU limit of the control group named in `proc_self_cgroup` (the text of
+// /proc/self/cgroup) and of its ancestors, read under `cgroup_root`; 0 = none. A container started
+// with `docker run --cpus=2` on a 64-core node has 64 CPUs in its affinity mask and 2 cores of time.
+double cgroupCpuLimit( const std::string& proc_self_cgroup, const std::string& cgroup_root );
+double cgroupCpuLimit(); // this process's (/proc/self/cgroup, /sys/fs/cgroup)
+
+// Cores this process may use: processCpus() counted (the hardware threads where unknown), and no
+// more than its control group's CPU limit allows (rounded down, at least 1).
 int usableCores();
 
 // Runnable processes on the machine besides this one: /proc/loadavg's running count minus one, the

@@ -1,7 +1,12 @@
 // Threads against cores (issue 18 item 7): the run's warning and the study's job slots.
 #include "core/CpuBudget.hpp"
 
+#include "TestHelpers.hpp"
+
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <sys/wait.h>
@@ -83,4 +88,40 @@ TEST( CpuBudget, ABoundProcessStillCountsTheCoresItWasGiven )
     ASSERT_TRUE( WIFEXITED( status ) );
     EXPECT_EQ( WEXITSTATUS( status ), 0 )
         << "the child bound by OMP_PROC_BIND=true did not count " << cores << " cores (its output is above)";
+}
+
+// A container's CPU limit (`docker run --cpus=2` on a 64-core node: 64 CPUs in the affinity mask,
+// 2 cores of time) counts as the cores a run may use; read from Linux's CPU bandwidth control.
+TEST( CpuBudget, TheControlGroupsCpuLimitIsReadFromCgroupV1AndV2 )
+{
+    EXPECT_DOUBLE_EQ( cpuLimitFromCpuMax( "200000 100000\n" ), 2.0 );
+    EXPECT_DOUBLE_EQ( cpuLimitFromCpuMax( "150000 100000" ), 1.5 );
+    EXPECT_EQ( cpuLimitFromCpuMax( "max 100000\n" ), 0.0 ); // no limit
+    EXPECT_EQ( cpuLimitFromCpuMax( "" ), 0.0 );             // no file
+    EXPECT_DOUBLE_EQ( cpuLimitFromCfs( "400000\n", "100000\n" ), 4.0 );
+    EXPECT_EQ( cpuLimitFromCfs( "-1\n", "100000\n" ), 0.0 ); // no limit
+    EXPECT_EQ( cpuLimitFromCfs( "", "" ), 0.0 );
+
+    // A fake /sys/fs/cgroup: v2, the limit on the parent of the process's group.
+    const std::string root = test::freshDir( "cpu_budget/cgroup" );
+    auto write = [&]( const std::string& path, const std::string& text )
+    {
+        std::filesystem::create_directories( std::filesystem::path( root + path ).parent_path() );
+        std::ofstream( root + path ) << text;
+    };
+    write( "/job/cpu.max", "300000 100000\n" );
+    write( "/job/step/cpu.max", "max 100000\n" );
+    EXPECT_DOUBLE_EQ( cgroupCpuLimit( "0::/job/step\n", root ), 3.0 );
+    EXPECT_EQ( cgroupCpuLimit( "0::/other\n", root ), 0.0 );
+    // v1: the cpu controller's quota, the tightest of the group and its ancestors; other
+    // controllers' lines are not read.
+    write( "/cpu,cpuacct/docker/abc/cpu.cfs_quota_us", "200000\n" );
+    write( "/cpu,cpuacct/docker/abc/cpu.cfs_period_us", "100000\n" );
+    write( "/cpu,cpuacct/docker/cpu.cfs_quota_us", "800000\n" );
+    write( "/cpu,cpuacct/docker/cpu.cfs_period_us", "100000\n" );
+    EXPECT_DOUBLE_EQ( cgroupCpuLimit( "4:memory:/docker/abc\n2:cpu,cpuacct:/docker/abc\n", root ), 2.0 );
+    EXPECT_EQ( cgroupCpuLimit( "4:memory:/docker/abc\n", root ), 0.0 );
+    // This machine: whatever its limit, the cores counted never exceed the CPUs of the mask.
+    const cpu_set_t mask = processCpus();
+    EXPECT_LE( usableCores(), std::max( 1, CPU_COUNT( &mask ) ) );
 }

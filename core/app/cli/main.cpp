@@ -12,6 +12,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -84,6 +85,22 @@ int plannedHostThreads( const std::vector<char*>& kokkos_args )
     if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && std::atoi( env ) > 0 )
         return std::atoi( env );
     return rubble::usableCores();
+}
+
+// Where neither --kokkos-threads nor OMP_NUM_THREADS chooses, and this process's control group
+// allows less CPU time than the CPUs it may run on (a container's `--cpus`), the threads that the
+// limit allows: OpenMP would start one per CPU of the mask, each waiting at every barrier for the
+// time the others used up. 0 where nothing needs choosing.
+int threadsForCpuLimit( const std::vector<char*>& kokkos_args )
+{
+    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
+        if ( threadsValueOf( kokkos_args[i] ) )
+            return 0;
+    if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && *env != '\0' )
+        return 0;
+    const cpu_set_t cpus = rubble::processCpus();
+    const int usable = rubble::usableCores();
+    return CPU_COUNT( &cpus ) > usable ? usable : 0;
 }
 
 // Runs the chosen subcommand; every exception becomes one line and an exit code.
@@ -193,20 +210,32 @@ int main( int argc, char* argv[] )
         std::cerr << "rubble: error: " << bad << "\n";
         return 2;
     }
-    int kokkos_argc = static_cast<int>( kokkos_args.size() );
+    std::string limited_threads; // (kokkos_args points into it)
     std::unique_ptr<Kokkos::ScopeGuard> kokkos;
     auto init_kokkos = [&]
     {
+        constexpr bool host = std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace>;
+        if ( const int n = host ? threadsForCpuLimit( kokkos_args ) : 0; n > 0 )
+        {
+            const cpu_set_t cpus = rubble::processCpus();
+            std::fprintf( stderr,
+                          "rubble: note: the CPU limit of this process's control group allows %d core(s) of the %d "
+                          "CPUs it may run on: %d thread(s) (--kokkos-threads or OMP_NUM_THREADS chooses)\n",
+                          n, CPU_COUNT( &cpus ), n );
+            limited_threads = "--kokkos-threads=" + std::to_string( n );
+            kokkos_args.push_back( limited_threads.data() );
+            setenv( "OMP_NUM_THREADS", std::to_string( n ).c_str(), 1 ); // (a restart below starts with it)
+        }
         // Threads that share their cores with busy processes sleep at barriers instead of spinning
         // (issue 18 item 7). libgomp reads OMP_WAIT_POLICY when it is loaded, before main, so a
         // policy chosen here takes effect by starting this program again with it set (nothing has
         // been read or written yet; the variable is set now, so the second start goes straight on).
-        if ( std::is_same_v<Kokkos::DefaultHostExecutionSpace, Kokkos::DefaultExecutionSpace> &&
-             !rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) ).empty() )
+        if ( host && !rubble::chooseWaitPolicy( plannedHostThreads( kokkos_args ) ).empty() )
         {
             rubble::allowCpus( rubble::processCpus() ); // (not only the CPU libgomp bound this thread to)
             execv( "/proc/self/exe", argv );            // returns only if it failed: go on with the default
         }
+        int kokkos_argc = static_cast<int>( kokkos_args.size() );
         kokkos = std::make_unique<Kokkos::ScopeGuard>( kokkos_argc, kokkos_args.data() );
     };
 
