@@ -76,11 +76,31 @@ TEST( StudySearch, FindsEveryBoundaryWithLogarithmicHolds )
             {
                 const auto [hi, holds] = search( K, b, start, width );
                 EXPECT_EQ( hi, b ) << "width " << width << " start " << start;
-                // Bisection: 1 + ceil(log2(K + 1)) holds at most (fewer per round with width > 1).
-                EXPECT_LE( holds, 1 + width * int( std::ceil( std::log2( K + 1.0 ) ) ) );
+                // Gallop then bisection: at most 2 (1 + ceil(log2(K + 1))) holds per slot of a round.
+                EXPECT_LE( holds, width * 2 * ( 1 + int( std::ceil( std::log2( K + 1.0 ) ) ) ) );
             }
-    // Starting next to the boundary (T_c2 close to T_c3) costs few holds with width 1.
-    EXPECT_LE( search( K, 21, 20, 1 ).second, 8 );
+    // Next to the start (T_c3 within a mark of T_c2, as in most rows) two holds decide it; a
+    // bisection of the whole window took 6-7 (table3-small's PP1: creeping at T_c2's mark 2.33 h, 8
+    // stable holds from 2.34 to 2.92 h before the bracket closed).
+    EXPECT_EQ( search( K, 21, 20, 1 ).second, 2 );  // creeping at the start, stable one mark above
+    EXPECT_EQ( search( K, 20, 20, 1 ).second, 2 );  // stable at the start, creeping one mark below
+    EXPECT_EQ( search( K, 24, 20, 1 ).second, 5 );  // four marks above: 20, 21, 22, 24, then 23
+    EXPECT_EQ( search( 94, 8, 7, 1 ).second, 2 );   // PP1 on the 2.26-3.20 h window (bisection: 9)
+    EXPECT_EQ( search( 94, 15, 17, 1 ).second, 5 ); // RCP: T_c3 two marks below T_c2's (bisection: 5)
+}
+
+// Holds that another search made (a study begun by an earlier rubble) count where they lie: the
+// start is held first when it is open, and a closed bracket needs no more holds.
+TEST( StudySearch, VerdictsFromAnotherSearchAreUsedWhereTheyLie )
+{
+    std::vector<int> v( 30, -1 );
+    v[5] = 1;
+    EXPECT_EQ( nextSearchRound( v, 9, 1 ), std::vector<int>{ 9 } );
+    v[9] = 0;
+    EXPECT_EQ( nextSearchRound( v, 9, 1 ), std::vector<int>{ 7 } ); // bisection of (5, 9)
+    v[6] = 1;
+    v[7] = 0;
+    EXPECT_TRUE( nextSearchRound( v, 9, 1 ).empty() ); // 6 creeps, 7 stable: decided
 }
 
 TEST( StudySearch, NonMonotoneVerdictsStillTerminate )

@@ -192,35 +192,41 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
                 break;
             }
     }
+    auto holdJob = [&]( int idx )
+    {
+        StudyJob h;
+        h.kind = JobKind::Hold;
+        h.id = c.name + "/" + markName( br[idx].mark_h );
+        h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
+        Config hc = sc;
+        hc.set( "output.dir=" + h.dir );
+        hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
+        hc.set( "run.t_end_s=" + exact( br[idx].time_s + spec.hold_s ) );
+        hc.set( "spin.branch_period_max_h=0" );
+        h.config_toml = hc.resolvedToml();
+        return h;
+    };
+    // Every finished hold of this configuration counts, whichever round held it (a study begun by
+    // an earlier rubble, whose search took other rounds, is read whole, not re-searched).
     std::vector<int> verdict( K, -1 );
-    for ( ;; )
+    for ( int idx = 0; idx < K; ++idx )
+    {
+        const StudyJob h = holdJob( idx );
+        if ( !fs::exists( h.dir ) || !jobFinished( h ) )
+            continue;
+        HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+        r.mark_h = br[idx].mark_h;
+        r.branch_time_s = br[idx].time_s;
+        verdict[idx] = r.creeping ? 1 : 0;
+        res.holds.push_back( r );
+    }
     {
         const std::vector<int> round = nextSearchRound( verdict, start, spec.parallel_jobs );
-        if ( round.empty() )
-            break;
         std::vector<StudyJob> pending;
         for ( int idx : round )
         {
-            StudyJob h;
-            h.kind = JobKind::Hold;
-            h.id = c.name + "/" + markName( br[idx].mark_h );
-            h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
-            Config hc = sc;
-            hc.set( "output.dir=" + h.dir );
-            hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
-            hc.set( "run.t_end_s=" + exact( br[idx].time_s + spec.hold_s ) );
-            hc.set( "spin.branch_period_max_h=0" );
-            h.config_toml = hc.resolvedToml();
+            StudyJob h = holdJob( idx );
             const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
-            if ( jobFinished( h ) )
-            {
-                HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
-                r.mark_h = br[idx].mark_h;
-                r.branch_time_s = br[idx].time_s;
-                verdict[idx] = r.creeping ? 1 : 0;
-                res.holds.push_back( r );
-                continue;
-            }
             if ( latestCheckpoint( h.dir ).empty() )
                 h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
             else

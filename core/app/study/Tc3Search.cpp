@@ -101,20 +101,51 @@ std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, in
     const int K = static_cast<int>( verdict.size() );
     if ( K == 0 )
         return {};
+    start = std::clamp( start, 0, K - 1 );
     const auto [lo, hi] = searchBracket( verdict );
     bool any = false;
     for ( int v : verdict )
         any = any || v >= 0;
     if ( !any )
-        return { std::clamp( start, 0, K - 1 ) };
+        return { start };
+    // A start not held yet inside an open bracket (holds of another search read from disk): first.
+    if ( verdict[start] < 0 && start > lo && start < hi && ( lo < 0 || hi == K ) )
+        return { start };
+    const int w = std::max( width, 1 );
     std::vector<int> out;
+    auto take = [&]( int idx )
+    {
+        if ( idx >= 0 && idx < K && verdict[idx] < 0 && std::find( out.begin(), out.end(), idx ) == out.end() )
+            out.push_back( idx );
+    };
+    // One side still open: gallop away from the start, doubling the distance each hold (start ± 1,
+    // 2, 4, 8, ...; the window's end last), so that a boundary next to T_c2 costs a hold or two.
+    if ( hi == K && lo >= 0 )
+    {
+        for ( int at = lo; int( out.size() ) < w && at < K - 1; )
+        {
+            at = std::min( K - 1, std::max( at + 1, start + 2 * ( at - start ) ) );
+            take( at );
+        }
+        return out;
+    }
+    if ( lo < 0 && hi < K )
+    {
+        for ( int at = hi; int( out.size() ) < w && at > 0; )
+        {
+            at = std::max( 0, std::min( at - 1, start - 2 * ( start - at ) ) );
+            take( at );
+        }
+        return out;
+    }
+    // Both sides known: split the bracket between the longest creeping and the shortest stable mark.
     const int gap = hi - lo - 1;
-    const int k = std::min( std::max( width, 1 ), gap );
+    const int k = std::min( w, gap );
     for ( int j = 1; j <= k; ++j )
     {
         const int idx = lo + static_cast<int>( std::lround( double( hi - lo ) * j / ( k + 1 ) ) );
-        if ( idx > lo && idx < hi && verdict[idx] < 0 && ( out.empty() || out.back() != idx ) )
-            out.push_back( idx );
+        if ( idx > lo && idx < hi )
+            take( idx );
     }
     return out;
 }

@@ -37,8 +37,11 @@ HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s 
 
 // The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
 // (-1 unknown, 0 stable, 1 creeping, per mark), or empty when the search is decided. The first round
-// is the mark at or just above T_c2 (`start`); later rounds split the bracket between the longest
-// creeping and the shortest stable mark into up to `width` + 1 parts (bisection for width 1).
+// is the mark at or just above T_c2 (`start`). While only one side of the boundary is known, the
+// rounds gallop away from the start (start ± 1, 2, 4, 8, ... marks, `width` of them per round, the
+// window's end last); once a creeping mark lies below a stable one, they split the bracket into up to
+// `width` + 1 parts (bisection for width 1). T_c3 is usually within a few marks of T_c2, where the
+// gallop takes 2-4 holds where a bisection of the whole window took 6-9 (table3-small's PP1: 9).
 std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
 
 // The search's bracket from the verdicts: hi = the shortest stable mark (size() when none), lo = the
