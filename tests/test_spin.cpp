@@ -258,3 +258,94 @@ TEST( SpinController, AFinishedSpinUpResumedEndsCleanlyWithItsFiles )
     EXPECT_EQ( third.steps, 0u );
     EXPECT_TRUE( fs::exists( first.last_snapshot ) );
 }
+
+// contact.calibrate_stiffness_at_s: the automatic k_N comes from a load estimate (the static central
+// pressure on the largest sphere, one contact) that a pile can miss: a random pile by 2-3x, force
+// chains carrying more than the mean (docs/spinup.md, "Convergence"); here a cloud that collapses
+// into a pile far denser than the cloud the estimate was made on. The step that reaches the
+// calibration time raises k_N to the overlap target, the time step shrinking with it. A restart
+// across it gives the same bits; a lattice within its target keeps its k_N and its bits.
+TEST( Stiffness, CalibrationRaisesAMissedAutomaticKnToTheOverlapTarget )
+{
+    auto cloud = [&]( const std::string& dir, double calibrate_at_s )
+    {
+        Config c;
+        c.set( "initial.n_particles=150" );
+        c.set( "initial.particle_radius_m=8" );
+        c.set( "initial.cloud_radius_m=70" );
+        c.set( "initial.total_mass_kg=6.43e8" ); // grains of ~2000 kg/m^3; free fall ~3200 s
+        c.set( "gravity.method=direct" );
+        c.set( "contact.stiffness_load=static" );
+        c.set( "contact.overlap_target_fraction=0.0025" );
+        c.set( "contact.overlap_warn_fraction=0.5" ); // the collapse at the cloud's stiffness
+        c.set( "contact.overlap_stop_fraction=0.5" );
+        c.set( "contact.calibrate_stiffness_at_s=" + std::to_string( calibrate_at_s ) );
+        c.set( "run.t_end_s=36000" );
+        c.set( "output.dir=" + dir );
+        c.set( "output.snapshot_interval_s=0" );
+        c.set( "output.checkpoint_interval_s=0" );
+        c.set( "output.diagnostics_interval_s=500" );
+        return c;
+    };
+    RunOptions o;
+    o.quiet = true;
+    auto finalCheckpoint = []( const RunSummary& s ) { return readSnapshot( s.last_checkpoint, true ); };
+    auto kN = []( const SnapshotData& d ) { return d.checkpoint.modules.at( "contact" ).at( 0 ); };
+    auto overlapAfter = [&]( const std::string& dir, double t0 )
+    {
+        const auto t = column( dir, "time_s" ), ov = column( dir, "max_overlap_over_rmin" );
+        double most = 0;
+        for ( std::size_t k = 0; k < t.size(); ++k )
+            if ( t[k] >= t0 )
+                most = std::max( most, ov[k] );
+        return most;
+    };
+    auto expectSameBits = []( const SnapshotData& a, const SnapshotData& b )
+    {
+        ASSERT_EQ( a.particles.numOwned(), b.particles.numOwned() );
+        for ( Index i = 0; i < a.particles.numOwned(); ++i )
+            for ( int d = 0; d < 3; ++d )
+                ASSERT_EQ( a.particles.x( i, d ), b.particles.x( i, d ) ) << "particle " << i;
+    };
+
+    const std::string soft = spinDir( "calibrate_off" ), calibrated = spinDir( "calibrate_on" );
+    const SnapshotData off = finalCheckpoint( runSimulation( cloud( soft, 0.0 ), o ) );
+    const SnapshotData on = finalCheckpoint( runSimulation( cloud( calibrated, 24000.0 ), o ) );
+    // Without the calibration the settled pile is well above its target.
+    const double missed = overlapAfter( soft, 12000.0 );
+    EXPECT_GT( missed, 2.0 * 0.0025 ) << "the load estimate was meant to miss";
+    // With it, k_N is raised by the miss, the time step by its square root, and once the pile has
+    // settled again the overlap is at the target.
+    const double factor = kN( on ) / kN( off );
+    EXPECT_NEAR( factor, missed / 0.0025, 0.2 * factor );
+    EXPECT_NEAR( on.meta.dt_s, off.meta.dt_s / std::sqrt( factor ), 1e-12 * off.meta.dt_s );
+    EXPECT_LT( overlapAfter( calibrated, 30000.0 ), 1.2 * 0.0025 );
+
+    // Resumed from a checkpoint inside the window the calibration reads (12,000-24,000 s): the same
+    // k_N, time step and bits as the straight run.
+    const std::string split = spinDir( "calibrate_split" );
+    Config first = cloud( split, 24000.0 );
+    first.set( "run.max_steps=12345" ); // (t ~ 17,600 s: a whole step, on the straight run's grid)
+    runSimulation( first, o );
+    RunOptions resume = o;
+    resume.resume_latest = true;
+    const SnapshotData again = finalCheckpoint( runSimulation( cloud( split, 24000.0 ), resume ) );
+    EXPECT_EQ( kN( again ), kN( on ) );
+    EXPECT_EQ( again.meta.dt_s, on.meta.dt_s );
+    expectSameBits( again, on );
+
+    // A lattice pile within its target keeps its k_N and its bits.
+    auto lattice = [&]( const std::string& dir, double calibrate_at_s )
+    {
+        Config c = spinRun( dir, smallPile() );
+        c.set( "contact.overlap_target_fraction=0.0025" );
+        c.set( "contact.calibrate_stiffness_at_s=" + std::to_string( calibrate_at_s ) );
+        c.set( "run.t_end_s=2000" );
+        c.set( "analysis.enabled=false" );
+        return c;
+    };
+    const SnapshotData plain = finalCheckpoint( runSimulation( lattice( spinDir( "calibrate_none" ), 0.0 ), o ) );
+    const SnapshotData kept = finalCheckpoint( runSimulation( lattice( spinDir( "calibrate_within" ), 1000.0 ), o ) );
+    EXPECT_EQ( kN( kept ), kN( plain ) );
+    expectSameBits( kept, plain );
+}

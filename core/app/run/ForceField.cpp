@@ -137,7 +137,20 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
                    "contact.overlap_target_fraction = 0.0025 (docs/spinup.md, Convergence). ";
     }
     _k_n = params.material.k_n;
+    _overlap_target = cp.overlap_target_fraction;
     _contacts = std::make_unique<ContactSolver<Exec>>( params );
+}
+
+double ForceField::calibrateStiffness( double overlap )
+{
+    if ( !_contacts || !_k_n_auto || !( _overlap_target > 0 ) || !( overlap > _overlap_target ) )
+        return 1.0;
+    const double factor = overlap / _overlap_target;
+    ContactMaterial m = _contacts->material();
+    m.k_n = _k_n = _k_n * factor;
+    _contacts->setMaterial( m );
+    _contact_dt /= std::sqrt( factor );
+    return factor;
 }
 
 double ForceField::suggestedTimeStep( const HostState& h, std::string& reason ) const

@@ -57,6 +57,12 @@ class ForceField
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
     double kN() const { return _k_n; }
+    // contact.calibrate_stiffness_at_s: where k_N is automatic and `overlap` (the largest measured,
+    // a fraction of the smallest radius) exceeds contact.overlap_target_fraction, raises k_N by
+    // overlap / target (overlap ~ 1/k_N at a static load; the damping follows, the contact time step
+    // shrinks as k_N^-1/2). Returns the factor applied (1: none).
+    double calibrateStiffness( double overlap );
+    double overlapTarget() const { return _overlap_target; }
     bool kNAutomatic() const { return _k_n_auto; } // k_N from the load estimate (contact.k_n_N_m = 0)
 
     void saveTo( CheckpointState& c ) const;
@@ -83,7 +89,7 @@ class ForceField
     double _refresh_s = 0.0; // gravity.refresh_s
     Vec3 _g_ext;
     double _g_ramp = 0.0;
-    double _k_n = 0.0, _contact_dt = 0.0;
+    double _k_n = 0.0, _contact_dt = 0.0, _overlap_target = 0.0;
     bool _k_n_auto = true;
     std::unique_ptr<ContactSolver<Exec>> _contacts;
     std::unique_ptr<TreeGravity<Exec>> _tree; // null: direct summation

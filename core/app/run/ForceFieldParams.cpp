@@ -36,6 +36,7 @@ ForceFieldParams ForceFieldParams::fromConfig( const Config& c )
     k.load_factor = c.getFloat( "contact.load_factor" );
     k.overlap_target_fraction = c.getFloat( "contact.overlap_target_fraction" );
     k.steps_per_collision = c.getFloat( "contact.steps_per_collision" );
+    k.calibrate_stiffness_at_s = c.getFloat( "contact.calibrate_stiffness_at_s" );
     k.overlap_warn_fraction = c.getFloat( "contact.overlap_warn_fraction" );
     k.overlap_stop_fraction = c.getFloat( "contact.overlap_stop_fraction" );
 

@@ -29,6 +29,7 @@ struct ContactSettings
     bool lanes = true;            // pair contacts in vector lanes where the build has them
     std::string stiffness_load;   // "static", "impact"
     double load_factor = 1, overlap_target_fraction = 0.01, steps_per_collision = 40;
+    double calibrate_stiffness_at_s = 0; // 0: never
     double overlap_warn_fraction = 0, overlap_stop_fraction = 0;
     double rank_rebalance_imbalance = 1.05; // several ranks: repartition above this max/mean cost
 };
