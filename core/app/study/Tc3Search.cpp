@@ -69,6 +69,10 @@ std::string searchState( const std::vector<int>& verdict, const std::vector<Bran
         text += "; creeping at " + period( lo );
     if ( hi < K )
         text += "; stable at " + period( hi );
+    if ( lo < 0 || hi == K ) // (nextSearchRound gallops until both sides are known)
+        return text + "; looking for the " +
+               std::string( lo < 0 ? "first creeping mark below" : "first stable mark above" ) +
+               ( decided == 0 ? " T_c2's mark" : " it" ) + ", " + std::to_string( open ) + " mark(s) open";
     return text + "; " + std::to_string( open ) + " mark(s) open: about " + std::to_string( rounds ) +
            " more round(s) of up to " + std::to_string( w ) + " hold(s)";
 }
