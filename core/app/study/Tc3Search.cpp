@@ -69,10 +69,13 @@ std::string searchState( const std::vector<int>& verdict, const std::vector<Bran
         text += "; creeping at " + period( lo );
     if ( hi < K )
         text += "; stable at " + period( hi );
-    if ( lo < 0 || hi == K ) // (nextSearchRound gallops until both sides are known)
-        return text + "; looking for the " +
-               std::string( lo < 0 ? "first creeping mark below" : "first stable mark above" ) +
-               ( decided == 0 ? " T_c2's mark" : " it" ) + ", " + std::to_string( open ) + " mark(s) open";
+    // (nextSearchRound gallops until both sides are known, then splits the bracket.)
+    if ( lo < 0 && hi == K )
+        return text + "; the first hold is at T_c2's mark, " + std::to_string( open ) + " mark(s) open";
+    if ( lo < 0 || hi == K )
+        return text + "; looking for a " +
+               ( lo < 0 ? "creeping mark below the stable" : "stable mark above the creeping" ) + " one, " +
+               std::to_string( open ) + " mark(s) open";
     return text + "; " + std::to_string( open ) + " mark(s) open: about " + std::to_string( rounds ) +
            " more round(s) of up to " + std::to_string( w ) + " hold(s)";
 }
