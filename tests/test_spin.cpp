@@ -269,21 +269,18 @@ TEST( Stiffness, CalibrationRaisesAMissedAutomaticKnToTheOverlapTarget )
 {
     auto cloud = [&]( const std::string& dir, double calibrate_at_s )
     {
-        Config c;
+        Config c = spinRun( dir, "" ); // (its outputs and gravity; a cloud, not spun)
+        c.set( "initial.kind=cloud" );
+        c.set( "spin.enabled=false" );
         c.set( "initial.n_particles=150" );
         c.set( "initial.particle_radius_m=8" );
         c.set( "initial.cloud_radius_m=70" );
         c.set( "initial.total_mass_kg=6.43e8" ); // grains of ~2000 kg/m^3; free fall ~3200 s
-        c.set( "gravity.method=direct" );
-        c.set( "contact.stiffness_load=static" );
         c.set( "contact.overlap_target_fraction=0.0025" );
         c.set( "contact.overlap_warn_fraction=0.5" ); // the collapse at the cloud's stiffness
         c.set( "contact.overlap_stop_fraction=0.5" );
         c.set( "contact.calibrate_stiffness_at_s=" + std::to_string( calibrate_at_s ) );
         c.set( "run.t_end_s=36000" );
-        c.set( "output.dir=" + dir );
-        c.set( "output.snapshot_interval_s=0" );
-        c.set( "output.checkpoint_interval_s=0" );
         c.set( "output.diagnostics_interval_s=500" );
         return c;
     };
