@@ -63,13 +63,14 @@ std::vector<ConfigKey> contactConfigKeys()
                   1.0, 1e3 ),
         floatKey( "contact.overlap_target_fraction", 0.01, "",
                   "Largest overlap, as a fraction of the smallest radius, the automatic k_N aims at.", 0.0, 0.5, true ),
-        floatKey( "contact.calibrate_stiffness_at_s", 0.0, "s",
-                  "Where k_N is automatic: at this time of the run, if the largest overlap since half that time "
-                  "exceeds contact.overlap_target_fraction of the smallest radius (the load estimate missed it), k_N is "
-                  "raised to meet the target (overlap ~ 1/k_N at a static load) and the automatic time step "
-                  "shortened with it; never lowered. 0 = never. The spin-up study bases set 3000 s, inside their "
-                  "4000 s of settling (docs/spinup.md, Convergence).",
-                  0.0, inf ),
+        floatKey(
+            "contact.calibrate_stiffness_at_s", 0.0, "s",
+            "Where k_N is automatic: at this time of the run, if the largest overlap since half that time "
+            "exceeds contact.overlap_target_fraction of the smallest radius (the load estimate missed it), k_N is "
+            "raised to meet the target (overlap ~ 1/k_N at a static load) and the automatic time step "
+            "shortened with it; never lowered. 0 = never. The spin-up study bases set 3000 s, inside their "
+            "4000 s of settling (docs/spinup.md, Convergence).",
+            0.0, inf ),
         floatKey( "contact.steps_per_collision", 40.0, "",
                   "Automatic time step: the collision time pi sqrt(mu_min/k_N) divided by this.", 5.0, 1e6 ),
         floatKey( "contact.kt_over_kn", 2.0 / 7.0, "", "Tangential to normal stiffness k_S/k_N (paper: 2/7).", 0.0,

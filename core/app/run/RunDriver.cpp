@@ -362,22 +362,25 @@ class Simulation
         }
         if ( t_col < cols.size() && o_col < cols.size() )
             for ( std::size_t r = 0; r < _table.rows(); ++r )
-                if ( _table.row( r )[t_col] >= 0.5 * _calibrate_at_s - 1e-9 * _dt && std::isfinite( _table.row( r )[o_col] ) )
+                if ( _table.row( r )[t_col] >= 0.5 * _calibrate_at_s - 1e-9 * _dt &&
+                     std::isfinite( _table.row( r )[o_col] ) )
                     overlap = std::max( overlap, _table.row( r )[o_col] );
         const double k_before = _forces->kN(), dt_before = _dt;
         const double factor = _forces->calibrateStiffness( overlap );
         if ( !( factor > 1.0 ) )
         {
-            std::fprintf( stderr,
-                          "rubble: t = %.6g s (contact.calibrate_stiffness_at_s): the largest overlap since t = %.6g s, "
-                          "%.3g%% of the smallest radius, is within the %.3g%% target; k_N stays %.4g N/m\n",
-                          _time, 0.5 * _calibrate_at_s, 100 * overlap, 100 * _forces->overlapTarget(), k_before );
+            std::fprintf(
+                stderr,
+                "rubble: t = %.6g s (contact.calibrate_stiffness_at_s): the largest overlap since t = %.6g s, "
+                "%.3g%% of the smallest radius, is within the %.3g%% target; k_N stays %.4g N/m\n",
+                _time, 0.5 * _calibrate_at_s, 100 * overlap, 100 * _forces->overlapTarget(), k_before );
             return;
         }
         std::string reason;
         if ( _run_params.dt_s > 0 )
-            std::fprintf( stderr, "rubble: WARNING: run.dt_s fixes the time step: with k_N raised %.3g times a "
-                                  "collision has %.3g times fewer steps\n",
+            std::fprintf( stderr,
+                          "rubble: WARNING: run.dt_s fixes the time step: with k_N raised %.3g times a "
+                          "collision has %.3g times fewer steps\n",
                           factor, std::sqrt( factor ) );
         else
             _dt = _forces->suggestedTimeStep( hostState( _state ), reason );
