@@ -5,6 +5,7 @@
 #include "core/Error.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
+#include "core/app/run/JobFolder.hpp"
 #include "core/app/run/SpinPath.hpp"
 #include "core/app/study/StudyFile.hpp"
 #include "core/app/study/StudyPlan.hpp"
@@ -182,7 +183,15 @@ TEST( StudyPlan, AFinishedRunWithAnotherConfigurationIsRefused )
         EXPECT_NE( msg.find( "a/spinup" ), std::string::npos ) << msg;
         EXPECT_NE( msg.find( "another configuration" ), std::string::npos ) << msg;
         EXPECT_NE( msg.find( "remove that folder" ), std::string::npos ) << msg;
+        // What changed, and how to go on as it ran.
+        EXPECT_NE( msg.find( "run.t_end_s = 200.0 -> 300.0" ), std::string::npos ) << msg;
+        EXPECT_NE( msg.find( "--set run.t_end_s=200.0" ), std::string::npos ) << msg;
     }
+    // A key at its default on one side is named as such.
+    const auto d = jobConfigDifferences( "[contact]\nmu_s = 0.5\n", "[contact]\n" );
+    ASSERT_EQ( d.size(), 1u );
+    EXPECT_EQ( d[0], "contact.mu_s = 0.5 -> 1.0 (default)" );
+    EXPECT_TRUE( jobConfigDifferences( "[contact]\nmu_s = 1.0\n", "[contact]\n" ).empty() );
 }
 
 TEST( StudyPlan, AKeyTheSchemaGainedSinceAJobRanDoesNotOrphanIt )

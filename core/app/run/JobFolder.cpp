@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -66,6 +67,12 @@ bool JobFolder::ranOtherConfig( const std::string& config_text, bool exact ) con
     return exact ? was != config_text : !sameJobConfig( was, config_text );
 }
 
+std::vector<std::string> JobFolder::configDifferences( const std::string& config_text ) const
+{
+    const std::string conf = configPath();
+    return fs::exists( conf ) ? jobConfigDifferences( readText( conf ), config_text ) : std::vector<std::string>{};
+}
+
 void JobFolder::writeConfig( const std::string& config_text ) const
 {
     writeTextFileAtomic( configPath(), config_text );
@@ -92,5 +99,43 @@ bool sameJobConfig( const std::string& was, const std::string& now )
         if ( !b.count( l ) && ( kb.count( keyOf( l ) ) || !defaults.count( l ) ) )
             return false;
     return true;
+}
+
+std::vector<std::string> jobConfigDifferences( const std::string& was, const std::string& now )
+{
+    auto values = []( const std::string& toml )
+    {
+        std::map<std::string, std::string> v;
+        for ( const auto& l : resolvedKeyLines( toml ) )
+        {
+            const auto eq = l.find( " = " );
+            if ( eq != std::string::npos )
+                v[l.substr( 0, eq )] = l.substr( eq + 3 );
+        }
+        return v;
+    };
+    static const std::map<std::string, std::string> defaults =
+        values( Config::fromString( "", "<defaults>" ).resolvedToml() );
+    const auto a = values( was ), b = values( now );
+    auto valueIn = [&]( const std::map<std::string, std::string>& side, const std::string& key )
+    {
+        if ( const auto it = side.find( key ); it != side.end() )
+            return it->second;
+        const auto d = defaults.find( key );
+        return d != defaults.end() ? d->second + " (default)" : std::string( "(none)" );
+    };
+    std::set<std::string> keys;
+    for ( const auto& [k, v] : a )
+        keys.insert( k );
+    for ( const auto& [k, v] : b )
+        keys.insert( k );
+    std::vector<std::string> out;
+    for ( const auto& k : keys )
+    {
+        const std::string va = valueIn( a, k ), vb = valueIn( b, k );
+        if ( va != vb && va + " (default)" != vb && va != vb + " (default)" )
+            out.push_back( k + " = " + va + " -> " + vb );
+    }
+    return out;
 }
 } // namespace rubble

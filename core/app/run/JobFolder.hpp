@@ -6,6 +6,7 @@
 // records its parameters in `packing-parameters.txt`). Configurations that differ only in keys the
 // schema gained since, at their defaults, are the same job (sameJobConfig).
 #include <string>
+#include <vector>
 
 namespace rubble
 {
@@ -28,6 +29,8 @@ class JobFolder
     // The folder holds a configuration other than config_text: by sameJobConfig (a resolved
     // configuration), or byte for byte when exact (any other record).
     bool ranOtherConfig( const std::string& config_text, bool exact = false ) const;
+    // jobConfigDifferences between the folder's configuration and config_text (none without one).
+    std::vector<std::string> configDifferences( const std::string& config_text ) const;
     void writeConfig( const std::string& config_text ) const;
     std::string configPath() const;
     const std::string& dir() const { return _dir; }
@@ -41,4 +44,8 @@ class JobFolder
 // (or lost) since the older one was written, at their defaults (a new guard such as
 // run.step_budget must not orphan every finished study).
 bool sameJobConfig( const std::string& was, const std::string& now );
+
+// The keys whose values differ between two resolved configurations, as "key = was -> now" (a key
+// one side lacks shows its default there), in key order; what a refusal to reuse a job folder names.
+std::vector<std::string> jobConfigDifferences( const std::string& was, const std::string& now );
 } // namespace rubble

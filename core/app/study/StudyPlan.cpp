@@ -276,12 +276,31 @@ const char* jobKindName( JobKind k )
 
 namespace
 {
-[[noreturn]] void refuseChangedJobFolder( const std::string& id, const std::string& dir )
+[[noreturn]] void refuseChangedJobFolder( const StudyJob& job )
 {
-    throw InputError( "study job " + id + " in '" + dir +
+    // Name what changed (a study file or base edited since; a key a newer rubble's base sets), and
+    // how to go on either way.
+    const auto diffs = JobFolder( job.dir ).configDifferences( job.config_toml );
+    std::string what, resume;
+    for ( std::size_t k = 0; k < diffs.size() && k < 6; ++k )
+    {
+        what += ( k ? "; " : "" ) + diffs[k];
+        const auto eq = diffs[k].find( " = " ), arrow = diffs[k].find( " -> " );
+        std::string was = diffs[k].substr( eq + 3, arrow - eq - 3 );
+        if ( const auto d = was.find( " (default)" ); d != std::string::npos )
+            was.erase( d );
+        if ( diffs[k].rfind( "output.", 0 ) != 0 && was != "(none)" )
+            resume += " --set " + diffs[k].substr( 0, eq ) + "=" + was;
+    }
+    if ( diffs.size() > 6 )
+        what += "; and " + std::to_string( diffs.size() - 6 ) + " more";
+    throw InputError( "study job " + job.id + " in '" + job.dir +
                       "' ran with another configuration than the study file now gives (the study file or its "
-                      "base changed since; compare its job.toml): remove that folder to rerun the job, or restore "
-                      "the study" );
+                      "base changed since" +
+                      ( what.empty() ? std::string( "; compare its job.toml" ) : ": " + what + " (job -> now)" ) +
+                      "): remove that folder to rerun the job" +
+                      ( resume.empty() || diffs.size() > 6 ? std::string( ", or restore the study" )
+                                                           : ", or continue it as it ran with" + resume ) );
 }
 } // namespace
 
@@ -294,7 +313,7 @@ bool jobFinished( const StudyJob& job )
     // (A pile's folder is named by the hash of its [build] keys and seed, so another build is another
     // folder; piles of earlier versions hold the whole configuration of the case that built them.)
     if ( job.kind != JobKind::Pile && JobFolder( job.dir ).ranOtherConfig( job.config_toml ) )
-        refuseChangedJobFolder( job.id, job.dir );
+        refuseChangedJobFolder( job );
     return true;
 }
 
@@ -303,7 +322,7 @@ void prepareJob( const StudyJob& job )
     fs::create_directories( job.dir );
     const JobFolder folder( job.dir );
     if ( folder.ranOtherConfig( job.config_toml ) && ( jobDone( job ) || !latestCheckpoint( job.dir ).empty() ) )
-        refuseChangedJobFolder( job.id, job.dir );
+        refuseChangedJobFolder( job );
     folder.writeConfig( job.config_toml );
 }
 
