@@ -7,7 +7,7 @@
 #include "core/Units.hpp"
 #include "kernels/Reductions.hpp"
 #include "tree/DirectGravity.hpp"
-#include "tree/Morton.hpp"
+#include "core/Morton.hpp"
 #include "tree/TreeGravity.hpp"
 
 #include <gtest/gtest.h>

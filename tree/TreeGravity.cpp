@@ -1,6 +1,6 @@
 #include "TreeGravity.hpp"
 
-#include "Morton.hpp"
+#include "core/Morton.hpp"
 #include "TreeWalk.hpp"
 
 #include "core/DeviceAlgorithms.hpp"

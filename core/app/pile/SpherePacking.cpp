@@ -1,7 +1,7 @@
 #include "SpherePacking.hpp"
 
 #include "core/Units.hpp"
-#include "tree/Morton.hpp"
+#include "core/Morton.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -138,6 +138,7 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     }
     _k_n = params.material.k_n;
     _overlap_target = cp.overlap_target_fraction;
+    _calibrate_at_s = cp.calibrate_stiffness_at_s;
     _contacts = std::make_unique<ContactSolver<Exec>>( params );
 }
 

@@ -63,6 +63,7 @@ class ForceField
     // shrinks as k_N^-1/2). Returns the factor applied (1: none).
     double calibrateStiffness( double overlap );
     double overlapTarget() const { return _overlap_target; }
+    double stiffnessCalibrationTime() const { return _calibrate_at_s; } // contact.calibrate_stiffness_at_s
     bool kNAutomatic() const { return _k_n_auto; } // k_N from the load estimate (contact.k_n_N_m = 0)
 
     void saveTo( CheckpointState& c ) const;
@@ -89,7 +90,7 @@ class ForceField
     double _refresh_s = 0.0; // gravity.refresh_s
     Vec3 _g_ext;
     double _g_ramp = 0.0;
-    double _k_n = 0.0, _contact_dt = 0.0, _overlap_target = 0.0;
+    double _k_n = 0.0, _contact_dt = 0.0, _overlap_target = 0.0, _calibrate_at_s = 0.0;
     bool _k_n_auto = true;
     std::unique_ptr<ContactSolver<Exec>> _contacts;
     std::unique_ptr<TreeGravity<Exec>> _tree; // null: direct summation

@@ -1,6 +1,6 @@
 #include "RankPartition.hpp"
 
-#include "tree/Morton.hpp"
+#include "core/Morton.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 // Which rank evaluates the contacts of which particle in a run on several MPI ranks
-// (docs/parallel.md): the particles in Morton order of their positions (tree/Morton.hpp), cut into
+// (docs/parallel.md): the particles in Morton order of their positions (core/Morton.hpp), cut into
 // one contiguous run per rank of equal cost, a particle's cost being 1 + its candidate contacts.
 // Every rank holds every particle (the state is replicated), so every rank computes the same
 // partition from the same bits, without communication.

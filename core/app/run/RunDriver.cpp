@@ -114,8 +114,9 @@ class Simulation
                 // second order); the nominal dt is what checkpoints store.
                 const double t_before = _time;
                 step( std::min( _dt, t_end - _time ) );
-                if ( _calibrate_at_s > 0 && t_before < _calibrate_at_s - eps && _time >= _calibrate_at_s - eps )
-                    calibrateStiffness();
+                if ( const double at = _forces->stiffnessCalibrationTime();
+                     at > 0 && t_before < at - eps && _time >= at - eps )
+                    calibrateStiffness( at );
                 {
                     const ScopedPhase timed( &_timers, Phase::HealthChecks );
                     checkHealth( _step - first_step == 1 || _step % RunHealth::kScanSteps == 0 );
@@ -345,7 +346,7 @@ class Simulation
     // the largest of the diagnostics rows from half that time on and of this step (a settled pile
     // still breathes; the rows are the run's own and survive a restart, so a resumed run reads what
     // an uninterrupted one does).
-    void calibrateStiffness()
+    void calibrateStiffness( double at_s )
     {
         const ContactStats* stats = _forces->contactStats();
         if ( !stats || !( stats->r_min > 0 ) )
@@ -362,8 +363,7 @@ class Simulation
         }
         if ( t_col < cols.size() && o_col < cols.size() )
             for ( std::size_t r = 0; r < _table.rows(); ++r )
-                if ( _table.row( r )[t_col] >= 0.5 * _calibrate_at_s - 1e-9 * _dt &&
-                     std::isfinite( _table.row( r )[o_col] ) )
+                if ( _table.row( r )[t_col] >= 0.5 * at_s - 1e-9 * _dt && std::isfinite( _table.row( r )[o_col] ) )
                     overlap = std::max( overlap, _table.row( r )[o_col] );
         const double k_before = _forces->kN(), dt_before = _dt;
         const double factor = _forces->calibrateStiffness( overlap );
@@ -373,7 +373,7 @@ class Simulation
                 stderr,
                 "rubble: t = %.6g s (contact.calibrate_stiffness_at_s): the largest overlap since t = %.6g s, "
                 "%.3g%% of the smallest radius, is within the %.3g%% target; k_N stays %.4g N/m\n",
-                _time, 0.5 * _calibrate_at_s, 100 * overlap, 100 * _forces->overlapTarget(), k_before );
+                _time, 0.5 * at_s, 100 * overlap, 100 * _forces->overlapTarget(), k_before );
             return;
         }
         std::string reason;
@@ -388,8 +388,8 @@ class Simulation
                       "rubble: t = %.6g s (contact.calibrate_stiffness_at_s): the largest overlap since t = %.6g s, "
                       "%.3g%% of the smallest radius, is %.3g times the %.3g%% target: k_N %.4g -> %.4g N/m, time "
                       "step %.6g -> %.6g s\n",
-                      _time, 0.5 * _calibrate_at_s, 100 * overlap, factor, 100 * _forces->overlapTarget(), k_before,
-                      _forces->kN(), dt_before, _dt );
+                      _time, 0.5 * at_s, 100 * overlap, factor, 100 * _forces->overlapTarget(), k_before, _forces->kN(),
+                      dt_before, _dt );
         announceGravityRefresh();
     }
 
@@ -546,7 +546,6 @@ class Simulation
     std::unique_ptr<RunHealth> _health;
     std::uint64_t _scanned_step = std::numeric_limits<std::uint64_t>::max(); // the step whose state was scanned last
     double _r_min = 1.0;
-    const double _calibrate_at_s = _config.getFloat( "contact.calibrate_stiffness_at_s" );
     bool _resolution_warned = false;
     double _last_analysis_slot = -1.0;
     GranularRow _granular_row;

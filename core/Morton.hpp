@@ -1,6 +1,7 @@
 #pragma once
 // 63-bit Morton codes: 21 bits per axis of a position normalised to a bounding cube, interleaved
-// as ...z1 y1 x1 z0 y0 x0 (x in the lowest bit of each triple).
+// as ...z1 y1 x1 z0 y0 x0 (x in the lowest bit of each triple). The octree's keys (tree/), the
+// ranks' partition (core/app/run/RankPartition) and the builder's particle order (core/app/pile).
 #include "core/Types.hpp"
 
 #include <cstdint>
