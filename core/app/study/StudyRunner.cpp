@@ -389,9 +389,10 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     if ( spec.search_tc3 && slots < spec.parallel_jobs )
         out << "study " << spec.name << ": note: each T_c3 search round holds " << spec.parallel_jobs
             << " marks (study.parallel_jobs, so that -j does not change which marks are held); with " << slots
-            << " job slot(s) they run one after another, and once a round's first hold is decided the others are "
-               "often implied by it. A new study run this way holds fewer marks with --set study.parallel_jobs="
-            << slots << " (a study already searching keeps its value: the finished rounds are replayed)\n";
+            << " job slot(s) they run one after another, and a round's holds not started when the search is "
+               "decided are skipped (the same T_c3; holds.csv lists fewer holds than with "
+            << spec.parallel_jobs << " slots). --set study.parallel_jobs=" << slots
+            << " makes every round as wide as the slots\n";
     out.flush();
     JobScheduler jobs( o, plan, slots, launch, out );
     bool completed = false;
