@@ -3,11 +3,11 @@
 // agreement between execution spaces.
 #include "TestSpace.hpp"
 
+#include "core/Morton.hpp"
 #include "core/Random.hpp"
 #include "core/Units.hpp"
 #include "kernels/Reductions.hpp"
 #include "tree/DirectGravity.hpp"
-#include "core/Morton.hpp"
 #include "tree/TreeGravity.hpp"
 
 #include <gtest/gtest.h>

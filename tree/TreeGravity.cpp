@@ -1,7 +1,7 @@
 #include "TreeGravity.hpp"
 
-#include "core/Morton.hpp"
 #include "TreeWalk.hpp"
+#include "core/Morton.hpp"
 
 #include "core/DeviceAlgorithms.hpp"
 

@@ -1,7 +1,7 @@
 #include "SpherePacking.hpp"
 
-#include "core/Units.hpp"
 #include "core/Morton.hpp"
+#include "core/Units.hpp"
 
 #include <algorithm>
 #include <cmath>
