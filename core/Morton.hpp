@@ -4,7 +4,10 @@
 // ranks' partition (core/app/run/RankPartition) and the builder's particle order (core/app/pile).
 #include "core/Types.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace rubble
 {
@@ -35,6 +38,30 @@ KOKKOS_INLINE_FUNCTION std::uint64_t mortonCoordinate( double x, double lo, doub
     u = u < 0.0 ? 0.0 : u;
     const double top = double( kMortonCells - 1 );
     return static_cast<std::uint64_t>( u > top ? top : u );
+}
+
+// Host: the Morton codes of n points in the cube that bounds them (its side widened by 1e-9 so that
+// the farthest point stays inside); coord(i, d) is point i's coordinate d.
+template <class Coord>
+std::vector<std::uint64_t> mortonCodesInBoundingCube( std::size_t n, const Coord& coord )
+{
+    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+    for ( std::size_t i = 0; i < n; ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            lo[d] = std::min( lo[d], coord( i, d ) );
+            hi[d] = std::max( hi[d], coord( i, d ) );
+        }
+    double side = 0;
+    for ( int d = 0; d < 3; ++d )
+        side = std::max( side, hi[d] - lo[d] );
+    const double inv = side > 0 ? 1.0 / ( side * ( 1.0 + 1e-9 ) ) : 1.0;
+    std::vector<std::uint64_t> code( n );
+    for ( std::size_t i = 0; i < n; ++i )
+        code[i] =
+            mortonCode( mortonCoordinate( coord( i, 0 ), lo[0], inv ), mortonCoordinate( coord( i, 1 ), lo[1], inv ),
+                        mortonCoordinate( coord( i, 2 ), lo[2], inv ) );
+    return code;
 }
 
 // Inverse of spreadBits3.

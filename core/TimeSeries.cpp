@@ -41,6 +41,14 @@ void TimeSeriesTable::resumeFrom( double t_max )
     }
 }
 
+std::size_t TimeSeriesTable::columnIndex( const std::string& name ) const
+{
+    for ( std::size_t k = 0; k < _columns.size(); ++k )
+        if ( _columns[k].name == name )
+            return k;
+    return _columns.size();
+}
+
 void TimeSeriesTable::append( const std::vector<double>& row )
 {
     if ( row.size() != _columns.size() )

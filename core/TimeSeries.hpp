@@ -28,6 +28,8 @@ class TimeSeriesTable
     void flush() const; // atomic rewrite
     std::size_t rows() const { return _rows.size(); }
     const std::vector<TimeSeriesColumn>& columns() const { return _columns; }
+    // The index of the column named `name`; columns().size() where there is none.
+    std::size_t columnIndex( const std::string& name ) const;
     const std::vector<double>& row( std::size_t i ) const { return _rows[i]; }
 
   private:

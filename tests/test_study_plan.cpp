@@ -190,7 +190,7 @@ TEST( StudyPlan, AFinishedRunWithAnotherConfigurationIsRefused )
     // A key at its default on one side is named as such.
     const auto d = jobConfigDifferences( "[contact]\nmu_s = 0.5\n", "[contact]\n" );
     ASSERT_EQ( d.size(), 1u );
-    EXPECT_EQ( d[0], "contact.mu_s = 0.5 -> 1.0 (default)" );
+    EXPECT_EQ( d[0].text(), "contact.mu_s = 0.5 -> 1.0 (default)" );
     EXPECT_TRUE( jobConfigDifferences( "[contact]\nmu_s = 1.0\n", "[contact]\n" ).empty() );
 }
 

@@ -76,15 +76,23 @@ std::string badKokkosThreads( const std::vector<char*>& kokkos_args )
     return "";
 }
 
-// The host threads Kokkos will start: --kokkos-threads, else OMP_NUM_THREADS, else the usable cores.
-int plannedHostThreads( const std::vector<char*>& kokkos_args )
+// The host threads the user chose: --kokkos-threads (the last one counts), else OMP_NUM_THREADS;
+// 0 where neither says.
+int chosenHostThreads( const std::vector<char*>& kokkos_args )
 {
-    for ( std::size_t i = kokkos_args.size(); i-- > 1; ) // the last one counts
+    for ( std::size_t i = kokkos_args.size(); i-- > 1; )
         if ( const char* v = threadsValueOf( kokkos_args[i] ) )
             return std::atoi( v );
     if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && std::atoi( env ) > 0 )
         return std::atoi( env );
-    return rubble::usableCores();
+    return 0;
+}
+
+// The host threads Kokkos will start: the chosen ones, else the usable cores.
+int plannedHostThreads( const std::vector<char*>& kokkos_args )
+{
+    const int chosen = chosenHostThreads( kokkos_args );
+    return chosen > 0 ? chosen : rubble::usableCores();
 }
 
 // Where neither --kokkos-threads nor OMP_NUM_THREADS chooses, and this process's control group
@@ -93,10 +101,7 @@ int plannedHostThreads( const std::vector<char*>& kokkos_args )
 // time the others used up. 0 where nothing needs choosing.
 int threadsForCpuLimit( const std::vector<char*>& kokkos_args )
 {
-    for ( std::size_t i = 1; i < kokkos_args.size(); ++i )
-        if ( threadsValueOf( kokkos_args[i] ) )
-            return 0;
-    if ( const char* env = std::getenv( "OMP_NUM_THREADS" ); env != nullptr && *env != '\0' )
+    if ( chosenHostThreads( kokkos_args ) > 0 )
         return 0;
     const cpu_set_t cpus = rubble::processCpus();
     const int usable = rubble::usableCores();

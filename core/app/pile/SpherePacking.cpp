@@ -51,22 +51,8 @@ void sortIntoMortonOrder( SpherePacking& p )
     const std::size_t n = p.size();
     if ( n < 2 )
         return;
-    Vec3 lo = p.centre[0], hi = p.centre[0];
-    for ( const Vec3& x : p.centre )
-        for ( int d = 0; d < 3; ++d )
-        {
-            lo[d] = std::min( lo[d], x[d] );
-            hi[d] = std::max( hi[d], x[d] );
-        }
-    const double side = std::max( { hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] } );
-    const double inv = side > 0 ? 1.0 / side : 0.0;
-    std::vector<std::uint64_t> code( n );
-    for ( std::size_t i = 0; i < n; ++i )
-    {
-        const Vec3& x = p.centre[i];
-        code[i] = mortonCode( mortonCoordinate( x[0], lo[0], inv ), mortonCoordinate( x[1], lo[1], inv ),
-                              mortonCoordinate( x[2], lo[2], inv ) );
-    }
+    const std::vector<std::uint64_t> code =
+        mortonCodesInBoundingCube( n, [&]( std::size_t i, int d ) { return p.centre[i][d]; } );
     std::vector<std::size_t> order( n );
     std::iota( order.begin(), order.end(), std::size_t( 0 ) );
     std::sort( order.begin(), order.end(),

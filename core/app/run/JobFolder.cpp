@@ -67,10 +67,10 @@ bool JobFolder::ranOtherConfig( const std::string& config_text, bool exact ) con
     return exact ? was != config_text : !sameJobConfig( was, config_text );
 }
 
-std::vector<std::string> JobFolder::configDifferences( const std::string& config_text ) const
+std::vector<ConfigDifference> JobFolder::configDifferences( const std::string& config_text ) const
 {
     const std::string conf = configPath();
-    return fs::exists( conf ) ? jobConfigDifferences( readText( conf ), config_text ) : std::vector<std::string>{};
+    return fs::exists( conf ) ? jobConfigDifferences( readText( conf ), config_text ) : std::vector<ConfigDifference>{};
 }
 
 void JobFolder::writeConfig( const std::string& config_text ) const
@@ -101,7 +101,15 @@ bool sameJobConfig( const std::string& was, const std::string& now )
     return true;
 }
 
-std::vector<std::string> jobConfigDifferences( const std::string& was, const std::string& now )
+std::string ConfigDifference::text() const
+{
+    auto shown = []( const std::string& v, bool is_default ) {
+        return v.empty() ? std::string( "(none)" ) : is_default ? v + " (default)" : v;
+    };
+    return key + " = " + shown( was, was_default ) + " -> " + shown( now, now_default );
+}
+
+std::vector<ConfigDifference> jobConfigDifferences( const std::string& was, const std::string& now )
 {
     auto values = []( const std::string& toml )
     {
@@ -117,24 +125,30 @@ std::vector<std::string> jobConfigDifferences( const std::string& was, const std
     static const std::map<std::string, std::string> defaults =
         values( Config::fromString( "", "<defaults>" ).resolvedToml() );
     const auto a = values( was ), b = values( now );
-    auto valueIn = [&]( const std::map<std::string, std::string>& side, const std::string& key )
+    // The value on one side, or the default where that side lacks the key.
+    auto valueIn = [&]( const std::map<std::string, std::string>& side, const std::string& key, bool& is_default )
     {
+        is_default = false;
         if ( const auto it = side.find( key ); it != side.end() )
             return it->second;
         const auto d = defaults.find( key );
-        return d != defaults.end() ? d->second + " (default)" : std::string( "(none)" );
+        is_default = d != defaults.end();
+        return is_default ? d->second : std::string();
     };
     std::set<std::string> keys;
     for ( const auto& [k, v] : a )
         keys.insert( k );
     for ( const auto& [k, v] : b )
         keys.insert( k );
-    std::vector<std::string> out;
+    std::vector<ConfigDifference> out;
     for ( const auto& k : keys )
     {
-        const std::string va = valueIn( a, k ), vb = valueIn( b, k );
-        if ( va != vb && va + " (default)" != vb && va != vb + " (default)" )
-            out.push_back( k + " = " + va + " -> " + vb );
+        ConfigDifference d;
+        d.key = k;
+        d.was = valueIn( a, k, d.was_default );
+        d.now = valueIn( b, k, d.now_default );
+        if ( d.was != d.now )
+            out.push_back( d );
     }
     return out;
 }

@@ -17,6 +17,15 @@ struct JobFiles
     const char* done = "job.done";
 };
 
+// A key whose value differs between two resolved configurations; a side that lacks the key has
+// its default (marked), or none ("").
+struct ConfigDifference
+{
+    std::string key, was, now;
+    bool was_default = false, now_default = false;
+    std::string text() const; // "key = was -> now (default)"
+};
+
 class JobFolder
 {
   public:
@@ -30,7 +39,7 @@ class JobFolder
     // configuration), or byte for byte when exact (any other record).
     bool ranOtherConfig( const std::string& config_text, bool exact = false ) const;
     // jobConfigDifferences between the folder's configuration and config_text (none without one).
-    std::vector<std::string> configDifferences( const std::string& config_text ) const;
+    std::vector<ConfigDifference> configDifferences( const std::string& config_text ) const;
     void writeConfig( const std::string& config_text ) const;
     std::string configPath() const;
     const std::string& dir() const { return _dir; }
@@ -45,7 +54,7 @@ class JobFolder
 // run.step_budget must not orphan every finished study).
 bool sameJobConfig( const std::string& was, const std::string& now );
 
-// The keys whose values differ between two resolved configurations, as "key = was -> now" (a key
-// one side lacks shows its default there), in key order; what a refusal to reuse a job folder names.
-std::vector<std::string> jobConfigDifferences( const std::string& was, const std::string& now );
+// The differences between two resolved configurations, in key order: what a refusal to reuse a job
+// folder names.
+std::vector<ConfigDifference> jobConfigDifferences( const std::string& was, const std::string& now );
 } // namespace rubble

@@ -13,21 +13,8 @@ RankPartition::RankPartition( int ranks, const std::vector<double>& x, const std
     : _ranks( ranks ), _owner( ids.size(), 0 ), _particles( ranks )
 {
     const std::size_t n = ids.size();
-    double lo[3] = { INFINITY, INFINITY, INFINITY }, hi[3] = { -INFINITY, -INFINITY, -INFINITY };
-    for ( std::size_t i = 0; i < n; ++i )
-        for ( int d = 0; d < 3; ++d )
-        {
-            lo[d] = std::min( lo[d], x[3 * i + d] );
-            hi[d] = std::max( hi[d], x[3 * i + d] );
-        }
-    double side = 0;
-    for ( int d = 0; d < 3; ++d )
-        side = std::max( side, hi[d] - lo[d] );
-    const double inv = side > 0 ? 1.0 / ( side * ( 1.0 + 1e-9 ) ) : 1.0;
-    std::vector<std::uint64_t> code( n );
-    for ( std::size_t i = 0; i < n; ++i )
-        code[i] = mortonCode( mortonCoordinate( x[3 * i], lo[0], inv ), mortonCoordinate( x[3 * i + 1], lo[1], inv ),
-                              mortonCoordinate( x[3 * i + 2], lo[2], inv ) );
+    const std::vector<std::uint64_t> code =
+        mortonCodesInBoundingCube( n, [&]( std::size_t i, int d ) { return x[3 * i + d]; } );
     std::vector<Index> order( n );
     std::iota( order.begin(), order.end(), Index( 0 ) );
     std::sort( order.begin(), order.end(),

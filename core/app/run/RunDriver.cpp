@@ -352,16 +352,8 @@ class Simulation
         if ( !stats || !( stats->r_min > 0 ) )
             return;
         double overlap = stats->max_overlap / stats->r_min;
-        const auto& cols = _table.columns();
-        std::size_t t_col = cols.size(), o_col = cols.size();
-        for ( std::size_t k = 0; k < cols.size(); ++k )
-        {
-            if ( cols[k].name == "time_s" )
-                t_col = k;
-            if ( cols[k].name == "max_overlap_over_rmin" )
-                o_col = k;
-        }
-        if ( t_col < cols.size() && o_col < cols.size() )
+        const std::size_t t_col = _table.columnIndex( "time_s" ), o_col = _table.columnIndex( "max_overlap_over_rmin" );
+        if ( t_col < _table.columns().size() && o_col < _table.columns().size() )
             for ( std::size_t r = 0; r < _table.rows(); ++r )
                 if ( _table.row( r )[t_col] >= 0.5 * at_s - 1e-9 * _dt && std::isfinite( _table.row( r )[o_col] ) )
                     overlap = std::max( overlap, _table.row( r )[o_col] );

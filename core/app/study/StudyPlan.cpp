@@ -192,12 +192,13 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
                 break;
             }
     }
+    auto holdDir = [&]( int idx ) { return ( case_dir / markName( br[idx].mark_h ) ).string(); };
     auto holdJob = [&]( int idx )
     {
         StudyJob h;
         h.kind = JobKind::Hold;
         h.id = c.name + "/" + markName( br[idx].mark_h );
-        h.dir = ( case_dir / markName( br[idx].mark_h ) ).string();
+        h.dir = holdDir( idx );
         Config hc = sc;
         hc.set( "output.dir=" + h.dir );
         hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
@@ -211,8 +212,10 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
     std::vector<int> verdict( K, -1 );
     for ( int idx = 0; idx < K; ++idx )
     {
+        if ( !fs::exists( holdDir( idx ) ) ) // (most marks are never held: no configuration to build)
+            continue;
         const StudyJob h = holdJob( idx );
-        if ( !fs::exists( h.dir ) || !jobFinished( h ) )
+        if ( !jobFinished( h ) )
             continue;
         HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
         r.mark_h = br[idx].mark_h;
@@ -281,26 +284,23 @@ namespace
     // Name what changed (a study file or base edited since; a key a newer rubble's base sets), and
     // how to go on either way.
     const auto diffs = JobFolder( job.dir ).configDifferences( job.config_toml );
+    constexpr std::size_t kNamed = 6;
     std::string what, resume;
-    for ( std::size_t k = 0; k < diffs.size() && k < 6; ++k )
+    for ( std::size_t k = 0; k < diffs.size() && k < kNamed; ++k )
     {
-        what += ( k ? "; " : "" ) + diffs[k];
-        const auto eq = diffs[k].find( " = " ), arrow = diffs[k].find( " -> " );
-        std::string was = diffs[k].substr( eq + 3, arrow - eq - 3 );
-        if ( const auto d = was.find( " (default)" ); d != std::string::npos )
-            was.erase( d );
-        if ( diffs[k].rfind( "output.", 0 ) != 0 && was != "(none)" )
-            resume += " --set " + diffs[k].substr( 0, eq ) + "=" + was;
+        what += ( k ? "; " : "" ) + diffs[k].text();
+        if ( diffs[k].key.rfind( "output.", 0 ) != 0 && !diffs[k].was.empty() )
+            resume += " --set " + diffs[k].key + "=" + diffs[k].was;
     }
-    if ( diffs.size() > 6 )
-        what += "; and " + std::to_string( diffs.size() - 6 ) + " more";
+    if ( diffs.size() > kNamed )
+        what += "; and " + std::to_string( diffs.size() - kNamed ) + " more";
     throw InputError( "study job " + job.id + " in '" + job.dir +
                       "' ran with another configuration than the study file now gives (the study file or its "
                       "base changed since" +
                       ( what.empty() ? std::string( "; compare its job.toml" ) : ": " + what + " (job -> now)" ) +
                       "): remove that folder to rerun the job" +
-                      ( resume.empty() || diffs.size() > 6 ? std::string( ", or restore the study" )
-                                                           : ", or continue it as it ran with" + resume ) );
+                      ( resume.empty() || diffs.size() > kNamed ? std::string( ", or restore the study" )
+                                                                : ", or continue it as it ran with" + resume ) );
 }
 } // namespace
 
