@@ -134,7 +134,8 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
         if ( SpinParams::fromConfig( config ).enabled && in.overlap_fraction > kConvergedOverlap * ( 1.0 + 1e-9 ) )
             log += "Note: at this overlap target T_c2 measures the contacts' elastic unloading as much as dilation "
                    "(it moves by 0.2-0.6 h when k_N doubles at 1%); the spin-up studies use "
-                   "contact.overlap_target_fraction = 0.0025 (docs/spinup.md, Convergence). ";
+                   "contact.overlap_target_fraction = 0.0025, random monodisperse piles 0.00125 (docs/spinup.md, "
+                   "Convergence). ";
     }
     _k_n = params.material.k_n;
     _overlap_target = cp.overlap_target_fraction;
@@ -408,6 +409,18 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     if ( _contacts )
         predictVelocities( space, p, dt, _v_pred, _w_pred ); // reads F_n: before zeroing
     zeroForces( space, p );
+    addForces( p, t, dt, step );
+}
+
+void ForceField::driftAndCompute( const State& p, double t, double dt, std::uint64_t step )
+{
+    kickDriftPredict( Exec(), p, dt, static_cast<bool>( _contacts ), _v_pred, _w_pred );
+    addForces( p, t, dt, step );
+}
+
+void ForceField::addForces( const State& p, double t, double dt, std::uint64_t step )
+{
+    Exec space;
     if ( _self_gravity )
     {
         const ScopedPhase timed( _timers, Phase::Gravity );

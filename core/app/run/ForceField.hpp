@@ -34,6 +34,11 @@ class ForceField
     // F_{n+1}, T_{n+1} at time t for the step of length dt (dt = 0: initial forces, springs do not
     // advance). step is the number of the step whose end these forces belong to.
     void compute( const State& p, double t, double dt, std::uint64_t step );
+    // The first half of a leapfrog step of length dt and the forces at its end, t: kick(dt/2),
+    // drift(dt) and what compute() does, with the kick, the drift, the predicted velocities and the
+    // zeroing in one pass (kernels/Leapfrog.hpp kickDriftPredict; the same bits as kick, drift,
+    // compute). The caller ends the step with kick(dt/2).
+    void driftAndCompute( const State& p, double t, double dt, std::uint64_t step );
     // Time contacts and gravity by phase into these (null: untimed; core/PhaseTimers).
     void setTimers( PhaseTimers* timers );
 
@@ -70,6 +75,8 @@ class ForceField
     void restoreFrom( const CheckpointState& c, const State& p );
 
   private:
+    // compute() after the forces were zeroed and the velocities predicted.
+    void addForces( const State& p, double t, double dt, std::uint64_t step );
     void evaluateGravity( const State& p );
     // Several ranks: the contact partition at a list rebuild, and the exchange after the forces.
     void shareContacts( const State& p, double t );
