@@ -240,6 +240,53 @@ TEST( Leapfrog, EnergyAndMomentumOfACloud )
     EXPECT_LT( norm( mom.momentum() ), 1e-12 * p_scale );
 }
 
+// The run's step fuses kick, drift, the predicted velocities and the zeroing into one kernel
+// (kickDriftPredict); it must give the bits of the four separate kernels, ghosts included.
+TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
+{
+    const Index n = 257, n_ghost = 31;
+    HostState h = uniformBall( n, 100.0, 1.0, 1e9, 21 );
+    Random rng( 5 );
+    for ( Index i = 0; i < n; ++i )
+    {
+        h.mass( i ) *= rng.uniform( 0.5, 2.0 );
+        h.inertia( i ) *= rng.uniform( 0.5, 2.0 );
+        for ( int d = 0; d < 3; ++d )
+        {
+            h.v( i, d ) = rng.uniform( -1, 1 );
+            h.omega( i, d ) = rng.uniform( -0.1, 0.1 );
+            h.force( i, d ) = rng.uniform( -1e6, 1e6 );
+            h.torque( i, d ) = rng.uniform( -1e6, 1e6 );
+        }
+    }
+    const double dt = 0.37;
+    for ( const bool predict : { true, false } )
+    {
+        State a = copyState<test::MemSpace>( h ), b = copyState<test::MemSpace>( h );
+        a.resize( n - n_ghost, n_ghost ); // the last rows as ghosts: the same data in both states
+        b.resize( n - n_ghost, n_ghost );
+        AccView va( "va", n ), wa( "wa", n ), vb( "vb", n ), wb( "wb", n );
+        kick( test::ExecSpace(), a, 0.5 * dt );
+        drift( test::ExecSpace(), a, dt );
+        if ( predict )
+            predictVelocities( test::ExecSpace(), a, dt, va, wa );
+        zeroForces( test::ExecSpace(), a );
+        kickDriftPredict( test::ExecSpace(), b, dt, predict, vb, wb );
+        const std::vector<std::pair<AccView, AccView>> pairs = {
+            { a.x, b.x }, { a.v, b.v }, { a.omega, b.omega }, { a.force, b.force }, { a.torque, b.torque },
+            { va, vb },   { wa, wb } };
+        for ( const auto& [ua, ub] : pairs )
+        {
+            auto ha = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ua );
+            auto hb = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ub );
+            for ( Index i = 0; i < n; ++i )
+                for ( int d = 0; d < 3; ++d )
+                    ASSERT_EQ( ha( i, d ), hb( i, d ) )
+                        << ua.label() << " of particle " << i << ", predict " << predict;
+        }
+    }
+}
+
 #if defined( KOKKOS_ENABLE_SERIAL )
 TEST( DirectGravity, BitwiseSameOnSerialAndThisSpace )
 {

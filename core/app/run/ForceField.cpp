@@ -412,7 +412,7 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     addForces( p, t, dt, step );
 }
 
-void ForceField::driftAndCompute( const State& p, double t, double dt, std::uint64_t step )
+void ForceField::kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step )
 {
     kickDriftPredict( Exec(), p, dt, static_cast<bool>( _contacts ), _v_pred, _w_pred );
     addForces( p, t, dt, step );

@@ -38,7 +38,7 @@ class ForceField
     // drift(dt) and what compute() does, with the kick, the drift, the predicted velocities and the
     // zeroing in one pass (kernels/Leapfrog.hpp kickDriftPredict; the same bits as kick, drift,
     // compute). The caller ends the step with kick(dt/2).
-    void driftAndCompute( const State& p, double t, double dt, std::uint64_t step );
+    void kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step );
     // Time contacts and gravity by phase into these (null: untimed; core/PhaseTimers).
     void setTimers( PhaseTimers* timers );
 

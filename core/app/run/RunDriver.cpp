@@ -315,9 +315,9 @@ class Simulation
         const double inside_before = forcePhaseSeconds();
         const auto start = std::chrono::steady_clock::now();
         // kernels/Leapfrog.hpp's kick-drift-kick, the first kick and the drift fused with the force
-        // set-up (ForceField::driftAndCompute): the same bits as leapfrogStep with compute().
+        // set-up (ForceField::kickDriftAndCompute): the same bits as leapfrogStep with compute().
         _time += h;
-        _forces->driftAndCompute( _state, _time, h, _step + 1 );
+        _forces->kickDriftAndCompute( _state, _time, h, _step + 1 );
         kick( Exec(), _state, 0.5 * h );
         Kokkos::fence();
         const double whole = std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
