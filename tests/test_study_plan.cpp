@@ -354,6 +354,60 @@ TEST( StudyFile, CommandLineStudySetsReplaceStudyKeys )
     EXPECT_NE( bad.find( "study.hold_s=abc" ), std::string::npos ) << bad;
 }
 
+// [configuration.<name>] gives every case of that configuration its build_file and sets, as if each
+// case repeated them before its own; a case's own build_file and sets win.
+TEST( StudyFile, ConfigurationTablesActAsIfEveryCaseRepeatedThem )
+{
+    const std::string dir = rubble::test::freshDir( "study_file_configuration" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\n[initial]\nkind = \"build\"\n" );
+    writeFile( dir, "pp1.toml", "[build]\nname = \"PP1\"\nradius_min_m = 4.0\nradius_max_m = 32.0\n" );
+    writeFile( dir, "other.toml", "[build]\nname = \"PP1\"\nradius_min_m = 6.0\n" );
+    const std::string head = "[study]\nbase = \"base.toml\"\n";
+    const StudySpec shared = parseStudy(
+        head + "[configuration.PP1]\nbuild_file = \"pp1.toml\"\nset = [\"contact.overlap_target_fraction=0.00125\", "
+               "\"run.t_end_s=300\"]\n"
+               "[[case]]\nname = \"a\"\nconfiguration = \"PP1\"\nset = [\"initial.bulk_density_kg_m3=1800\"]\n"
+               "[[case]]\nname = \"b\"\nconfiguration = \"PP1\"\nbuild_file = \"other.toml\"\nset = "
+               "[\"run.t_end_s=400\"]\n"
+               "[[case]]\nname = \"c\"\nconfiguration = \"HCP\"\n",
+        dir + "/s.toml", dir );
+    const StudySpec repeated = parseStudy(
+        head + "[[case]]\nname = \"a\"\nconfiguration = \"PP1\"\nbuild_file = \"pp1.toml\"\n"
+               "set = [\"contact.overlap_target_fraction=0.00125\", \"run.t_end_s=300\", "
+               "\"initial.bulk_density_kg_m3=1800\"]\n"
+               "[[case]]\nname = \"b\"\nconfiguration = \"PP1\"\nbuild_file = \"other.toml\"\n"
+               "set = [\"contact.overlap_target_fraction=0.00125\", \"run.t_end_s=300\", \"run.t_end_s=400\"]\n"
+               "[[case]]\nname = \"c\"\nconfiguration = \"HCP\"\n",
+        dir + "/s.toml", dir );
+    ASSERT_EQ( shared.cases.size(), 3u );
+    for ( std::size_t i = 0; i < 3; ++i )
+        EXPECT_EQ( caseConfig( shared, shared.cases[i] ).resolvedToml(),
+                   caseConfig( repeated, repeated.cases[i] ).resolvedToml() )
+            << shared.cases[i].name;
+    const Config a = caseConfig( shared, shared.cases[0] ), b = caseConfig( shared, shared.cases[1] );
+    EXPECT_DOUBLE_EQ( a.getFloat( "build.radius_max_m" ), 32.0 ); // the configuration's build file
+    EXPECT_DOUBLE_EQ( a.getFloat( "run.t_end_s" ), 300.0 );
+    EXPECT_DOUBLE_EQ( b.getFloat( "build.radius_min_m" ), 6.0 ); // the case's own build file wins
+    EXPECT_DOUBLE_EQ( b.getFloat( "run.t_end_s" ), 400.0 );      // and its own set
+    EXPECT_DOUBLE_EQ( b.getFloat( "contact.overlap_target_fraction" ), 0.00125 );
+    EXPECT_FALSE( caseConfig( shared, shared.cases[2] ).isSet( "contact.overlap_target_fraction" ) );
+
+    auto err = [&]( const std::string& text )
+    { return rubble::test::errorOf( [&] { parseStudy( head + text, dir + "/s.toml", dir ); } ); };
+    const std::string one = "[[case]]\nname = \"a\"\n";
+    EXPECT_NE(
+        err( "[configuration.a]\nsets = []\n" + one ).find( "s.toml:4: unknown key 'sets' in [configuration.a]" ),
+        std::string::npos );
+    EXPECT_NE( err( "[configuration.RCP]\nset = []\n" + one ).find( "[configuration.RCP] matches no case" ),
+               std::string::npos );
+    EXPECT_NE( err( "[configuration.a]\nbuild_file = \"nope.toml\"\n" + one ).find( "build_file = 'nope.toml'" ),
+               std::string::npos );
+    EXPECT_NE( err( "configuration = 3\n" + one ).find( "unknown key 'configuration' in [study]" ), std::string::npos );
+    EXPECT_NE( err( "[configuration]\na = 3\n" + one ).find( "[configuration.a] must be a table" ), std::string::npos );
+    const std::string bad = err( "[configuration.a]\nset = [\"spin.period_final=2\"]\n" + one );
+    EXPECT_NE( bad.find( "case 'a'" ), std::string::npos ) << bad;
+}
+
 TEST( StudyFile, BadInputNamesTheFileKeyAndWhatIsAccepted )
 {
     const std::string dir = rubble::test::freshDir( "study_file_bad" );

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
 #include <ostream>
 
@@ -39,6 +40,15 @@ int runStudyCommand( const StudyCommandOptions& o, std::ostream& out )
         }
         if ( !known )
             throw InputError( "--case " + name + ": no such case in " + o.file + "; its cases: " + names );
+    }
+    if ( o.show_config )
+    {
+        // Each case's run configuration as its spin-up gets it (before the study's own output keys).
+        for ( const auto& c : spec.cases )
+            if ( o.cases.empty() || std::find( o.cases.begin(), o.cases.end(), c.name ) != o.cases.end() )
+                out << "# case " << c.name << " (configuration " << c.configuration << ")\n"
+                    << caseConfig( spec, c ).resolvedToml() << "\n";
+        return 0;
     }
     StudyRunOptions ro;
     ro.executable = selfExecutable();
@@ -95,6 +105,9 @@ Subcommand addStudyCommand( CLI::App& app )
         ->capture_default_str();
     study->add_flag( "--piles-only", o->piles_only, "Build the piles only (a batch script's first stage)" );
     study->add_flag( "--dry-run", o->dry_run, "Print the jobs that would start now; run nothing" );
+    study->add_flag( "--show-config", o->show_config,
+                     "Print each case's run configuration (base, study, build file, configuration and case sets, "
+                     "--set); run nothing" );
     study->add_flag( "--tabulate", o->tabulate, "Write the tables from the jobs finished so far; run nothing" );
     study->add_flag( "--emit-batch", o->emit_batch,
                      "Write Slurm scripts (piles, one array task per case, tables) instead of running" );

@@ -15,7 +15,7 @@ struct StudyCommandOptions
     std::vector<std::string> cases;
     std::vector<std::string> sets; // --set, applied to every case last
     std::string dir;               // --dir: instead of the study file's [study] dir
-    bool piles_only = false, dry_run = false, tabulate = false, emit_batch = false;
+    bool piles_only = false, dry_run = false, tabulate = false, emit_batch = false, show_config = false;
 };
 
 // Returns the exit status (0 complete, 130 interrupted, 4 a job failed).

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -20,6 +21,7 @@ const std::set<std::string> kStudyKeys = {
     "name",       "base",   "dir",          "parallel_jobs", "threads_per_job", "ranks_per_job", "set",
     "search_tc3", "hold_s", "search_min_h", "search_max_h",  "search_step_h",   "fit_period_h",  "batch_header" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
+const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
 
 std::string listOf( const std::set<std::string>& keys )
 {
@@ -147,6 +149,25 @@ std::vector<std::string> buildAssignments( const Config& b )
     return out;
 }
 
+// A build_file value resolved against the study file's folder ("" stays ""); `who` leads the message.
+std::string buildFilePath( const std::string& value, const std::string& base_dir, const std::string& who )
+{
+    if ( value.empty() )
+        return value;
+    const std::string path =
+        fs::path( value ).is_absolute() ? value : ( fs::path( base_dir ) / value ).lexically_normal().string();
+    if ( !fs::exists( path ) )
+        throw InputError( who + ": build_file = '" + value + "' (looked for '" + path +
+                          "'): no such file; a relative path is read from the study file's folder" );
+    return path;
+}
+
+struct ConfigurationDefaults
+{
+    std::string build_file;        // resolved, or ""
+    std::vector<std::string> sets; // applied before the case's own
+};
+
 bool safeName( const std::string& s )
 {
     if ( s.empty() || s == "." || s == ".." || s == "piles" )
@@ -200,9 +221,9 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
             root["study"].as_table()->insert_or_assign( k, v );
     }
     for ( const auto& [k, v] : root )
-        if ( k.str() != "study" && k.str() != "case" )
+        if ( k.str() != "study" && k.str() != "case" && k.str() != "configuration" )
             throw InputError( where( source, v ) + ": unknown table '" + std::string( k.str() ) +
-                              "'; a study file has [study] and [[case]] tables" );
+                              "'; a study file has [study], [configuration.<name>] and [[case]] tables" );
     const toml::table* st = root["study"].as_table();
     if ( !st )
         throw InputError( source + ": needs a [study] table (keys: " + listOf( kStudyKeys ) + ")" );
@@ -236,6 +257,33 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         throw InputError( source + ": [study] search_max_h = " + std::to_string( s.search_max_h ) +
                           " must exceed search_min_h = " + std::to_string( s.search_min_h ) );
 
+    // [configuration.<name>]: build_file and set shared by every case of that configuration.
+    std::map<std::string, ConfigurationDefaults> defaults;
+    std::set<std::string> used;
+    if ( const toml::node* conf = root.get( "configuration" ) )
+    {
+        const toml::table* ct = conf->as_table();
+        if ( !ct )
+            throw InputError( where( source, *conf ) +
+                              ": 'configuration' must be tables [configuration.<name>] (keys: " +
+                              listOf( kConfigurationKeys ) + ")" );
+        for ( const auto& [k, v] : *ct )
+        {
+            const std::string name( k.str() );
+            const std::string section = "[configuration." + name + "]";
+            const toml::table* t = v.as_table();
+            if ( !t )
+                throw InputError( where( source, v ) + ": " + section +
+                                  " must be a table (keys: " + listOf( kConfigurationKeys ) + ")" );
+            Reader dr( *t, source, section );
+            dr.checkKeys( kConfigurationKeys );
+            ConfigurationDefaults d;
+            d.build_file = buildFilePath( dr.str( "build_file", "" ), base_dir, where( source, v ) + ": " + section );
+            d.sets = dr.strings( "set" );
+            defaults.emplace( name, std::move( d ) );
+        }
+    }
+
     const toml::array* cases = root["case"].as_array();
     if ( !cases || cases->empty() )
         throw InputError( source + ": needs at least one [[case]] (keys: " + listOf( kCaseKeys ) + ")" );
@@ -258,20 +306,24 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         c.configuration = cr.str( "configuration", c.name );
         c.label = cr.str( "label", "" );
         c.sets = cr.strings( "set" );
-        const std::string bf = cr.str( "build_file", "" );
-        if ( !bf.empty() )
+        c.build_file =
+            buildFilePath( cr.str( "build_file", "" ), base_dir, where( source, node ) + ": case '" + c.name + "'" );
+        // The configuration's defaults: its build_file when the case names none, its sets before the case's.
+        if ( const auto d = defaults.find( c.configuration ); d != defaults.end() )
         {
-            c.build_file =
-                fs::path( bf ).is_absolute() ? bf : ( fs::path( base_dir ) / bf ).lexically_normal().string();
-            if ( !fs::exists( c.build_file ) )
-                throw InputError( where( source, node ) + ": case '" + c.name + "': build_file = '" + bf +
-                                  "' (looked for '" + c.build_file +
-                                  "'): no such file; a relative path is read from the study file's folder" );
+            used.insert( c.configuration );
+            if ( c.build_file.empty() )
+                c.build_file = d->second.build_file;
+            c.sets.insert( c.sets.begin(), d->second.sets.begin(), d->second.sets.end() );
         }
         if ( !c.build_file.empty() )
             c.build_sets = buildAssignments( Config::fromFile( c.build_file ) );
         s.cases.push_back( std::move( c ) );
     }
+    for ( const auto& [name, d] : defaults )
+        if ( !used.count( name ) )
+            throw InputError( source + ": [configuration." + name + "] matches no case (a case's configuration = \"" +
+                              name + "\", or its name when it has none)" );
     // Every case's configuration must be valid now, not hours into the study.
     for ( const auto& c : s.cases )
         caseConfig( s, c );

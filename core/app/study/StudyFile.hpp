@@ -16,8 +16,10 @@ struct StudyCase
     std::string configuration;           // the table's first column (default: name); kappa fits group by it
     std::string label;                   // what varies in this case (free text, e.g. "path 2", "mu_S = 0.5")
     std::string build_file;              // a builder file (configs/build-*.toml) whose [build] keys apply first
+                                         // (the case's own, else its [configuration.<name>] table's)
     std::vector<std::string> build_sets; // those keys as "build.key=value", read once with the study
-    std::vector<std::string> sets;       // "section.key=value" overrides of the base configuration
+    std::vector<std::string> sets;       // "section.key=value" overrides of the base configuration: the
+                                         // [configuration.<name>] table's set, then the case's own
 };
 
 // `rubble study --set ... --dir ...`, as given: "study.key=value" replaces a key of the [study]
