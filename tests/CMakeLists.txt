@@ -69,7 +69,13 @@ add_test(NAME cli_study_set_dir COMMAND rubble study ${PROJECT_SOURCE_DIR}/confi
 set_tests_properties(cli_study_set_dir PROPERTIES PASS_REGULAR_EXPRESSION "RCP-[0-9a-f]+ \\(pile\\): .*test-scratch/study_dir/piles/RCP-")
 add_test(NAME cli_study_bad_set COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/tiny.toml --dry-run --set contact.mu_x=1)
 set_tests_properties(cli_study_bad_set PROPERTIES PASS_REGULAR_EXPRESSION "--set \"contact.mu_x=1\": .*contact.mu_s")
-set_tests_properties(cli_study_dry_run cli_study_bad_case cli_study_set_dir cli_study_bad_set PROPERTIES LABELS unit)
+# A case's resolved configuration: its [configuration.RCPC] table's k_N target, its own density, --set last.
+add_test(NAME cli_study_show_config COMMAND rubble study ${PROJECT_SOURCE_DIR}/configs/studies/table4-density-small.toml
+                                            --show-config --case RCPC-2400 --set run.seed=7)
+set_tests_properties(cli_study_show_config PROPERTIES PASS_REGULAR_EXPRESSION
+                     "# case RCPC-2400 \\(configuration RCPC\\).*seed = 7.*bulk_density_kg_m3 = 2400.*overlap_target_fraction = 0.00125")
+set_tests_properties(cli_study_dry_run cli_study_bad_case cli_study_set_dir cli_study_bad_set cli_study_show_config
+                     PROPERTIES LABELS unit)
 # The builder's and the shape tool's command lines (embedded shape: no data file needed).
 add_test(NAME cli_shape COMMAND rubble shape --period-h 2.26)
 set_tests_properties(cli_shape PROPERTIES PASS_REGULAR_EXPRESSION "D_eq +780")
