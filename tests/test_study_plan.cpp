@@ -405,7 +405,10 @@ TEST( StudyFile, ConfigurationTablesActAsIfEveryCaseRepeatedThem )
     EXPECT_NE( err( "configuration = 3\n" + one ).find( "unknown key 'configuration' in [study]" ), std::string::npos );
     EXPECT_NE( err( "[configuration]\na = 3\n" + one ).find( "[configuration.a] must be a table" ), std::string::npos );
     const std::string bad = err( "[configuration.a]\nset = [\"spin.period_final=2\"]\n" + one );
-    EXPECT_NE( bad.find( "case 'a'" ), std::string::npos ) << bad;
+    EXPECT_NE( bad.find( "[configuration.a] set (case 'a') \"spin.period_final=2\"" ), std::string::npos ) << bad;
+    const std::string own =
+        err( "[configuration.a]\nset = [\"spin.enabled=true\"]\n" + one + "set = [\"spin.period_final=2\"]\n" );
+    EXPECT_NE( own.find( "case 'a' set \"spin.period_final=2\"" ), std::string::npos ) << own;
 }
 
 TEST( StudyFile, BadInputNamesTheFileKeyAndWhatIsAccepted )

@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -259,7 +260,6 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
 
     // [configuration.<name>]: build_file and set shared by every case of that configuration.
     std::map<std::string, ConfigurationDefaults> defaults;
-    std::set<std::string> used;
     if ( const toml::node* conf = root.get( "configuration" ) )
     {
         const toml::table* ct = conf->as_table();
@@ -311,17 +311,18 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         // The configuration's defaults: its build_file when the case names none, its sets before the case's.
         if ( const auto d = defaults.find( c.configuration ); d != defaults.end() )
         {
-            used.insert( c.configuration );
             if ( c.build_file.empty() )
                 c.build_file = d->second.build_file;
             c.sets.insert( c.sets.begin(), d->second.sets.begin(), d->second.sets.end() );
+            c.configuration_sets = d->second.sets.size();
         }
         if ( !c.build_file.empty() )
             c.build_sets = buildAssignments( Config::fromFile( c.build_file ) );
         s.cases.push_back( std::move( c ) );
     }
     for ( const auto& [name, d] : defaults )
-        if ( !used.count( name ) )
+        if ( std::none_of( s.cases.begin(), s.cases.end(),
+                           [&n = name]( const StudyCase& c ) { return c.configuration == n; } ) )
             throw InputError( source + ": [configuration." + name + "] matches no case (a case's configuration = \"" +
                               name + "\", or its name when it has none)" );
     // Every case's configuration must be valid now, not hours into the study.
@@ -359,8 +360,10 @@ Config caseConfig( const StudySpec& spec, const StudyCase& c )
         apply( a, spec.source + ": [study] set" );
     for ( const auto& a : c.build_sets )
         apply( a, spec.source + ": case '" + c.name + "' (build_file " + c.build_file + ") set" );
-    for ( const auto& a : c.sets )
-        apply( a, spec.source + ": case '" + c.name + "' set" );
+    for ( std::size_t i = 0; i < c.sets.size(); ++i )
+        apply( c.sets[i], spec.source + ( i < c.configuration_sets
+                                              ? ": [configuration." + c.configuration + "] set (case '" + c.name + "')"
+                                              : ": case '" + c.name + "' set" ) );
     for ( const auto& a : spec.command_line.sets )
         if ( !isStudyKeySet( a ) )
             apply( a, "--set" );

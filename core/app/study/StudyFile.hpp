@@ -20,6 +20,7 @@ struct StudyCase
     std::vector<std::string> build_sets; // those keys as "build.key=value", read once with the study
     std::vector<std::string> sets;       // "section.key=value" overrides of the base configuration: the
                                          // [configuration.<name>] table's set, then the case's own
+    std::size_t configuration_sets = 0;  // how many of `sets` came from the [configuration.<name>] table
 };
 
 // `rubble study --set ... --dir ...`, as given: "study.key=value" replaces a key of the [study]
