@@ -88,7 +88,7 @@ include(GNUInstallDirs)
 install(TARGETS rubble RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rubble/configs)
 install(FILES scripts/rubble_python.py DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(script plot-diagnostics plot-spinup plot-study plot-slopes plot-theory plot-failure plot-ladder limits-vs-stiffness
+foreach(script plot-diagnostics plot-spinup plot-study plot-slopes plot-theory plot-failure plot-ladder limits-vs-stiffness rve-resolution
                stiffness-extrapolate)
   install(PROGRAMS scripts/${script}.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME rubble-${script})
 endforeach()

@@ -22,6 +22,12 @@ missing = [k for k in need if not row[k]]
 if missing or row["t_c3_status"] != "found":
     sys.exit("FAIL: incomplete row (missing %s, T_c3 %s): %s" % (missing, row["t_c3_status"], row))
 PY
+# The RVE-size check regroups the T_c3 hold's snapshots with rubble's own tree: at the run's size it
+# must give the file's RVEs and thetas back (the script exits non-zero otherwise).
+"$src/scripts/rve-resolution.py" --study output/studies/tiny --case HCP --rubble "$rubble" --rve-particles 300,38 \
+  > rve.log || { cat rve.log; echo "FAIL: scripts/rve-resolution.py"; exit 1; }
+cat rve.log
+grep -q "grouping reproduced" rve.log || { echo "FAIL: rve-resolution did not check the grouping"; exit 1; }
 rm -rf output
 
 # 2. Killed during the spin-up (after its first checkpoint), then during the holds, then finished.
