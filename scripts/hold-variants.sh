@@ -4,6 +4,8 @@
 #   dt2: the time step halved (run.dt_s = the checkpoint's / 2),
 #   an2: the analysis interval halved (analysis.interval_s / 2: the creep test sees twice the rows),
 #   long: the hold 1.5 times longer (study hold_s x 1.5),
+#   probe: unchanged, at a mark the search did not hold (is creep monotone in the period? the
+#          case's first hold job as the template, started at that mark's branch time),
 # and each verdict printed beside the study's (holds.csv). A verdict that changes is a T_c3 that
 # has not converged in that parameter.
 #
@@ -21,8 +23,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 rubble=${RUBBLE:-$root/build/bin/rubble}
 mark_dir() { printf '%s/%s/hold_T%.4fh' "$dir" "$case" "$1"; }
 branch_of() { printf '%s/%s/spinup/branch_T%.4fh.h5' "$dir" "$case" "$1"; }
+variants=${VARIANTS:-dt2 an2 long}
+template=$(ls -d "$dir/$case"/hold_T*h 2>/dev/null | head -1)/job.toml
 for m in "$@"; do
-  [ -f "$(mark_dir "$m")/job.toml" ] || { echo "hold-variants: no hold job $(mark_dir "$m")/job.toml (hold it in the study first)" >&2; exit 2; }
+  if [ "$variants" != probe ]; then
+    [ -f "$(mark_dir "$m")/job.toml" ] || { echo "hold-variants: no hold job $(mark_dir "$m")/job.toml (hold it in the study first, or VARIANTS=probe)" >&2; exit 2; }
+  fi
+  [ -f "$template" ] || { echo "hold-variants: case $case has no hold job to use as the template" >&2; exit 2; }
   [ -f "$(branch_of "$m")" ] || { echo "hold-variants: no branch checkpoint $(branch_of "$m")" >&2; exit 2; }
 done
 key() { "$rubble" config --check "$1" | sed -n "s/^$2 = \([^ ]*\).*/\1/p" | head -1; }
@@ -30,15 +37,18 @@ header() { "$rubble" info "$1" | sed -n "s/.*$2 = \([^,]*\).*/\1/p" | head -1; }
 run_one() { # variant mark
   local v=$1 m=$2 job out
   job=$(mark_dir "$m")/job.toml
+  [ "$v" = probe ] && job=$template
   out=$dir/$case/variant-${v}_T${m}h
-  local from end every dt extra=()
+  local from end every dt bt extra=()
   from=$(key "$job" hold_from_s)
   end=$(key "$job" t_end_s)
   case $v in
+    probe) bt=$(awk -F, -v m="$m" '($1 + 0) == (m + 0) { gsub(/ /, "", $2); print $2 }' "$dir/$case/spinup/branches.csv" | head -1)
+           extra=(--set "spin.hold_from_s=$bt" --set "run.t_end_s=$(python3 -c "print($bt + ($end - $from))")") ;;
     dt2) dt=$(header "$(branch_of "$m")" dt_s); extra=(--set "run.dt_s=$(python3 -c "print($dt / 2)")") ;;
     an2) every=$(key "$job" interval_s); extra=(--set "analysis.interval_s=$(python3 -c "print($every / 2)")") ;;
     long) extra=(--set "run.t_end_s=$(python3 -c "print($from + 1.5 * ($end - $from))")") ;;
-    *) echo "hold-variants: unknown variant '$v' (accepted: dt2, an2, long)" >&2; return 2 ;;
+    *) echo "hold-variants: unknown variant '$v' (accepted: dt2, an2, long, probe)" >&2; return 2 ;;
   esac
   local start=(--restart "$(branch_of "$m")")
   ls "$out"/checkpoint_*.h5 >/dev/null 2>&1 && start=(--resume)
@@ -46,7 +56,6 @@ run_one() { # variant mark
     > "$out.log" 2>&1 || true
 }
 mkdir -p "$dir/$case"
-variants=${VARIANTS:-dt2 an2 long}
 pids=()
 for v in $variants; do
   for m in "$@"; do
@@ -56,7 +65,7 @@ for v in $variants; do
   done
 done
 wait
-echo "case $case: holds rerun from the study's branch checkpoints (dt2: dt / 2, an2: analysis interval / 2, long: hold x 1.5)"
+echo "case $case: holds rerun from the study's branch checkpoints (dt2: dt / 2, an2: analysis interval / 2, long: hold x 1.5, probe: unchanged at a mark the search did not hold)"
 for m in "$@"; do
   branched=$(awk -F, -v c="$case" -v m="$m" '$1 == c && ($2 + 0) == (m + 0) { print $4 }' "$dir/holds.csv" 2>/dev/null | head -1)
   printf '  T = %s h: study: %s\n' "$m" "${branched:-not in holds.csv}"

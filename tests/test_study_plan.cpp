@@ -25,9 +25,11 @@ using namespace rubble;
 
 namespace
 {
-// Runs the search against a stability oracle (creeping below index `first_stable`) and returns the
-// decided boundary (first stable index; K when none) and the number of holds it took.
-std::pair<int, int> search( int K, int first_stable, int start, int width )
+// Runs the search against a stability oracle (creeping below index `first_stable`, as a trend of the
+// creep test or, with `below`, as a disruption) and returns the decided boundary (first stable index;
+// K when none) and the number of holds it took. `outlier` >= 0: that mark creeps too (a false alarm
+// above the boundary, stable on both sides).
+std::pair<int, int> search( int K, int first_stable, int start, int width, int below = kCreeping, int outlier = -1 )
 {
     std::vector<int> verdict( K, -1 );
     int holds = 0;
@@ -40,7 +42,7 @@ std::pair<int, int> search( int K, int first_stable, int start, int width )
         for ( int i : r )
         {
             EXPECT_EQ( verdict[i], -1 ) << "a mark is held twice";
-            verdict[i] = i >= first_stable ? 0 : 1;
+            verdict[i] = i == outlier ? kCreeping : i >= first_stable ? kStable : below;
             ++holds;
         }
     }
@@ -51,10 +53,11 @@ std::pair<int, int> search( int K, int first_stable, int start, int width )
             hi = k;
             break;
         }
-    // Decided means: the boundary is bracketed by known verdicts.
+    // Decided means: the boundary is bracketed by known verdicts, a trend confirmed one mark shorter.
     if ( hi < K && hi > 0 )
     {
-        EXPECT_EQ( verdict[hi - 1], 1 );
+        EXPECT_GE( verdict[hi - 1], kCreeping );
+        EXPECT_TRUE( creepConfirmed( verdict, hi - 1 ) );
     }
     return { hi, holds };
 }
@@ -74,20 +77,49 @@ TEST( StudySearch, FindsEveryBoundaryWithLogarithmicHolds )
     for ( int width : { 1, 2, 3 } )
         for ( int start : { 0, 7, 20, 39 } )
             for ( int b = 0; b <= K; ++b )
-            {
-                const auto [hi, holds] = search( K, b, start, width );
-                EXPECT_EQ( hi, b ) << "width " << width << " start " << start;
-                // Gallop then bisection: at most 2 (1 + ceil(log2(K + 1))) holds per slot of a round.
-                EXPECT_LE( holds, width * 2 * ( 1 + int( std::ceil( std::log2( K + 1.0 ) ) ) ) );
-            }
-    // Next to the start (T_c3 within a mark of T_c2, as in most rows) two holds decide it; a
+                for ( int below : { int( kCreeping ), int( kDisrupted ) } )
+                {
+                    const auto [hi, holds] = search( K, b, start, width, below );
+                    EXPECT_EQ( hi, b ) << "width " << width << " start " << start;
+                    // Gallop then bisection: at most 2 (1 + ceil(log2(K + 1))) holds per slot of a
+                    // round, and one to confirm a trend.
+                    EXPECT_LE( holds, width * 2 * ( 1 + int( std::ceil( std::log2( K + 1.0 ) ) ) ) + 1 );
+                }
+    // Next to the start (T_c3 within a mark of T_c2, as in most rows) two holds decide it when the
+    // creeping one disrupts, three when it creeps by a trend (confirmed one mark shorter); a
     // bisection of the whole window took 6-7 (table3-small's PP1: creeping at T_c2's mark 2.33 h, 8
     // stable holds from 2.34 to 2.92 h before the bracket closed).
-    EXPECT_EQ( search( K, 21, 20, 1 ).second, 2 );  // creeping at the start, stable one mark above
-    EXPECT_EQ( search( K, 20, 20, 1 ).second, 2 );  // stable at the start, creeping one mark below
-    EXPECT_EQ( search( K, 24, 20, 1 ).second, 5 );  // four marks above: 20, 21, 22, 24, then 23
-    EXPECT_EQ( search( 94, 8, 7, 1 ).second, 2 );   // PP1 on the 2.26-3.20 h window (bisection: 9)
-    EXPECT_EQ( search( 94, 15, 17, 1 ).second, 5 ); // RCP: T_c3 two marks below T_c2's (bisection: 5)
+    EXPECT_EQ( search( K, 21, 20, 1, kDisrupted ).second, 2 ); // creeping at the start, stable one mark above
+    EXPECT_EQ( search( K, 20, 20, 1, kDisrupted ).second, 2 ); // stable at the start, creeping one mark below
+    EXPECT_EQ( search( K, 21, 20, 1 ).second, 3 );             // the same, the creep confirmed at 19
+    EXPECT_EQ( search( K, 20, 20, 1 ).second, 3 );             // ... at 18
+    EXPECT_EQ( search( K, 24, 20, 1 ).second, 5 );            // four marks above: 20, 21, 22, 24, then 23 (22 confirms)
+    EXPECT_EQ( search( 94, 8, 7, 1, kDisrupted ).second, 2 ); // PP1 on the 2.26-3.20 h window (bisection: 9)
+    EXPECT_EQ( search( 94, 15, 17, 1 ).second, 5 );           // RCP: T_c3 two marks below T_c2's (bisection: 5)
+}
+
+// One hold that creeps by a trend with stable marks on both sides (table4-density-small's PP2 at
+// 1800 kg/m^3: stable at T_c2's mark 2.72 h, creeping at 2.71 h, stable at 2.70 h) is not the
+// boundary: the confirmation finds the stable mark below it and the search goes on to the real one.
+TEST( StudySearch, AFalseAlarmNextToTheStartIsNotTheBoundary )
+{
+    const int K = 40;
+    for ( int width : { 1, 2, 3 } )
+        for ( int b : { 0, 5, 12, 20 } )
+        {
+            const auto [hi, holds] = search( K, b, 26, width, kCreeping, 25 );
+            EXPECT_EQ( hi, b ) << "width " << width << " boundary " << b;
+        }
+    // A trend confirmed one mark shorter is the boundary even with stable marks further below.
+    std::vector<int> v( 10, kUnheld );
+    v[7] = kStable;
+    v[6] = kCreeping;
+    EXPECT_EQ( nextSearchRound( v, 7, 1 ), std::vector<int>{ 5 } );
+    v[5] = kCreeping;
+    EXPECT_TRUE( nextSearchRound( v, 7, 1 ).empty() );
+    v[5] = kStable; // (had it been stable: 5 is the shortest stable mark, and the search goes on below it)
+    EXPECT_EQ( searchBracket( v ).hi, 5 );
+    EXPECT_EQ( nextSearchRound( v, 7, 1 ), std::vector<int>{ 3 } ); // the gallop from the start: 7 - 4
 }
 
 // Holds that another search made (a study begun by an earlier rubble) count where they lie: the
@@ -111,6 +143,8 @@ TEST( StudySearch, NonMonotoneVerdictsStillTerminate )
     v[10] = 0;
     v[12] = 1;
     v[9] = 1;
+    EXPECT_EQ( nextSearchRound( v, 0, 1 ), std::vector<int>{ 8 } ); // the trend at 9 confirmed at 8
+    v[8] = 1;
     EXPECT_TRUE( nextSearchRound( v, 0, 1 ).empty() );
     EXPECT_EQ( nextSearchRound( std::vector<int>( 5, -1 ), 9, 1 ), std::vector<int>{ 4 } ); // start clamped
     EXPECT_TRUE( nextSearchRound( {}, 0, 1 ).empty() );

@@ -220,7 +220,7 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
         r.mark_h = br[idx].mark_h;
         r.branch_time_s = br[idx].time_s;
-        verdict[idx] = r.creeping ? 1 : 0;
+        verdict[idx] = holdVerdictCode( r );
         res.holds.push_back( r );
     }
     {

@@ -119,7 +119,7 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
 {
     std::string md =
         "\nT_c1: first |d(b/a)| or |d(c/a)| > 0.01; T_c2: first |d eta_B| > 0.001; T_c3: shortest held period "
-        "without creep (search step " +
+        "without creep, the creep one step shorter a disruption or confirmed by the next step (search step " +
         fmt( "%.4g", spec.search_step_h ) +
         " h; '<=' stable at the shortest candidate, '>' creeping at the longest); phi = max theta_max within one "
         "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "

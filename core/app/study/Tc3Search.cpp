@@ -76,6 +76,8 @@ std::string searchState( const std::vector<int>& verdict, const std::vector<Bran
         return text + "; looking for a " +
                ( lo < 0 ? "creeping mark below the stable" : "stable mark above the creeping" ) + " one, " +
                std::to_string( open ) + " mark(s) open";
+    if ( open == 0 )
+        return text + "; confirming the creep at " + period( lo ) + " one mark shorter";
     return text + "; " + std::to_string( open ) + " mark(s) open: about " + std::to_string( rounds ) +
            " more round(s) of up to " + std::to_string( w ) + " hold(s)";
 }
@@ -85,8 +87,16 @@ HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s 
     const HoldCreep c = holdCreepTest( diagnostics_file, hold_from_s );
     HoldResult r;
     r.creeping = c.disrupted || c.verdict.creeping;
+    r.disrupted = c.disrupted;
     r.reason = c.disrupted ? "disrupted during the hold" : c.verdict.reason;
     return r;
+}
+
+int holdVerdictCode( const HoldResult& r ) { return r.disrupted ? kDisrupted : r.creeping ? kCreeping : kStable; }
+
+bool creepConfirmed( const std::vector<int>& verdict, int k )
+{
+    return verdict[k] == kDisrupted || k == 0 || verdict[k - 1] >= kCreeping;
 }
 
 SearchBracket searchBracket( const std::vector<int>& verdict )
@@ -98,7 +108,7 @@ SearchBracket searchBracket( const std::vector<int>& verdict )
         if ( verdict[k] == 0 )
             b.hi = k;
     for ( int k = 0; k < b.hi; ++k )
-        if ( verdict[k] == 1 )
+        if ( verdict[k] >= kCreeping )
             b.lo = k;
     return b;
 }
@@ -144,6 +154,14 @@ std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, in
             take( at );
         }
         return out;
+    }
+    // Closed: a trend below the stable mark is confirmed one mark shorter (false alarms and passing
+    // events, e.g. one boulder settling, are not monotone in the period).
+    if ( hi - lo == 1 )
+    {
+        if ( !creepConfirmed( verdict, lo ) && verdict[lo - 1] == kUnheld )
+            return { lo - 1 };
+        return {};
     }
     // Both sides known: split the bracket between the longest creeping and the shortest stable mark.
     const int gap = hi - lo - 1;

@@ -28,21 +28,39 @@ struct HoldResult
 {
     double mark_h = 0, branch_time_s = 0;
     bool creeping = false;
+    bool disrupted = false; // the body disrupted during the hold (creeping beyond doubt)
     std::string reason;
 };
+
+// A hold's verdict as the search reads it (nextSearchRound, searchBracket).
+enum HoldVerdict : int
+{
+    kUnheld = -1,
+    kStable = 0,
+    kCreeping = 1,  // a significant trend of the creep test: confirmed only by the next shorter mark
+    kDisrupted = 2, // creeping without doubt
+};
+int holdVerdictCode( const HoldResult& r );
 
 // The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
 // disrupts counts as creeping.
 HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s );
 
 // The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
-// (-1 unknown, 0 stable, 1 creeping, per mark), or empty when the search is decided. The first round
-// is the mark at or just above T_c2 (`start`). While only one side of the boundary is known, the
-// rounds gallop away from the start (start ± 1, 2, 4, 8, ... marks, `width` of them per round, the
-// window's end last); once a creeping mark lies below a stable one, they split the bracket into up to
-// `width` + 1 parts (bisection for width 1). T_c3 is usually within a few marks of T_c2, where the
-// gallop takes 2-4 holds where a bisection of the whole window took 6-9 (table3-small's PP1: 9).
+// (HoldVerdict per mark), or empty when the search is decided. The first round is the mark at or
+// just above T_c2 (`start`). While only one side of the boundary is known, the rounds gallop away
+// from the start (start ± 1, 2, 4, 8, ... marks, `width` of them per round, the window's end last);
+// once a creeping mark lies below a stable one, they split the bracket into up to `width` + 1 parts
+// (bisection for width 1). T_c3 is usually within a few marks of T_c2, where the gallop takes 2-4
+// holds where a bisection of the whole window took 6-9 (table3-small's PP1: 9).
+// A closed bracket whose creeping side is a trend (kCreeping, not a disruption) is confirmed by
+// the next shorter mark: creeping there too, the search is decided; stable there, the trend was a
+// false alarm or a passing event, that stable mark is now the shortest, and the search goes on below.
 std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
+
+// Whether the creep at mark k needs no further hold: a disruption, the window's shortest mark, or
+// creeping at the next shorter mark too.
+bool creepConfirmed( const std::vector<int>& verdict, int k );
 
 // The search's bracket from the verdicts: hi = the shortest stable mark (size() when none), lo = the
 // longest creeping mark below it (-1 when none); T_c3 lies in (lo, hi].
