@@ -25,11 +25,11 @@ mark_dir() { printf '%s/%s/hold_T%.4fh' "$dir" "$case" "$1"; }
 branch_of() { printf '%s/%s/spinup/branch_T%.4fh.h5' "$dir" "$case" "$1"; }
 variants=${VARIANTS:-dt2 an2 long}
 template=$(ls -d "$dir/$case"/hold_T*h 2>/dev/null | head -1)/job.toml
+[ -f "$template" ] || { echo "hold-variants: case $case has no hold job (run its study's T_c3 search first)" >&2; exit 2; }
 for m in "$@"; do
   if [ "$variants" != probe ]; then
     [ -f "$(mark_dir "$m")/job.toml" ] || { echo "hold-variants: no hold job $(mark_dir "$m")/job.toml (hold it in the study first, or VARIANTS=probe)" >&2; exit 2; }
   fi
-  [ -f "$template" ] || { echo "hold-variants: case $case has no hold job to use as the template" >&2; exit 2; }
   [ -f "$(branch_of "$m")" ] || { echo "hold-variants: no branch checkpoint $(branch_of "$m")" >&2; exit 2; }
 done
 key() { "$rubble" config --check "$1" | sed -n "s/^$2 = \([^ ]*\).*/\1/p" | head -1; }

@@ -105,7 +105,7 @@ SearchBracket searchBracket( const std::vector<int>& verdict )
     const int K = static_cast<int>( verdict.size() );
     b.hi = K;
     for ( int k = 0; k < K && b.hi == K; ++k )
-        if ( verdict[k] == 0 )
+        if ( verdict[k] == kStable )
             b.hi = k;
     for ( int k = 0; k < b.hi; ++k )
         if ( verdict[k] >= kCreeping )
@@ -157,12 +157,9 @@ std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, in
     }
     // Closed: a trend below the stable mark is confirmed one mark shorter (false alarms and passing
     // events, e.g. one boulder settling, are not monotone in the period).
+    // (Below the shortest stable mark hi nothing is stable, so an unconfirmed lo has lo - 1 unheld.)
     if ( hi - lo == 1 )
-    {
-        if ( !creepConfirmed( verdict, lo ) && verdict[lo - 1] == kUnheld )
-            return { lo - 1 };
-        return {};
-    }
+        return creepConfirmed( verdict, lo ) ? std::vector<int>{} : std::vector<int>{ lo - 1 };
     // Both sides known: split the bracket between the longest creeping and the shortest stable mark.
     const int gap = hi - lo - 1;
     const int k = std::min( w, gap );
