@@ -24,7 +24,7 @@ rubble=${RUBBLE:-$root/build/bin/rubble}
 mark_dir() { printf '%s/%s/hold_T%.4fh' "$dir" "$case" "$1"; }
 branch_of() { printf '%s/%s/spinup/branch_T%.4fh.h5' "$dir" "$case" "$1"; }
 variants=${VARIANTS:-dt2 an2 long}
-template=$(ls -d "$dir/$case"/hold_T*h 2>/dev/null | head -1)/job.toml
+template=$( (ls -d "$dir/$case"/hold_T*h 2>/dev/null || true) | head -1)/job.toml
 [ -f "$template" ] || { echo "hold-variants: case $case has no hold job (run its study's T_c3 search first)" >&2; exit 2; }
 for m in "$@"; do
   if [ "$variants" != probe ]; then
