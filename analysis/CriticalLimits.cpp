@@ -20,9 +20,19 @@ double tCritical99( int dof )
 }
 } // namespace
 
-Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor )
+namespace
 {
-    Trend tr;
+// The block means of y over [t.front(), t.back()] in `blocks` equal-time blocks (empty blocks
+// skipped; NaN samples skipped).
+struct BlockMeans
+{
+    std::vector<double> t, y;
+    double duration = 0;
+};
+
+BlockMeans blockMeans( const std::vector<double>& t, const std::vector<double>& y, int blocks )
+{
+    BlockMeans b;
     std::vector<double> tt, yy;
     for ( std::size_t k = 0; k < t.size() && k < y.size(); ++k )
         if ( std::isfinite( y[k] ) )
@@ -31,26 +41,34 @@ Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, in
             yy.push_back( y[k] );
         }
     if ( tt.size() < 4 || blocks < 3 )
-        return tr;
+        return b;
     const double t0 = tt.front(), t1 = tt.back(), width = ( t1 - t0 ) / blocks;
-    std::vector<double> bt, by;
-    for ( int b = 0; b < blocks; ++b )
+    b.duration = t1 - t0;
+    for ( int k = 0; k < blocks; ++k )
     {
         double st = 0, sy = 0;
         int n = 0;
-        for ( std::size_t k = 0; k < tt.size(); ++k )
-            if ( tt[k] >= t0 + b * width && ( tt[k] < t0 + ( b + 1 ) * width || ( b == blocks - 1 && tt[k] <= t1 ) ) )
+        for ( std::size_t i = 0; i < tt.size(); ++i )
+            if ( tt[i] >= t0 + k * width && ( tt[i] < t0 + ( k + 1 ) * width || ( k == blocks - 1 && tt[i] <= t1 ) ) )
             {
-                st += tt[k];
-                sy += yy[k];
+                st += tt[i];
+                sy += yy[i];
                 ++n;
             }
         if ( n > 0 )
         {
-            bt.push_back( st / n );
-            by.push_back( sy / n );
+            b.t.push_back( st / n );
+            b.y.push_back( sy / n );
         }
     }
+    return b;
+}
+
+// Least-squares line through the points (bt, by): slope, its standard error from the residuals
+// (m - 2 degrees of freedom), t, and the change over `duration`.
+Trend fitTrend( const std::vector<double>& bt, const std::vector<double>& by, double duration, double floor )
+{
+    Trend tr;
     const int m = static_cast<int>( bt.size() );
     if ( m < 3 )
         return tr;
@@ -77,9 +95,74 @@ Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, in
     tr.t = tr.stderr_slope > 0 ? tr.slope / tr.stderr_slope : ( tr.slope != 0 ? INFINITY : 0.0 );
     if ( tr.slope < 0 && std::isinf( tr.t ) )
         tr.t = -INFINITY;
-    tr.change = tr.slope * ( t1 - t0 );
+    tr.change = tr.slope * duration;
     tr.significant = std::abs( tr.t ) > tCritical99( m - 2 ) && std::abs( tr.change ) > floor;
     return tr;
+}
+} // namespace
+
+Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor )
+{
+    const BlockMeans b = blockMeans( t, y, blocks );
+    return fitTrend( b.t, b.y, b.duration, floor );
+}
+
+StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor )
+{
+    StepFit f;
+    std::vector<double> tt, yy;
+    for ( std::size_t k = 0; k < t.size() && k < y.size(); ++k )
+        if ( std::isfinite( y[k] ) )
+        {
+            tt.push_back( t[k] );
+            yy.push_back( y[k] );
+        }
+    const int n = static_cast<int>( tt.size() );
+    if ( n < 4 )
+        return f;
+    // y - mean = b u + s H_k (u = t - mean t, H_k = 1 from sample k on), for every k: the normal
+    // equations from suffix sums, the residual sum of squares |y|^2 - c . X^T y; the smallest wins.
+    double mt = 0, my = 0;
+    for ( int i = 0; i < n; ++i )
+    {
+        mt += tt[i] / n;
+        my += yy[i] / n;
+    }
+    double suu = 0, suy = 0, syy = 0;
+    for ( int i = 0; i < n; ++i )
+    {
+        const double u = tt[i] - mt, v = yy[i] - my;
+        suu += u * u;
+        suy += u * v;
+        syy += v * v;
+    }
+    double best = INFINITY, hu = 0, hy = 0; // suffix sums of u and y - mean from sample k
+    int best_k = -1;
+    for ( int k = n - 1; k >= 1; --k )
+    {
+        hu += tt[k] - mt;
+        hy += yy[k] - my;
+        const double h = n - k, sh = h - h * h / n; // H's column with its mean taken out
+        const double shu = hu, shy = hy; // (u and y - mean have mean zero: no correction)
+        const double det = suu * sh - shu * shu;
+        if ( !( det > 1e-12 * suu * sh ) )
+            continue;
+        const double b = ( suy * sh - shu * shy ) / det, s = ( suu * shy - shu * suy ) / det;
+        const double rss = syy - b * suy - s * shy;
+        if ( rss < best )
+        {
+            best = rss;
+            best_k = k;
+            f.step = s;
+        }
+    }
+    if ( best_k < 0 )
+        return f;
+    f.at_s = 0.5 * ( tt[best_k - 1] + tt[best_k] );
+    for ( int i = best_k; i < n; ++i )
+        yy[i] -= f.step;
+    f.without = blockTrend( tt, yy, blocks, floor );
+    return f;
 }
 
 CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>& theta, const std::vector<double>& eta,
@@ -105,7 +188,17 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     v.theta_max = blockTrend( ta, ya, o.blocks, o.theta_floor_deg );
     v.eta_b = blockTrend( tb, yb, o.blocks, o.eta_floor );
     v.coordination = blockTrend( tc, yc, o.blocks, o.coordination_floor );
-    char buf[200];
+    // A fall of the coordination number carried by one event is a rearrangement, not creep: contacts
+    // open in batches (a grain settling into a new seat opens ~10-20 of a 2000-sphere pile's ~4000 at
+    // once), and such a step in mid-hold reads as a significant trend. The fall counts as creep only
+    // when the trend is still significant with the best-fitting single step taken out.
+    if ( v.coordination.significant && v.coordination.slope < 0 && o.coordination_events )
+    {
+        v.coordination_event = bestStep( tc, yc, o.blocks, o.coordination_floor );
+        const Trend& rest = v.coordination_event.without;
+        v.coordination_one_event = !( rest.significant && rest.slope < 0 );
+    }
+    char buf[400];
     auto flag = [&]( const Trend& tr, bool failure_direction, const char* name, const char* unit )
     {
         if ( v.creeping || !tr.significant || !failure_direction )
@@ -117,9 +210,20 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     };
     flag( v.theta_max, v.theta_max.slope > 0, "theta_max", " deg" );
     flag( v.eta_b, v.eta_b.slope < 0, "eta_B", "" );
-    flag( v.coordination, v.coordination.slope < 0, "coordination number", "" );
+    flag( v.coordination, v.coordination.slope < 0 && !v.coordination_one_event, "coordination number", "" );
     if ( !v.creeping )
+    {
         v.reason = "no significant trend of theta_max, eta_B or the coordination number in a failure direction";
+        if ( v.coordination_one_event )
+        {
+            const StepFit& e = v.coordination_event;
+            std::snprintf( buf, sizeof buf,
+                           " (the coordination number fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of "
+                           "the hold: one rearrangement; without the step %+.4g, t = %.3g)",
+                           v.coordination.change, v.coordination.t, e.step, e.at_s, e.without.change, e.without.t );
+            v.reason += buf;
+        }
+    }
     return v;
 }
 

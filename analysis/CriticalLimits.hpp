@@ -18,9 +18,21 @@ struct Trend
     bool significant = false; // |t| above the two-sided 1% critical value and |change| above the floor
 };
 
+// The single step that, with a straight line, fits a series best (least squares over every split
+// between two samples): its size, its time (midway between the two samples, from the start of the
+// series), and the block trend of the series with the step taken out (the samples after it shifted
+// back by it).
+struct StepFit
+{
+    double step = 0, at_s = 0;
+    Trend without;
+};
+
 struct CreepVerdict
 {
     Trend theta_max, eta_b, coordination;
+    StepFit coordination_event;          // fitted when the coordination number falls significantly
+    bool coordination_one_event = false; // ... and without that step it does not: not counted as creep
     bool creeping = false; // a significant trend in a failure direction (theta up, eta_B or CN down)
     std::string reason;    // which quantity, with its change and t
 };
@@ -32,9 +44,11 @@ struct CreepTestOptions
     double theta_floor_deg = 0.5;     // smallest change over the interval that counts as creep
     double eta_floor = 2e-4;          // (a fifth of T_c2's 1e-3)
     double coordination_floor = 0.02;
+    bool coordination_events = true; // a CN fall carried by one event (see creepTest) is not creep
 };
 
 Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
+StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
 
 // t: times of the hold-phase rows (from the start of the hold); NaN entries are skipped.
 CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>& theta_max_deg,

@@ -114,6 +114,68 @@ TEST( CreepTest, StableHoldsAreStableAndCreepIsCaught )
     EXPECT_FALSE( creepTest( tiny.t, tiny.theta, tiny.eta, tiny.cn ).creeping );
 }
 
+// Contacts open in batches: a 2000-sphere pile's coordination number moves by ~0.001 between
+// outputs and, when one grain settles into a new seat, by 0.02-0.05 at once (docs/studies.md, "A
+// creep must be confirmed"). These holds have that noise; `steps` lists (time, fall).
+Hold contactHold( std::uint64_t seed, double cn_trend, const std::vector<std::pair<double, double>>& steps )
+{
+    Hold h = hold( seed, 0, 0, 0 );
+    Random r( seed + 1000 );
+    for ( std::size_t k = 0; k < h.t.size(); ++k )
+    {
+        double cn = 4.0 + 0.003 * gauss( r ) + cn_trend * h.t[k] / 20000.0;
+        for ( const auto& s : steps )
+            if ( h.t[k] > s.first )
+                cn += s.second;
+        h.cn[k] = cn;
+    }
+    return h;
+}
+
+TEST( CreepTest, OneRearrangementIsNotCreep )
+{
+    CreepTestOptions counting_it;
+    counting_it.coordination_events = false;
+    // One fall of 0.04 (twice the floor) at several places in the middle of the analysed two thirds
+    // of the hold (a step near either end of it is no significant trend even without the rule):
+    // a significant trend by itself, but carried by one event.
+    for ( double at : { 11000.0, 12000.0, 13350.0, 15500.0 } )
+    {
+        const Hold h = contactHold( 21, 0, { { at, -0.04 } } );
+        const CreepVerdict old = creepTest( h.t, h.theta, h.eta, h.cn, counting_it );
+        EXPECT_TRUE( old.creeping ) << "step at " << at << " s: " << old.reason; // what the test guards against
+        const CreepVerdict v = creepTest( h.t, h.theta, h.eta, h.cn );
+        EXPECT_FALSE( v.creeping ) << "step at " << at << " s: " << v.reason;
+        EXPECT_TRUE( v.coordination_one_event );
+        EXPECT_NEAR( v.coordination_event.step, -0.04, 0.004 ) << at;
+        EXPECT_NEAR( v.coordination_event.at_s, at, 60.0 ) << at;
+        EXPECT_NE( v.reason.find( "one rearrangement" ), std::string::npos ) << v.reason;
+    }
+}
+
+TEST( CreepTest, GradualOrRepeatedContactLossIsCreep )
+{
+    // A steady loss of 0.08 over the hold (0.053 over the analysed part) under the noisier CN of
+    // hold() (0.02 a sample): every realisation creeps, as without the event rule.
+    for ( std::uint64_t seed = 31; seed <= 40; ++seed )
+    {
+        const Hold h = hold( seed, 0, 0, -0.08 );
+        const CreepVerdict v = creepTest( h.t, h.theta, h.eta, h.cn );
+        EXPECT_TRUE( v.creeping ) << "seed " << seed << ": " << v.reason;
+        EXPECT_FALSE( v.coordination_one_event ) << seed;
+    }
+    // Two rearrangements in the analysed part: the loss goes on.
+    const Hold two = contactHold( 22, 0, { { 11000.0, -0.04 }, { 15500.0, -0.04 } } );
+    CreepVerdict v = creepTest( two.t, two.theta, two.eta, two.cn );
+    EXPECT_TRUE( v.creeping ) << v.reason;
+    // A creep with a collapse in it (the largest event is most of the fall, but the loss beside it
+    // is a trend of its own).
+    const Hold collapse = contactHold( 23, -0.1, { { 14000.0, -0.15 } } );
+    v = creepTest( collapse.t, collapse.theta, collapse.eta, collapse.cn );
+    EXPECT_TRUE( v.creeping ) << v.reason;
+    EXPECT_NEAR( v.coordination_event.step, -0.15, 0.02 );
+}
+
 TEST( KappaFit, RecoversKappaAndTheCriticalDensity )
 {
     const double kappa = 0.78;
