@@ -142,13 +142,14 @@ StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, in
     {
         hu += tt[k] - mt;
         hy += yy[k] - my;
-        const double h = n - k, sh = h - h * h / n; // H's column with its mean taken out
-        const double shu = hu, shy = hy; // (u and y - mean have mean zero: no correction)
-        const double det = suu * sh - shu * shu;
+        // H's column with its mean taken out: its square sums to sh, its products with u and y -
+        // mean are hu and hy (those have mean zero).
+        const double h = n - k, sh = h - h * h / n;
+        const double det = suu * sh - hu * hu;
         if ( !( det > 1e-12 * suu * sh ) )
             continue;
-        const double b = ( suy * sh - shu * shy ) / det, s = ( suu * shy - shu * suy ) / det;
-        const double rss = syy - b * suy - s * shy;
+        const double b = ( suy * sh - hu * hy ) / det, s = ( suu * hy - hu * suy ) / det;
+        const double rss = syy - b * suy - s * hy;
         if ( rss < best )
         {
             best = rss;

@@ -33,8 +33,8 @@ struct CreepVerdict
     Trend theta_max, eta_b, coordination;
     StepFit coordination_event;          // fitted when the coordination number falls significantly
     bool coordination_one_event = false; // ... and without that step it does not: not counted as creep
-    bool creeping = false; // a significant trend in a failure direction (theta up, eta_B or CN down)
-    std::string reason;    // which quantity, with its change and t
+    bool creeping = false;               // a significant trend in a failure direction (theta up, eta_B or CN down)
+    std::string reason;                  // which quantity, with its change and t
 };
 
 struct CreepTestOptions
