@@ -22,6 +22,30 @@ double tCritical99( int dof )
 
 namespace
 {
+// The samples (t, y) whose y is finite.
+void finiteSamples( const std::vector<double>& t, const std::vector<double>& y, std::vector<double>& tt,
+                    std::vector<double>& yy )
+{
+    for ( std::size_t k = 0; k < t.size() && k < y.size(); ++k )
+        if ( std::isfinite( y[k] ) )
+        {
+            tt.push_back( t[k] );
+            yy.push_back( y[k] );
+        }
+}
+
+// The means of two series of the same length.
+void means( const std::vector<double>& a, const std::vector<double>& b, double& ma, double& mb )
+{
+    ma = mb = 0;
+    const double n = static_cast<double>( a.size() );
+    for ( std::size_t k = 0; k < a.size(); ++k )
+    {
+        ma += a[k] / n;
+        mb += b[k] / n;
+    }
+}
+
 // The block means of y over [t.front(), t.back()] in `blocks` equal-time blocks (empty blocks
 // skipped; NaN samples skipped).
 struct BlockMeans
@@ -34,12 +58,7 @@ BlockMeans blockMeans( const std::vector<double>& t, const std::vector<double>& 
 {
     BlockMeans b;
     std::vector<double> tt, yy;
-    for ( std::size_t k = 0; k < t.size() && k < y.size(); ++k )
-        if ( std::isfinite( y[k] ) )
-        {
-            tt.push_back( t[k] );
-            yy.push_back( y[k] );
-        }
+    finiteSamples( t, y, tt, yy );
     if ( tt.size() < 4 || blocks < 3 )
         return b;
     const double t0 = tt.front(), t1 = tt.back(), width = ( t1 - t0 ) / blocks;
@@ -72,12 +91,8 @@ Trend fitTrend( const std::vector<double>& bt, const std::vector<double>& by, do
     const int m = static_cast<int>( bt.size() );
     if ( m < 3 )
         return tr;
-    double mt = 0, my = 0;
-    for ( int b = 0; b < m; ++b )
-    {
-        mt += bt[b] / m;
-        my += by[b] / m;
-    }
+    double mt, my;
+    means( bt, by, mt, my );
     double sxx = 0, sxy = 0;
     for ( int b = 0; b < m; ++b )
     {
@@ -111,23 +126,14 @@ StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, in
 {
     StepFit f;
     std::vector<double> tt, yy;
-    for ( std::size_t k = 0; k < t.size() && k < y.size(); ++k )
-        if ( std::isfinite( y[k] ) )
-        {
-            tt.push_back( t[k] );
-            yy.push_back( y[k] );
-        }
+    finiteSamples( t, y, tt, yy );
     const int n = static_cast<int>( tt.size() );
     if ( n < 4 )
         return f;
     // y - mean = b u + s H_k (u = t - mean t, H_k = 1 from sample k on), for every k: the normal
     // equations from suffix sums, the residual sum of squares |y|^2 - c . X^T y; the smallest wins.
-    double mt = 0, my = 0;
-    for ( int i = 0; i < n; ++i )
-    {
-        mt += tt[i] / n;
-        my += yy[i] / n;
-    }
+    double mt, my;
+    means( tt, yy, mt, my );
     double suu = 0, suy = 0, syy = 0;
     for ( int i = 0; i < n; ++i )
     {
