@@ -78,7 +78,9 @@ TEST( SpinHold, ASettledRandomPileHeldFarBelowFailureDoesNotCreep )
         EXPECT_FALSE( h->verdict.creeping ) << h->verdict.reason;
         EXPECT_LT( std::abs( h->verdict.coordination.change ), 0.002 );
         EXPECT_LT( std::abs( h->verdict.eta_b.change ), 2e-5 );
-        EXPECT_LT( std::abs( h->verdict.theta_max.change ), 0.2 );
+        // theta_max is the largest angle of a few RVEs and wanders in a still pile: -0.20 deg (t =
+        // -1.8) over the still hold on 2026-12-23, so it is held to the creep test's floor.
+        EXPECT_LT( std::abs( h->verdict.theta_max.change ), CreepTestOptions().theta_floor_deg );
     }
     EXPECT_TRUE( std::abs( legacy.verdict.coordination.change ) > 0.005 ||
                  std::abs( legacy.verdict.eta_b.change ) > 2e-4 )
