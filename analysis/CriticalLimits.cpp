@@ -122,7 +122,7 @@ Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, in
     return fitTrend( b.t, b.y, b.duration, floor );
 }
 
-StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor )
+StepFit bestFall( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor )
 {
     StepFit f;
     std::vector<double> tt, yy;
@@ -156,7 +156,7 @@ StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, in
             continue;
         const double b = ( suy * sh - hu * hy ) / det, s = ( suu * hy - hu * suy ) / det;
         const double rss = syy - b * suy - s * hy;
-        if ( rss < best )
+        if ( s < 0 && rss < best )
         {
             best = rss;
             best_k = k;
@@ -198,10 +198,11 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     // A fall of the coordination number carried by one event is a rearrangement, not creep: contacts
     // open in batches (a grain settling into a new seat opens ~10-20 of a 2000-sphere pile's ~4000 at
     // once), and such a step in mid-hold reads as a significant trend. The fall counts as creep only
-    // when the trend is still significant with the best-fitting single step taken out.
+    // when the trend is still significant with the best-fitting single fall taken out (a rise taken out
+    // instead would steepen the fall, not explain it).
     if ( v.coordination.significant && v.coordination.slope < 0 && o.coordination_events )
     {
-        v.coordination_event = bestStep( tc, yc, o.blocks, o.coordination_floor );
+        v.coordination_event = bestFall( tc, yc, o.blocks, o.coordination_floor );
         const Trend& rest = v.coordination_event.without;
         v.coordination_one_event = !( rest.significant && rest.slope < 0 );
     }

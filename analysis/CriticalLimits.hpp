@@ -18,10 +18,10 @@ struct Trend
     bool significant = false; // |t| above the two-sided 1% critical value and |change| above the floor
 };
 
-// The single step that, with a straight line, fits a series best (least squares over every split
-// between two samples): its size, its time (midway between the two samples, from the start of the
-// series), and the block trend of the series with the step taken out (the samples after it shifted
-// back by it).
+// The single fall (a downward step) that, with a straight line, fits a series best (least squares
+// over every split between two samples; splits whose best step is a rise are skipped): its size, its time (midway
+// between the two samples, from the start of the series), and the block trend of the series with the step taken out
+// (the samples after it shifted back by it).
 struct StepFit
 {
     double step = 0, at_s = 0;
@@ -48,7 +48,7 @@ struct CreepTestOptions
 };
 
 Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
-StepFit bestStep( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
+StepFit bestFall( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
 
 // t: times of the hold-phase rows (from the start of the hold); NaN entries are skipped.
 CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>& theta_max_deg,
