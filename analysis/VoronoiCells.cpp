@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 
 namespace rubble
 {
@@ -49,9 +50,11 @@ class BoundaryWall : public voro::wall
     double _reach;
     int _id = 0;
 };
+
 } // namespace
 
-VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape )
+VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape,
+                            Tessellation kind )
 {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = x.size();
@@ -119,28 +122,44 @@ VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double
     // A cell lies within a few particle spacings of its particle; deeper cells are not cut.
     const double reach = 8.0 * r_max;
     const int chunks = std::max( 1, Kokkos::DefaultHostExecutionSpace::concurrency() );
-    Kokkos::parallel_for( "rubble::voronoi_cells", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>( 0, chunks ),
-                          [&]( int chunk )
-                          {
-                              voro::container con( lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, nx, ny, nz, false, false, false,
-                                                   8 );
-                              BoundaryWall wall( out.depth, normal, reach );
-                              con.add_wall( wall );
-                              for ( std::size_t i = 0; i < n; ++i )
-                                  con.put( static_cast<int>( i ), x[i].x, x[i].y, x[i].z );
-                              voro::voronoicell cell;
-                              voro::c_loop_all loop( con );
-                              if ( loop.start() )
-                                  do
-                                  {
-                                      const int id = loop.pid();
-                                      if ( id % chunks != chunk )
-                                          continue;
-                                      wall.setParticle( id );
-                                      if ( con.compute_cell( cell, loop ) )
-                                          out.volume[id] = cell.volume();
-                                  } while ( loop.inc() );
-                          } );
+    // One chunk's cells in a container of every particle (voro::container or container_poly).
+    auto cells = [&]( auto& con, int chunk )
+    {
+        BoundaryWall wall( out.depth, normal, reach );
+        con.add_wall( wall );
+        for ( std::size_t i = 0; i < n; ++i )
+            if constexpr ( std::is_same_v<std::decay_t<decltype( con )>, voro::container_poly> )
+                con.put( static_cast<int>( i ), x[i].x, x[i].y, x[i].z, radius[i] );
+            else
+                con.put( static_cast<int>( i ), x[i].x, x[i].y, x[i].z );
+        voro::voronoicell cell;
+        voro::c_loop_all loop( con );
+        if ( loop.start() )
+            do
+            {
+                const int id = loop.pid();
+                if ( id % chunks != chunk )
+                    continue;
+                wall.setParticle( id );
+                if ( con.compute_cell( cell, loop ) )
+                    out.volume[id] = cell.volume();
+            } while ( loop.inc() );
+    };
+    Kokkos::parallel_for(
+        "rubble::voronoi_cells", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>( 0, chunks ),
+        [&]( int chunk )
+        {
+            if ( kind == Tessellation::radical )
+            {
+                voro::container_poly con( lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, nx, ny, nz, false, false, false, 8 );
+                cells( con, chunk );
+            }
+            else
+            {
+                voro::container con( lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, nx, ny, nz, false, false, false, 8 );
+                cells( con, chunk );
+            }
+        } );
     out.seconds = std::chrono::duration<double>( std::chrono::steady_clock::now() - t0 ).count();
     return out;
 }

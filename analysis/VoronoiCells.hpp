@@ -8,6 +8,13 @@
 // surface, are bounded by their neighbours only, so eta_B (internal particles only) does not
 // depend on this choice. Without a shape, the boundary is the sphere that holds all particles.
 // Cells are computed on all host threads, each with its own container over all particles.
+//
+// Two tessellations: `plain` (the paper's: each cell the points nearer to its particle's centre)
+// and `radical` (Laguerre/power cells: nearer in power distance |X - x_i|^2 - r_i^2, so the
+// boundary between two touching spheres is their common tangent plane). For equal radii they are
+// the same cells. In a mixture a plain cell can be smaller than its own sphere (the bisector of a
+// boulder and a small neighbour cuts through the boulder: eta_i up to ~4.6 in the PPC pile), a
+// radical cell holds its sphere (eta_i <= 1 up to the contacts' overlaps).
 #include "ShapeModel.hpp"
 
 #include <vector>
@@ -21,7 +28,14 @@ struct VoronoiResult
     double seconds = 0;         // wall time of the tessellation
 };
 
-VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape );
+enum class Tessellation
+{
+    plain,
+    radical
+};
+
+VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape,
+                            Tessellation kind = Tessellation::plain );
 
 // eta_i = 4/3 pi r_i^3 / V_i (Eq. 13), the local packing fraction of one cell (0 without a cell).
 double localPackingFraction( double radius, double cell_volume );

@@ -48,6 +48,51 @@ TEST( VoronoiCells, LatticePackingFractionsAreExact )
     EXPECT_GT( n, 500u );
 }
 
+// A cubic lattice of boulders (radius a/2, touching along the edges) with a small sphere in every
+// cube's centre: the plain cells are the body-centred lattice's truncated octahedra, a^3/2 each
+// whatever the radii, so a boulder's eta is pi/3 > 1; radical cells share the same a^3 per pair
+// with each sphere inside its own cell.
+TEST( VoronoiCells, RadicalCellsHoldTheirSpheresInAMixture )
+{
+    const double a = 2.0;
+    for ( double r_small : { 1.0, 0.4 } )
+    {
+        std::vector<Vec3> x;
+        std::vector<double> r;
+        for ( int i = -7; i <= 7; ++i )
+            for ( int j = -7; j <= 7; ++j )
+                for ( int k = -7; k <= 7; ++k )
+                    if ( i * i + j * j + k * k <= 49 )
+                    {
+                        x.emplace_back( a * i, a * j, a * k );
+                        r.push_back( 0.5 * a );
+                        x.emplace_back( a * ( i + 0.5 ), a * ( j + 0.5 ), a * ( k + 0.5 ) );
+                        r.push_back( r_small );
+                    }
+        const VoronoiResult plain = voronoiCells( x, r, nullptr, Tessellation::plain );
+        const VoronoiResult radical = voronoiCells( x, r, nullptr, Tessellation::radical );
+        std::size_t interior = 0;
+        for ( std::size_t i = 0; i + 1 < x.size(); i += 2 )
+        {
+            if ( plain.depth[i] < 4 * a || plain.depth[i + 1] < 4 * a )
+                continue;
+            ++interior;
+            EXPECT_NEAR( plain.volume[i], 0.5 * a * a * a, 1e-9 );
+            EXPECT_NEAR( radical.volume[i] + radical.volume[i + 1], a * a * a, 1e-9 ); // the same space per pair
+            if ( r_small == 0.5 * a )                                                  // equal radii: the same cells
+                EXPECT_NEAR( radical.volume[i], plain.volume[i], 1e-9 );
+            else
+            {
+                EXPECT_NEAR( localPackingFraction( r[i], plain.volume[i] ), units::pi / 3, 1e-9 ); // > 1
+                EXPECT_LT( localPackingFraction( r[i], radical.volume[i] ), 1.0 );
+                EXPECT_LT( localPackingFraction( r[i + 1], radical.volume[i + 1] ), 1.0 );
+                EXPECT_GT( radical.volume[i], plain.volume[i] );
+            }
+        }
+        EXPECT_GT( interior, 150u ) << r_small;
+    }
+}
+
 TEST( PrincipalAxes, RotatedParticleEllipsoid )
 {
     const double a = 300, b = 200, c = 100, r = 5;

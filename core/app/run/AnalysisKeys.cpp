@@ -25,7 +25,14 @@ std::vector<ConfigKey> analysisConfigKeys()
                   "diagnostics row. 600 s keeps a 50,000-particle pass (~0.8 s) below 10% of a run at dt ~0.5 s.",
                   0.0, inf ),
         intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
-                1e9 ) };
+                1e9 ),
+        stringKey( "analysis.tessellation", "plain",
+                   "The cells of Eqs. 13-15: 'plain' Voronoi cells (the paper's; Voro++ container) or 'radical' "
+                   "(Laguerre/power) cells, whose faces between two spheres are their radical planes (Voro++ "
+                   "container_poly). The same for equal radii; for a mixture a plain cell can be smaller than its "
+                   "sphere (eta_i > 1 for boulders), a radical cell holds it (docs/physics.md, 'Packing of a "
+                   "mixture').",
+                   { "plain", "radical" } ) };
 }
 
 AnalysisParams AnalysisParams::fromConfig( const Config& c )
@@ -35,6 +42,7 @@ AnalysisParams AnalysisParams::fromConfig( const Config& c )
     p.interval_s = c.getFloat( "analysis.interval_s" );
     p.internal_depth_m = c.getFloat( "analysis.internal_depth_m" );
     p.rve_particles = static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) );
+    p.radical = c.getString( "analysis.tessellation" ) == "radical";
     return p;
 }
 } // namespace rubble

@@ -70,6 +70,7 @@ GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<Triangl
 {
     const AnalysisParams a = AnalysisParams::fromConfig( c );
     _rve_particles = a.rve_particles;
+    _tessellation = a.radical ? Tessellation::radical : Tessellation::plain;
     double r_max = 0;
     for ( Index i = 0; i < h.numOwned(); ++i )
         r_max = std::max( r_max, h.radius( i ) );
@@ -114,7 +115,7 @@ GranularRow GranularDiagnostics::compute( const HostState& h, const ForceField& 
                       R[2] * d.x + R[5] * d.y + R[8] * d.z );
         radius[i] = h.radius( i );
     }
-    const VoronoiResult vor = voronoiCells( xb, radius, _shape ? &*_shape : nullptr );
+    const VoronoiResult vor = voronoiCells( xb, radius, _shape ? &*_shape : nullptr, _tessellation );
     std::size_t internal = 0;
     row.eta_b = internalPackingFraction( vor, radius, _internal_depth, internal, member );
     row.internal = double( internal );

@@ -9,6 +9,7 @@
 
 #include "analysis/GranularStress.hpp"
 #include "analysis/ShapeModel.hpp"
+#include "analysis/VoronoiCells.hpp"
 
 #include <memory>
 #include <optional>
@@ -52,6 +53,7 @@ class GranularDiagnostics
     std::optional<TriangleMesh> _shape;
     double _internal_depth = 0;
     std::size_t _rve_particles = 300;
+    Tessellation _tessellation = Tessellation::plain;
 };
 
 // Too coarse to mean anything: eta_B averages the internal particles (deeper than the internal

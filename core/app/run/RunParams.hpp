@@ -49,6 +49,7 @@ struct AnalysisParams
     bool enabled = true;
     double interval_s = 0, internal_depth_m = 0; // internal_depth_m 0: 2 r_max
     std::size_t rve_particles = 0;
+    bool radical = false; // analysis.tessellation = "radical"
     static AnalysisParams fromConfig( const Config& c );
 };
 } // namespace rubble
