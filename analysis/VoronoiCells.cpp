@@ -50,7 +50,6 @@ class BoundaryWall : public voro::wall
     double _reach;
     int _id = 0;
 };
-
 } // namespace
 
 VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape,
