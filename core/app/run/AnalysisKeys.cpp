@@ -42,7 +42,7 @@ AnalysisParams AnalysisParams::fromConfig( const Config& c )
     p.interval_s = c.getFloat( "analysis.interval_s" );
     p.internal_depth_m = c.getFloat( "analysis.internal_depth_m" );
     p.rve_particles = static_cast<std::size_t>( c.getInt( "analysis.rve_particles" ) );
-    p.radical = c.getString( "analysis.tessellation" ) == "radical";
+    p.tessellation = c.getString( "analysis.tessellation" ) == "radical" ? Tessellation::radical : Tessellation::plain;
     return p;
 }
 } // namespace rubble

@@ -70,7 +70,7 @@ GranularDiagnostics::GranularDiagnostics( const Config& c, std::optional<Triangl
 {
     const AnalysisParams a = AnalysisParams::fromConfig( c );
     _rve_particles = a.rve_particles;
-    _tessellation = a.radical ? Tessellation::radical : Tessellation::plain;
+    _tessellation = a.tessellation;
     double r_max = 0;
     for ( Index i = 0; i < h.numOwned(); ++i )
         r_max = std::max( r_max, h.radius( i ) );

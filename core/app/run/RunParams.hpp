@@ -3,6 +3,7 @@
 // beside its keys (RunKeys.cpp, InitialKeys.cpp, AnalysisKeys.cpp; the spin keys: SpinParams;
 // gravity, contact, walls: ForceFieldParams; build: BuildParams):
 // every key is read in one place, and code passes these structs instead of the whole Config.
+#include "analysis/VoronoiCells.hpp"
 #include "core/Config.hpp"
 
 #include <cstddef>
@@ -49,7 +50,7 @@ struct AnalysisParams
     bool enabled = true;
     double interval_s = 0, internal_depth_m = 0; // internal_depth_m 0: 2 r_max
     std::size_t rve_particles = 0;
-    bool radical = false; // analysis.tessellation = "radical"
+    Tessellation tessellation = Tessellation::plain; // analysis.tessellation
     static AnalysisParams fromConfig( const Config& c );
 };
 } // namespace rubble
