@@ -16,6 +16,7 @@
 // boulder and a small neighbour cuts through the boulder: eta_i up to ~4.6 in the PPC pile), a
 // radical cell holds its sphere (eta_i <= 1 up to the contacts' overlaps).
 #include "ShapeModel.hpp"
+#include "Tessellation.hpp"
 
 #include <vector>
 
@@ -26,12 +27,6 @@ struct VoronoiResult
     std::vector<double> volume; // m^3 per particle; 0 = no cell
     std::vector<double> depth;  // m below the boundary (positive inside)
     double seconds = 0;         // wall time of the tessellation
-};
-
-enum class Tessellation
-{
-    plain,
-    radical
 };
 
 VoronoiResult voronoiCells( const std::vector<Vec3>& x, const std::vector<double>& radius, const TriangleMesh* shape,

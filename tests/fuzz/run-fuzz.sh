@@ -66,7 +66,10 @@ case $target in
   *) echo "unknown fuzz target '$target' (accepted: config, mesh, checkpoint)"; exit 2 ;;
 esac
 bin=$work/fuzz_$target
-if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null)" ]; then
+# Rebuilt when a source or any header of the project is newer than the binary (a header change
+# alone, e.g. a new include, must not leave a stale binary passing here and failing on a fresh clone).
+headers=$(find "$root/core" "$root/analysis" "$root/kernels" "$root/tree" "$root/contact" -name '*.hpp' -newer "$bin" 2>/dev/null)
+if [ ! -x "$bin" ] || [ -n "$(find "${sources[@]}" -newer "$bin" 2>/dev/null)" ] || [ -n "$headers" ]; then
   "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$root" "${sources[@]}" "${extra[@]}" -o "$bin" || { echo "FAIL: building $bin"; exit 1; }
 fi

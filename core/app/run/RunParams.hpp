@@ -3,7 +3,7 @@
 // beside its keys (RunKeys.cpp, InitialKeys.cpp, AnalysisKeys.cpp; the spin keys: SpinParams;
 // gravity, contact, walls: ForceFieldParams; build: BuildParams):
 // every key is read in one place, and code passes these structs instead of the whole Config.
-#include "analysis/VoronoiCells.hpp"
+#include "analysis/Tessellation.hpp"
 #include "core/Config.hpp"
 
 #include <cstddef>
