@@ -151,6 +151,20 @@ def snapshots(run_dir):
     return snaps
 
 
+def tabulated_t_c3(study_dir, case):
+    """T_c3 (h) of CASE in the study's table.csv, or None (no table, no column, or not found)."""
+    table = os.path.join(study_dir, "table.csv")
+    if not os.path.exists(table):
+        return None
+    for r in csv.DictReader(open(table)):
+        if r.get("case") == case and r.get("t_c3_h"):
+            try:
+                return float(r["t_c3_h"])
+            except ValueError:
+                return None
+    return None
+
+
 def study_holds(study_dir, only):
     table = os.path.join(study_dir, "holds.csv")
     if not os.path.exists(table):
@@ -164,11 +178,17 @@ def study_holds(study_dir, only):
         if not failed:
             print(f"plot-failure: {case}: no hold failed (T_c3 above the window): nothing past T_c3 to show")
             continue
-        # T_c3 is the shortest period whose hold was stable; past it (faster spin) is the failing hold
-        # with the longest period.
-        past = max(failed)
-        stable = [p for p, v in held if v == "stable" and p > past]
-        marks = [past] + ([min(stable)] if stable else [])
+        # T_c3 as the study's search decided it (table.csv: with non-monotone verdicts the shortest
+        # stable mark above a confirmed creep, docs/studies.md); past it (faster spin) the failing hold
+        # just shorter. Without a table: the shortest stable period above the longest failing one.
+        t_c3 = tabulated_t_c3(study_dir, case)
+        if t_c3 is not None and any(v != "stable" for p, v in held if p < t_c3 - 1e-9):
+            past = max(p for p, v in held if v != "stable" and p < t_c3 - 1e-9)
+            marks = [past, t_c3]
+        else:
+            past = max(failed)
+            stable = [p for p, v in held if v == "stable" and p > past]
+            marks = [past] + ([min(stable)] if stable else [])
         for mark in marks:
             yield case, mark, os.path.join(study_dir, case, f"hold_T{mark:.4f}h")
 
