@@ -3,6 +3,7 @@
 #include "TestHelpers.hpp"
 
 #include "core/Error.hpp"
+#include "core/Hdf5File.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/GranularDiagnostics.hpp"
 #include "core/app/run/JobFolder.hpp"
@@ -10,6 +11,7 @@
 #include "core/app/study/StudyFile.hpp"
 #include "core/app/study/StudyPlan.hpp"
 #include "core/app/study/StudyTable.hpp"
+#include "core/app/study/Tc3Checks.hpp"
 
 #include <gtest/gtest.h>
 
@@ -470,6 +472,74 @@ TEST( StudyFile, BadInputNamesTheFileKeyAndWhatIsAccepted )
     EXPECT_NE( err( "[study]\nbase = \"nospin.toml\"\n[[case]]\nname = \"a\"\n" ).find( "spin.enabled" ),
                std::string::npos );
     EXPECT_NE( err( head + "[cases]\n" ).find( "unknown table 'cases'" ), std::string::npos );
+    // Convergence checks: the names accepted, each once.
+    const std::string c = err( head + "convergence = [\"dt2\", \"kn2\"]\n[[case]]\nname = \"a\"\n" );
+    EXPECT_NE( c.find( "convergence = [..., \"kn2\", ...]: unknown check; accepted: \"dt2\"" ), std::string::npos )
+        << c;
+    EXPECT_NE( err( head + "convergence = [\"an2\", \"an2\"]\n[[case]]\nname = \"a\"\n" ).find( "twice" ),
+               std::string::npos );
+    EXPECT_EQ( parseStudy( head + "convergence = [\"long\", \"dt2\"]\n[[case]]\nname = \"a\"\n", dir + "/s.toml", dir )
+                   .convergence,
+               ( std::vector<std::string>{ "long", "dt2" } ) );
+}
+
+TEST( Tc3Checks, EachCheckRefinesOneParameterOfTheSearchsHold )
+{
+    // The hold as the search ran it, from a branch checkpoint at t = 1000 s held 600 s.
+    const std::string dir = rubble::test::freshDir( "tc3_checks" );
+    const std::string branch = dir + "/branch.h5";
+    {
+        Hdf5File f( branch, Hdf5File::Mode::WriteAtomic );
+        f.createGroup( "/header" );
+        f.writeAttribute( "/header", "dt_s", 0.04 );
+        f.commit();
+    }
+    const Config hold = Config::fromString(
+        "[run]\nt_end_s = 1600.0\ndt_s = 0.0\n[analysis]\ninterval_s = 300.0\n[spin]\nenabled = true\nhold_from_s = "
+        "1000.0\n",
+        "hold" );
+    auto checked = [&]( const char* v )
+    {
+        Config c = hold;
+        applyTc3Check( v, c, branch, 1000.0, 600.0 );
+        return c;
+    };
+    // dt2: half the step the branch ran with (the spin-up chose it: run.dt_s = 0 in its configuration).
+    EXPECT_EQ( checked( "dt2" ).getFloat( "run.dt_s" ), 0.02 );
+    EXPECT_EQ( checked( "dt2" ).getFloat( "analysis.interval_s" ), 300.0 );
+    EXPECT_EQ( checked( "an2" ).getFloat( "analysis.interval_s" ), 150.0 );
+    EXPECT_EQ( checked( "an2" ).getFloat( "run.t_end_s" ), 1600.0 );
+    EXPECT_EQ( checked( "long" ).getFloat( "run.t_end_s" ), 1900.0 );
+    EXPECT_EQ( checked( "long" ).getFloat( "run.dt_s" ), 0.0 );
+    EXPECT_NE( rubble::test::errorOf( [&] { checked( "kn2" ); } ).find( "accepted: dt2, an2, long" ),
+               std::string::npos );
+    EXPECT_EQ( checkName( "dt2", 2.31 ), "check_dt2_T2.3100h" );
+}
+
+TEST( Tc3Checks, TheSummarySaysWhichWayTheBoundaryMoves )
+{
+    auto check = [&]( const char* v, double mark, bool search_creeping, bool creeping )
+    {
+        Tc3Check c;
+        c.variant = v;
+        c.mark_h = mark;
+        c.search_creeping = search_creeping;
+        c.done = true;
+        c.result.creeping = creeping;
+        return c;
+    };
+    // The search: stable at 2.32 h (T_c3), creeping at 2.31 h.
+    std::vector<Tc3Check> same = { check( "dt2", 2.32, false, false ), check( "dt2", 2.31, true, true ),
+                                   check( "long", 2.32, false, false ), check( "long", 2.31, true, true ) };
+    EXPECT_EQ( tc3CheckSummary( same ), "dt2 long: same verdicts" );
+    EXPECT_EQ( tc3CheckSummary( {} ), "" );
+    std::vector<Tc3Check> moved = same;
+    moved[1].result.creeping = false; // dt/2 holds the shorter mark: the boundary is lower
+    moved[2].result.creeping = true;  // the longer hold creeps at T_c3: the boundary is higher
+    EXPECT_EQ( tc3CheckSummary( moved ), "dt2: 2.3100 h stable (search: creeping), T_c3 <= 2.3100 h; "
+                                         "long: 2.3200 h creeping (search: stable), T_c3 > 2.3200 h" );
+    moved[3].done = false;
+    EXPECT_EQ( tc3CheckSummary( moved ), "running (3 of 4 done)" );
 }
 
 // Issue 14: Table 4 as the paper designed it: all six configurations at >= 4 densities, one pile per

@@ -28,6 +28,51 @@ PY
   > rve.log || { cat rve.log; echo "FAIL: scripts/rve-resolution.py"; exit 1; }
 cat rve.log
 grep -q "grouping reproduced" rve.log || { echo "FAIL: rve-resolution did not check the grouping"; exit 1; }
+
+# 1b. Convergence checks of T_c3: the finished study resumed with [study] convergence reruns the two
+# decisive holds (stable at T_c3, creeping a step shorter) with dt / 2, the analysis interval / 2 and
+# the hold x 1.5, each from its branch checkpoint, and reports them beside an unchanged T_c3.
+"$rubble" study "$study" -j 2 --set 'study.convergence=["dt2","an2","long"]' > checks.log
+cat checks.log
+/usr/bin/python3 - whole-table.csv output/studies/tiny <<'PY'
+import csv, os, sys, tomllib
+before = next(csv.DictReader(open(sys.argv[1])))
+study = sys.argv[2]
+row = next(csv.DictReader(open(os.path.join(study, "table.csv"))))
+for k in ("t_c3_h", "t_c3_status", "kappa_3", "holds"):
+    if row[k] != before[k]:
+        sys.exit("FAIL: the checks changed %s: %s -> %s" % (k, before[k], row[k]))
+checks = list(csv.DictReader(open(os.path.join(study, "checks.csv"))))
+holds = {float(h["period_h"]): h["verdict"] for h in csv.DictReader(open(os.path.join(study, "holds.csv")))}
+t3 = float(row["t_c3_h"])
+marks = sorted({float(c["period_h"]) for c in checks})
+below = max(p for p in holds if p < t3)
+if marks != [below, t3] or len(checks) != 6:
+    sys.exit("FAIL: expected dt2, an2, long at %.4f and %.4f h, got %s" % (below, t3, [(c["check"], c["period_h"]) for c in checks]))
+for c in checks:
+    p = float(c["period_h"])
+    if c["search_verdict"] != holds[p] or c["check_verdict"] not in ("stable", "creeping"):
+        sys.exit("FAIL: check row %s" % c)
+    if (c["agrees"] == "yes") != (c["check_verdict"] == c["search_verdict"]):
+        sys.exit("FAIL: agrees column %s" % c)
+    # Each check's job differs from the search's hold in its one key (and the output folder).
+    flat = lambda t: {s + "." + k: v for s, kv in t.items() if isinstance(kv, dict) for k, v in kv.items()}
+    hold = flat(tomllib.load(open(os.path.join(study, "HCP", "hold_T%.4fh" % p, "job.toml"), "rb")))
+    job = flat(tomllib.load(open(os.path.join(study, "HCP", "check_%s_T%.4fh" % (c["check"], p), "job.toml"), "rb")))
+    diff = sorted(k for k in set(hold) | set(job) if hold.get(k) != job.get(k) and k != "output.dir")
+    key = {"dt2": "run.dt_s", "an2": "analysis.interval_s", "long": "run.t_end_s"}[c["check"]]
+    if diff != [key]:
+        sys.exit("FAIL: %s differs from the hold in %s (expected %s)" % (c["check"], diff, key))
+    if c["check"] == "an2" and job[key] * 2 != hold[key]:
+        sys.exit("FAIL: an2 interval %s vs %s" % (job[key], hold[key]))
+    if c["check"] == "long":
+        start = hold["spin.hold_from_s"]
+        if abs((job[key] - start) - 1.5 * (hold[key] - start)) > 1e-6:
+            sys.exit("FAIL: long hold ends at %s (hold %s..%s)" % (job[key], start, hold[key]))
+if not row["tc3_checks"] or row["tc3_checks"].startswith("running"):
+    sys.exit("FAIL: tc3_checks column '%s'" % row["tc3_checks"])
+print("checks: %s" % row["tc3_checks"])
+PY
 rm -rf output
 
 # 2. Killed during the spin-up (after its first checkpoint), then during the holds, then finished.

@@ -1,5 +1,7 @@
 #include "StudyFile.hpp"
 
+#include "Tc3Checks.hpp"
+
 #include "core/Error.hpp"
 #include "core/app/run/SpinParams.hpp"
 
@@ -19,8 +21,9 @@ namespace rubble
 namespace
 {
 const std::set<std::string> kStudyKeys = {
-    "name",       "base",   "dir",          "parallel_jobs", "threads_per_job", "ranks_per_job", "set",
-    "search_tc3", "hold_s", "search_min_h", "search_max_h",  "search_step_h",   "fit_period_h",  "batch_header" };
+    "name",          "base",          "dir",          "parallel_jobs", "threads_per_job",
+    "ranks_per_job", "set",           "search_tc3",   "hold_s",        "search_min_h",
+    "search_max_h",  "search_step_h", "fit_period_h", "batch_header",  "convergence" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
 
@@ -254,6 +257,17 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     s.search_step_h = r.num( "search_step_h", 0.01, 0.0, true );
     s.fit_period_h = r.num( "fit_period_h", 2.26, 0.0, true );
     s.batch_header = r.strings( "batch_header" );
+    s.convergence = r.strings( "convergence" );
+    for ( const auto& v : s.convergence )
+    {
+        const auto& ok = tc3CheckVariants();
+        if ( std::find( ok.begin(), ok.end(), v ) == ok.end() )
+            throw InputError( source + ": [study] convergence = [..., \"" + v +
+                              "\", ...]: unknown check; accepted: \"dt2\" (time step / 2), \"an2\" (analysis "
+                              "interval / 2), \"long\" (hold x 1.5)" );
+        if ( std::count( s.convergence.begin(), s.convergence.end(), v ) > 1 )
+            throw InputError( source + ": [study] convergence names \"" + v + "\" twice" );
+    }
     if ( s.search_max_h > 0 && s.search_max_h <= s.search_min_h )
         throw InputError( source + ": [study] search_max_h = " + std::to_string( s.search_max_h ) +
                           " must exceed search_min_h = " + std::to_string( s.search_min_h ) );

@@ -171,7 +171,8 @@ void spinupObservables( const SpinupSeries& s, double time_start_s, CaseResult& 
 }
 
 // Replays the search rounds over the branch marks: returns the holds of the first round that is not
-// finished (to run now), or none when the search is decided (then T_c3, its status and phi are in res).
+// finished (to run now); once the search is decided (T_c3, its status and phi in res), the convergence
+// checks not finished yet; none when all is done.
 std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, const fs::path& case_dir, const Config& sc,
                                  const std::vector<Branch>& br, const SpinupSeries& s, CaseResult& res )
 {
@@ -193,19 +194,33 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
             }
     }
     auto holdDir = [&]( int idx ) { return ( case_dir / markName( br[idx].mark_h ) ).string(); };
+    // A hold from mark idx's branch checkpoint, in folder `dir`, with the configuration `hc` gets
+    // (the search's hold; a convergence check changes one key of it).
+    auto holdConfig = [&]( int idx, const std::string& dir )
+    {
+        Config hc = sc;
+        hc.set( "output.dir=" + dir );
+        hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
+        hc.set( "run.t_end_s=" + exact( br[idx].time_s + spec.hold_s ) );
+        hc.set( "spin.branch_period_max_h=0" );
+        return hc;
+    };
     auto holdJob = [&]( int idx )
     {
         StudyJob h;
         h.kind = JobKind::Hold;
         h.id = c.name + "/" + markName( br[idx].mark_h );
         h.dir = holdDir( idx );
-        Config hc = sc;
-        hc.set( "output.dir=" + h.dir );
-        hc.set( "spin.hold_from_s=" + exact( br[idx].time_s ) );
-        hc.set( "run.t_end_s=" + exact( br[idx].time_s + spec.hold_s ) );
-        hc.set( "spin.branch_period_max_h=0" );
-        h.config_toml = hc.resolvedToml();
+        h.config_toml = holdConfig( idx, h.dir ).resolvedToml();
         return h;
+    };
+    auto runArgs = [&]( StudyJob& h, int idx )
+    {
+        const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
+        if ( latestCheckpoint( h.dir ).empty() )
+            h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
+        else
+            h.args = { "run", conf, "--resume", "--quiet" };
     };
     // Every finished hold of this configuration counts, whichever round held it (a study begun by
     // an earlier rubble, whose search took other rounds, is read whole, not re-searched).
@@ -229,11 +244,7 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         for ( int idx : round )
         {
             StudyJob h = holdJob( idx );
-            const std::string conf = ( fs::path( h.dir ) / "job.toml" ).string();
-            if ( latestCheckpoint( h.dir ).empty() )
-                h.args = { "run", conf, "--restart", br[idx].file, "--quiet" };
-            else
-                h.args = { "run", conf, "--resume", "--quiet" };
+            runArgs( h, idx );
             pending.push_back( h );
         }
         if ( !pending.empty() )
@@ -259,7 +270,43 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         if ( s.disrupted[k] < 0.5 && std::abs( s.T[k] - res.tc3_h ) <= w && std::isfinite( s.theta[k] ) )
             phi = std::max( phi, s.theta[k] );
     res.phi_deg = std::isfinite( phi ) ? phi : NAN;
-    return {};
+
+    // 4. The convergence checks ([study] convergence; Tc3Checks.hpp): the two holds that decide the
+    //    boundary, the stable one at T_c3 and the creeping one a mark shorter, rerun with one parameter
+    //    refined. They do not move T_c3 (the table reports what they say beside it).
+    std::vector<int> decisive = { hi };
+    if ( hi > 0 && verdict[hi - 1] > kStable )
+        decisive.push_back( hi - 1 );
+    std::vector<StudyJob> pending;
+    for ( const auto& v : spec.convergence )
+        for ( int idx : decisive )
+        {
+            StudyJob h;
+            h.kind = JobKind::Hold;
+            h.id = c.name + "/" + checkName( v, br[idx].mark_h );
+            h.dir = ( case_dir / checkName( v, br[idx].mark_h ) ).string();
+            Config hc = holdConfig( idx, h.dir );
+            applyTc3Check( v, hc, br[idx].file, br[idx].time_s, spec.hold_s );
+            h.config_toml = hc.resolvedToml();
+            Tc3Check check;
+            check.variant = v;
+            check.mark_h = br[idx].mark_h;
+            check.search_creeping = verdict[idx] > kStable;
+            if ( jobFinished( h ) )
+            {
+                check.done = true;
+                check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+                check.result.mark_h = br[idx].mark_h;
+                check.result.branch_time_s = br[idx].time_s;
+            }
+            else
+            {
+                runArgs( h, idx );
+                pending.push_back( h );
+            }
+            res.checks.push_back( check );
+        }
+    return pending;
 }
 } // namespace
 

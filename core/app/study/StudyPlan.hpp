@@ -5,6 +5,7 @@
 // the hold runs of the T_c3 search, chosen round by round from the verdicts of the rounds before.
 // A job is done when its folder holds `job.done`; its configuration is `job.toml` there.
 #include "StudyFile.hpp"
+#include "Tc3Checks.hpp"
 #include "Tc3Search.hpp"
 
 #include "core/app/run/SpinLimits.hpp"
@@ -49,6 +50,7 @@ struct CaseResult
     double tc3_h = nan, phi_deg = nan;
     std::vector<HoldResult> holds; // in the order they were decided
     std::string search_state;      // while searching: the bracket so far and what is left (progress)
+    std::vector<Tc3Check> checks;  // [study] convergence: the decisive holds rerun refined (Tc3Checks.hpp)
     // Failure mode from direct observables: which came first in the spin-up, surface shedding
     // (main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a global
     // disruption (the shape or packing broke without either first; firstFailureMode).

@@ -71,7 +71,7 @@ namespace
 // One row per case: the Markdown table's, table.csv's, and holds.csv's rows of its holds.
 struct CaseRows
 {
-    std::string md, csv, holds;
+    std::string md, csv, holds, checks;
 };
 
 // Intact below the study's fit period (2.26 h, path 1's T_final): the spin-up went on past it.
@@ -95,7 +95,8 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
                 " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
                 ( done ? r.failure_mode : "..." ) +
                 ( spunPastFitPeriod( spec, r ) ? " (past " + fmt( "%.4g", spec.fit_period_h ) + " h)" : "" ) +
-                ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " |\n";
+                ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " | " +
+                ( r.checks.empty() ? "-" : tc3CheckSummary( r.checks ) ) + " |\n";
         t.csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
                  ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
                  fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
@@ -106,10 +107,15 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
                  ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
                  fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
                  std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "," +
-                 fmt( "%.4f", r.intact_to_period_h ) + "\n";
+                 fmt( "%.4f", r.intact_to_period_h ) + "," + csvField( tc3CheckSummary( r.checks ) ) + "\n";
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
                        "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
+        for ( const auto& k : r.checks )
+            t.checks += csvField( r.name ) + "," + k.variant + "," + fmt( "%.4f", k.mark_h ) + "," +
+                        ( k.search_creeping ? "creeping" : "stable" ) + "," +
+                        ( k.done ? ( k.result.creeping ? "creeping" : "stable" ) : "running" ) + "," +
+                        ( k.done ? ( k.agrees() ? "yes" : "no" ) : "" ) + "," + csvField( k.result.reason ) + "\n";
     }
     return t;
 }
@@ -125,6 +131,16 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
         "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
         "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a "
         "global disruption (the shape or packing broke with neither first).\n";
+    if ( !spec.convergence.empty() )
+    {
+        md += "\nT_c3 checks ([study] convergence): the stable hold at T_c3 and the creeping one a step shorter "
+              "rerun from the same branch checkpoints with";
+        for ( std::size_t k = 0; k < spec.convergence.size(); ++k )
+            md += std::string( k ? "," : "" ) + " " + spec.convergence[k] + " = " +
+                  tc3CheckMeaning( spec.convergence[k] );
+        md += "; 'same verdicts': T_c3 has converged in that parameter to one search step; otherwise the check "
+              "says where the boundary lies under it (checks.csv).\n";
+    }
     for ( const auto& r : results )
         if ( tc3BelowTc2( r ) )
             md += "\n'(< T_c2)' (" + r.name + "): held stable at " + fmt( "%.4f", r.tc3_h ) +
@@ -247,8 +263,8 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         "## Study " + spec.name + " (" + spec.source + ")\n\n" +
         ( given.empty() ? std::string() : "Command-line overrides:" + given + "\n\n" ) +
         "| case | configuration | label | N | rho_B (kg/m^3) | eta_B initial | phi (deg) | T_c1 (h) | "
-        "T_c2 (h) | T_c3 (h) | kappa_3 | failure mode |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+        "T_c2 (h) | T_c3 (h) | kappa_3 | failure mode | T_c3 checks |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
         rows.md + tableNotes( spec, results );
     const KappaTables kappa = kappaTables( spec, results );
     if ( !write )
@@ -258,12 +274,18 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
                spec.source +
                " --tabulate` (with the same --dir and --set) writes them from the jobs finished so far.)\n";
     writeTextFileAtomic( ( dir / "table.md" ).string(), md + kappa.md );
-    writeTextFileAtomic( ( dir / "table.csv" ).string(),
-                         "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
-                         "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
-                         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h\n" +
-                             rows.csv );
+    writeTextFileAtomic(
+        ( dir / "table.csv" ).string(),
+        "case,configuration,label,n_particles,bulk_density_kg_m3,eta_b_initial,phi_deg,t_c1_h,t_c1_"
+        "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
+        "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h,tc3_checks\n" +
+            rows.csv );
     writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason\n" + rows.holds );
+    const bool checked =
+        std::any_of( results.begin(), results.end(), []( const CaseResult& r ) { return !r.checks.empty(); } );
+    if ( checked )
+        writeTextFileAtomic( ( dir / "checks.csv" ).string(),
+                             "case,check,period_h,search_verdict,check_verdict,agrees,reason\n" + rows.checks );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
     writeTextFileAtomic( ( dir / "theory.csv" ).string(), theoryCsv() );
     if ( !kappa.md.empty() )
@@ -271,7 +293,8 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         writeTextFileAtomic( ( dir / "kappa.md" ).string(), kappa.md );
         writeTextFileAtomic( ( dir / "kappa.csv" ).string(), kappa.csv );
     }
-    return md + kappa.md + "\nfiles: " + ( dir / "table.csv" ).string() + ", holds.csv, fig19.csv, theory.csv" +
+    return md + kappa.md + "\nfiles: " + ( dir / "table.csv" ).string() + ", holds.csv" +
+           ( checked ? ", checks.csv" : "" ) + ", fig19.csv, theory.csv" +
            ( kappa.md.empty() ? "" : ", kappa.md, kappa.csv" ) + " (scripts/plot-study.py " + dir.string() + ")\n";
 }
 } // namespace rubble

@@ -4,6 +4,7 @@
 //   table.md / table.csv   one row per case: configuration, N, rho_B, eta_B initial, phi, T_c1, T_c2,
 //                          T_c3, failure mode (the columns of the paper's Tables 3, 4, 6, 7)
 //   holds.csv              every hold run of the T_c3 searches with its creep verdict
+//   checks.csv             the convergence checks of T_c3 ([study] convergence), beside the search's verdicts
 //   kappa.md / kappa.csv   per configuration with >= 2 densities: kappa_i and rho_B^c,i (Table 4, Eq. 22)
 //   fig19.csv              critical spin rates against density (scripts/plot-study.py: Fig. 19)
 //   theory.csv             the continuum curves kappa(phi) (scripts/plot-study.py: Fig. 23 with the cases)
