@@ -51,6 +51,7 @@ rubble_add_test(test_snapshot SOURCES test_snapshot.cpp LABELS unit)
 rubble_add_test(test_particle_state SOURCES test_particle_state.cpp LABELS unit)
 rubble_add_test(test_gravity SOURCES test_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_run SINGLE SOURCES test_run.cpp LABELS physics LIBS rubble_run)
+rubble_add_test(test_rank_halo SINGLE SOURCES test_rank_halo.cpp LABELS unit LIBS rubble_run)
 
 # The command-line tool itself.
 add_test(NAME cli_help COMMAND rubble --help)

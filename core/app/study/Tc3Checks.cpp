@@ -2,6 +2,7 @@
 
 #include "core/Error.hpp"
 #include "core/Hdf5File.hpp"
+#include "core/app/run/RunParams.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -64,7 +65,7 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
         hold.set( "run.dt_s=" + number( dt / 2 ) );
     }
     else if ( variant == "an2" )
-        hold.set( "analysis.interval_s=" + number( hold.getFloat( "analysis.interval_s" ) / 2 ) );
+        hold.set( "analysis.interval_s=" + number( AnalysisParams::fromConfig( hold ).interval_s / 2 ) );
     else if ( variant == "long" )
         hold.set( "run.t_end_s=" + number( hold_from_s + 1.5 * hold_s ) );
     else
