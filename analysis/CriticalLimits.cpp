@@ -200,12 +200,18 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     // once), and such a step in mid-hold reads as a significant trend. The fall counts as creep only
     // when the trend is still significant with the best-fitting single fall taken out (a rise taken out
     // instead would steepen the fall, not explain it).
-    if ( v.coordination.significant && v.coordination.slope < 0 && o.coordination_events )
+    auto oneEvent = [&]( const Trend& tr, const std::vector<double>& tt, const std::vector<double>& yy, double floor,
+                         StepFit& event )
     {
-        v.coordination_event = bestFall( tc, yc, o.blocks, o.coordination_floor );
-        const Trend& rest = v.coordination_event.without;
-        v.coordination_one_event = !( rest.significant && rest.slope < 0 );
-    }
+        if ( !( tr.significant && tr.slope < 0 ) )
+            return false;
+        event = bestFall( tt, yy, o.blocks, floor );
+        return !( event.without.significant && event.without.slope < 0 );
+    };
+    if ( o.coordination_events )
+        v.coordination_one_event = oneEvent( v.coordination, tc, yc, o.coordination_floor, v.coordination_event );
+    if ( o.eta_events )
+        v.eta_one_event = oneEvent( v.eta_b, tb, yb, o.eta_floor, v.eta_event );
     char buf[400];
     auto flag = [&]( const Trend& tr, bool failure_direction, const char* name, const char* unit )
     {
@@ -217,7 +223,7 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
         v.reason = buf;
     };
     flag( v.theta_max, v.theta_max.slope > 0, "theta_max", " deg" );
-    flag( v.eta_b, v.eta_b.slope < 0, "eta_B", "" );
+    flag( v.eta_b, v.eta_b.slope < 0 && !v.eta_one_event, "eta_B", "" );
     flag( v.coordination, v.coordination.slope < 0 && !v.coordination_one_event, "coordination number", "" );
     if ( !v.creeping )
     {
@@ -229,6 +235,15 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
                            " (the coordination number fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of "
                            "the hold: one rearrangement; without the step %+.4g, t = %.3g)",
                            v.coordination.change, v.coordination.t, e.step, e.at_s, e.without.change, e.without.t );
+            v.reason += buf;
+        }
+        if ( v.eta_one_event )
+        {
+            const StepFit& e = v.eta_event;
+            std::snprintf( buf, sizeof buf,
+                           " (eta_B fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of the hold: one "
+                           "event; without the step %+.4g, t = %.3g)",
+                           v.eta_b.change, v.eta_b.t, e.step, e.at_s, e.without.change, e.without.t );
             v.reason += buf;
         }
     }

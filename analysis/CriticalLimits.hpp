@@ -33,8 +33,10 @@ struct CreepVerdict
     Trend theta_max, eta_b, coordination;
     StepFit coordination_event;          // fitted when the coordination number falls significantly
     bool coordination_one_event = false; // ... and without that step it does not: not counted as creep
-    bool creeping = false;               // a significant trend in a failure direction (theta up, eta_B or CN down)
-    std::string reason;                  // which quantity, with its change and t
+    StepFit eta_event;                   // the same for eta_B (with CreepTestOptions::eta_events)
+    bool eta_one_event = false;
+    bool creeping = false; // a significant trend in a failure direction (theta up, eta_B or CN down)
+    std::string reason;    // which quantity, with its change and t
 };
 
 struct CreepTestOptions
@@ -45,6 +47,10 @@ struct CreepTestOptions
     double eta_floor = 2e-4;          // (a fifth of T_c2's 1e-3)
     double coordination_floor = 0.02;
     bool coordination_events = true; // a CN fall carried by one event (see creepTest) is not creep
+    // ... and an eta_B fall carried by one event (plain Voronoi cells of a mixture step when one
+    // boulder's neighbourhood changes: docs/physics.md, "Packing of a mixture"). Off: the studies'
+    // verdicts count every eta_B fall (docs/studies.md, "The T_c3 search").
+    bool eta_events = false;
 };
 
 Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );

@@ -176,6 +176,34 @@ TEST( CreepTest, GradualOrRepeatedContactLossIsCreep )
     EXPECT_NEAR( v.coordination_event.step, -0.15, 0.02 );
 }
 
+TEST( CreepTest, WithEtaEventsOneStepOfEtaBIsNotCreep )
+{
+    // CreepTestOptions::eta_events (off in the studies): the step that counts as creep by default
+    // (-5e-4 in eta_B at 70% of the hold) is one event; a steady dilation and two steps still creep.
+    CreepTestOptions events;
+    events.eta_events = true;
+    const Hold step = hold( 11, 0, 0, 0, -5e-4 );
+    const CreepVerdict by_default = creepTest( step.t, step.theta, step.eta, step.cn );
+    EXPECT_TRUE( by_default.creeping ) << by_default.reason;
+    const CreepVerdict v = creepTest( step.t, step.theta, step.eta, step.cn, events );
+    EXPECT_FALSE( v.creeping ) << v.reason;
+    EXPECT_TRUE( v.eta_one_event );
+    EXPECT_NEAR( v.eta_event.step, -5e-4, 1e-4 );
+    EXPECT_NE( v.reason.find( "one event" ), std::string::npos ) << v.reason;
+    for ( std::uint64_t seed = 41; seed <= 46; ++seed )
+    {
+        const Hold dil = hold( seed, 0, -1e-3, 0 );
+        const CreepVerdict d = creepTest( dil.t, dil.theta, dil.eta, dil.cn, events );
+        EXPECT_TRUE( d.creeping ) << "seed " << seed << ": " << d.reason;
+        EXPECT_FALSE( d.eta_one_event ) << seed;
+    }
+    Hold two = hold( 47, 0, 0, 0 );
+    for ( std::size_t k = 0; k < two.t.size(); ++k )
+        two.eta[k] += ( two.t[k] > 11000 ? -4e-4 : 0.0 ) + ( two.t[k] > 15500 ? -4e-4 : 0.0 );
+    const CreepVerdict t2 = creepTest( two.t, two.theta, two.eta, two.cn, events );
+    EXPECT_TRUE( t2.creeping ) << t2.reason;
+}
+
 TEST( KappaFit, RecoversKappaAndTheCriticalDensity )
 {
     const double kappa = 0.78;
