@@ -119,6 +119,40 @@ std::vector<T> gatherAll( const Comm& c, const std::vector<T>& mine )
 
 std::vector<double> Comm::allgather( const std::vector<double>& mine ) const { return gatherAll( *this, mine ); }
 
+std::vector<std::vector<double>> Comm::alltoallv( const std::vector<std::vector<double>>& send ) const
+{
+    if ( static_cast<int>( send.size() ) != _size )
+        throw std::logic_error( "Comm::alltoallv: " + std::to_string( send.size() ) + " send lists for " +
+                                std::to_string( _size ) + " ranks" );
+    std::vector<std::vector<double>> recv( _size );
+    recv[_rank] = send[_rank];
+    if ( !parallel() )
+        return recv;
+#ifdef RUBBLE_HAVE_MPI
+    std::vector<std::size_t> scount( _size ), rcount( _size );
+    std::vector<unsigned long long> s64( _size ), r64( _size );
+    for ( int r = 0; r < _size; ++r )
+        s64[r] = r == _rank ? 0 : send[r].size();
+    MPI_Alltoall( s64.data(), 1, MPI_UNSIGNED_LONG_LONG, r64.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD );
+    for ( int r = 0; r < _size; ++r )
+    {
+        scount[r] = s64[r];
+        rcount[r] = r64[r];
+    }
+    std::vector<int> sc, sd, rc, rd;
+    std::vector<double> out( gatherLayout( scount, sc, sd ) ), in( gatherLayout( rcount, rc, rd ) );
+    for ( int r = 0; r < _size; ++r )
+        if ( r != _rank )
+            std::copy( send[r].begin(), send[r].end(), out.begin() + sd[r] );
+    MPI_Alltoallv( out.data(), sc.data(), sd.data(), MPI_DOUBLE, in.data(), rc.data(), rd.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD );
+    for ( int r = 0; r < _size; ++r )
+        if ( r != _rank )
+            recv[r].assign( in.begin() + rd[r], in.begin() + rd[r] + rc[r] );
+#endif
+    return recv;
+}
+
 std::vector<std::uint64_t> Comm::allgather( const std::vector<std::uint64_t>& mine ) const
 {
     return gatherAll( *this, mine );

@@ -45,6 +45,11 @@ class Comm
     // (offsets known to all ranks; out already holds this rank's own part).
     void allgatherInPlace( double* out, const std::vector<std::size_t>& offset ) const;
 
+    // Point to point between all ranks: send[r] goes to rank r (send.size() == size(); send[rank()]
+    // is returned as it is); returns recv, recv[r] what rank r sent to this one. One MPI_Alltoall of
+    // the counts and one MPI_Alltoallv of the values (the halo exchange of RankHalo.hpp).
+    std::vector<std::vector<double>> alltoallv( const std::vector<std::vector<double>>& send ) const;
+
     // Several flags in one reduction: flags[k] = whether any rank's flags[k] is set.
     void anyOf( bool* flags, int n ) const;
     void barrier() const;

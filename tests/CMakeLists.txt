@@ -52,6 +52,12 @@ rubble_add_test(test_particle_state SOURCES test_particle_state.cpp LABELS unit)
 rubble_add_test(test_gravity SOURCES test_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)
 rubble_add_test(test_run SINGLE SOURCES test_run.cpp LABELS physics LIBS rubble_run)
 rubble_add_test(test_rank_halo SINGLE SOURCES test_rank_halo.cpp LABELS unit LIBS rubble_run)
+# The halo exchange on real ranks (own main: it initialises MPI); one rank here, 2 and 3 in the mpi label.
+add_executable(test_rank_halo_mpi test_rank_halo_mpi.cpp)
+target_link_libraries(test_rank_halo_mpi PRIVATE rubble_run GTest::gtest)
+rubble_project_warnings(test_rank_halo_mpi)
+add_test(NAME test_rank_halo_mpi COMMAND test_rank_halo_mpi)
+set_tests_properties(test_rank_halo_mpi PROPERTIES LABELS unit)
 
 # The command-line tool itself.
 add_test(NAME cli_help COMMAND rubble --help)
@@ -221,4 +227,10 @@ if(RUBBLE_WITH_MPI)
                    ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/test-scratch/mpi_limits --limits-only)
   set_tests_properties(mpi_ranks_equal_one mpi_spinup_limits PROPERTIES LABELS mpi SKIP_RETURN_CODE 77
                        PROCESSORS 2 TIMEOUT 1200)
+  foreach(_np 2 3)
+    add_test(NAME mpi_halo_exchange_${_np}
+             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np ${_np} $<TARGET_FILE:test_rank_halo_mpi>)
+    set_tests_properties(mpi_halo_exchange_${_np} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+  endforeach()
 endif()

@@ -132,4 +132,52 @@ std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::ve
     }
     return sends;
 }
+
+std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
+                                  int per_box )
+{
+    const std::size_t n = rows.size() / static_cast<std::size_t>( width );
+    std::vector<double> x( 3 * n ), radius( n );
+    std::vector<Index> mine( n );
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+            x[3 * i + d] = rows[i * width + d];
+        radius[i] = rows[i * width + 3];
+        mine[i] = i;
+    }
+    // Every rank's boxes, 7 values each, and how many each rank has.
+    constexpr int kBox = 7;
+    const std::vector<HaloBox> own = rankRegionBoxes( mine, x.data(), radius.data(), per_box );
+    std::vector<double> flat;
+    for ( const auto& b : own )
+        flat.insert( flat.end(), { b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2], b.r_max } );
+    const std::vector<std::uint64_t> counts = comm.allgather( std::vector<std::uint64_t>{ own.size() } );
+    const std::vector<double> all = comm.allgather( flat );
+    std::vector<std::vector<HaloBox>> boxes_of( comm.size() );
+    std::size_t at = 0;
+    for ( int r = 0; r < comm.size(); ++r )
+        for ( std::uint64_t k = 0; k < counts[r]; ++k, at += kBox )
+        {
+            HaloBox b;
+            for ( int d = 0; d < 3; ++d )
+            {
+                b.lo[d] = all[at + d];
+                b.hi[d] = all[at + 3 + d];
+            }
+            b.r_max = all[at + 6];
+            boxes_of[r].push_back( b );
+        }
+    const auto sends = haloSendLists( comm.rank(), boxes_of, mine, x.data(), radius.data(), skin );
+    std::vector<std::vector<double>> out( comm.size() );
+    for ( int r = 0; r < comm.size(); ++r )
+        for ( const Index i : sends[r] )
+            out[r].insert( out[r].end(), rows.begin() + i * width, rows.begin() + ( i + 1 ) * width );
+    const auto in = comm.alltoallv( out );
+    std::vector<double> ghosts;
+    for ( int r = 0; r < comm.size(); ++r )
+        if ( r != comm.rank() )
+            ghosts.insert( ghosts.end(), in[r].begin(), in[r].end() );
+    return ghosts;
+}
 } // namespace rubble

@@ -2,7 +2,7 @@
 // Which particles a rank must receive as ghosts for its contacts when ranks own only their own
 // particles (issue 17, item 2: the halo of a domain decomposition; docs/parallel.md, "Towards owned
 // particles with halos"). A building block: today's runs replicate the state on every rank and do
-// not use it yet.
+// not use it yet (test_rank_halo, and test_rank_halo_mpi on 2 and 3 ranks of real mpirun).
 //
 // A rank describes the region of its particles by boxes: its particles in Morton order, cut into
 // blocks of `per_box` consecutive ones, each block's tight bounding box and largest radius. The
@@ -12,6 +12,7 @@
 // that passes this test for some box of rank r gives rank r every contact candidate of its own
 // particles (a superset: on a dense polydisperse lattice 2.6 times the particles that have a
 // candidate there at 16 per box, 2.1 at 4; test_rank_halo), each test one distance per box near it.
+#include "core/Comm.hpp"
 #include "core/Types.hpp"
 
 #include <vector>
@@ -33,4 +34,12 @@ std::vector<HaloBox> rankRegionBoxes( const std::vector<Index>& mine, const doub
 std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::vector<HaloBox>>& boxes_of,
                                                const std::vector<Index>& mine, const double* x, const double* radius,
                                                double skin );
+
+// The halo exchange (collective over comm): every rank passes the rows of its own particles (`width`
+// doubles each: x, y, z, radius first, then whatever else the contacts read) and gets the rows of
+// the other ranks' particles that its particles may touch within the skin (rank by rank, each
+// rank's in ascending row order). The ranks exchange their boxes (one all-gather), then each sends
+// its part of every other rank's halo (one all-to-all).
+std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
+                                  int per_box = 16 );
 } // namespace rubble
