@@ -5,34 +5,61 @@
 // ctest: plain (one rank: no ghosts) and under mpirun -np 2 and 3.
 #include "core/Comm.hpp"
 #include "core/app/run/RankHalo.hpp"
+#include "core/app/run/RankMigration.hpp"
 #include "core/app/run/RankPartition.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
 
 using namespace rubble;
 
+namespace
+{
+// The same polydisperse lattice on every rank (grains r 0.9-1 at spacing 2, one in 97 a boulder).
+struct Cloud
+{
+    std::size_t n = 4000;
+    std::vector<double> x, radius;
+    std::vector<std::uint64_t> ids;
+    Cloud()
+    {
+        std::mt19937_64 rng( 5 );
+        std::uniform_real_distribution<double> u( 0, 1 );
+        const auto side = static_cast<std::size_t>( std::ceil( std::cbrt( double( n ) ) ) );
+        for ( std::size_t i = 0; i < n; ++i )
+        {
+            const std::size_t c[3] = { i % side, ( i / side ) % side, i / ( side * side ) };
+            for ( int d = 0; d < 3; ++d )
+                x.push_back( 2.0 * c[d] + 0.3 * ( u( rng ) - 0.5 ) );
+            radius.push_back( i % 97 == 0 ? 2 + u( rng ) : 0.9 + 0.1 * u( rng ) );
+            ids.push_back( 100 + 3 * i );
+        }
+    }
+    double distance2( std::size_t i, std::size_t j ) const
+    {
+        double d2 = 0;
+        for ( int d = 0; d < 3; ++d )
+            d2 += ( x[3 * i + d] - x[3 * j + d] ) * ( x[3 * i + d] - x[3 * j + d] );
+        return d2;
+    }
+    std::vector<double> row( std::size_t i ) const
+    {
+        return { x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i], double( ids[i] ) };
+    }
+};
+} // namespace
+
 TEST( RankHaloMpi, EveryRankGetsTheContactCandidatesOfItsParticles )
 {
     const Comm& comm = Comm::world();
-    // The same polydisperse lattice on every rank (grains r 0.9-1 at spacing 2, one in 97 a boulder).
-    const std::size_t n = 4000;
-    std::mt19937_64 rng( 5 );
-    std::uniform_real_distribution<double> u( 0, 1 );
-    const auto side = static_cast<std::size_t>( std::ceil( std::cbrt( double( n ) ) ) );
-    std::vector<double> x, radius;
-    std::vector<std::uint64_t> ids;
-    for ( std::size_t i = 0; i < n; ++i )
-    {
-        const std::size_t c[3] = { i % side, ( i / side ) % side, i / ( side * side ) };
-        for ( int d = 0; d < 3; ++d )
-            x.push_back( 2.0 * c[d] + 0.3 * ( u( rng ) - 0.5 ) );
-        radius.push_back( i % 97 == 0 ? 2 + u( rng ) : 0.9 + 0.1 * u( rng ) );
-        ids.push_back( 100 + 3 * i );
-    }
+    const Cloud cloud;
+    const std::size_t n = cloud.n;
+    const std::vector<double>&x = cloud.x, &radius = cloud.radius;
+    const std::vector<std::uint64_t>& ids = cloud.ids;
     const RankPartition part( comm.size(), x, ids, std::vector<double>( n, 1.0 ) );
     const auto& owned = part.particlesByRank()[comm.rank()];
     // This rank's rows: x, y, z, radius, id (and nothing of the other ranks' particles).
@@ -81,6 +108,68 @@ TEST( RankHaloMpi, EveryRankGetsTheContactCandidatesOfItsParticles )
         EXPECT_GT( needed, 0u ); // the cut has particles across it
     std::printf( "rank %d of %d: %zu owned, %zu ghosts, %zu of them needed\n", comm.rank(), comm.size(), owned.size(),
                  ghost_of.size(), needed );
+}
+
+TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
+{
+    // Partition A (equal counts), then B (the costs weighted along z, the first axis of the Morton cut: other cuts); the contacts are
+    // the pairs within r_i + r_j + 0.3, owned by the larger sphere (ties: the smaller id), each with
+    // a history row (owner id, partner id, three spring values of the pair). After the migration every
+    // rank holds B's particles and the springs its particles own under B, bit for bit, each once.
+    const Comm& comm = Comm::world();
+    const Cloud c;
+    const RankPartition a( comm.size(), c.x, c.ids, std::vector<double>( c.n, 1.0 ) );
+    std::vector<double> weight( c.n );
+    for ( std::size_t i = 0; i < c.n; ++i )
+        weight[i] = 1.0 + c.x[3 * i + 2] * c.x[3 * i + 2] / 100.0;
+    const RankPartition b( comm.size(), c.x, c.ids, weight );
+    std::vector<std::vector<double>> springs; // every contact's history row, owner by owner
+    std::vector<std::size_t> owner_of;
+    for ( std::size_t i = 0; i < c.n; ++i )
+        for ( std::size_t j = i + 1; j < c.n; ++j )
+        {
+            const double reach = c.radius[i] + c.radius[j] + 0.3;
+            if ( c.distance2( i, j ) > reach * reach )
+                continue;
+            const bool i_owns = c.radius[i] > c.radius[j] || ( c.radius[i] == c.radius[j] && c.ids[i] < c.ids[j] );
+            const std::size_t o = i_owns ? i : j, p = i_owns ? j : i;
+            springs.push_back( { double( c.ids[o] ), double( c.ids[p] ), std::sin( 0.1 * c.ids[o] + 0.01 * c.ids[p] ),
+                                 std::cos( 0.3 * c.ids[p] ), 1e-3 * double( c.ids[o] % 17 ) } );
+            owner_of.push_back( o );
+        }
+    auto mine = [&]( const RankPartition& part, std::vector<double>& rows, std::vector<double>& history )
+    {
+        for ( std::size_t i = 0; i < c.n; ++i ) // ascending index = ascending id
+            if ( part.owner( i ) == comm.rank() )
+            {
+                const auto r = c.row( i );
+                rows.insert( rows.end(), r.begin(), r.end() );
+            }
+        std::vector<std::vector<double>> own;
+        for ( std::size_t k = 0; k < springs.size(); ++k )
+            if ( part.owner( owner_of[k] ) == comm.rank() )
+                own.push_back( springs[k] );
+        std::sort( own.begin(), own.end() );
+        for ( const auto& s : own )
+            history.insert( history.end(), s.begin(), s.end() );
+    };
+    std::vector<double> rows_a, history_a, rows_b, history_b;
+    mine( a, rows_a, history_a );
+    mine( b, rows_b, history_b );
+    std::vector<int> to;
+    for ( std::size_t i = 0; i < c.n; ++i )
+        if ( a.owner( i ) == comm.rank() )
+            to.push_back( b.owner( i ) );
+    const RankRows out = migrateParticles( comm, rows_a, 5, 4, to, history_a, 5 );
+    EXPECT_EQ( out.particles, rows_b ) << "rank " << comm.rank() << ": not B's particles";
+    EXPECT_EQ( out.history, history_b ) << "rank " << comm.rank() << ": not the springs of B's particles";
+    if ( comm.size() > 1 )
+    {
+        EXPECT_NE( rows_a, rows_b ); // the partition did move particles
+    }
+    std::printf( "rank %d of %d: %zu -> %zu particles, %zu -> %zu springs (of %zu)\n", comm.rank(), comm.size(),
+                 rows_a.size() / 5, out.particles.size() / 5, history_a.size() / 5, out.history.size() / 5,
+                 springs.size() );
 }
 
 int main( int argc, char* argv[] )
