@@ -110,10 +110,48 @@ TEST( RankHaloMpi, EveryRankGetsTheContactCandidatesOfItsParticles )
                  ghost_of.size(), needed );
 }
 
+TEST( RankHaloMpi, ARefreshSendsTheSameParticlesCurrentRows )
+{
+    // Between rebuilds the ghosts are the same particles with new positions: after every particle
+    // moved (the same displacement field on every rank), refresh() gives their moved rows, in the
+    // planned order, without planning again.
+    const Comm& comm = Comm::world();
+    Cloud c;
+    const RankPartition part( comm.size(), c.x, c.ids, std::vector<double>( c.n, 1.0 ) );
+    const auto& owned = part.particlesByRank()[comm.rank()];
+    auto rowsOf = [&]()
+    {
+        std::vector<double> rows;
+        for ( const Index i : owned )
+        {
+            const auto r = c.row( i );
+            rows.insert( rows.end(), r.begin(), r.end() );
+        }
+        return rows;
+    };
+    HaloExchange halo;
+    const std::vector<double> before = halo.plan( comm, rowsOf(), 5, 0.3 );
+    for ( std::size_t i = 0; i < c.n; ++i )
+        for ( int d = 0; d < 3; ++d )
+            c.x[3 * i + d] += 0.05 * std::sin( 0.37 * double( i ) + d );
+    const std::vector<double> after = halo.refresh( comm, rowsOf() );
+    ASSERT_EQ( after.size(), before.size() );
+    std::map<std::uint64_t, std::size_t> index_of;
+    for ( std::size_t i = 0; i < c.n; ++i )
+        index_of[c.ids[i]] = i;
+    for ( std::size_t k = 0; k < after.size(); k += 5 )
+    {
+        ASSERT_EQ( after[k + 4], before[k + 4] ); // the same particle in the same place
+        const std::size_t i = index_of.at( static_cast<std::uint64_t>( after[k + 4] ) );
+        for ( int d = 0; d < 3; ++d )
+            EXPECT_EQ( after[k + d], c.x[3 * i + d] );
+    }
+}
+
 TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
 {
-    // Partition A (equal counts), then B (the costs weighted along z, the first axis of the Morton cut: other cuts); the contacts are
-    // the pairs within r_i + r_j + 0.3, owned by the larger sphere (ties: the smaller id), each with
+    // Partition A (equal counts), then B (the costs weighted along z, the first axis of the Morton cut: other cuts);
+    // the contacts are the pairs within r_i + r_j + 0.3, owned by the larger sphere (ties: the smaller id), each with
     // a history row (owner id, partner id, three spring values of the pair). After the migration every
     // rank holds B's particles and the springs its particles own under B, bit for bit, each once.
     const Comm& comm = Comm::world();

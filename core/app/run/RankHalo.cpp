@@ -136,6 +136,13 @@ std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::ve
 std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
                                   int per_box )
 {
+    return HaloExchange().plan( comm, rows, width, skin, per_box );
+}
+
+std::vector<double> HaloExchange::plan( const Comm& comm, const std::vector<double>& rows, int width, double skin,
+                                        int per_box )
+{
+    _width = width;
     const std::size_t n = rows.size() / static_cast<std::size_t>( width );
     std::vector<double> x( 3 * n ), radius( n );
     std::vector<Index> mine( n );
@@ -168,11 +175,16 @@ std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& r
             b.r_max = all[at + 6];
             boxes_of[r].push_back( b );
         }
-    const auto sends = haloSendLists( comm.rank(), boxes_of, mine, x.data(), radius.data(), skin );
+    _sends = haloSendLists( comm.rank(), boxes_of, mine, x.data(), radius.data(), skin );
+    return refresh( comm, rows );
+}
+
+std::vector<double> HaloExchange::refresh( const Comm& comm, const std::vector<double>& rows ) const
+{
     std::vector<std::vector<double>> out( comm.size() );
-    for ( int r = 0; r < comm.size(); ++r )
-        for ( const Index i : sends[r] )
-            out[r].insert( out[r].end(), rows.begin() + i * width, rows.begin() + ( i + 1 ) * width );
+    for ( int r = 0; r < comm.size() && r < static_cast<int>( _sends.size() ); ++r )
+        for ( const Index i : _sends[r] )
+            out[r].insert( out[r].end(), rows.begin() + i * _width, rows.begin() + ( i + 1 ) * _width );
     const auto in = comm.alltoallv( out );
     std::vector<double> ghosts;
     for ( int r = 0; r < comm.size(); ++r )

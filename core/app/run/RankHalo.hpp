@@ -42,4 +42,21 @@ std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::ve
 // its part of every other rank's halo (one all-to-all).
 std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
                                   int per_box = 16 );
+
+// The same exchange kept between neighbour-list rebuilds: plan() decides which rows go where (and
+// returns the ghosts, as exchangeHalo); refresh() sends the current rows of the same particles, in
+// the same order, to the same ranks (one all-to-all, no boxes), as the ghosts' positions and
+// velocities must be refreshed every step while the list stands.
+class HaloExchange
+{
+  public:
+    std::vector<double> plan( const Comm& comm, const std::vector<double>& rows, int width, double skin,
+                              int per_box = 16 );
+    std::vector<double> refresh( const Comm& comm, const std::vector<double>& rows ) const;
+    const std::vector<std::vector<Index>>& sends() const { return _sends; }
+
+  private:
+    int _width = 0;
+    std::vector<std::vector<Index>> _sends;
+};
 } // namespace rubble
