@@ -1,4 +1,4 @@
-// The halo exchange on real MPI ranks (core/app/run/RankHalo: exchangeHalo; issue 17 item 2): every
+// The halo exchange on real MPI ranks (core/app/run/RankHalo: HaloExchange; issue 17 item 2): every
 // rank holds only its own particles of a cloud, exchanges halos, and then has every contact
 // candidate of its particles within the skin (checked against the whole cloud, which each rank
 // can regenerate), with the other ranks' rows bit for bit. Own main: MPI is initialised here.
@@ -68,7 +68,7 @@ TEST( RankHaloMpi, EveryRankGetsTheContactCandidatesOfItsParticles )
     for ( const Index i : owned )
         rows.insert( rows.end(), { x[3 * i], x[3 * i + 1], x[3 * i + 2], radius[i], double( ids[i] ) } );
     const double skin = 0.3;
-    const std::vector<double> ghosts = exchangeHalo( comm, rows, width, skin );
+    const std::vector<double> ghosts = HaloExchange().plan( comm, rows, width, skin );
     ASSERT_EQ( ghosts.size() % width, 0u );
     std::map<std::uint64_t, const double*> ghost_of;
     for ( std::size_t k = 0; k < ghosts.size(); k += width )

@@ -133,12 +133,6 @@ std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::ve
     return sends;
 }
 
-std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
-                                  int per_box )
-{
-    return HaloExchange().plan( comm, rows, width, skin, per_box );
-}
-
 std::vector<double> HaloExchange::plan( const Comm& comm, const std::vector<double>& rows, int width, double skin,
                                         int per_box )
 {

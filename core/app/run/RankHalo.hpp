@@ -36,17 +36,12 @@ std::vector<std::vector<Index>> haloSendLists( int me, const std::vector<std::ve
                                                double skin );
 
 // The halo exchange (collective over comm): every rank passes the rows of its own particles (`width`
-// doubles each: x, y, z, radius first, then whatever else the contacts read) and gets the rows of
-// the other ranks' particles that its particles may touch within the skin (rank by rank, each
-// rank's in ascending row order). The ranks exchange their boxes (one all-gather), then each sends
-// its part of every other rank's halo (one all-to-all).
-std::vector<double> exchangeHalo( const Comm& comm, const std::vector<double>& rows, int width, double skin,
-                                  int per_box = 16 );
-
-// The same exchange kept between neighbour-list rebuilds: plan() decides which rows go where (and
-// returns the ghosts, as exchangeHalo); refresh() sends the current rows of the same particles, in
-// the same order, to the same ranks (one all-to-all, no boxes), as the ghosts' positions and
-// velocities must be refreshed every step while the list stands.
+// doubles each: x, y, z, radius first, then whatever else the contacts read); plan() returns the rows
+// of the other ranks' particles that its particles may touch within the skin (rank by rank, each
+// rank's in ascending row order): the ranks exchange their boxes (one all-gather), then each sends
+// its part of every other rank's halo (one all-to-all). The plan is kept between neighbour-list
+// rebuilds: refresh() sends the current rows of the same particles, in the same order, to the same
+// ranks (one all-to-all, no boxes), as the ghosts' positions and velocities change every step.
 class HaloExchange
 {
   public:
