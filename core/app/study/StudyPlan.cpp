@@ -194,8 +194,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
             }
     }
     auto holdDir = [&]( int idx ) { return ( case_dir / markName( br[idx].mark_h ) ).string(); };
-    // A hold from mark idx's branch checkpoint, in folder `dir`, with the configuration `hc` gets
-    // (the search's hold; a convergence check changes one key of it).
+    // The configuration of a hold from mark idx's branch checkpoint, writing to `dir` (the search's
+    // hold; a convergence check changes one key of it).
     auto holdConfig = [&]( int idx, const std::string& dir )
     {
         Config hc = sc;
