@@ -228,24 +228,19 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     if ( !v.creeping )
     {
         v.reason = "no significant trend of theta_max, eta_B or the coordination number in a failure direction";
+        // What was discounted: "(<name> fell by .., but by a step of .. at .. s of the hold: <what>; ...)".
+        auto discounted = [&]( const char* name, const Trend& tr, const StepFit& e, const char* what )
+        {
+            std::snprintf( buf, sizeof buf,
+                           " (%s fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of the hold: %s; without "
+                           "the step %+.4g, t = %.3g)",
+                           name, tr.change, tr.t, e.step, e.at_s, what, e.without.change, e.without.t );
+            v.reason += buf;
+        };
         if ( v.coordination_one_event )
-        {
-            const StepFit& e = v.coordination_event;
-            std::snprintf( buf, sizeof buf,
-                           " (the coordination number fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of "
-                           "the hold: one rearrangement; without the step %+.4g, t = %.3g)",
-                           v.coordination.change, v.coordination.t, e.step, e.at_s, e.without.change, e.without.t );
-            v.reason += buf;
-        }
+            discounted( "the coordination number", v.coordination, v.coordination_event, "one rearrangement" );
         if ( v.eta_one_event )
-        {
-            const StepFit& e = v.eta_event;
-            std::snprintf( buf, sizeof buf,
-                           " (eta_B fell by %.4g, t = %.3g, but by a step of %+.4g at %.0f s of the hold: one "
-                           "event; without the step %+.4g, t = %.3g)",
-                           v.eta_b.change, v.eta_b.t, e.step, e.at_s, e.without.change, e.without.t );
-            v.reason += buf;
-        }
+            discounted( "eta_B", v.eta_b, v.eta_event, "one event" );
     }
     return v;
 }
