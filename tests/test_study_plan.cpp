@@ -538,6 +538,13 @@ TEST( Tc3Checks, TheSummarySaysWhichWayTheBoundaryMoves )
     moved[2].result.creeping = true;  // the longer hold creeps at T_c3: the boundary is higher
     EXPECT_EQ( tc3CheckSummary( moved ), "dt2: 2.3100 h stable (search: creeping), T_c3 <= 2.3100 h; "
                                          "long: 2.3200 h creeping (search: stable), T_c3 > 2.3200 h" );
+    // Both of one check's verdicts flip: not resolved (PPC at Delta t / 2: 2.36 h creeps, 2.35 h holds).
+    std::vector<Tc3Check> both = same;
+    both[0].result.creeping = true;
+    both[1].result.creeping = false;
+    EXPECT_EQ( tc3CheckSummary( both ), "long: same verdicts; dt2: 2.3200 h creeping (search: stable), T_c3 > "
+                                        "2.3200 h, 2.3100 h stable (search: creeping), T_c3 <= 2.3100 h; both "
+                                        "verdicts flip: not resolved to one search step" );
     moved[3].done = false;
     EXPECT_EQ( tc3CheckSummary( moved ), "running (3 of 4 done)" );
 }

@@ -101,6 +101,16 @@ std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
         }
         if ( !asked )
             continue;
+        // Both marks flipped (the T_c3 mark creeps, the shorter one holds): the refined verdicts are
+        // not monotone across these two marks either, so they do not say which way the boundary moves.
+        const bool both =
+            std::count_if( checks.begin(), checks.end(),
+                           [&]( const Tc3Check& c ) { return c.variant == v && c.done && !c.agrees(); } ) == 2 &&
+            std::any_of( checks.begin(), checks.end(),
+                         [&]( const Tc3Check& c )
+                         { return c.variant == v && c.result.creeping && !c.search_creeping; } );
+        if ( both )
+            what += "; both verdicts flip: not resolved to one search step";
         if ( agrees )
             same += ( same.empty() ? "" : " " ) + v;
         else
