@@ -2,7 +2,9 @@
 # The convergence check of T_c3's verdicts (issue 13 item 3; docs/spinup.md, "Convergence"): the
 # holds of a finished study case rerun from the same branch checkpoints with
 #   dt2: the time step halved (run.dt_s = the checkpoint's / 2),
-#   an2: the analysis interval halved (analysis.interval_s / 2: the creep test sees twice the rows),
+#   an2: the analysis interval halved (analysis.interval_s / 2, and output.diagnostics_interval_s with
+#        it where longer: the analysis runs at those rows only; before 2026-12-23 it did not, and an2
+#        gave the hold's own rows where the diagnostics interval was the analysis interval),
 #   long: the hold 1.5 times longer (study hold_s x 1.5),
 #   probe: unchanged, at a mark the search did not hold (is creep monotone in the period? the
 #          case's first hold job as the template, started at that mark's branch time),
@@ -46,7 +48,10 @@ run_one() { # variant mark
     probe) bt=$(awk -F, -v m="$m" '($1 + 0) == (m + 0) { gsub(/ /, "", $2); print $2 }' "$dir/$case/spinup/branches.csv" | head -1)
            extra=(--set "spin.hold_from_s=$bt" --set "run.t_end_s=$(python3 -c "print($bt + ($end - $from))")") ;;
     dt2) dt=$(header "$(branch_of "$m")" dt_s); extra=(--set "run.dt_s=$(python3 -c "print($dt / 2)")") ;;
-    an2) every=$(key "$job" interval_s); extra=(--set "analysis.interval_s=$(python3 -c "print($every / 2)")") ;;
+    an2) # (the analysis runs at the diagnostics rows only: their interval follows it down)
+         every=$(key "$job" interval_s); rows=$(key "$job" diagnostics_interval_s)
+         extra=(--set "analysis.interval_s=$(python3 -c "print($every / 2)")"
+                --set "output.diagnostics_interval_s=$(python3 -c "print(min($rows, $every / 2))")") ;;
     long) extra=(--set "run.t_end_s=$(python3 -c "print($from + 1.5 * ($end - $from))")") ;;
     *) echo "hold-variants: unknown variant '$v' (accepted: dt2, an2, long, probe)" >&2; return 2 ;;
   esac

@@ -495,8 +495,8 @@ TEST( Tc3Checks, EachCheckRefinesOneParameterOfTheSearchsHold )
         f.commit();
     }
     const Config hold = Config::fromString(
-        "[run]\nt_end_s = 1600.0\ndt_s = 0.0\n[analysis]\ninterval_s = 300.0\n[spin]\nenabled = true\nhold_from_s = "
-        "1000.0\n",
+        "[run]\nt_end_s = 1600.0\ndt_s = 0.0\n[analysis]\ninterval_s = 300.0\n[output]\ndiagnostics_interval_s = "
+        "300.0\n[spin]\nenabled = true\nhold_from_s = 1000.0\n",
         "hold" );
     auto checked = [&]( const char* v )
     {
@@ -508,6 +508,9 @@ TEST( Tc3Checks, EachCheckRefinesOneParameterOfTheSearchsHold )
     EXPECT_EQ( checked( "dt2" ).getFloat( "run.dt_s" ), 0.02 );
     EXPECT_EQ( checked( "dt2" ).getFloat( "analysis.interval_s" ), 300.0 );
     EXPECT_EQ( checked( "an2" ).getFloat( "analysis.interval_s" ), 150.0 );
+    // The analysis runs at the diagnostics rows only: theirs (300 s here) follows it down.
+    EXPECT_EQ( checked( "an2" ).getFloat( "output.diagnostics_interval_s" ), 150.0 );
+    EXPECT_EQ( checked( "long" ).getFloat( "output.diagnostics_interval_s" ), 300.0 );
     EXPECT_EQ( checked( "an2" ).getFloat( "run.t_end_s" ), 1600.0 );
     EXPECT_EQ( checked( "long" ).getFloat( "run.t_end_s" ), 1900.0 );
     EXPECT_EQ( checked( "long" ).getFloat( "run.dt_s" ), 0.0 );

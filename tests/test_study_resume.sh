@@ -60,11 +60,20 @@ for c in checks:
     hold = flat(tomllib.load(open(os.path.join(study, "HCP", "hold_T%.4fh" % p, "job.toml"), "rb")))
     job = flat(tomllib.load(open(os.path.join(study, "HCP", "check_%s_T%.4fh" % (c["check"], p), "job.toml"), "rb")))
     diff = sorted(k for k in set(hold) | set(job) if hold.get(k) != job.get(k) and k != "output.dir")
-    key = {"dt2": "run.dt_s", "an2": "analysis.interval_s", "long": "run.t_end_s"}[c["check"]]
-    if diff != [key]:
-        sys.exit("FAIL: %s differs from the hold in %s (expected %s)" % (c["check"], diff, key))
-    if c["check"] == "an2" and job[key] * 2 != hold[key]:
-        sys.exit("FAIL: an2 interval %s vs %s" % (job[key], hold[key]))
+    keys = {"dt2": ["run.dt_s"], "an2": ["analysis.interval_s", "output.diagnostics_interval_s"],
+            "long": ["run.t_end_s"]}[c["check"]]
+    if diff != keys:
+        sys.exit("FAIL: %s differs from the hold in %s (expected %s)" % (c["check"], diff, keys))
+    key = keys[0]
+    if c["check"] == "an2":
+        if job[key] * 2 != hold[key]:
+            sys.exit("FAIL: an2 interval %s vs %s" % (job[key], hold[key]))
+        # Twice the analysed rows of the search's hold (the analysis runs at the diagnostics rows).
+        import h5py, math
+        rows = lambda d: sum(1 for v in h5py.File(os.path.join(study, "HCP", d, "diagnostics.h5"), "r")["diagnostics/eta_b"][:] if math.isfinite(v))
+        n_hold, n_check = rows("hold_T%.4fh" % p), rows("check_an2_T%.4fh" % p)
+        if not 1.8 * n_hold <= n_check <= 2.2 * n_hold:
+            sys.exit("FAIL: an2 analysed %d rows against the hold's %d" % (n_check, n_hold))
     if c["check"] == "long":
         start = hold["spin.hold_from_s"]
         if abs((job[key] - start) - 1.5 * (hold[key] - start)) > 1e-6:

@@ -69,6 +69,16 @@ class Simulation
         // (_lock has created the folder.)
         if ( _comm.writes() )
             removeStaleTemporaries( _dir );
+        // The analysis runs with the diagnostics rows (writeDiagnostics): a shorter interval than
+        // theirs has no effect, which a convergence check by the analysis interval must not miss.
+        if ( _comm.writes() && _analysis_params.enabled && _analysis_params.interval_s > 0 &&
+             _analysis_params.interval_s < _output_params.diagnostics_interval_s * ( 1 - 1e-12 ) )
+            std::fprintf( stderr,
+                          "rubble: note: analysis.interval_s = %.6g s is shorter than output.diagnostics_interval_s = "
+                          "%.6g s: the analysis runs at the diagnostics rows, so every %.6g s (set "
+                          "output.diagnostics_interval_s <= %.6g s for more passes)\n",
+                          _analysis_params.interval_s, _output_params.diagnostics_interval_s,
+                          _output_params.diagnostics_interval_s, _analysis_params.interval_s );
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )

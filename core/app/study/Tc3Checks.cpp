@@ -65,7 +65,14 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
         hold.set( "run.dt_s=" + number( dt / 2 ) );
     }
     else if ( variant == "an2" )
-        hold.set( "analysis.interval_s=" + number( AnalysisParams::fromConfig( hold ).interval_s / 2 ) );
+    {
+        // Twice the analysed rows: the analysis runs at the diagnostics rows only (RunDriver), so
+        // their interval is lowered to the new analysis interval when it is longer.
+        const double every = AnalysisParams::fromConfig( hold ).interval_s / 2;
+        hold.set( "analysis.interval_s=" + number( every ) );
+        if ( OutputParams::fromConfig( hold ).diagnostics_interval_s > every )
+            hold.set( "output.diagnostics_interval_s=" + number( every ) );
+    }
     else if ( variant == "long" )
         hold.set( "run.t_end_s=" + number( hold_from_s + 1.5 * hold_s ) );
     else

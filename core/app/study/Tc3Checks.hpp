@@ -3,7 +3,8 @@
 // the two holds that decide the boundary — the stable one at T_c3 and the creeping one a mark shorter
 // — rerun from the same branch checkpoints with one numerical parameter refined:
 //   dt2   the time step halved (the branch checkpoint's dt / 2),
-//   an2   the analysis interval halved (the creep test sees twice the rows),
+//   an2   the analysis interval halved (and the diagnostics rows' with it where theirs is longer:
+//         the analysis runs at those rows only), so the creep test sees twice the analysed rows,
 //   long  the hold 1.5 times longer.
 // A verdict that differs from the search's is a T_c3 that has not converged in that parameter, and
 // the table says which way it moves. (k_N and N are other spin-ups: the convergence and ladder studies.)
@@ -25,7 +26,8 @@ std::string tc3CheckMeaning( const std::string& variant );
 std::string checkName( const std::string& variant, double mark_h );
 
 // The hold's configuration (as the search ran it from branch_file at hold_from_s for hold_s seconds)
-// turned into the variant's: run.dt_s, analysis.interval_s or run.t_end_s changed.
+// turned into the variant's: run.dt_s, analysis.interval_s (with output.diagnostics_interval_s) or
+// run.t_end_s changed.
 void applyTc3Check( const std::string& variant, Config& hold, const std::string& branch_file, double hold_from_s,
                     double hold_s );
 
