@@ -21,7 +21,8 @@ std::vector<ConfigKey> analysisConfigKeys()
                   0.0, inf ),
         floatKey( "analysis.interval_s", 600.0, "s",
                   "Simulated time between analysis passes (they fill the analysis columns of the diagnostics "
-                  "rows at or after each multiple, and of the first and last rows; other rows hold NaN). 0 = every "
+                  "rows at or after each multiple, and of the first and last rows; other rows hold NaN; so an interval "
+                  "shorter than output.diagnostics_interval_s analyses every row and no more). 0 = every "
                   "diagnostics row. 600 s keeps a 50,000-particle pass (~0.8 s) below 10% of a run at dt ~0.5 s.",
                   0.0, inf ),
         intKey( "analysis.rve_particles", 300, "Target number of particles per representative volume element.", 1,
