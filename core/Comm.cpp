@@ -129,18 +129,14 @@ std::vector<std::vector<double>> Comm::alltoallv( const std::vector<std::vector<
     if ( !parallel() )
         return recv;
 #ifdef RUBBLE_HAVE_MPI
-    std::vector<std::size_t> scount( _size ), rcount( _size );
-    std::vector<unsigned long long> s64( _size ), r64( _size );
+    std::vector<unsigned long long> s64( _size, 0 ), r64( _size );
     for ( int r = 0; r < _size; ++r )
-        s64[r] = r == _rank ? 0 : send[r].size();
+        if ( r != _rank )
+            s64[r] = send[r].size();
     MPI_Alltoall( s64.data(), 1, MPI_UNSIGNED_LONG_LONG, r64.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD );
-    for ( int r = 0; r < _size; ++r )
-    {
-        scount[r] = s64[r];
-        rcount[r] = r64[r];
-    }
     std::vector<int> sc, sd, rc, rd;
-    std::vector<double> out( gatherLayout( scount, sc, sd ) ), in( gatherLayout( rcount, rc, rd ) );
+    std::vector<double> out( gatherLayout( std::vector<std::size_t>( s64.begin(), s64.end() ), sc, sd ) ),
+        in( gatherLayout( std::vector<std::size_t>( r64.begin(), r64.end() ), rc, rd ) );
     for ( int r = 0; r < _size; ++r )
         if ( r != _rank )
             std::copy( send[r].begin(), send[r].end(), out.begin() + sd[r] );

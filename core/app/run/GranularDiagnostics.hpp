@@ -9,7 +9,7 @@
 
 #include "analysis/GranularStress.hpp"
 #include "analysis/ShapeModel.hpp"
-#include "analysis/VoronoiCells.hpp"
+#include "analysis/Tessellation.hpp"
 
 #include <memory>
 #include <optional>

@@ -154,7 +154,11 @@ std::vector<double> HaloExchange::plan( const Comm& comm, const std::vector<doub
     for ( const auto& b : own )
         flat.insert( flat.end(), { b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2], b.r_max } );
     const std::vector<std::uint64_t> counts = comm.allgather( std::vector<std::uint64_t>{ own.size() } );
-    const std::vector<double> all = comm.allgather( flat );
+    std::vector<std::size_t> values( comm.size() );
+    for ( int r = 0; r < comm.size(); ++r )
+        values[r] = counts[r] * kBox;
+    std::vector<double> all;
+    comm.allgather( flat, values, all ); // (the counts are known: no second exchange of them)
     std::vector<std::vector<HaloBox>> boxes_of( comm.size() );
     std::size_t at = 0;
     for ( int r = 0; r < comm.size(); ++r )

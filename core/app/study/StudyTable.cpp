@@ -89,14 +89,15 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
         const double k1 = r.limits.c1.reached ? kappaOf( r.limits.c1.period_h, r.bulk_density ) : NAN,
                      k2 = r.limits.c2.reached ? kappaOf( r.limits.c2.period_h, r.bulk_density ) : NAN,
                      k3 = r.tc3_status == "found" ? kappaOf( r.tc3_h, r.bulk_density ) : NAN;
+        const std::string checks = tc3CheckSummary( r.checks );
         t.md += "| " + r.name + " | " + r.configuration + " | " + r.label + " | " +
                 ( done ? std::to_string( r.n_particles ) : "..." ) + " | " + fmt( "%.0f", r.bulk_density ) + " | " +
                 fmt( "%.4f", r.eta_b0 ) + " | " + fmt( "%.1f", r.phi_deg ) + " | " + limitText( r.limits.c1, done ) +
                 " | " + limitText( r.limits.c2, done ) + " | " + formatTc3( r ) + " | " + fmt( "%.3f", k3 ) + " | " +
                 ( done ? r.failure_mode : "..." ) +
                 ( spunPastFitPeriod( spec, r ) ? " (past " + fmt( "%.4g", spec.fit_period_h ) + " h)" : "" ) +
-                ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " | " +
-                ( r.checks.empty() ? "-" : tc3CheckSummary( r.checks ) ) + " |\n";
+                ( r.resolution_warning.empty() ? "" : " (too coarse)" ) + " | " + ( r.checks.empty() ? "-" : checks ) +
+                " |\n";
         t.csv += csvField( r.name ) + "," + csvField( r.configuration ) + "," + csvField( r.label ) + "," +
                  ( done ? std::to_string( r.n_particles ) : "" ) + "," + fmt( "%.6g", r.bulk_density ) + "," +
                  fmt( "%.6f", r.eta_b0 ) + "," + fmt( "%.4f", r.phi_deg ) + "," +
@@ -107,7 +108,7 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
                  ( done ? r.failure_mode : "" ) + "," + fmt( "%.4f", r.shed_period_h ) + "," +
                  fmt( "%.6f", r.shed_fraction_end ) + "," + fmt( "%.4f", r.disruption_period_h ) + "," +
                  std::to_string( r.holds.size() ) + "," + csvField( r.resolution_warning ) + "," +
-                 fmt( "%.4f", r.intact_to_period_h ) + "," + csvField( tc3CheckSummary( r.checks ) ) + "\n";
+                 fmt( "%.4f", r.intact_to_period_h ) + "," + csvField( checks ) + "\n";
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
                        "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";

@@ -11,13 +11,8 @@ namespace rubble
 {
 namespace
 {
-std::string number( double v )
-{
-    char buf[40];
-    std::snprintf( buf, sizeof buf, "%.17g", v );
-    std::string s = buf;
-    return s.find_first_of( ".eEn" ) == std::string::npos ? s + ".0" : s;
-}
+// A number as TOML text that reads back to the same double.
+std::string number( double v ) { return formatConfigValue( ConfigValue( v ) ); }
 
 std::string hours( double h )
 {
@@ -90,7 +85,8 @@ std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
     std::string same, differ;
     for ( const auto& v : tc3CheckVariants() )
     {
-        bool asked = false, agrees = true;
+        bool asked = false, agrees = true, crept_at_tc3 = false;
+        int flips = 0;
         std::string what;
         for ( const auto& c : checks )
         {
@@ -100,6 +96,8 @@ std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
             if ( c.agrees() )
                 continue;
             agrees = false;
+            ++flips;
+            crept_at_tc3 = crept_at_tc3 || c.result.creeping;
             // Stable where the search crept: the boundary lies lower (T_c3 <= this mark); creeping
             // where it held: T_c3 is above this mark.
             what += ( what.empty() ? "" : ", " ) + hours( c.mark_h ) + ( c.result.creeping ? " creeping" : " stable" ) +
@@ -110,13 +108,7 @@ std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
             continue;
         // Both marks flipped (the T_c3 mark creeps, the shorter one holds): the refined verdicts are
         // not monotone across these two marks either, so they do not say which way the boundary moves.
-        const bool both =
-            std::count_if( checks.begin(), checks.end(),
-                           [&]( const Tc3Check& c ) { return c.variant == v && c.done && !c.agrees(); } ) == 2 &&
-            std::any_of( checks.begin(), checks.end(),
-                         [&]( const Tc3Check& c )
-                         { return c.variant == v && c.result.creeping && !c.search_creeping; } );
-        if ( both )
+        if ( flips == 2 && crept_at_tc3 )
             what += "; both verdicts flip: not resolved to one search step";
         if ( agrees )
             same += ( same.empty() ? "" : " " ) + v;
