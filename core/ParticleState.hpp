@@ -95,6 +95,16 @@ struct ParticleState
     Index size() const { return _n_owned + _n_ghost; }
     Index capacity() const { return x.extent( 0 ); }
 
+    // The same Views with the ghosts counted as owned: a rank of a domain-decomposed run advances its
+    // ghosts' first half-step itself, with their owners' arithmetic (core/app/run/RankDomain.hpp).
+    ParticleState withGhostsAsOwned() const
+    {
+        ParticleState all = *this;
+        all._n_owned = size();
+        all._n_ghost = 0;
+        return all;
+    }
+
     // Sets the owned and ghost counts. Owned data in [0, min(old, new) owned) is preserved; ghosts
     // are not (they are refilled by every halo exchange). Capacity grows geometrically, never shrinks.
     void resize( Index n_owned, Index n_ghost = 0 )

@@ -6,6 +6,9 @@ change hands many times and their springs must follow them. Cases:
   contacts  a cloud of 300 spheres falling on a floor under a uniform field: pair and wall contacts
   direct    the same cloud collapsing under direct-sum self-gravity, no walls
   demo      the embedded demo (HCP Didymos pile: tree gravity, spin-up, Voronoi/RVE analysis)
+  domain    the contacts case with contact.rank_decomposition = "domain": each rank holds its own
+            particles and a halo of ghosts, particles migrate with their springs at every halo plan;
+            also 2 ranks for 2000 steps resumed on 3 ranks, against 1 rank straight
   restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
   study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2: 1 rank's tables
   limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's
@@ -46,6 +49,10 @@ cases = {
     "direct": cloud + ["--set", "gravity.method=\"direct\"", "--set", "run.t_end_s=200"],
     "demo": ["--set", "run.t_end_s=400", "--set", "output.snapshot_interval_s=200"],
 }
+# The contact case with each rank holding only its particles and a halo (RankDomain), re-cut and
+# migrated at every halo plan (rank_rebalance_imbalance = 1): springs must follow their pairs.
+cases["domain"] = [a.replace("run.t_end_s=200", "run.t_end_s=120") for a in cases["contacts"]] + [
+    "--set", "analysis.enabled=false", "--set", "contact.rank_decomposition=\"domain\""]
 
 
 def run(ranks, args, out, extra=()):
@@ -108,6 +115,25 @@ def restart_check():
 
 
 if not only_limits and not restart_check():
+    failed = True
+
+
+def domain_restart_check():
+    """The domain-decomposed contact case on 2 ranks for 2000 steps, resumed on 3 ranks: 1 rank straight."""
+    split = os.path.join(scratch, "domain-restart-2-3")
+    run(2, cases["domain"] + ["--set", "run.max_steps=2000"], split)
+    run(3, cases["domain"], split, ["--resume"])
+    straight = os.path.join(scratch, "domain-1")
+    final = sorted(f for f in os.listdir(straight) if f.startswith("checkpoint_") and f.endswith(".h5"))[-1]
+    problems, _ = same(straight, split, [final, final.replace("checkpoint_", "snap_")])
+    if problems:
+        print("FAIL: domain: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
+        return False
+    print(f"PASS: domain: 2 ranks for 2000 steps, resumed on 3: {final} and its snapshot identical to 1 rank's")
+    return True
+
+
+if not only_limits and not domain_restart_check():
     failed = True
 
 

@@ -1,5 +1,5 @@
 # rubble_run -> core, kernels, tree, contact, analysis: the run driver (top floor).
-add_library(rubble_run ForceField.cpp RankPartition.cpp RankHalo.cpp RankMigration.cpp InitialConditions.cpp RunDriver.cpp RunFolder.cpp RunOutputs.cpp JobFolder.cpp RunHealth.cpp RunSchedule.cpp DiagnosticsTable.cpp SpinBranches.cpp SpinParams.cpp SpinPath.cpp SpinController.cpp
+add_library(rubble_run ForceField.cpp RankPartition.cpp RankHalo.cpp RankMigration.cpp RankDomain.cpp InitialConditions.cpp RunDriver.cpp RunFolder.cpp RunOutputs.cpp JobFolder.cpp RunHealth.cpp RunSchedule.cpp DiagnosticsTable.cpp SpinBranches.cpp SpinParams.cpp SpinPath.cpp SpinController.cpp
             GranularDiagnostics.cpp SpinLimits.cpp
             # the configuration sections this floor reads (RunConfigSections.hpp)
             RunKeys.cpp InitialKeys.cpp ForceFieldKeys.cpp SpinKeys.cpp AnalysisKeys.cpp

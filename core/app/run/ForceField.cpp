@@ -57,7 +57,8 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     _refresh = gp.refresh_steps;
     _refresh_s = gp.refresh_s;
     if ( Comm::world().parallel() )
-        _comm = &Comm::world();
+        ( cp.rank_decomposition == "domain" ? _domain : _comm ) = &Comm::world();
+    _skin = cp.skin_m;
     _rebalance = cp.rank_rebalance_imbalance;
     if ( gp.method == "tree" )
     {
@@ -257,7 +258,7 @@ void ForceField::shareContacts( const State& p, double t )
         // checkpoint's does), so a spring follows its pair to the rank that evaluates it now.
         PairHistoryTable pairs;
         WallHistoryTable walls;
-        gatherHistory( pairs, walls );
+        gatherHistory( *_comm, pairs, walls );
         _contacts->importHistory( pairs, walls );
     }
     _partition = RankPartition( _comm->size(), x, ids, cost );
@@ -397,10 +398,59 @@ WallHistoryTable mergeWallTables( const Comm& comm, const WallHistoryTable& t )
 }
 } // namespace
 
-void ForceField::gatherHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const
+void ForceField::gatherHistory( const Comm& comm, PairHistoryTable& pairs, WallHistoryTable& walls ) const
 {
-    pairs = mergePairTables( *_comm, _contacts->exportPairHistory() );
-    walls = mergeWallTables( *_comm, _contacts->exportWallHistory() );
+    pairs = mergePairTables( comm, _contacts->exportPairHistory() );
+    walls = mergeWallTables( comm, _contacts->exportWallHistory() );
+}
+
+void ForceField::setDomainShare( Index n_owned, Index n_local )
+{
+    if ( !_contacts )
+        return;
+    Kokkos::View<std::uint8_t*, Mem> mine( "rubble::ForceField::mine", n_local );
+    Kokkos::deep_copy( Kokkos::subview( mine, Kokkos::make_pair( Index( 0 ), n_owned ) ), std::uint8_t( 1 ) );
+    _contacts->setOwnedMask( mine ); // (the list is rebuilt over the new particles at the next evaluation)
+    _mine = mine;
+    if ( _v_pred.extent( 0 ) < std::size_t( n_local ) )
+    {
+        _v_pred = Kokkos::View<double* [3], Mem>( "rubble::v_pred", n_local );
+        _w_pred = Kokkos::View<double* [3], Mem>( "rubble::w_pred", n_local );
+    }
+}
+
+void ForceField::exportHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const
+{
+    if ( !_contacts )
+        return;
+    pairs = _contacts->exportPairHistory();
+    walls = _contacts->exportWallHistory();
+}
+
+void ForceField::importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls )
+{
+    if ( _contacts )
+        _contacts->importHistory( pairs, walls );
+}
+
+// The sums over the ranks of the counts, the largest overlap and the smallest radius (one small
+// all-gather a step). A pair across two ranks is counted once: by the rank of its list owner.
+void ForceField::combineDomainStats()
+{
+    const ContactStats& local = _contacts->stats();
+    const std::vector<double> all = _domain->allgather( std::vector<double>{
+        double( local.pair_contacts ), double( local.wall_contacts ), local.max_overlap, local.r_min } );
+    _stats_all = local;
+    _stats_all.pair_contacts = _stats_all.wall_contacts = 0;
+    _stats_all.max_overlap = 0;
+    for ( std::size_t k = 0; k + 4 <= all.size(); k += 4 )
+    {
+        _stats_all.pair_contacts += static_cast<std::size_t>( all[k] );
+        _stats_all.wall_contacts += static_cast<std::size_t>( all[k + 1] );
+        _stats_all.max_overlap = std::max( _stats_all.max_overlap, all[k + 2] );
+        if ( all[k + 3] > 0 )
+            _stats_all.r_min = std::min( _stats_all.r_min > 0 ? _stats_all.r_min : all[k + 3], all[k + 3] );
+    }
 }
 
 void ForceField::compute( const State& p, double t, double dt, std::uint64_t step )
@@ -438,6 +488,11 @@ void ForceField::addForces( const State& p, double t, double dt, std::uint64_t s
             shareContacts( p, t );
         }
         _contacts->addForces( space, p, _v_pred, _w_pred, t, dt );
+        if ( _domain )
+        {
+            const ScopedPhase timed( _timers, Phase::RankExchange );
+            combineDomainStats();
+        }
         if ( _comm )
         {
             const ScopedPhase timed( _timers, Phase::RankExchange );
@@ -475,8 +530,8 @@ void ForceField::saveTo( CheckpointState& c ) const
     if ( _contacts )
     {
         c.contact_blocks = PairHistoryBlocks();
-        if ( _comm )
-            gatherHistory( c.contacts, c.walls );
+        if ( _comm || _domain )
+            gatherHistory( _comm ? *_comm : *_domain, c.contacts, c.walls );
         else
         {
             // One rank: the pairs' rows go to the file a block at a time (no whole table in memory).
@@ -508,7 +563,8 @@ void ForceField::restoreFrom( const CheckpointState& c, const State& p )
         }
         _contacts->importHistory( c.contacts, c.walls );
     }
-    evaluateGravity( p ); // potentials for the diagnostics
+    if ( _self_gravity )
+        evaluateGravity( p ); // potentials for the diagnostics (no gravity: nothing to evaluate, and no room)
     const auto acc = c.modules.find( "gravity_acceleration" );
     if ( _self_gravity && _refresh > 1 && acc != c.modules.end() && acc->second.size() == 3 * _acc.extent( 0 ) )
     {

@@ -56,8 +56,21 @@ class ForceField
     bool contactsEvaluated( Index n ) const { return _contacts && contactCount().extent( 0 ) >= std::size_t( n ); }
     const ContactStats* contactStats() const
     {
-        return _contacts ? ( _comm ? &_stats_all : &_contacts->stats() ) : nullptr;
+        return _contacts ? ( _comm || _domain ? &_stats_all : &_contacts->stats() ) : nullptr;
     }
+
+    // A domain-decomposed run (contact.rank_decomposition = "domain" on several ranks; RankDomain):
+    // the state passed in is a rank's owned particles then its ghosts, all counted as owned
+    // (ParticleState::withGhostsAsOwned); only the first n_owned are this rank's. The statistics
+    // are the sums over the ranks; contactCount() is this rank's, per local particle.
+    bool domainDecomposed() const { return _domain != nullptr; }
+    void setDomainShare( Index n_owned, Index n_local );
+    // The neighbour skin the halo must cover (m), for the smallest radius of the model.
+    double contactSkin( double r_min ) const { return _skin > 0 ? _skin : 0.2 * r_min; }
+    double rankRebalance() const { return _rebalance; }
+    // This rank's touching springs (for a migration) and the springs of its pairs after it.
+    void exportHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const;
+    void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );
     Kokkos::View<int*, Mem> contactCount() const;
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
@@ -81,9 +94,12 @@ class ForceField
     // Several ranks: the contact partition at a list rebuild, and the exchange after the forces.
     void shareContacts( const State& p, double t );
     void exchangeForces( const State& p );
-    void gatherHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const;
+    void gatherHistory( const Comm& comm, PairHistoryTable& pairs, WallHistoryTable& walls ) const;
     std::vector<PairForce> mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const;
-    const Comm* _comm = nullptr; // several ranks; null on one
+    void combineDomainStats();
+    const Comm* _comm = nullptr;   // several ranks sharing a replicated state; null on one
+    const Comm* _domain = nullptr; // several ranks of a domain-decomposed run; null otherwise
+    double _skin = 0.0;            // contact.skin_m (0: 0.2 r_min)
     RankPartition _partition;
     bool _partitioned = false;
     double _rebalance = 1.05;

@@ -92,6 +92,13 @@ std::vector<ConfigKey> contactConfigKeys()
                   "shared out anew when the busiest rank's cost exceeds the mean by this factor (1 = at every "
                   "rebuild). One rank: unused.",
                   1.0, 1e6 ),
+        stringKey( "contact.rank_decomposition", "replicated",
+                   "Runs on several MPI ranks (docs/parallel.md): 'replicated' = every rank holds every particle "
+                   "and the ranks share out the force work (any model); 'domain' = each rank holds only its own "
+                   "particles and a halo of ghosts within the neighbour skin, particles migrate with their "
+                   "springs (contact-only models so far: gravity.method = 'none', spin.enabled = false, "
+                   "analysis.enabled = false). Both give one rank's files bit for bit. One rank: unused.",
+                   { "replicated", "domain" } ),
         floatKey( "contact.skin_m", 0.0, "m",
                   "Neighbour-list skin; the list is rebuilt when a particle has moved half of it (without walls: moved "
                   "other than with the pile's best-fit rigid motion, so a spinning pile keeps its list). 0 = 0.2 "

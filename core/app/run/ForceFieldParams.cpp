@@ -32,6 +32,7 @@ ForceFieldParams ForceFieldParams::fromConfig( const Config& c )
     k.rebuild_every_steps = static_cast<long>( c.getInt( "contact.rebuild_every_steps" ) );
     k.lanes = c.getBool( "contact.lanes" );
     k.rank_rebalance_imbalance = c.getFloat( "contact.rank_rebalance_imbalance" );
+    k.rank_decomposition = c.getString( "contact.rank_decomposition" );
     k.stiffness_load = c.getString( "contact.stiffness_load" );
     k.load_factor = c.getFloat( "contact.load_factor" );
     k.overlap_target_fraction = c.getFloat( "contact.overlap_target_fraction" );

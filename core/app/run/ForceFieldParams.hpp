@@ -31,7 +31,8 @@ struct ContactSettings
     double load_factor = 1, overlap_target_fraction = 0.01, steps_per_collision = 40;
     double calibrate_stiffness_at_s = 0; // 0: never
     double overlap_warn_fraction = 0, overlap_stop_fraction = 0;
-    double rank_rebalance_imbalance = 1.05; // several ranks: repartition above this max/mean cost
+    double rank_rebalance_imbalance = 1.05;        // several ranks: repartition above this max/mean cost
+    std::string rank_decomposition = "replicated"; // several ranks: "replicated" or "domain" (RankDomain)
 };
 
 struct WallsParams

@@ -2,8 +2,10 @@
 
 #include "DiagnosticsTable.hpp"
 #include "ForceField.hpp"
+#include "ForceFieldParams.hpp"
 #include "GranularDiagnostics.hpp"
 #include "InitialConditions.hpp"
+#include "RankDomain.hpp"
 #include "RunFolder.hpp"
 #include "RunHealth.hpp"
 #include "RunOutputs.hpp"
@@ -79,6 +81,10 @@ class Simulation
                           "output.diagnostics_interval_s <= %.6g s for more passes)\n",
                           _analysis_params.interval_s, _output_params.diagnostics_interval_s,
                           _output_params.diagnostics_interval_s, _analysis_params.interval_s );
+        const ForceFieldParams fp = ForceFieldParams::fromConfig( config );
+        _domain_decomposed = _comm.parallel() && fp.contact.rank_decomposition == "domain";
+        if ( _domain_decomposed )
+            checkDomainModel( config, fp );
         if ( !options.restart_path.empty() )
             restartFrom( options.restart_path );
         else if ( options.resume_latest && !latestCheckpoint( _dir ).empty() )
@@ -150,7 +156,7 @@ class Simulation
                     schedule.checkpointWritten( progress.elapsedWall() );
                 }
                 if ( !_options.quiet )
-                    progress.update( _step, _time, _state.numOwned() );
+                    progress.update( _step, _time, particleCount() );
                 if ( due[1] )
                 {
                     summary.interrupted = true;
@@ -182,7 +188,7 @@ class Simulation
             writeCheckpoint();
         _comm.barrier(); // the files are complete when any rank returns
         if ( !_options.quiet )
-            progress.update( _step, _time, _state.numOwned(), true );
+            progress.update( _step, _time, particleCount(), true );
         if ( !_options.quiet && summary.steps > 0 )
             printTiming( summary );
         summary.final_step = _step;
@@ -200,7 +206,7 @@ class Simulation
     // The loop's time by phase, like LAMMPS's breakdown (the final writes after the loop excluded).
     void printTiming( const RunSummary& s ) const
     {
-        const double n = static_cast<double>( _state.numOwned() );
+        const double n = static_cast<double>( particleCount() );
         const std::string on = _comm.parallel() ? std::to_string( _comm.size() ) + " rank(s) x " +
                                                       std::to_string( Exec().concurrency() ) + " thread(s)"
                                                 : std::to_string( Exec().concurrency() ) + " thread(s)";
@@ -209,6 +215,12 @@ class Simulation
                       "particle-steps/s\n%s",
                       s.loop_s, on.c_str(), static_cast<unsigned long long>( s.steps ), n,
                       s.loop_s > 0 ? n * double( s.steps ) / s.loop_s : 0.0, _timers.report( s.loop_s ).c_str() );
+        if ( _domain )
+            std::fprintf( stderr,
+                          "  domain decomposition: %zu halo plans, %zu partition cuts; this rank holds %llu own "
+                          "particles and %llu ghosts\n",
+                          _domain->plans(), _domain->recuts(), static_cast<unsigned long long>( _state.numOwned() ),
+                          static_cast<unsigned long long>( _state.numGhost() ) );
         if ( _forces->contactStats() )
             std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps)\n",
                           static_cast<unsigned long long>( s.list_builds ),
@@ -230,7 +242,14 @@ class Simulation
         makeModules( host );
         if ( _spin )
             _spin->apply( _state, _time, 0.0 ); // on the path from the first step
-        _forces->compute( _state, _time, 0.0, 0 );
+        if ( _domain_decomposed )
+        {
+            enterDomain( host );
+            _forces->compute( _state.withGhostsAsOwned(), _time, 0.0, 0 );
+            _domain->refreshGhosts( _state );
+        }
+        else
+            _forces->compute( _state, _time, 0.0, 0 );
         _initial_extent = computePrincipalAxes( host ).extent[0];
         if ( _comm.writes() )
             clearEarlierRun( _dir, _options.overwrite, _options.resume_latest );
@@ -299,6 +318,8 @@ class Simulation
         // Forces and torques of the last step come from the file (not recomputed), and the contact
         // history and kept gravity from /checkpoint: bitwise resume.
         _forces->restoreFrom( data.checkpoint, _state );
+        if ( _domain_decomposed )
+            enterDomain( data.particles ); // (the history imported above seeds every rank's first build)
         makeModules( data.particles );
         if ( _spin )
             _spin->restoreFrom( data.checkpoint, data.particles );
@@ -322,13 +343,27 @@ class Simulation
     void step( double h )
     {
         // Integration = the whole leapfrog step less the force phases timed inside it.
+        if ( _domain )
+        {
+            const ScopedPhase timed( &_timers, Phase::RankExchange );
+            replanDomainIfDue( h );
+        }
         const double inside_before = forcePhaseSeconds();
         const auto start = std::chrono::steady_clock::now();
         // kernels/Leapfrog.hpp's kick-drift-kick, the first kick and the drift fused with the force
         // set-up (ForceField::kickDriftAndCompute): the same bits as leapfrogStep with compute().
         _time += h;
-        _forces->kickDriftAndCompute( _state, _time, h, _step + 1 );
+        // (A domain-decomposed rank advances its ghosts' first half-step as their owners do, then
+        // takes their rows from the owners: RankDomain.)
+        _forces->kickDriftAndCompute( _domain ? _state.withGhostsAsOwned() : _state, _time, h, _step + 1 );
         kick( Exec(), _state, 0.5 * h );
+        if ( _domain )
+        {
+            const ScopedPhase timed( &_timers, Phase::RankExchange );
+            _domain->refreshGhosts( _state );
+            ++_steps_since_plan;
+        }
+        stateChanged();
         Kokkos::fence();
         const double whole = std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
         _timers.add( Phase::Integration, whole - ( forcePhaseSeconds() - inside_before ) );
@@ -341,7 +376,7 @@ class Simulation
                                  [&]( const std::string& path )
                                  {
                                      checkHealth();
-                                     const HostState host = hostState( _state );
+                                     const HostState host = hostState( wholeState() );
                                      saveModules( host );
                                      if ( _comm.writes() )
                                          writeSnapshot( path, host, metadata(), &_checkpoint_extra );
@@ -384,7 +419,7 @@ class Simulation
                           "collision has %.3g times fewer steps\n",
                           factor, std::sqrt( factor ) );
         else
-            _dt = _forces->suggestedTimeStep( hostState( _state ), reason );
+            _dt = _forces->suggestedTimeStep( hostState( wholeState() ), reason );
         std::fprintf( stderr,
                       "rubble: t = %.6g s (contact.calibrate_stiffness_at_s): the largest overlap since t = %.6g s, "
                       "%.3g%% of the smallest radius, is %.3g times the %.3g%% target: k_N %.4g -> %.4g N/m, time "
@@ -405,13 +440,13 @@ class Simulation
     void checkHealth( bool scan_state = true )
     {
         scan_state = scan_state && _scanned_step != _step;
-        const RunHealth::Problem p =
-            _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time, scan_state );
+        const RunHealth::Problem p = _health->check( _state, _forces->contactStats(), _forces->kN(), _step, _time,
+                                                     scan_state, _domain ? &_comm : nullptr );
         if ( scan_state )
             _scanned_step = _step;
         if ( p.what.empty() )
             return;
-        const HostState host = hostState( _state );
+        const HostState host = hostState( wholeState() );
         saveModules( host );
         const std::string failed = _outputs.writeFailedDump( host, metadata(), _checkpoint_extra );
         std::ostringstream os;
@@ -424,14 +459,86 @@ class Simulation
 
     RunMetadata metadata() const { return { _time, _step, _dt, _config.resolvedToml() }; }
 
+    // contact.rank_decomposition = "domain" (docs/parallel.md): what it does not cover yet is an error.
+    static void checkDomainModel( const Config& config, const ForceFieldParams& fp )
+    {
+        std::string missing;
+        if ( fp.gravity.method != "none" )
+            missing += " gravity.method = \"none\" (it is \"" + fp.gravity.method + "\");";
+        if ( SpinParams::fromConfig( config ).enabled )
+            missing += " spin.enabled = false;";
+        if ( AnalysisParams::fromConfig( config ).enabled )
+            missing += " analysis.enabled = false;";
+        if ( !fp.contact.enabled )
+            missing += " contacts on (contact.enabled = true);";
+        if ( !missing.empty() )
+            throw InputError( config.sourceName() +
+                              ": contact.rank_decomposition = \"domain\" runs contact-only models so far (issue 17); "
+                              "it needs" +
+                              missing + " or use contact.rank_decomposition = \"replicated\" for any model" );
+    }
+
+    // The whole model (every rank holds it, in file order) becomes this rank's particles and ghosts.
+    void enterDomain( const HostState& all )
+    {
+        _domain = std::make_unique<RankDomain>( _comm, _forces->contactSkin( _r_min ), _forces->rankRebalance() );
+        _state = _domain->distribute( all );
+        _forces->setDomainShare( _state.numOwned(), _state.size() );
+        _steps_since_plan = 0;
+        stateChanged();
+    }
+
+    // Before a step: a new halo (and partition) once the step's drift would take a particle half the
+    // skin from the plan. Not on the first step after a plan (a restart's imported history must
+    // seed the first list build before springs are read from the lists).
+    void replanDomainIfDue( double h )
+    {
+        if ( _steps_since_plan == 0 || !_domain->replanDue( _state, h ) )
+            return;
+        const auto counts = _forces->contactCount();
+        const bool recut = _domain->recutDue( _state, counts );
+        PairHistoryTable pairs;
+        WallHistoryTable walls;
+        if ( recut )
+            _forces->exportHistory( pairs, walls );
+        _state = _domain->replan( _state, counts, recut, pairs, walls );
+        if ( recut )
+            _forces->importHistory( pairs, walls );
+        _forces->setDomainShare( _state.numOwned(), _state.size() );
+        _steps_since_plan = 0;
+        stateChanged();
+    }
+
+    // Every particle, in the file order: the state itself, or in a domain-decomposed run every
+    // rank's particles gathered (once per step, for the diagnostics, files and health dumps).
+    const DeviceState& wholeState()
+    {
+        if ( !_domain )
+            return _state;
+        if ( !_whole_fresh )
+        {
+            _whole = copyState<Mem>( _domain->gather( _state ) );
+            _whole_fresh = true;
+        }
+        return _whole;
+    }
+    void stateChanged()
+    {
+        if ( _whole_fresh )
+            _whole = DeviceState();
+        _whole_fresh = false;
+    }
+    Index particleCount() const { return _domain ? _domain->total() : _state.numOwned(); }
+
     // scheduled: a row of the diagnostics interval (the disruption test looks at these only, so a
     // run split by a restart decides as an uninterrupted one does).
     void writeDiagnostics( bool scheduled = true )
     {
-        const Moments mom = computeMoments( Exec(), _state );
-        const double pe = _forces->potentialEnergy( _state );
-        const StateHealth h = rubble::checkHealth( Exec(), _state, mom.centreOfMass() );
-        const HostState host = hostState( _state );
+        const DeviceState& whole = wholeState();
+        const Moments mom = computeMoments( Exec(), whole );
+        const double pe = _forces->potentialEnergy( whole );
+        const StateHealth h = rubble::checkHealth( Exec(), whole, mom.centreOfMass() );
+        const HostState host = hostState( whole );
         const PrincipalAxes ax = computePrincipalAxes( host );
         // Analysis passes at multiples of analysis.interval_s (a function of time: a restart keeps the schedule).
         const double every = _analysis_params.interval_s;
@@ -454,7 +561,7 @@ class Simulation
         d.max_distance_m = h.max_distance;
         d.axes = ax;
         d.contacts = _forces->contactStats();
-        d.n_particles = _state.numOwned();
+        d.n_particles = whole.numOwned();
         d.r_min_m = _r_min;
         d.spin = _spin.get();
         d.granular = g;
@@ -490,7 +597,7 @@ class Simulation
     void writeSnapshotFile()
     {
         checkHealth();
-        const HostState host = hostState( _state );
+        const HostState host = hostState( wholeState() );
         GranularRow row;
         const GranularFields* fields = _granular ? &granularPass( host, row ) : nullptr;
         _outputs.writeSnapshot( host, metadata(),
@@ -512,7 +619,7 @@ class Simulation
     void writeCheckpoint()
     {
         checkHealth();
-        const HostState host = hostState( _state );
+        const HostState host = hostState( wholeState() );
         saveModules( host );
         _outputs.writeCheckpoint( host, metadata(), _checkpoint_extra );
         releaseHistory();
@@ -542,8 +649,13 @@ class Simulation
     TimeSeriesTable _table;
     PhaseTimers _timers;
     SpinBranches _branches; // T_c3 branch checkpoints of a spin-up
-    DeviceState _state;
+    DeviceState _state;     // every particle, or a domain-decomposed rank's own and its ghosts
     std::unique_ptr<ForceField> _forces;
+    bool _domain_decomposed = false;     // contact.rank_decomposition = "domain" on several ranks
+    std::unique_ptr<RankDomain> _domain; // (from the first state on)
+    std::uint64_t _steps_since_plan = 0;
+    DeviceState _whole; // wholeState()'s gather of this step
+    bool _whole_fresh = false;
     std::unique_ptr<RunHealth> _health;
     std::uint64_t _scanned_step = std::numeric_limits<std::uint64_t>::max(); // the step whose state was scanned last
     double _r_min = 1.0;

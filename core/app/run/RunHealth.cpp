@@ -4,6 +4,7 @@
 
 #include "kernels/Reductions.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -19,12 +20,34 @@ RunHealth::RunHealth( const Config& c, double r_min, double max_distance_m )
 }
 
 RunHealth::Problem RunHealth::check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n,
-                                     std::uint64_t step, double t, bool scan_state )
+                                     std::uint64_t step, double t, bool scan_state, const Comm* ranks )
 {
     using Exec = Kokkos::DefaultExecutionSpace;
     StateHealth h;
-    if ( scan_state )
+    if ( scan_state && !ranks )
         h = checkHealth( Exec(), s, computeMoments( Exec(), s ).centreOfMass() );
+    else if ( scan_state )
+    {
+        const Moments local = computeMoments( Exec(), s );
+        const std::vector<double> m =
+            ranks->allgather( std::vector<double>{ local.mass, local.mx[0], local.mx[1], local.mx[2] } );
+        Moments all;
+        for ( std::size_t k = 0; k + 4 <= m.size(); k += 4 )
+        {
+            all.mass += m[k];
+            for ( int d = 0; d < 3; ++d )
+                all.mx[d] += m[k + 1 + d];
+        }
+        h = checkHealth( Exec(), s, all.centreOfMass() );
+        const std::vector<double> found =
+            ranks->allgather( std::vector<double>{ double( h.non_finite ), h.max_distance } );
+        h = StateHealth();
+        for ( std::size_t k = 0; k + 2 <= found.size(); k += 2 )
+        {
+            h.non_finite += static_cast<int>( found[k] );
+            h.max_distance = std::max( h.max_distance, found[k + 1] ); // (NaN: non_finite stops the run first)
+        }
+    }
     const double overlap = contacts ? contacts->max_overlap / _r_min : 0.0;
     if ( overlap > _warn && overlap > 1.25 * _last_warning && overlap <= _stop )
     {

@@ -5,6 +5,7 @@
 // of a spin-up whose automatic k_N gives overlaps well above the target it was set for. The driver
 // writes the failed state and throws with what check() found. Thresholds are read once.
 #include "contact/ContactSolver.hpp"
+#include "core/Comm.hpp"
 #include "core/Config.hpp"
 #include "core/ParticleState.hpp"
 
@@ -28,8 +29,10 @@ class RunHealth
     };
     // The overlap (the contact kernels' maximum: free) every call; with scan_state also the state's
     // scan for non-finite fields and the distance bound (two reductions over the particles).
+    // ranks: s holds only this rank's particles (a domain-decomposed run): the scan's centre of mass,
+    // count and distance are combined over the ranks (collective), so every rank decides alike.
     Problem check( const ParticleState<Mem>& s, const ContactStats* contacts, double k_n, std::uint64_t step, double t,
-                   bool scan_state = true );
+                   bool scan_state = true, const Comm* ranks = nullptr );
 
     // The run loop scans the state on its first step, every kScanSteps steps and before it writes a
     // file (a checkpoint never holds a NaN); a blow-up is caught within kScanSteps steps.

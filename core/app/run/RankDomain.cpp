@@ -1,0 +1,376 @@
+#include "RankDomain.hpp"
+
+#include "RankMigration.hpp"
+#include "RankPartition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace rubble
+{
+namespace
+{
+// Host access to every field of a state (on a host backend the state's own Views).
+template <class State>
+struct HostFields
+{
+    template <class V>
+    using OnHost = Kokkos::View<typename V::data_type, typename V::array_layout, Kokkos::HostSpace>;
+    OnHost<typename State::Vec3View> x, v, w, f, t;
+    OnHost<typename State::ScalarView> r, m, inertia;
+    OnHost<typename State::IdView> id;
+    OnHost<typename State::TagView> group;
+
+    explicit HostFields( const State& s )
+        : x( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.x ) ),
+          v( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.v ) ),
+          w( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.omega ) ),
+          f( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.force ) ),
+          t( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.torque ) ),
+          r( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.radius ) ),
+          m( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.mass ) ),
+          inertia( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.inertia ) ),
+          id( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.id ) ),
+          group( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.group ) )
+    {
+    }
+    // Row layout: RankDomain::kWidth (x, r, v, omega, F, T, m, I, id, group, order).
+    void pack( Index i, double order, double* row ) const
+    {
+        for ( int d = 0; d < 3; ++d )
+        {
+            row[d] = x( i, d );
+            row[4 + d] = v( i, d );
+            row[7 + d] = w( i, d );
+            row[10 + d] = f( i, d );
+            row[13 + d] = t( i, d );
+        }
+        row[3] = r( i );
+        row[16] = m( i );
+        row[17] = inertia( i );
+        row[RankDomain::kIdColumn] = static_cast<double>( id( i ) );
+        row[RankDomain::kGroupColumn] = group( i );
+        row[RankDomain::kOrderColumn] = order;
+    }
+    void unpack( Index i, const double* row ) const
+    {
+        for ( int d = 0; d < 3; ++d )
+        {
+            x( i, d ) = row[d];
+            v( i, d ) = row[4 + d];
+            w( i, d ) = row[7 + d];
+            f( i, d ) = row[10 + d];
+            t( i, d ) = row[13 + d];
+        }
+        r( i ) = row[3];
+        m( i ) = row[16];
+        inertia( i ) = row[17];
+        id( i ) = static_cast<ParticleId>( row[RankDomain::kIdColumn] );
+        group( i ) = static_cast<int>( row[RankDomain::kGroupColumn] );
+    }
+    // Back to the state's memory (a no-op where the mirrors are the state's Views).
+    void copyTo( const State& s ) const
+    {
+        Kokkos::deep_copy( s.x, x );
+        Kokkos::deep_copy( s.v, v );
+        Kokkos::deep_copy( s.omega, w );
+        Kokkos::deep_copy( s.force, f );
+        Kokkos::deep_copy( s.torque, t );
+        Kokkos::deep_copy( s.radius, r );
+        Kokkos::deep_copy( s.mass, m );
+        Kokkos::deep_copy( s.inertia, inertia );
+        Kokkos::deep_copy( s.id, id );
+        Kokkos::deep_copy( s.group, group );
+    }
+};
+
+constexpr std::size_t kWidth = RankDomain::kWidth;
+
+// The rows of `flat` sorted by column `col` (a permutation of whole rows).
+std::vector<double> rowsSortedBy( const std::vector<double>& flat, std::size_t width, int col )
+{
+    const std::size_t n = flat.size() / width;
+    std::vector<std::size_t> order( n );
+    std::iota( order.begin(), order.end(), std::size_t( 0 ) );
+    std::sort( order.begin(), order.end(),
+               [&]( std::size_t a, std::size_t b ) { return flat[a * width + col] < flat[b * width + col]; } );
+    std::vector<double> out;
+    out.reserve( flat.size() );
+    for ( const std::size_t k : order )
+        out.insert( out.end(), flat.begin() + k * width, flat.begin() + ( k + 1 ) * width );
+    return out;
+}
+
+// A spring as one row: the two key columns (pair: id_i, id_j; wall: wall index, particle id), then
+// delta_s, delta_r, normal_prev and the twist.
+constexpr std::size_t kSpringWidth = 12;
+template <class Table>
+void packSpring( const Table& t, std::size_t k, double a, double b, std::vector<double>& out )
+{
+    out.insert( out.end(), { a, b } );
+    for ( const auto* v : { &t.delta_s, &t.delta_r, &t.normal_prev } )
+        out.insert( out.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
+    out.push_back( t.twist[k] );
+}
+template <class Table>
+void unpackSpring( Table& t, const double* row )
+{
+    std::vector<double>* dst[3] = { &t.delta_s, &t.delta_r, &t.normal_prev };
+    for ( int f = 0; f < 3; ++f )
+        dst[f]->insert( dst[f]->end(), row + 2 + 3 * f, row + 5 + 3 * f );
+    t.twist.push_back( row[11] );
+}
+
+// The received springs in key order, each once (a pair across two ranks comes from both, the
+// same bits).
+std::vector<double> uniqueSprings( const std::vector<std::vector<double>>& in )
+{
+    std::vector<double> flat;
+    for ( const auto& part : in )
+        flat.insert( flat.end(), part.begin(), part.end() );
+    const std::size_t n = flat.size() / kSpringWidth;
+    std::vector<std::size_t> order( n );
+    std::iota( order.begin(), order.end(), std::size_t( 0 ) );
+    auto key = [&]( std::size_t k ) { return std::make_pair( flat[k * kSpringWidth], flat[k * kSpringWidth + 1] ); };
+    std::stable_sort( order.begin(), order.end(), [&]( std::size_t a, std::size_t b ) { return key( a ) < key( b ); } );
+    std::vector<double> out;
+    for ( std::size_t q = 0; q < n; ++q )
+        if ( q == 0 || key( order[q] ) != key( order[q - 1] ) )
+            out.insert( out.end(), flat.begin() + order[q] * kSpringWidth,
+                        flat.begin() + ( order[q] + 1 ) * kSpringWidth );
+    return out;
+}
+} // namespace
+
+RankDomain::RankDomain( const Comm& comm, double skin_m, double rebalance )
+    : _comm( comm ), _skin( skin_m ), _rebalance( rebalance )
+{
+    if ( !( skin_m > 0 ) )
+        throw std::logic_error( "RankDomain: the neighbour skin must be positive" );
+}
+
+int RankDomain::ownerOf( double id ) const
+{
+    const auto it = _owner_of_id.find( static_cast<ParticleId>( id ) );
+    if ( it == _owner_of_id.end() )
+        throw std::logic_error( "RankDomain: particle id " + std::to_string( id ) + " is in no rank's share" );
+    return it->second;
+}
+
+// Every rank's (order, id, x, cost) of its owned rows, in file order: the same partition on every rank.
+void RankDomain::cutPartition( const std::vector<double>& owned, const std::vector<double>& cost )
+{
+    constexpr std::size_t kCut = 6;
+    std::vector<double> mine;
+    const std::size_t n = owned.size() / kWidth;
+    mine.reserve( kCut * n );
+    for ( std::size_t i = 0; i < n; ++i )
+    {
+        const double* row = &owned[i * kWidth];
+        mine.insert( mine.end(), { row[kOrderColumn], row[kIdColumn], row[0], row[1], row[2], cost[i] } );
+    }
+    const std::vector<double> all = rowsSortedBy( _comm.allgather( mine ), kCut, 0 );
+    const std::size_t total = all.size() / kCut;
+    std::vector<double> x( 3 * total ), c( total );
+    std::vector<std::uint64_t> ids( total );
+    for ( std::size_t i = 0; i < total; ++i )
+    {
+        ids[i] = static_cast<std::uint64_t>( all[i * kCut + 1] );
+        for ( int d = 0; d < 3; ++d )
+            x[3 * i + d] = all[i * kCut + 2 + d];
+        c[i] = all[i * kCut + 5];
+    }
+    const RankPartition partition( _comm.size(), x, ids, c );
+    _owner_of_id.clear();
+    _owner_of_id.reserve( total );
+    for ( std::size_t i = 0; i < total; ++i )
+        _owner_of_id[ids[i]] = partition.owner( i );
+    _n_total = static_cast<Index>( total );
+    ++_recuts;
+}
+
+RankDomain::State RankDomain::distribute( const HostState& all )
+{
+    const Index n = all.numOwned();
+    const HostFields<HostState> h( all );
+    // Every rank holds every row: each keeps its own share (the re-cut's gather is of its own rows).
+    std::vector<double> rows( kWidth * n );
+    for ( Index i = 0; i < n; ++i )
+        h.pack( i, static_cast<double>( i ), &rows[i * kWidth] );
+    const std::size_t first = std::size_t( n ) * _comm.rank() / _comm.size();
+    const std::size_t last = std::size_t( n ) * ( _comm.rank() + 1 ) / _comm.size();
+    const std::vector<double> slice( rows.begin() + first * kWidth, rows.begin() + last * kWidth );
+    cutPartition( slice, std::vector<double>( last - first, 1.0 ) );
+    std::vector<double> owned;
+    for ( Index i = 0; i < n; ++i )
+        if ( ownerOf( rows[i * kWidth + kIdColumn] ) == _comm.rank() )
+            owned.insert( owned.end(), rows.begin() + i * kWidth, rows.begin() + ( i + 1 ) * kWidth );
+    const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
+    return localState( owned, ghosts );
+}
+
+std::vector<double> RankDomain::ownedRows( const State& local ) const
+{
+    const HostFields<State> h( local );
+    const Index n = local.numOwned();
+    std::vector<double> rows( kWidth * n );
+    for ( Index i = 0; i < n; ++i )
+        h.pack( i, _order[i], &rows[i * kWidth] );
+    return rows;
+}
+
+RankDomain::State RankDomain::localState( const std::vector<double>& owned, const std::vector<double>& ghosts )
+{
+    const Index n_owned = static_cast<Index>( owned.size() / kWidth );
+    const Index n_ghost = static_cast<Index>( ghosts.size() / kWidth );
+    State s( n_owned, n_ghost );
+    const HostFields<State> h( s );
+    _order.resize( n_owned );
+    for ( Index i = 0; i < n_owned; ++i )
+    {
+        h.unpack( i, &owned[i * kWidth] );
+        _order[i] = owned[i * kWidth + kOrderColumn];
+    }
+    for ( Index g = 0; g < n_ghost; ++g )
+        h.unpack( n_owned + g, &ghosts[g * kWidth] );
+    h.copyTo( s );
+    _x_plan = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_plan", n_owned );
+    Kokkos::deep_copy( _x_plan, Kokkos::subview( s.x, Kokkos::make_pair( Index( 0 ), n_owned ), Kokkos::ALL ) );
+    ++_plans;
+    return s;
+}
+
+bool RankDomain::replanDue( const State& local, double h ) const
+{
+    auto x = local.x;
+    auto v = local.v;
+    auto f = local.force;
+    auto m = local.mass;
+    auto x0 = _x_plan;
+    double max_d2 = 0.0;
+    Kokkos::parallel_reduce(
+        "rubble::RankDomain::displacement", Kokkos::RangePolicy<Exec>( 0, local.numOwned() ),
+        KOKKOS_LAMBDA( const Index i, double& d2max ) {
+            double d2 = 0.0;
+            for ( int d = 0; d < 3; ++d )
+            {
+                const double next = x( i, d ) + h * ( v( i, d ) + 0.5 * h * f( i, d ) / m( i ) );
+                d2 += ( next - x0( i, d ) ) * ( next - x0( i, d ) );
+            }
+            if ( d2 > d2max )
+                d2max = d2;
+        },
+        Kokkos::Max<double>( max_d2 ) );
+    bool due = !( 2.0 * std::sqrt( max_d2 ) < _skin ); // (a NaN re-plans: the health check then stops the run)
+    _comm.anyOf( &due, 1 );
+    return due;
+}
+
+std::vector<double> RankDomain::ownedCosts( const State& local, const Kokkos::View<int*, Mem>& counts ) const
+{
+    const Index n = local.numOwned();
+    std::vector<double> cost( n, 1.0 );
+    if ( counts.extent( 0 ) >= std::size_t( n ) )
+    {
+        auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), counts );
+        for ( Index i = 0; i < n; ++i )
+            cost[i] += c( i );
+    }
+    return cost;
+}
+
+bool RankDomain::recutDue( const State& local, const Kokkos::View<int*, Mem>& counts ) const
+{
+    const std::vector<double> cost = ownedCosts( local, counts );
+    const std::vector<double> per_rank =
+        _comm.allgather( std::vector<double>{ std::accumulate( cost.begin(), cost.end(), 0.0 ) } );
+    const double mean = std::accumulate( per_rank.begin(), per_rank.end(), 0.0 ) / double( per_rank.size() );
+    const double busiest = *std::max_element( per_rank.begin(), per_rank.end() );
+    return mean > 0 && busiest > _rebalance * mean * ( 1.0 + 1e-12 );
+}
+
+RankDomain::State RankDomain::replan( const State& local, const Kokkos::View<int*, Mem>& counts, bool recut,
+                                      PairHistoryTable& pairs, WallHistoryTable& walls )
+{
+    std::vector<double> owned = ownedRows( local );
+    const Index n = local.numOwned();
+    if ( recut )
+    {
+        const std::vector<double> cost = ownedCosts( local, counts );
+        cutPartition( owned, cost );
+        std::vector<int> to( n );
+        for ( Index i = 0; i < n; ++i )
+            to[i] = ownerOf( owned[i * kWidth + kIdColumn] );
+        owned = migrateParticles( _comm, owned, kWidth, kOrderColumn, to, {}, 1 ).particles;
+        // A pair's spring to the ranks of both its particles, a wall's to its particle's.
+        std::vector<std::vector<double>> pair_to( _comm.size() ), wall_to( _comm.size() );
+        for ( std::size_t k = 0; k < pairs.size(); ++k )
+        {
+            const double a = double( pairs.id_pair[2 * k] ), b = double( pairs.id_pair[2 * k + 1] );
+            const int ra = ownerOf( a ), rb = ownerOf( b );
+            packSpring( pairs, k, a, b, pair_to[ra] );
+            if ( rb != ra )
+                packSpring( pairs, k, a, b, pair_to[rb] );
+        }
+        for ( std::size_t k = 0; k < walls.size(); ++k )
+            packSpring( walls, k, double( walls.wall_index[k] ), double( walls.particle_id[k] ),
+                        wall_to[ownerOf( double( walls.particle_id[k] ) )] );
+        const std::vector<double> pair_rows = uniqueSprings( _comm.alltoallv( pair_to ) );
+        const std::vector<double> wall_rows = uniqueSprings( _comm.alltoallv( wall_to ) );
+        pairs = PairHistoryTable();
+        walls = WallHistoryTable();
+        for ( std::size_t q = 0; q < pair_rows.size(); q += kSpringWidth )
+        {
+            pairs.id_pair.insert( pairs.id_pair.end(), { static_cast<ParticleId>( pair_rows[q] ),
+                                                         static_cast<ParticleId>( pair_rows[q + 1] ) } );
+            unpackSpring( pairs, &pair_rows[q] );
+        }
+        // (Walls in one rank's order: by wall, then particle id.)
+        for ( std::size_t q = 0; q < wall_rows.size(); q += kSpringWidth )
+        {
+            walls.wall_index.push_back( static_cast<std::uint64_t>( wall_rows[q] ) );
+            walls.particle_id.push_back( static_cast<ParticleId>( wall_rows[q + 1] ) );
+            unpackSpring( walls, &wall_rows[q] );
+        }
+    }
+    const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
+    return localState( owned, ghosts );
+}
+
+void RankDomain::refreshGhosts( const State& local ) const
+{
+    const HostFields<State> h( local );
+    const auto& sends = _halo.sends();
+    std::vector<std::vector<double>> out( _comm.size() );
+    for ( int r = 0; r < _comm.size() && r < static_cast<int>( sends.size() ); ++r )
+    {
+        out[r].resize( sends[r].size() * kWidth );
+        for ( std::size_t k = 0; k < sends[r].size(); ++k )
+            h.pack( sends[r][k], _order[sends[r][k]], &out[r][k * kWidth] );
+    }
+    const auto in = _comm.alltoallv( out );
+    Index g = local.numOwned();
+    for ( int r = 0; r < _comm.size(); ++r )
+        if ( r != _comm.rank() )
+            for ( std::size_t q = 0; q < in[r].size(); q += kWidth, ++g )
+                h.unpack( g, &in[r][q] );
+    if ( g != local.size() )
+        throw std::logic_error( "RankDomain::refreshGhosts: " + std::to_string( g - local.numOwned() ) +
+                                " ghost rows for " + std::to_string( local.numGhost() ) + " ghosts" );
+    h.copyTo( local );
+}
+
+HostState RankDomain::gather( const State& local ) const
+{
+    const std::vector<double> all = rowsSortedBy( _comm.allgather( ownedRows( local ) ), kWidth, kOrderColumn );
+    const Index n = static_cast<Index>( all.size() / kWidth );
+    HostState out( n );
+    const HostFields<HostState> h( out );
+    for ( Index i = 0; i < n; ++i )
+        h.unpack( i, &all[i * kWidth] );
+    return out;
+}
+} // namespace rubble

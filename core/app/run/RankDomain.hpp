@@ -1,0 +1,82 @@
+#pragma once
+// One rank's particles in a domain-decomposed run (contact.rank_decomposition = "domain"; issue 17,
+// docs/parallel.md, "Domain decomposition"): the rank owns a Morton-contiguous share of the particles
+// (RankPartition, cost = 1 + contacts) and holds copies of the other ranks' particles its own may
+// touch within the neighbour skin (ghosts, after the owned ones: ParticleState's layout), found by
+// RankHalo's boxes. Every step the ghosts' rows are refreshed from their owners (one all-to-all).
+// When a particle of any rank would have moved half the skin since the plan, the halo is planned
+// anew; when the busiest rank's cost exceeds the mean by contact.rank_rebalance_imbalance the
+// partition is re-cut first and particles migrate with their springs: a pair's spring is sent to
+// the ranks of both its particles (a pair across two ranks is evaluated on both, from the same
+// bits), a wall's to its particle's rank.
+//
+// Memory: a rank holds its owned particles and ghosts, plus 12 bytes per particle of the whole
+// model (which rank owns which id, kept from the last re-cut), and at a re-cut 40 bytes per
+// particle gathered (id, position, cost, file order). Output and diagnostics gather every particle
+// on every rank (gather(): 168 bytes per particle while a file is written).
+#include "RankHalo.hpp"
+
+#include "core/Comm.hpp"
+#include "core/ParticleState.hpp"
+#include "core/Snapshot.hpp"
+
+#include <unordered_map>
+#include <vector>
+
+namespace rubble
+{
+class RankDomain
+{
+  public:
+    using Exec = Kokkos::DefaultExecutionSpace;
+    using Mem = Exec::memory_space;
+    using State = ParticleState<Mem>;
+
+    // skin_m: the neighbour skin the halo must cover (m); rebalance: the imbalance that re-cuts.
+    RankDomain( const Comm& comm, double skin_m, double rebalance );
+
+    // Every rank holds `all` (the whole model, in file order): returns this rank's owned particles
+    // and ghosts under a partition of equal counts (no contacts are known yet).
+    State distribute( const HostState& all );
+    // Collective: whether the drift of the step of length h would take a particle of some rank
+    // half the skin from where the halo was planned (x + h (v + h/2 F/m): the next force position).
+    bool replanDue( const State& local, double h ) const;
+    // Collective: whether the busiest rank's cost (1 + contacts per owned particle; counts: each
+    // owned particle's contacts at the last evaluation) exceeds the mean by the rebalance factor.
+    bool recutDue( const State& local, const Kokkos::View<int*, Mem>& counts ) const;
+    // Collective: a new halo, with recut a new partition first and the particles migrated. pairs,
+    // walls (recut only): in, this rank's touching springs; out, every spring of the pairs and
+    // walls this rank holds afterwards (to seed its next list build).
+    State replan( const State& local, const Kokkos::View<int*, Mem>& counts, bool recut, PairHistoryTable& pairs,
+                  WallHistoryTable& walls );
+    // Collective: the ghosts' rows from their owners (position, velocity, spin, force, torque...).
+    void refreshGhosts( const State& local ) const;
+    // Collective: every particle, in the file order, on every rank (output and diagnostics).
+    HostState gather( const State& local ) const;
+
+    Index total() const { return _n_total; }
+    std::size_t recuts() const { return _recuts; }
+    std::size_t plans() const { return _plans; }
+
+    // The row of one particle: x, radius first (RankHalo), then the other fields, the id and the
+    // particle's place in the file order (so that gathered output keeps one rank's order).
+    static constexpr int kWidth = 21;
+    static constexpr int kIdColumn = 18, kGroupColumn = 19, kOrderColumn = 20;
+
+  private:
+    std::vector<double> ownedRows( const State& local ) const;
+    std::vector<double> ownedCosts( const State& local, const Kokkos::View<int*, Mem>& counts ) const;
+    State localState( const std::vector<double>& owned, const std::vector<double>& ghosts );
+    void cutPartition( const std::vector<double>& owned, const std::vector<double>& cost );
+    int ownerOf( double id ) const;
+
+    const Comm& _comm;
+    double _skin = 0, _rebalance = 1.05;
+    Index _n_total = 0;
+    std::size_t _recuts = 0, _plans = 0;
+    std::unordered_map<ParticleId, int> _owner_of_id; // from the last re-cut
+    HaloExchange _halo;
+    Kokkos::View<double* [3], Mem> _x_plan; // the owned particles' positions at the plan
+    std::vector<double> _order;             // the owned particles' places in the file order
+};
+} // namespace rubble
