@@ -7,8 +7,9 @@ change hands many times and their springs must follow them. Cases:
   direct    the same cloud collapsing under direct-sum self-gravity, no walls
   demo      the embedded demo (HCP Didymos pile: tree gravity, spin-up, Voronoi/RVE analysis)
   domain    the contacts case with contact.rank_decomposition = "domain": each rank holds its own
-            particles and a halo of ghosts, particles migrate with their springs at every halo plan;
-            also 2 ranks for 2000 steps resumed on 3 ranks, against 1 rank straight
+            particles and a halo of ghosts, particles migrate with their springs at every halo plan
+  domain-tree  the direct cloud under tree gravity (refreshed every 3 steps) in that mode; also 2 ranks
+            for 1000 steps resumed on 3 ranks, against 1 rank straight
   restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
   study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2: 1 rank's tables
   limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's
@@ -51,8 +52,12 @@ cases = {
 }
 # The contact case with each rank holding only its particles and a halo (RankDomain), re-cut and
 # migrated at every halo plan (rank_rebalance_imbalance = 1): springs must follow their pairs.
-cases["domain"] = [a.replace("run.t_end_s=200", "run.t_end_s=120") for a in cases["contacts"]] + [
-    "--set", "analysis.enabled=false", "--set", "contact.rank_decomposition=\"domain\""]
+domain = ["--set", "analysis.enabled=false", "--set", "contact.rank_decomposition=\"domain\""]
+cases["domain"] = [a.replace("run.t_end_s=200", "run.t_end_s=120") for a in cases["contacts"]] + domain
+# The same cloud collapsing under tree gravity refreshed every 3 steps (the field is gathered from the
+# ranks into a replicated tree and kept in the file order between refreshes).
+cases["domain-tree"] = cloud + ["--set", "gravity.method=\"tree\"", "--set", "gravity.refresh_steps=3",
+                                "--set", "run.t_end_s=120"] + domain
 
 
 def run(ranks, args, out, extra=()):
@@ -119,17 +124,18 @@ if not only_limits and not restart_check():
 
 
 def domain_restart_check():
-    """The domain-decomposed contact case on 2 ranks for 2000 steps, resumed on 3 ranks: 1 rank straight."""
+    """The domain-decomposed tree-gravity case on 2 ranks for 1000 steps (not a refresh step: the kept field
+    is read from the checkpoint), resumed on 3 ranks: 1 rank straight."""
     split = os.path.join(scratch, "domain-restart-2-3")
-    run(2, cases["domain"] + ["--set", "run.max_steps=2000"], split)
-    run(3, cases["domain"], split, ["--resume"])
-    straight = os.path.join(scratch, "domain-1")
+    run(2, cases["domain-tree"] + ["--set", "run.max_steps=1000"], split)
+    run(3, cases["domain-tree"], split, ["--resume"])
+    straight = os.path.join(scratch, "domain-tree-1")
     final = sorted(f for f in os.listdir(straight) if f.startswith("checkpoint_") and f.endswith(".h5"))[-1]
     problems, _ = same(straight, split, [final, final.replace("checkpoint_", "snap_")])
     if problems:
         print("FAIL: domain: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
         return False
-    print(f"PASS: domain: 2 ranks for 2000 steps, resumed on 3: {final} and its snapshot identical to 1 rank's")
+    print(f"PASS: domain-tree: 2 ranks for 1000 steps, resumed on 3: {final} and its snapshot identical to 1 rank's")
     return True
 
 

@@ -59,6 +59,22 @@ void addGravityForce( const ExecSpace& space, const ParticleState<MemSpace>& p, 
         } );
 }
 
+// The same with each particle's acceleration at acc(slot(i)): a domain-decomposed rank's particles
+// read the model's field, kept in the file order (core/app/run/RankDomain.hpp).
+template <class ExecSpace, class MemSpace, class AccView, class SlotView>
+void addGravityForceAt( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc,
+                        const SlotView& slot )
+{
+    auto f = p.force;
+    auto m = p.mass;
+    Kokkos::parallel_for(
+        "rubble::DirectGravity::addForceAt", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
+        KOKKOS_LAMBDA( const Index i ) {
+            for ( int d = 0; d < 3; ++d )
+                f( i, d ) += m( i ) * acc( slot( i ), d );
+        } );
+}
+
 // Potential energy 0.5 sum_i m_i phi_i.
 template <class ExecSpace, class MemSpace, class PhiView>
 double potentialEnergy( const ExecSpace& space, const ParticleState<MemSpace>& p, const PhiView& phi )

@@ -63,7 +63,7 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     if ( gp.method == "tree" )
     {
         _tree = std::make_unique<TreeGravity<Exec>>( TreeParams{ gp.theta, gp.leaf_size, gp.group_size } );
-        _tree->setComm( _comm );
+        _tree->setComm( _comm ? _comm : _domain ); // (a domain-decomposed run walks the gathered model's tree)
     }
     _g_ext = gp.external_m_s2;
     const Index n = h.numOwned();
@@ -190,24 +190,25 @@ void ForceField::setTimers( PhaseTimers* timers )
 
 void ForceField::evaluateGravity( const State& p )
 {
+    const Comm* shared = _comm ? _comm : _domain;
     if ( _tree )
         _tree->compute( Exec(), p, _acc, _phi );
-    else if ( !_comm )
+    else if ( !shared )
         directGravity( Exec(), p, _acc, _phi );
     else
     {
         // Rank r sums the targets [r n / P, (r + 1) n / P), then every rank gets every row.
         const Index n = p.numOwned();
-        const int ranks = _comm->size();
+        const int ranks = shared->size();
         std::vector<std::vector<Index>> rows( ranks );
         for ( int r = 0; r < ranks; ++r )
             for ( Index i = n * r / ranks; i < n * ( r + 1 ) / ranks; ++i )
                 rows[r].push_back( i );
-        const auto& own = rows[_comm->rank()];
+        const auto& own = rows[shared->rank()];
         directGravityOf( Exec(), p, _acc, _phi, own.empty() ? 0 : own.front(), own.empty() ? 0 : own.back() + 1 );
         auto a = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _acc );
         auto f = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _phi );
-        _comm->exchangeRows(
+        shared->exchangeRows(
             rows, 4,
             [&]( Index i, double* row )
             {
@@ -404,8 +405,9 @@ void ForceField::gatherHistory( const Comm& comm, PairHistoryTable& pairs, WallH
     walls = mergeWallTables( comm, _contacts->exportWallHistory() );
 }
 
-void ForceField::setDomainShare( Index n_owned, Index n_local )
+void ForceField::setDomainShare( const RankDomain& domain, Index n_owned, Index n_local )
 {
+    _ranks = &domain;
     if ( !_contacts )
         return;
     Kokkos::View<std::uint8_t*, Mem> mine( "rubble::ForceField::mine", n_local );
@@ -474,9 +476,21 @@ void ForceField::addForces( const State& p, double t, double dt, std::uint64_t s
     if ( _self_gravity )
     {
         const ScopedPhase timed( _timers, Phase::Gravity );
+        // (A domain-decomposed rank: the field of the whole model, gathered, in the file order.)
         if ( dt == 0.0 || step % static_cast<std::uint64_t>( _refresh ) == 0 )
-            evaluateGravity( p );
-        addGravityForce( space, p, _acc );
+        {
+            if ( _ranks )
+            {
+                const State whole = _ranks->gatherSources( p );
+                evaluateGravity( whole );
+            }
+            else
+                evaluateGravity( p );
+        }
+        if ( _ranks )
+            addGravityForceAt( space, p, _acc, _ranks->fileOrder() );
+        else
+            addGravityForce( space, p, _acc );
     }
     if ( norm2( _g_ext ) > 0 ) // ramped linearly from 0 over gravity.external_ramp_s (quasi-static loading)
         addUniformField( space, p, ( _g_ramp > 0 && t < _g_ramp ? t / _g_ramp : 1.0 ) * _g_ext );

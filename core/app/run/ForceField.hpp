@@ -7,6 +7,7 @@
 // work (gravity targets by the tree's Morton order, contacts by RankPartition) and exchange the
 // results, so that every rank ends a compute() with every particle's force and torque: the same
 // bits as one rank.
+#include "RankDomain.hpp"
 #include "RankPartition.hpp"
 
 #include "analysis/GranularStress.hpp"
@@ -64,7 +65,8 @@ class ForceField
     // (ParticleState::withGhostsAsOwned); only the first n_owned are this rank's. The statistics
     // are the sums over the ranks; contactCount() is this rank's, per local particle.
     bool domainDecomposed() const { return _domain != nullptr; }
-    void setDomainShare( Index n_owned, Index n_local );
+    // domain: the rank's particles (self-gravity reads their file order and gathers the sources).
+    void setDomainShare( const RankDomain& domain, Index n_owned, Index n_local );
     // The neighbour skin the halo must cover (m), for the smallest radius of the model.
     double contactSkin( double r_min ) const { return _skin > 0 ? _skin : 0.2 * r_min; }
     double rankRebalance() const { return _rebalance; }
@@ -97,9 +99,10 @@ class ForceField
     void gatherHistory( const Comm& comm, PairHistoryTable& pairs, WallHistoryTable& walls ) const;
     std::vector<PairForce> mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const;
     void combineDomainStats();
-    const Comm* _comm = nullptr;   // several ranks sharing a replicated state; null on one
-    const Comm* _domain = nullptr; // several ranks of a domain-decomposed run; null otherwise
-    double _skin = 0.0;            // contact.skin_m (0: 0.2 r_min)
+    const Comm* _comm = nullptr;        // several ranks sharing a replicated state; null on one
+    const Comm* _domain = nullptr;      // several ranks of a domain-decomposed run; null otherwise
+    const RankDomain* _ranks = nullptr; // (its particles; the gravity field is kept in the file order)
+    double _skin = 0.0;                 // contact.skin_m (0: 0.2 r_min)
     RankPartition _partition;
     bool _partitioned = false;
     double _rebalance = 1.05;

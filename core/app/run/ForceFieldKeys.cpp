@@ -96,8 +96,8 @@ std::vector<ConfigKey> contactConfigKeys()
                    "Runs on several MPI ranks (docs/parallel.md): 'replicated' = every rank holds every particle "
                    "and the ranks share out the force work (any model); 'domain' = each rank holds only its own "
                    "particles and a halo of ghosts within the neighbour skin, particles migrate with their "
-                   "springs (contact-only models so far: gravity.method = 'none', spin.enabled = false, "
-                   "analysis.enabled = false). Both give one rank's files bit for bit. One rank: unused.",
+                   "springs, self-gravity from the gathered positions (contacts and gravity so far: spin.enabled = "
+                   "false, analysis.enabled = false). Both give one rank's files bit for bit. One rank: unused.",
                    { "replicated", "domain" } ),
         floatKey( "contact.skin_m", 0.0, "m",
                   "Neighbour-list skin; the list is rebuilt when a particle has moved half of it (without walls: moved "

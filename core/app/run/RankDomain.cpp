@@ -152,6 +152,15 @@ RankDomain::RankDomain( const Comm& comm, double skin_m, double rebalance )
         throw std::logic_error( "RankDomain: the neighbour skin must be positive" );
 }
 
+Index RankDomain::ownedCount( const State& local ) const
+{
+    const auto n = static_cast<Index>( _order.size() );
+    if ( local.size() < n )
+        throw std::logic_error( "RankDomain: a state of " + std::to_string( local.size() ) + " particles for " +
+                                std::to_string( n ) + " owned ones" );
+    return n;
+}
+
 int RankDomain::ownerOf( double id ) const
 {
     const auto it = _owner_of_id.find( static_cast<ParticleId>( id ) );
@@ -215,7 +224,7 @@ RankDomain::State RankDomain::distribute( const HostState& all )
 std::vector<double> RankDomain::ownedRows( const State& local ) const
 {
     const HostFields<State> h( local );
-    const Index n = local.numOwned();
+    const Index n = ownedCount( local );
     std::vector<double> rows( kWidth * n );
     for ( Index i = 0; i < n; ++i )
         h.pack( i, _order[i], &rows[i * kWidth] );
@@ -237,6 +246,13 @@ RankDomain::State RankDomain::localState( const std::vector<double>& owned, cons
     for ( Index g = 0; g < n_ghost; ++g )
         h.unpack( n_owned + g, &ghosts[g * kWidth] );
     h.copyTo( s );
+    _order_view = Kokkos::View<Index*, Mem>( "rubble::RankDomain::file_order", n_owned + n_ghost );
+    auto order = Kokkos::create_mirror_view( _order_view );
+    for ( Index i = 0; i < n_owned; ++i )
+        order( i ) = static_cast<Index>( _order[i] );
+    for ( Index g = 0; g < n_ghost; ++g )
+        order( n_owned + g ) = static_cast<Index>( ghosts[g * kWidth + kOrderColumn] );
+    Kokkos::deep_copy( _order_view, order );
     _x_plan = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_plan", n_owned );
     Kokkos::deep_copy( _x_plan, Kokkos::subview( s.x, Kokkos::make_pair( Index( 0 ), n_owned ), Kokkos::ALL ) );
     ++_plans;
@@ -252,7 +268,7 @@ bool RankDomain::replanDue( const State& local, double h ) const
     auto x0 = _x_plan;
     double max_d2 = 0.0;
     Kokkos::parallel_reduce(
-        "rubble::RankDomain::displacement", Kokkos::RangePolicy<Exec>( 0, local.numOwned() ),
+        "rubble::RankDomain::displacement", Kokkos::RangePolicy<Exec>( 0, ownedCount( local ) ),
         KOKKOS_LAMBDA( const Index i, double& d2max ) {
             double d2 = 0.0;
             for ( int d = 0; d < 3; ++d )
@@ -271,7 +287,7 @@ bool RankDomain::replanDue( const State& local, double h ) const
 
 std::vector<double> RankDomain::ownedCosts( const State& local, const Kokkos::View<int*, Mem>& counts ) const
 {
-    const Index n = local.numOwned();
+    const Index n = ownedCount( local );
     std::vector<double> cost( n, 1.0 );
     if ( counts.extent( 0 ) >= std::size_t( n ) )
     {
@@ -296,7 +312,7 @@ RankDomain::State RankDomain::replan( const State& local, const Kokkos::View<int
                                       PairHistoryTable& pairs, WallHistoryTable& walls )
 {
     std::vector<double> owned = ownedRows( local );
-    const Index n = local.numOwned();
+    const Index n = ownedCount( local );
     if ( recut )
     {
         const std::vector<double> cost = ownedCosts( local, counts );
@@ -361,6 +377,45 @@ void RankDomain::refreshGhosts( const State& local ) const
         throw std::logic_error( "RankDomain::refreshGhosts: " + std::to_string( g - local.numOwned() ) +
                                 " ghost rows for " + std::to_string( local.numGhost() ) + " ghosts" );
     h.copyTo( local );
+}
+
+RankDomain::State RankDomain::gatherSources( const State& local ) const
+{
+    constexpr std::size_t kSource = 6; // order, x, y, z, mass, radius
+    auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.x );
+    auto m = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.mass );
+    auto r = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.radius );
+    const Index n = ownedCount( local ); // (the state may count its ghosts as owned: ParticleState::withGhostsAsOwned)
+    std::vector<double> mine( kSource * n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        double* row = &mine[kSource * i];
+        row[0] = _order[i];
+        for ( int d = 0; d < 3; ++d )
+            row[1 + d] = x( i, d );
+        row[4] = m( i );
+        row[5] = r( i );
+    }
+    const std::vector<double> all = _comm.allgather( mine );
+    State out( static_cast<Index>( all.size() / kSource ) );
+    auto ox = Kokkos::create_mirror_view( out.x );
+    auto om = Kokkos::create_mirror_view( out.mass );
+    auto orad = Kokkos::create_mirror_view( out.radius );
+    for ( std::size_t q = 0; q < all.size(); q += kSource )
+    {
+        const auto k = static_cast<std::size_t>( all[q] );
+        if ( k >= out.numOwned() )
+            throw std::logic_error( "RankDomain::gatherSources: file order " + std::to_string( k ) + " of " +
+                                    std::to_string( out.numOwned() ) + " particles" );
+        for ( int d = 0; d < 3; ++d )
+            ox( k, d ) = all[q + 1 + d];
+        om( k ) = all[q + 4];
+        orad( k ) = all[q + 5];
+    }
+    Kokkos::deep_copy( out.x, ox );
+    Kokkos::deep_copy( out.mass, om );
+    Kokkos::deep_copy( out.radius, orad );
+    return out;
 }
 
 HostState RankDomain::gather( const State& local ) const

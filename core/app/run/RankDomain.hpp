@@ -54,6 +54,12 @@ class RankDomain
     // Collective: every particle, in the file order, on every rank (output and diagnostics).
     HostState gather( const State& local ) const;
 
+    // Collective: the positions, masses and radii of every particle, in the file order (the sources
+    // of self-gravity: a replicated tree; 48 bytes per particle gathered at each gravity refresh).
+    State gatherSources( const State& local ) const;
+    // Each local particle's (owned and ghosts) place in the file order.
+    const Kokkos::View<Index*, Mem>& fileOrder() const { return _order_view; }
+
     Index total() const { return _n_total; }
     std::size_t recuts() const { return _recuts; }
     std::size_t plans() const { return _plans; }
@@ -69,6 +75,7 @@ class RankDomain
     State localState( const std::vector<double>& owned, const std::vector<double>& ghosts );
     void cutPartition( const std::vector<double>& owned, const std::vector<double>& cost );
     int ownerOf( double id ) const;
+    Index ownedCount( const State& local ) const; // this rank's particles: the first ones of local
 
     const Comm& _comm;
     double _skin = 0, _rebalance = 1.05;
@@ -78,5 +85,6 @@ class RankDomain
     HaloExchange _halo;
     Kokkos::View<double* [3], Mem> _x_plan; // the owned particles' positions at the plan
     std::vector<double> _order;             // the owned particles' places in the file order
+    Kokkos::View<Index*, Mem> _order_view;  // every local particle's
 };
 } // namespace rubble

@@ -463,8 +463,6 @@ class Simulation
     static void checkDomainModel( const Config& config, const ForceFieldParams& fp )
     {
         std::string missing;
-        if ( fp.gravity.method != "none" )
-            missing += " gravity.method = \"none\" (it is \"" + fp.gravity.method + "\");";
         if ( SpinParams::fromConfig( config ).enabled )
             missing += " spin.enabled = false;";
         if ( AnalysisParams::fromConfig( config ).enabled )
@@ -472,10 +470,11 @@ class Simulation
         if ( !fp.contact.enabled )
             missing += " contacts on (contact.enabled = true);";
         if ( !missing.empty() )
-            throw InputError( config.sourceName() +
-                              ": contact.rank_decomposition = \"domain\" runs contact-only models so far (issue 17); "
-                              "it needs" +
-                              missing + " or use contact.rank_decomposition = \"replicated\" for any model" );
+            throw InputError(
+                config.sourceName() +
+                ": contact.rank_decomposition = \"domain\" runs contacts and self-gravity only so far (issue 17); "
+                "it needs" +
+                missing + " or use contact.rank_decomposition = \"replicated\" for any model" );
     }
 
     // The whole model (every rank holds it, in file order) becomes this rank's particles and ghosts.
@@ -483,7 +482,7 @@ class Simulation
     {
         _domain = std::make_unique<RankDomain>( _comm, _forces->contactSkin( _r_min ), _forces->rankRebalance() );
         _state = _domain->distribute( all );
-        _forces->setDomainShare( _state.numOwned(), _state.size() );
+        _forces->setDomainShare( *_domain, _state.numOwned(), _state.size() );
         _steps_since_plan = 0;
         stateChanged();
     }
@@ -504,7 +503,7 @@ class Simulation
         _state = _domain->replan( _state, counts, recut, pairs, walls );
         if ( recut )
             _forces->importHistory( pairs, walls );
-        _forces->setDomainShare( _state.numOwned(), _state.size() );
+        _forces->setDomainShare( *_domain, _state.numOwned(), _state.size() );
         _steps_since_plan = 0;
         stateChanged();
     }
