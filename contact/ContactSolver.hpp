@@ -83,6 +83,8 @@ class ContactSolver
     const ContactMaterial& material() const { return _params.material; }
     void setMaterial( const ContactMaterial& m ) { _params.material = m; }
     const std::vector<Wall>& walls() const { return _params.walls; }
+    // The ids of the particles of the last list build (the indices of exportPairForces).
+    Kokkos::View<ParticleId*, MemSpace> particleIds() const { return _pairs.built_id; }
     // Contacts (pairs + walls) of each owned particle at the last evaluation.
     Kokkos::View<int*, MemSpace> contactCount() const { return _contact_count; }
 

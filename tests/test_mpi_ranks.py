@@ -12,7 +12,10 @@ change hands many times and their springs must follow them. Cases:
             for 1000 steps resumed on 3 ranks, against 1 rank straight
   restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
   study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2: 1 rank's tables
-  limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's
+  domain-demo  the demo in that mode on 2 ranks: within 1e-6 of 1 rank (the spin controller's sums
+            are added over the ranks in another order: round-off, not the same bits)
+  limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's, in both
+            decompositions
 Usage: test_mpi_ranks.py RUBBLE MPIEXEC SCRATCH_DIR [--limits]"""
 import os
 import re
@@ -52,7 +55,7 @@ cases = {
 }
 # The contact case with each rank holding only its particles and a halo (RankDomain), re-cut and
 # migrated at every halo plan (rank_rebalance_imbalance = 1): springs must follow their pairs.
-domain = ["--set", "analysis.enabled=false", "--set", "contact.rank_decomposition=\"domain\""]
+domain = ["--set", "contact.rank_decomposition=\"domain\""]
 cases["domain"] = [a.replace("run.t_end_s=200", "run.t_end_s=120") for a in cases["contacts"]] + domain
 # The same cloud collapsing under tree gravity refreshed every 3 steps (the field is gathered from the
 # ranks into a replicated tree and kept in the file order between refreshes).
@@ -81,6 +84,30 @@ def same(a, b, files=None):
             with h5py.File(os.path.join(a, f), "r") as x, h5py.File(os.path.join(b, f), "r") as y:
                 compare_runs.compare(x, y, problems, f)
     return problems, len(names)
+
+
+def close(a, b, files, rtol=1e-6):
+    """Numerical agreement (not bits) of the datasets of these files: |x - y| <= rtol max|x| per dataset."""
+    import numpy as np
+    problems = []
+    for f in files:
+        with h5py.File(os.path.join(a, f), "r") as x, h5py.File(os.path.join(b, f), "r") as y:
+            def visit(name, obj):
+                if not isinstance(obj, h5py.Dataset) or compare_runs.ignored(name) or obj.dtype.kind not in "fiu":
+                    return
+                if name not in y:
+                    problems.append(f"{f}: {name} only in {a}")
+                    return
+                u, v = np.asarray(obj[()], float), np.asarray(y[name][()], float)
+                if u.shape != v.shape:
+                    problems.append(f"{f}: {name} has shape {u.shape} and {v.shape}")
+                    return
+                scale = np.nanmax(np.abs(u)) if u.size else 0.0
+                worst = np.nanmax(np.abs(u - v)) if u.size else 0.0
+                if not worst <= rtol * max(scale, 1e-300):
+                    problems.append(f"{f}: {name} differs by {worst:.3g} (scale {scale:.3g})")
+            x.visititems(visit)
+    return problems
 
 
 def contacts_in(d):
@@ -120,6 +147,26 @@ def restart_check():
 
 
 if not only_limits and not restart_check():
+    failed = True
+
+
+def domain_spin_check():
+    """The demo (tree gravity, spin-up, Voronoi/RVE analysis) in the domain decomposition on 2 ranks: the
+    spin controller's body sums are added over the ranks, so the same to round-off as 1 rank, not the
+    same bits: every diagnostics column and the final snapshot within 1e-6 of each dataset's scale."""
+    d = os.path.join(scratch, "domain-demo-2")
+    run(2, cases["demo"] + domain, d)
+    one = os.path.join(scratch, "demo-1")
+    final = sorted(f for f in os.listdir(one) if f.startswith("snap_") and f.endswith(".h5"))[-1]
+    problems = close(one, d, ["diagnostics.h5", final])
+    if problems:
+        print("FAIL: domain-demo on 2 ranks is not 1 rank's to round-off:\n  " + "\n  ".join(problems[:10]))
+        return False
+    print(f"PASS: domain-demo on 2 ranks: diagnostics.h5 and {final} within 1e-6 of 1 rank's")
+    return True
+
+
+if not only_limits and not domain_spin_check():
     failed = True
 
 
@@ -171,10 +218,11 @@ if limits:
         m = re.search(r"critical spin limits.*", out, re.S)
         return m.group(0) if m else "(no limits printed)"
     a = tc(run(1, [], os.path.join(scratch, "spinup-1")))
-    b = tc(run(2, [], os.path.join(scratch, "spinup-2")))
-    if a != b:
-        failed = True
-        print(f"FAIL: the demo spin-up's limits differ:\n1 rank:\n{a}\n2 ranks:\n{b}")
-    else:
-        print(f"PASS: the demo spin-up's limits on 2 ranks equal 1 rank's:\n{a}")
+    for label, extra in (("", []), (" (domain decomposition)", domain)):
+        b = tc(run(2, extra, os.path.join(scratch, "spinup-2" + ("-domain" if extra else ""))))
+        if a != b:
+            failed = True
+            print(f"FAIL: the demo spin-up's limits differ{label}:\n1 rank:\n{a}\n2 ranks:\n{b}")
+        else:
+            print(f"PASS: the demo spin-up's limits on 2 ranks{label} equal 1 rank's:\n{a}")
 sys.exit(1 if failed else 0)

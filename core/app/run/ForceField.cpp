@@ -502,6 +502,7 @@ void ForceField::addForces( const State& p, double t, double dt, std::uint64_t s
             shareContacts( p, t );
         }
         _contacts->addForces( space, p, _v_pred, _w_pred, t, dt );
+        _evaluated = true;
         if ( _domain )
         {
             const ScopedPhase timed( _timers, Phase::RankExchange );
@@ -536,7 +537,31 @@ Kokkos::View<int*, ForceField::Mem> ForceField::contactCount() const
 {
     if ( !_contacts )
         return Kokkos::View<int*, Mem>();
+    if ( _domain && _ranks )
+    {
+        // Every rank's (file order, count) of its particles, into the whole model's order.
+        auto order = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _ranks->fileOrder() );
+        auto count = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _contacts->contactCount() );
+        auto mine = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _mine );
+        std::vector<double> rows;
+        const std::size_t n = std::min( { order.extent( 0 ), count.extent( 0 ), mine.extent( 0 ) } );
+        for ( std::size_t i = 0; i < n; ++i )
+            if ( mine( i ) )
+                rows.insert( rows.end(), { double( order( i ) ), double( count( i ) ) } );
+        const std::vector<double> all = _domain->allgather( rows );
+        _count_all = Kokkos::View<int*, Mem>( "rubble::ForceField::count_all", _ranks->total() );
+        auto whole = Kokkos::create_mirror_view( _count_all );
+        for ( std::size_t k = 0; k + 2 <= all.size(); k += 2 )
+            whole( static_cast<std::size_t>( all[k] ) ) = static_cast<int>( all[k + 1] );
+        Kokkos::deep_copy( _count_all, whole );
+        return _count_all;
+    }
     return _comm ? _count_all : _contacts->contactCount();
+}
+
+Kokkos::View<int*, ForceField::Mem> ForceField::localContactCount() const
+{
+    return _contacts ? _contacts->contactCount() : Kokkos::View<int*, Mem>();
 }
 
 void ForceField::saveTo( CheckpointState& c ) const
@@ -576,6 +601,7 @@ void ForceField::restoreFrom( const CheckpointState& c, const State& p )
             _contacts->setMaterial( m );
         }
         _contacts->importHistory( c.contacts, c.walls );
+        _evaluated = false;
     }
     if ( _self_gravity )
         evaluateGravity( p ); // potentials for the diagnostics (no gravity: nothing to evaluate, and no room)
@@ -595,9 +621,46 @@ std::vector<PairForce> ForceField::pairForces() const
     const auto t = _contacts->exportPairForces();
     if ( _comm )
         return mergePairForces( t );
+    if ( _domain )
+        return gatherPairForces( t );
     out.reserve( t.i.size() );
     for ( std::size_t k = 0; k < t.i.size(); ++k )
         out.push_back( { t.i[k], t.j[k], Vec3( t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] ) } );
+    return out;
+}
+
+// A domain-decomposed run: each touching pair from the rank of its list owner (its first particle),
+// by file order, every rank's, in the one-rank order (by the id pair).
+std::vector<PairForce> ForceField::gatherPairForces( const ContactSolver<Exec>::PairForceTable& t ) const
+{
+    auto order = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _ranks->fileOrder() );
+    auto mine = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _mine );
+    auto ids = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _contacts->particleIds() );
+    constexpr std::size_t kRow = 7;
+    std::vector<double> rows;
+    for ( std::size_t k = 0; k < t.i.size(); ++k )
+        if ( mine( t.i[k] ) )
+            rows.insert( rows.end(),
+                         { double( order( t.i[k] ) ), double( order( t.j[k] ) ), double( ids( t.i[k] ) ),
+                           double( ids( t.j[k] ) ), t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] } );
+    const std::vector<double> all = _domain->allgather( rows );
+    std::vector<std::size_t> pick( all.size() / kRow );
+    for ( std::size_t k = 0; k < pick.size(); ++k )
+        pick[k] = k;
+    std::sort( pick.begin(), pick.end(),
+               [&]( std::size_t a, std::size_t b )
+               {
+                   const double* x = &all[a * kRow];
+                   const double* y = &all[b * kRow];
+                   return x[2] != y[2] ? x[2] < y[2] : x[3] < y[3];
+               } );
+    std::vector<PairForce> out;
+    out.reserve( pick.size() );
+    for ( const std::size_t k : pick )
+    {
+        const double* r = &all[k * kRow];
+        out.push_back( { Index( r[0] ), Index( r[1] ), Vec3( r[4], r[5], r[6] ) } );
+    }
     return out;
 }
 

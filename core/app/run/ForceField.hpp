@@ -54,7 +54,10 @@ class ForceField
     bool hasContacts() const { return static_cast<bool>( _contacts ); }
     // Whether the contact lists hold this state's contacts: false after a restore until the first
     // step (the checkpoint keeps the history, not the per-particle counts and pair forces).
-    bool contactsEvaluated( Index n ) const { return _contacts && contactCount().extent( 0 ) >= std::size_t( n ); }
+    bool contactsEvaluated( Index n ) const
+    {
+        return _contacts && ( _domain ? _evaluated : contactCount().extent( 0 ) >= std::size_t( n ) );
+    }
     const ContactStats* contactStats() const
     {
         return _contacts ? ( _comm || _domain ? &_stats_all : &_contacts->stats() ) : nullptr;
@@ -63,7 +66,8 @@ class ForceField
     // A domain-decomposed run (contact.rank_decomposition = "domain" on several ranks; RankDomain):
     // the state passed in is a rank's owned particles then its ghosts, all counted as owned
     // (ParticleState::withGhostsAsOwned); only the first n_owned are this rank's. The statistics
-    // are the sums over the ranks; contactCount() is this rank's, per local particle.
+    // are the sums over the ranks; contactCount() and pairForces() are the whole model's, in the
+    // file order (gathered: for the analysis), localContactCount() this rank's, per local particle.
     bool domainDecomposed() const { return _domain != nullptr; }
     // domain: the rank's particles (self-gravity reads their file order and gathers the sources).
     void setDomainShare( const RankDomain& domain, Index n_owned, Index n_local );
@@ -74,6 +78,7 @@ class ForceField
     void exportHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const;
     void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );
     Kokkos::View<int*, Mem> contactCount() const;
+    Kokkos::View<int*, Mem> localContactCount() const;
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
     double kN() const { return _k_n; }
@@ -98,6 +103,8 @@ class ForceField
     void exchangeForces( const State& p );
     void gatherHistory( const Comm& comm, PairHistoryTable& pairs, WallHistoryTable& walls ) const;
     std::vector<PairForce> mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const;
+    std::vector<PairForce> gatherPairForces( const ContactSolver<Exec>::PairForceTable& t ) const;
+    bool _evaluated = false; // a domain-decomposed run: contacts evaluated since the start or restore
     void combineDomainStats();
     const Comm* _comm = nullptr;        // several ranks sharing a replicated state; null on one
     const Comm* _domain = nullptr;      // several ranks of a domain-decomposed run; null otherwise
@@ -107,7 +114,7 @@ class ForceField
     bool _partitioned = false;
     double _rebalance = 1.05;
     Kokkos::View<std::uint8_t*, Mem> _mine;
-    Kokkos::View<int*, Mem> _count_all; // contacts per particle, every rank's
+    mutable Kokkos::View<int*, Mem> _count_all; // contacts per particle, every rank's
     ContactStats _stats_all;
     std::vector<std::uint64_t> _ids_host; // particle ids (the one-rank order of the pair forces)
     PhaseTimers* _timers = nullptr;

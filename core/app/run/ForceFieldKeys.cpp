@@ -94,10 +94,11 @@ std::vector<ConfigKey> contactConfigKeys()
                   1.0, 1e6 ),
         stringKey( "contact.rank_decomposition", "replicated",
                    "Runs on several MPI ranks (docs/parallel.md): 'replicated' = every rank holds every particle "
-                   "and the ranks share out the force work (any model); 'domain' = each rank holds only its own "
-                   "particles and a halo of ghosts within the neighbour skin, particles migrate with their "
-                   "springs, self-gravity from the gathered positions (contacts and gravity so far: spin.enabled = "
-                   "false, analysis.enabled = false). Both give one rank's files bit for bit. One rank: unused.",
+                   "and the ranks share out the force work; 'domain' = each rank holds only its own particles and a "
+                   "halo of ghosts within the neighbour skin, particles migrate with their springs, self-gravity "
+                   "from the gathered positions, output and analysis from the gathered model. Both give one "
+                   "rank's files bit for bit, except that 'domain' with spin control adds the body's sums over "
+                   "the ranks (round-off, not the same bits). One rank: unused.",
                    { "replicated", "domain" } ),
         floatKey( "contact.skin_m", 0.0, "m",
                   "Neighbour-list skin; the list is rebuilt when a particle has moved half of it (without walls: moved "

@@ -323,6 +323,8 @@ class Simulation
         makeModules( data.particles );
         if ( _spin )
             _spin->restoreFrom( data.checkpoint, data.particles );
+        if ( _spin && _domain )
+            _spin->setDomain( _comm, _domain->fileOrder(), _state.numOwned() );
         _checkpoint_extra.modules = data.checkpoint.modules;
         _initial_extent = computePrincipalAxes( data.particles ).extent[0];
         _table.resumeFrom( _time );
@@ -357,12 +359,6 @@ class Simulation
         // takes their rows from the owners: RankDomain.)
         _forces->kickDriftAndCompute( _domain ? _state.withGhostsAsOwned() : _state, _time, h, _step + 1 );
         kick( Exec(), _state, 0.5 * h );
-        if ( _domain )
-        {
-            const ScopedPhase timed( &_timers, Phase::RankExchange );
-            _domain->refreshGhosts( _state );
-            ++_steps_since_plan;
-        }
         stateChanged();
         Kokkos::fence();
         const double whole = std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
@@ -372,6 +368,18 @@ class Simulation
         {
             const ScopedPhase timed( &_timers, Phase::SpinControl );
             _spin->apply( _state, _time, h );
+        }
+        if ( _domain )
+        {
+            // (The ghosts' rows after the owners' whole step, spin control included.)
+            const ScopedPhase timed( &_timers, Phase::RankExchange );
+            _domain->refreshGhosts( _state );
+            ++_steps_since_plan;
+        }
+        stateChanged();
+        if ( _spin )
+        {
+            const ScopedPhase timed( &_timers, Phase::SpinControl );
             _branches.afterStep( *_spin, _time - h, _time, _step,
                                  [&]( const std::string& path )
                                  {
@@ -463,18 +471,13 @@ class Simulation
     static void checkDomainModel( const Config& config, const ForceFieldParams& fp )
     {
         std::string missing;
-        if ( SpinParams::fromConfig( config ).enabled )
-            missing += " spin.enabled = false;";
-        if ( AnalysisParams::fromConfig( config ).enabled )
-            missing += " analysis.enabled = false;";
         if ( !fp.contact.enabled )
             missing += " contacts on (contact.enabled = true);";
         if ( !missing.empty() )
-            throw InputError(
-                config.sourceName() +
-                ": contact.rank_decomposition = \"domain\" runs contacts and self-gravity only so far (issue 17); "
-                "it needs" +
-                missing + " or use contact.rank_decomposition = \"replicated\" for any model" );
+            throw InputError( config.sourceName() +
+                              ": contact.rank_decomposition = \"domain\" decomposes by the contacts' halo; "
+                              "it needs" +
+                              missing + " or use contact.rank_decomposition = \"replicated\" for any model" );
     }
 
     // The whole model (every rank holds it, in file order) becomes this rank's particles and ghosts.
@@ -483,6 +486,8 @@ class Simulation
         _domain = std::make_unique<RankDomain>( _comm, _forces->contactSkin( _r_min ), _forces->rankRebalance() );
         _state = _domain->distribute( all );
         _forces->setDomainShare( *_domain, _state.numOwned(), _state.size() );
+        if ( _spin )
+            _spin->setDomain( _comm, _domain->fileOrder(), _state.numOwned() );
         _steps_since_plan = 0;
         stateChanged();
     }
@@ -494,7 +499,7 @@ class Simulation
     {
         if ( _steps_since_plan == 0 || !_domain->replanDue( _state, h ) )
             return;
-        const auto counts = _forces->contactCount();
+        const auto counts = _forces->localContactCount();
         const bool recut = _domain->recutDue( _state, counts );
         PairHistoryTable pairs;
         WallHistoryTable walls;
@@ -504,6 +509,8 @@ class Simulation
         if ( recut )
             _forces->importHistory( pairs, walls );
         _forces->setDomainShare( *_domain, _state.numOwned(), _state.size() );
+        if ( _spin )
+            _spin->setDomain( _comm, _domain->fileOrder(), _state.numOwned() );
         _steps_since_plan = 0;
         stateChanged();
     }

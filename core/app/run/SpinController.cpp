@@ -38,9 +38,67 @@ SpinController::SpinController( const Config& c, const HostState& h ) : _path( S
     _centre = com;
 }
 
+void SpinController::setDomain( const Comm& comm, const Kokkos::View<Index*, Mem>& order, Index n_owned )
+{
+    _ranks = &comm;
+    _order = order;
+    _mine = Kokkos::View<std::uint8_t*, Mem>( "rubble::spin_member_mine", n_owned );
+    auto mine = _mine;
+    auto member = _member;
+    Index n = 0;
+    Kokkos::parallel_reduce(
+        "rubble::SpinController::mine", Kokkos::RangePolicy<Exec>( 0, n_owned ),
+        KOKKOS_LAMBDA( const Index i, Index& count ) {
+            mine( i ) = member( order( i ) );
+            count += mine( i );
+        },
+        n );
+    _n_mine = n;
+}
+
+// The rank's members farther than the shed radius leave; every rank learns which (by file order).
+Index SpinController::updateDomainMembership( const State& p )
+{
+    const Index before = _n_mine;
+    State own = p;
+    own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 ); // (this rank's particles only)
+    _n_mine = updateMembership( Exec(), own, _mine, _centre, _shed_radius );
+    std::vector<double> shed;
+    if ( _n_mine != before )
+    {
+        auto mine = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _mine );
+        auto order = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _order );
+        auto member = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _member );
+        for ( std::size_t i = 0; i < mine.extent( 0 ); ++i )
+            if ( !mine( i ) && member( order( i ) ) )
+                shed.push_back( double( order( i ) ) );
+    }
+    const std::vector<double> all = _ranks->allgather( shed );
+    if ( !all.empty() )
+    {
+        auto member = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _member );
+        for ( const double k : all )
+            member( static_cast<std::size_t>( k ) ) = 0;
+        Kokkos::deep_copy( _member, member );
+    }
+    return _n_members - static_cast<Index>( all.size() );
+}
+
 void SpinController::measure( const State& p )
 {
-    const BodySums sums = sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
+    BodySums sums;
+    if ( !_ranks )
+        sums = sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
+    else
+    {
+        State own = p;
+        own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 );
+        const BodySums local = sumBody( Exec(), own, Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
+        const std::vector<double> all = _ranks->allgather( std::vector<double>( local.v, local.v + 17 ) );
+        for ( std::size_t k = 0; k + 17 <= all.size(); k += 17 )
+            for ( int q = 0; q < 17; ++q )
+                sums.v[q] += all[k + q];
+    }
     const BodyFrame f = bodyFrame( sums.v );
     _centre = f.centre;
     // Largest-moment axis, its sign continuous with the previous axis.
@@ -57,7 +115,7 @@ void SpinController::apply( const State& p, double t, double dt )
 {
     if ( _n_members == 0 )
         return;
-    _n_members = updateMembership( Exec(), p, _member, _centre, _shed_radius );
+    _n_members = _ranks ? updateDomainMembership( p ) : updateMembership( Exec(), p, _member, _centre, _shed_radius );
     if ( _n_members == 0 )
         return;
     measure( p );
@@ -67,7 +125,16 @@ void SpinController::apply( const State& p, double t, double dt )
         return;
     }
     const Vec3 target = _path.omega( t ) * _axis;
-    addRigidRotation( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ), _centre, target - _omega_measured );
+    if ( _ranks )
+    {
+        State own = p;
+        own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 );
+        addRigidRotation( Exec(), own, Kokkos::View<const std::uint8_t*, Mem>( _mine ), _centre,
+                          target - _omega_measured );
+    }
+    else
+        addRigidRotation( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ), _centre,
+                          target - _omega_measured );
     _omega_measured = target;
     _measured_period_h = _path.periodHours( t );
     _rotation = matmul( rotationMatrix( dt * target ), _rotation );

@@ -17,6 +17,7 @@
 // correcting and the body evolves freely. All of this state is in the checkpoint (module "spin_controller").
 #include "SpinPath.hpp"
 
+#include "core/Comm.hpp"
 #include "core/Config.hpp"
 #include "core/Snapshot.hpp"
 
@@ -33,6 +34,13 @@ class SpinController
     using State = ParticleState<Mem>;
 
     SpinController( const Config& config, const HostState& initial );
+
+    // A domain-decomposed run (RankDomain; docs/parallel.md): apply() gets a rank's state, whose
+    // first n_owned particles are its own, order(i) their places in the file order. The membership
+    // stays the whole model's, in the file order (members(), the checkpoint), and the body's sums
+    // are combined over the ranks: the same to round-off as one rank, not the same bits (the sums
+    // are added in another order). Call again whenever the rank's particles change.
+    void setDomain( const Comm& comm, const Kokkos::View<Index*, Mem>& order, Index n_owned );
 
     // Sets the main body on the path at time t (after a step of length dt; dt = 0 at the start).
     void apply( const State& p, double t, double dt );
@@ -63,6 +71,11 @@ class SpinController
 
   private:
     void measure( const State& p );
+    Index updateDomainMembership( const State& p );
+    const Comm* _ranks = nullptr;           // a domain-decomposed run
+    Kokkos::View<Index*, Mem> _order;       // (its particles' file order)
+    Kokkos::View<std::uint8_t*, Mem> _mine; // the membership of its particles
+    Index _n_mine = 0;                      // its members
     SpinPath _path;
     double _shed_radius = 0, _axis_drop = 0.1, _packing_drop = 0.02;
     Kokkos::View<std::uint8_t*, Mem> _member;
