@@ -74,6 +74,7 @@ class ForceField
     // The neighbour skin the halo must cover (m), for the smallest radius of the model.
     double contactSkin( double r_min ) const { return _skin > 0 ? _skin : 0.2 * r_min; }
     double rankRebalance() const { return _rebalance; }
+    std::size_t wallCount() const { return _contacts ? _contacts->walls().size() : 0; }
     // This rank's touching springs (for a migration) and the springs of its pairs after it.
     void exportHistory( PairHistoryTable& pairs, WallHistoryTable& walls ) const;
     void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );

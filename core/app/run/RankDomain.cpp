@@ -3,6 +3,8 @@
 #include "RankMigration.hpp"
 #include "RankPartition.hpp"
 
+#include "contact/RigidMotionFit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -89,6 +91,25 @@ struct HostFields
 
 constexpr std::size_t kWidth = RankDomain::kWidth;
 
+// The sums of a rigid-motion fit (RigidMotionFit.hpp) relative to a point o: sum (x0 - o),
+// sum (x - o), sum (x0 - o)(x - o)^T.
+struct FitSums
+{
+    double v[15] = {};
+    KOKKOS_INLINE_FUNCTION FitSums() = default;
+    KOKKOS_INLINE_FUNCTION FitSums& operator+=( const FitSums& o )
+    {
+        for ( int k = 0; k < 15; ++k )
+            v[k] += o.v[k];
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION void operator+=( const volatile FitSums& o ) volatile
+    {
+        for ( int k = 0; k < 15; ++k )
+            v[k] += o.v[k];
+    }
+};
+
 // The rows of `flat` sorted by column `col` (a permutation of whole rows).
 std::vector<double> rowsSortedBy( const std::vector<double>& flat, std::size_t width, int col )
 {
@@ -145,8 +166,8 @@ std::vector<double> uniqueSprings( const std::vector<std::vector<double>>& in )
 }
 } // namespace
 
-RankDomain::RankDomain( const Comm& comm, double skin_m, double rebalance )
-    : _comm( comm ), _skin( skin_m ), _rebalance( rebalance )
+RankDomain::RankDomain( const Comm& comm, double skin_m, double rebalance, bool rigid_fit )
+    : _comm( comm ), _skin( skin_m ), _rebalance( rebalance ), _rigid_fit( rigid_fit )
 {
     if ( !( skin_m > 0 ) )
         throw std::logic_error( "RankDomain: the neighbour skin must be positive" );
@@ -255,32 +276,85 @@ RankDomain::State RankDomain::localState( const std::vector<double>& owned, cons
     Kokkos::deep_copy( _order_view, order );
     _x_plan = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_plan", n_owned );
     Kokkos::deep_copy( _x_plan, Kokkos::subview( s.x, Kokkos::make_pair( Index( 0 ), n_owned ), Kokkos::ALL ) );
+    _x_next = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_next", n_owned );
+    // The fit's reference point: the centroid of every rank's particles at the plan (the same on all).
+    std::vector<double> centroid( 4, 0.0 );
+    for ( Index i = 0; i < n_owned; ++i )
+        for ( int d = 0; d < 3; ++d )
+            centroid[d] += owned[i * kWidth + d];
+    centroid[3] = n_owned;
+    const std::vector<double> sums = _comm.allgather( centroid );
+    double c[4] = {};
+    for ( std::size_t k = 0; k + 4 <= sums.size(); k += 4 )
+        for ( int q = 0; q < 4; ++q )
+            c[q] += sums[k + q];
+    _fit_origin = c[3] > 0 ? Vec3( c[0] / c[3], c[1] / c[3], c[2] / c[3] ) : Vec3();
     ++_plans;
     return s;
 }
 
 bool RankDomain::replanDue( const State& local, double h ) const
 {
+    // Where the step's drift takes the particles: the next force evaluation's positions.
+    const Index n = ownedCount( local );
     auto x = local.x;
     auto v = local.v;
     auto f = local.force;
     auto m = local.mass;
     auto x0 = _x_plan;
+    auto next = _x_next;
     double max_d2 = 0.0;
     Kokkos::parallel_reduce(
-        "rubble::RankDomain::displacement", Kokkos::RangePolicy<Exec>( 0, ownedCount( local ) ),
+        "rubble::RankDomain::displacement", Kokkos::RangePolicy<Exec>( 0, n ),
         KOKKOS_LAMBDA( const Index i, double& d2max ) {
             double d2 = 0.0;
             for ( int d = 0; d < 3; ++d )
             {
-                const double next = x( i, d ) + h * ( v( i, d ) + 0.5 * h * f( i, d ) / m( i ) );
-                d2 += ( next - x0( i, d ) ) * ( next - x0( i, d ) );
+                next( i, d ) = x( i, d ) + h * ( v( i, d ) + 0.5 * h * f( i, d ) / m( i ) );
+                d2 += ( next( i, d ) - x0( i, d ) ) * ( next( i, d ) - x0( i, d ) );
             }
             if ( d2 > d2max )
                 d2max = d2;
         },
         Kokkos::Max<double>( max_d2 ) );
     bool due = !( 2.0 * std::sqrt( max_d2 ) < _skin ); // (a NaN re-plans: the health check then stops the run)
+    _comm.anyOf( &due, 1 );
+    if ( !due || !_rigid_fit )
+        return due;
+    // Without walls only pair distances matter: the displacement other than the whole model's
+    // best-fit rigid motion since the plan bounds them (contact/RigidMotionFit.hpp), so a spinning
+    // pile keeps its halo. The fit's sums over every rank's particles, relative to the plan's centroid.
+    const Vec3 o = _fit_origin;
+    FitSums local_sums;
+    Kokkos::parallel_reduce(
+        "rubble::RankDomain::fit_sums", Kokkos::RangePolicy<Exec>( 0, n ),
+        KOKKOS_LAMBDA( const Index i, FitSums& acc ) {
+            const Vec3 a = load3( x0, i ) - o, b = load3( next, i ) - o;
+            for ( int d = 0; d < 3; ++d )
+            {
+                acc.v[d] += a[d];
+                acc.v[3 + d] += b[d];
+                for ( int e = 0; e < 3; ++e )
+                    acc.v[6 + 3 * d + e] += a[d] * b[e];
+            }
+        },
+        local_sums );
+    std::vector<double> mine( local_sums.v, local_sums.v + 15 );
+    mine.push_back( double( n ) );
+    const std::vector<double> all = _comm.allgather( mine );
+    double total[16] = {};
+    for ( std::size_t k = 0; k + 16 <= all.size(); k += 16 )
+        for ( int q = 0; q < 16; ++q )
+            total[q] += all[k + q];
+    double mm[3][3];
+    for ( int d = 0; d < 3; ++d )
+        for ( int e = 0; e < 3; ++e )
+            mm[d][e] = total[6 + 3 * d + e];
+    const RigidMotion motion = rigidMotionFromSums( total[15], o, total, total + 3, mm );
+    if ( !motion.valid )
+        return true;
+    const double residual = RigidMotionFit<Exec>::maxResidual( Exec(), x0, next, n, motion );
+    due = !( 2.0 * residual < _skin );
     _comm.anyOf( &due, 1 );
     return due;
 }

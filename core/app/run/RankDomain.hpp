@@ -32,14 +32,17 @@ class RankDomain
     using Mem = Exec::memory_space;
     using State = ParticleState<Mem>;
 
-    // skin_m: the neighbour skin the halo must cover (m); rebalance: the imbalance that re-cuts.
-    RankDomain( const Comm& comm, double skin_m, double rebalance );
+    // skin_m: the neighbour skin the halo must cover (m); rebalance: the imbalance that re-cuts;
+    // rigid_fit (no walls): the re-plan test factors out the model's best-fit rigid motion.
+    RankDomain( const Comm& comm, double skin_m, double rebalance, bool rigid_fit );
 
     // Every rank holds `all` (the whole model, in file order): returns this rank's owned particles
     // and ghosts under a partition of equal counts (no contacts are known yet).
     State distribute( const HostState& all );
     // Collective: whether the drift of the step of length h would take a particle of some rank
-    // half the skin from where the halo was planned (x + h (v + h/2 F/m): the next force position).
+    // half the skin from where the halo was planned (x + h (v + h/2 F/m): the next force position);
+    // with rigid_fit, other than with the whole model's best-fit rigid motion since the plan (a
+    // spinning pile keeps its halo, as its neighbour lists do: contact/RigidMotionFit.hpp).
     bool replanDue( const State& local, double h ) const;
     // Collective: whether the busiest rank's cost (1 + contacts per owned particle; counts: each
     // owned particle's contacts at the last evaluation) exceeds the mean by the rebalance factor.
@@ -79,11 +82,14 @@ class RankDomain
 
     const Comm& _comm;
     double _skin = 0, _rebalance = 1.05;
+    bool _rigid_fit = false;
+    Vec3 _fit_origin;
     Index _n_total = 0;
     std::size_t _recuts = 0, _plans = 0;
     std::unordered_map<ParticleId, int> _owner_of_id; // from the last re-cut
     HaloExchange _halo;
     Kokkos::View<double* [3], Mem> _x_plan; // the owned particles' positions at the plan
+    Kokkos::View<double* [3], Mem> _x_next; // (replanDue's predicted positions)
     std::vector<double> _order;             // the owned particles' places in the file order
     Kokkos::View<Index*, Mem> _order_view;  // every local particle's
 };

@@ -483,7 +483,8 @@ class Simulation
     // The whole model (every rank holds it, in file order) becomes this rank's particles and ghosts.
     void enterDomain( const HostState& all )
     {
-        _domain = std::make_unique<RankDomain>( _comm, _forces->contactSkin( _r_min ), _forces->rankRebalance() );
+        _domain = std::make_unique<RankDomain>( _comm, _forces->contactSkin( _r_min ), _forces->rankRebalance(),
+                                                _forces->wallCount() == 0 );
         _state = _domain->distribute( all );
         _forces->setDomainShare( *_domain, _state.numOwned(), _state.size() );
         if ( _spin )
