@@ -11,7 +11,8 @@ change hands many times and their springs must follow them. Cases:
   domain-tree  the direct cloud under tree gravity (refreshed every 3 steps) in that mode; also 2 ranks
             for 1000 steps resumed on 3 ranks, against 1 rank straight
   restart   the demo on 2 ranks for 200 steps, resumed on 3 ranks to 400 s, against 1 rank straight
-  study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2: 1 rank's tables
+  study     the tiny study (pile, spin-up, T_c3 holds) with --ranks-per-job 2, in both decompositions:
+            1 rank's tables
   domain-demo  the demo in that mode on 2 ranks: within 1e-6 of 1 rank (the spin controller's sums
             are added over the ranks in another order: round-off, not the same bits)
   limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's, in both
@@ -194,19 +195,21 @@ def study_check():
     """The tiny study, every spin-up and hold on 2 ranks (rubble study --ranks-per-job 2): the same tables."""
     study = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs", "studies", "tiny.toml")
     tables = {}
-    for ranks in (1, 2):
-        d = os.path.join(scratch, f"study-{ranks}")
+    for label, ranks, extra in ((1, 1, []), (2, 2, []), ("2-domain", 2, domain)):
+        d = os.path.join(scratch, f"study-{label}")
         cmd = [rubble, "study", study, "--dir", d, "-j", "1", "--ranks-per-job", str(ranks), "--status-interval", "0",
-               "--mpi-launcher", " ".join(mpi + ["-np"])]
+               "--mpi-launcher", " ".join(mpi + ["-np"]), *extra]
         p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         if p.returncode != 0:
             print(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-3000:]}")
             return False
-        tables[ranks] = [open(os.path.join(d, f)).read() for f in ("table.csv", "holds.csv")]
-    if tables[1] != tables[2]:
-        print("FAIL: the tiny study's table.csv/holds.csv with 2 ranks per job differ from 1 rank's")
-        return False
-    print("PASS: the tiny study with 2 ranks per job: table.csv and holds.csv identical to 1 rank's")
+        tables[label] = [open(os.path.join(d, f)).read() for f in ("table.csv", "holds.csv")]
+    for ranks in (2, "2-domain"):
+        if tables[1] != tables[ranks]:
+            print(f"FAIL: the tiny study's table.csv/holds.csv with {ranks} ranks per job differ from 1 rank's")
+            return False
+    print("PASS: the tiny study with 2 ranks per job (replicated, and domain-decomposed): table.csv and holds.csv "
+          "identical to 1 rank's")
     return True
 
 
