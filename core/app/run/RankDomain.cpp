@@ -278,16 +278,23 @@ RankDomain::State RankDomain::localState( const std::vector<double>& owned, cons
     Kokkos::deep_copy( _x_plan, Kokkos::subview( s.x, Kokkos::make_pair( Index( 0 ), n_owned ), Kokkos::ALL ) );
     _x_next = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_next", n_owned );
     // The fit's reference point: the centroid of every rank's particles at the plan (the same on all).
-    std::vector<double> centroid( 4, 0.0 );
+    // (With every rank's ghost count, for the halo's size.)
+    std::vector<double> centroid( 5, 0.0 );
     for ( Index i = 0; i < n_owned; ++i )
         for ( int d = 0; d < 3; ++d )
             centroid[d] += owned[i * kWidth + d];
     centroid[3] = n_owned;
+    centroid[4] = n_ghost;
     const std::vector<double> sums = _comm.allgather( centroid );
     double c[4] = {};
-    for ( std::size_t k = 0; k + 4 <= sums.size(); k += 4 )
+    _ghosts_total = _ghosts_max = 0;
+    for ( std::size_t k = 0; k + 5 <= sums.size(); k += 5 )
+    {
         for ( int q = 0; q < 4; ++q )
             c[q] += sums[k + q];
+        _ghosts_total += static_cast<std::size_t>( sums[k + 4] );
+        _ghosts_max = std::max( _ghosts_max, static_cast<std::size_t>( sums[k + 4] ) );
+    }
     _fit_origin = c[3] > 0 ? Vec3( c[0] / c[3], c[1] / c[3], c[2] / c[3] ) : Vec3();
     ++_plans;
     return s;

@@ -66,6 +66,9 @@ class RankDomain
     Index total() const { return _n_total; }
     std::size_t recuts() const { return _recuts; }
     std::size_t plans() const { return _plans; }
+    // The halo at the last plan: the ghosts of all ranks, and of the rank with most.
+    std::size_t ghostsTotal() const { return _ghosts_total; }
+    std::size_t ghostsMax() const { return _ghosts_max; }
 
     // The row of one particle: x, radius first (RankHalo), then the other fields, the id and the
     // particle's place in the file order (so that gathered output keeps one rank's order).
@@ -85,7 +88,7 @@ class RankDomain
     bool _rigid_fit = false;
     Vec3 _fit_origin;
     Index _n_total = 0;
-    std::size_t _recuts = 0, _plans = 0;
+    std::size_t _recuts = 0, _plans = 0, _ghosts_total = 0, _ghosts_max = 0;
     std::unordered_map<ParticleId, int> _owner_of_id; // from the last re-cut
     HaloExchange _halo;
     Kokkos::View<double* [3], Mem> _x_plan; // the owned particles' positions at the plan

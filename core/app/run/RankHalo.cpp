@@ -20,27 +20,49 @@ std::vector<HaloBox> rankRegionBoxes( const std::vector<Index>& mine, const doub
     std::sort( order.begin(), order.end(),
                [&]( std::size_t a, std::size_t b )
                { return code[a] != code[b] ? code[a] < code[b] : mine[a] < mine[b]; } );
+    // Runs of `block` consecutive particles, and a new box wherever the Morton order jumps: when the
+    // next particle would stretch the box beyond kSpan of its largest radii on a side (at an octant
+    // boundary the next particle may be far; one stretched box would bring a whole region's halo).
+    constexpr double kSpan = 8.0;
     std::vector<HaloBox> boxes;
-    for ( std::size_t first = 0; first < n; first += block )
+    HaloBox b;
+    std::size_t in_box = 0;
+    auto start = [&]
     {
-        HaloBox b;
+        b = HaloBox();
         for ( int d = 0; d < 3; ++d )
         {
             b.lo[d] = INFINITY;
             b.hi[d] = -INFINITY;
         }
-        for ( std::size_t k = first; k < std::min( n, first + block ); ++k )
+        in_box = 0;
+    };
+    start();
+    for ( std::size_t k = 0; k < n; ++k )
+    {
+        const Index i = mine[order[k]];
+        if ( in_box > 0 )
         {
-            const Index i = mine[order[k]];
+            const double r_max = std::max( b.r_max, radius[i] );
+            double side = 0;
             for ( int d = 0; d < 3; ++d )
+                side = std::max( side, std::max( b.hi[d], x[3 * i + d] ) - std::min( b.lo[d], x[3 * i + d] ) );
+            if ( in_box == block || side > kSpan * r_max )
             {
-                b.lo[d] = std::min( b.lo[d], x[3 * i + d] );
-                b.hi[d] = std::max( b.hi[d], x[3 * i + d] );
+                boxes.push_back( b );
+                start();
             }
-            b.r_max = std::max( b.r_max, radius[i] );
         }
-        boxes.push_back( b );
+        for ( int d = 0; d < 3; ++d )
+        {
+            b.lo[d] = std::min( b.lo[d], x[3 * i + d] );
+            b.hi[d] = std::max( b.hi[d], x[3 * i + d] );
+        }
+        b.r_max = std::max( b.r_max, radius[i] );
+        ++in_box;
     }
+    if ( in_box > 0 )
+        boxes.push_back( b );
     return boxes;
 }
 

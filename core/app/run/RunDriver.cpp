@@ -218,9 +218,11 @@ class Simulation
         if ( _domain )
             std::fprintf( stderr,
                           "  domain decomposition: %zu halo plans, %zu partition cuts; this rank holds %llu own "
-                          "particles and %llu ghosts\n",
+                          "particles and %llu ghosts; all ranks' ghosts %zu (%.3g per particle), at most %zu on one\n",
                           _domain->plans(), _domain->recuts(), static_cast<unsigned long long>( _state.numOwned() ),
-                          static_cast<unsigned long long>( _state.numGhost() ) );
+                          static_cast<unsigned long long>( _state.numGhost() ), _domain->ghostsTotal(),
+                          double( _domain->ghostsTotal() ) / double( std::max<Index>( _domain->total(), 1 ) ),
+                          _domain->ghostsMax() );
         if ( _forces->contactStats() )
             std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps)\n",
                           static_cast<unsigned long long>( s.list_builds ),
