@@ -481,7 +481,7 @@ void ForceField::addForces( const State& p, double t, double dt, std::uint64_t s
         {
             if ( _ranks )
             {
-                const State whole = _ranks->gatherSources( p );
+                const State& whole = _ranks->gatherSources( p );
                 evaluateGravity( whole );
             }
             else

@@ -238,6 +238,17 @@ RankDomain::State RankDomain::distribute( const HostState& all )
     for ( Index i = 0; i < n; ++i )
         if ( ownerOf( rows[i * kWidth + kIdColumn] ) == _comm.rank() )
             owned.insert( owned.end(), rows.begin() + i * kWidth, rows.begin() + ( i + 1 ) * kWidth );
+    // The gravity sources' masses and radii, in the file order, for the run (gatherSources()).
+    _sources = State( n );
+    auto sm = Kokkos::create_mirror_view( _sources.mass );
+    auto sr = Kokkos::create_mirror_view( _sources.radius );
+    for ( Index i = 0; i < n; ++i )
+    {
+        sm( i ) = h.m( i );
+        sr( i ) = h.r( i );
+    }
+    Kokkos::deep_copy( _sources.mass, sm );
+    Kokkos::deep_copy( _sources.radius, sr );
     const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
     return localState( owned, ghosts );
 }
@@ -288,8 +299,10 @@ RankDomain::State RankDomain::localState( const std::vector<double>& owned, cons
     const std::vector<double> sums = _comm.allgather( centroid );
     double c[4] = {};
     _ghosts_total = _ghosts_max = 0;
+    _owned_per_rank.clear();
     for ( std::size_t k = 0; k + 5 <= sums.size(); k += 5 )
     {
+        _owned_per_rank.push_back( static_cast<std::size_t>( sums[k + 3] ) );
         for ( int q = 0; q < 4; ++q )
             c[q] += sums[k + q];
         _ghosts_total += static_cast<std::size_t>( sums[k + 4] );
@@ -460,43 +473,37 @@ void RankDomain::refreshGhosts( const State& local ) const
     h.copyTo( local );
 }
 
-RankDomain::State RankDomain::gatherSources( const State& local ) const
+const RankDomain::State& RankDomain::gatherSources( const State& local ) const
 {
-    constexpr std::size_t kSource = 6; // order, x, y, z, mass, radius
+    // The masses and radii do not change in a run (set at distribute()); the positions are
+    // gathered, (file order, x, y, z) per particle, into buffers kept between refreshes.
+    constexpr std::size_t kSource = 4;
     auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.x );
-    auto m = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.mass );
-    auto r = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.radius );
     const Index n = ownedCount( local ); // (the state may count its ghosts as owned: ParticleState::withGhostsAsOwned)
-    std::vector<double> mine( kSource * n );
+    _source_rows.resize( kSource * n );
     for ( Index i = 0; i < n; ++i )
     {
-        double* row = &mine[kSource * i];
+        double* row = &_source_rows[kSource * i];
         row[0] = _order[i];
         for ( int d = 0; d < 3; ++d )
             row[1 + d] = x( i, d );
-        row[4] = m( i );
-        row[5] = r( i );
     }
-    const std::vector<double> all = _comm.allgather( mine );
-    State out( static_cast<Index>( all.size() / kSource ) );
-    auto ox = Kokkos::create_mirror_view( out.x );
-    auto om = Kokkos::create_mirror_view( out.mass );
-    auto orad = Kokkos::create_mirror_view( out.radius );
-    for ( std::size_t q = 0; q < all.size(); q += kSource )
+    std::vector<std::size_t> counts( _owned_per_rank.size() );
+    for ( std::size_t r = 0; r < counts.size(); ++r )
+        counts[r] = kSource * _owned_per_rank[r];
+    _comm.allgather( _source_rows, counts, _source_all );
+    auto ox = Kokkos::create_mirror_view( _sources.x );
+    for ( std::size_t q = 0; q < _source_all.size(); q += kSource )
     {
-        const auto k = static_cast<std::size_t>( all[q] );
-        if ( k >= out.numOwned() )
+        const auto k = static_cast<std::size_t>( _source_all[q] );
+        if ( k >= std::size_t( _sources.numOwned() ) )
             throw std::logic_error( "RankDomain::gatherSources: file order " + std::to_string( k ) + " of " +
-                                    std::to_string( out.numOwned() ) + " particles" );
+                                    std::to_string( _sources.numOwned() ) + " particles" );
         for ( int d = 0; d < 3; ++d )
-            ox( k, d ) = all[q + 1 + d];
-        om( k ) = all[q + 4];
-        orad( k ) = all[q + 5];
+            ox( k, d ) = _source_all[q + 1 + d];
     }
-    Kokkos::deep_copy( out.x, ox );
-    Kokkos::deep_copy( out.mass, om );
-    Kokkos::deep_copy( out.radius, orad );
-    return out;
+    Kokkos::deep_copy( _sources.x, ox );
+    return _sources;
 }
 
 HostState RankDomain::gather( const State& local ) const

@@ -58,8 +58,9 @@ class RankDomain
     HostState gather( const State& local ) const;
 
     // Collective: the positions, masses and radii of every particle, in the file order (the sources
-    // of self-gravity: a replicated tree; 48 bytes per particle gathered at each gravity refresh).
-    State gatherSources( const State& local ) const;
+    // of self-gravity: a replicated tree; 32 bytes per particle gathered at each gravity refresh,
+    // into a state kept for the run: valid until the next call).
+    const State& gatherSources( const State& local ) const;
     // Each local particle's (owned and ghosts) place in the file order.
     const Kokkos::View<Index*, Mem>& fileOrder() const { return _order_view; }
 
@@ -91,9 +92,12 @@ class RankDomain
     std::size_t _recuts = 0, _plans = 0, _ghosts_total = 0, _ghosts_max = 0;
     std::unordered_map<ParticleId, int> _owner_of_id; // from the last re-cut
     HaloExchange _halo;
-    Kokkos::View<double* [3], Mem> _x_plan; // the owned particles' positions at the plan
-    Kokkos::View<double* [3], Mem> _x_next; // (replanDue's predicted positions)
-    std::vector<double> _order;             // the owned particles' places in the file order
-    Kokkos::View<Index*, Mem> _order_view;  // every local particle's
+    Kokkos::View<double* [3], Mem> _x_plan;   // the owned particles' positions at the plan
+    Kokkos::View<double* [3], Mem> _x_next;   // (replanDue's predicted positions)
+    std::vector<double> _order;               // the owned particles' places in the file order
+    std::vector<std::size_t> _owned_per_rank; // every rank's count of its own particles, from the plan
+    mutable State _sources;                   // gatherSources()'s model, and its buffers
+    mutable std::vector<double> _source_rows, _source_all;
+    Kokkos::View<Index*, Mem> _order_view; // every local particle's
 };
 } // namespace rubble
