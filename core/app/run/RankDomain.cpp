@@ -238,17 +238,6 @@ RankDomain::State RankDomain::distribute( const HostState& all )
     for ( Index i = 0; i < n; ++i )
         if ( ownerOf( rows[i * kWidth + kIdColumn] ) == _comm.rank() )
             owned.insert( owned.end(), rows.begin() + i * kWidth, rows.begin() + ( i + 1 ) * kWidth );
-    // The gravity sources' masses and radii, in the file order, for the run (gatherSources()).
-    _sources = State( n );
-    auto sm = Kokkos::create_mirror_view( _sources.mass );
-    auto sr = Kokkos::create_mirror_view( _sources.radius );
-    for ( Index i = 0; i < n; ++i )
-    {
-        sm( i ) = h.m( i );
-        sr( i ) = h.r( i );
-    }
-    Kokkos::deep_copy( _sources.mass, sm );
-    Kokkos::deep_copy( _sources.radius, sr );
     const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
     return localState( owned, ghosts );
 }
@@ -475,10 +464,13 @@ void RankDomain::refreshGhosts( const State& local ) const
 
 const RankDomain::State& RankDomain::gatherSources( const State& local ) const
 {
-    // The masses and radii do not change in a run (set at distribute()); the positions are
-    // gathered, (file order, x, y, z) per particle, into buffers kept between refreshes.
-    constexpr std::size_t kSource = 4;
+    // The masses and radii do not change in a run: they are gathered with the first call only, then
+    // the positions, (file order, x, y, z) per particle, into buffers kept between refreshes.
+    const bool first = _sources.numOwned() != _n_total;
+    const std::size_t kSource = first ? 6 : 4;
     auto x = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.x );
+    auto m = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.mass );
+    auto r = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), local.radius );
     const Index n = ownedCount( local ); // (the state may count its ghosts as owned: ParticleState::withGhostsAsOwned)
     _source_rows.resize( kSource * n );
     for ( Index i = 0; i < n; ++i )
@@ -487,10 +479,24 @@ const RankDomain::State& RankDomain::gatherSources( const State& local ) const
         row[0] = _order[i];
         for ( int d = 0; d < 3; ++d )
             row[1 + d] = x( i, d );
+        if ( first )
+        {
+            row[4] = m( i );
+            row[5] = r( i );
+        }
+    }
+    if ( first )
+    {
+        // Only the fields gravity reads (x, mass, radius): the others stay empty.
+        _sources = State( _n_total );
+        _sources.v = _sources.omega = _sources.force = _sources.torque = State::Vec3View();
+        _sources.inertia = State::ScalarView();
+        _sources.id = State::IdView();
+        _sources.group = State::TagView();
     }
     std::vector<std::size_t> counts( _owned_per_rank.size() );
-    for ( std::size_t r = 0; r < counts.size(); ++r )
-        counts[r] = kSource * _owned_per_rank[r];
+    for ( std::size_t k = 0; k < counts.size(); ++k )
+        counts[k] = kSource * _owned_per_rank[k];
     _comm.allgather( _source_rows, counts, _source_all );
     auto ox = Kokkos::create_mirror_view( _sources.x );
     for ( std::size_t q = 0; q < _source_all.size(); q += kSource )
@@ -503,6 +509,18 @@ const RankDomain::State& RankDomain::gatherSources( const State& local ) const
             ox( k, d ) = _source_all[q + 1 + d];
     }
     Kokkos::deep_copy( _sources.x, ox );
+    if ( first )
+    {
+        auto om = Kokkos::create_mirror_view( _sources.mass );
+        auto orad = Kokkos::create_mirror_view( _sources.radius );
+        for ( std::size_t q = 0; q < _source_all.size(); q += kSource )
+        {
+            om( static_cast<std::size_t>( _source_all[q] ) ) = _source_all[q + 4];
+            orad( static_cast<std::size_t>( _source_all[q] ) ) = _source_all[q + 5];
+        }
+        Kokkos::deep_copy( _sources.mass, om );
+        Kokkos::deep_copy( _sources.radius, orad );
+    }
     return _sources;
 }
 
