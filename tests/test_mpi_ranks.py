@@ -132,22 +132,25 @@ for name, args in ({} if only_limits else cases).items():
             print(f"PASS: {name} on {ranks} ranks: {n} files identical to 1 rank's "
                   f"(pair, wall contacts at the end: {contacts_in(one)})")
 
-def restart_check():
-    """Restart at another rank count: 2 ranks for 200 steps, then 3 ranks from its checkpoint to 400 s."""
-    split = os.path.join(scratch, "restart-2-3")
-    run(2, cases["demo"] + ["--set", "run.max_steps=200"], split)
-    run(3, cases["demo"], split, ["--resume"])
-    straight = os.path.join(scratch, "demo-1")
+def restart_check(case, steps):
+    """Restart at another rank count: the case on 2 ranks for `steps` steps, then on 3 ranks from its
+    checkpoint to the end, against 1 rank straight (the final checkpoint and snapshot)."""
+    split = os.path.join(scratch, f"{case}-restart-2-3")
+    run(2, cases[case] + ["--set", f"run.max_steps={steps}"], split)
+    run(3, cases[case], split, ["--resume"])
+    straight = os.path.join(scratch, f"{case}-1")
     final = sorted(f for f in os.listdir(straight) if f.startswith("checkpoint_") and f.endswith(".h5"))[-1]
     problems, _ = same(straight, split, [final, final.replace("checkpoint_", "snap_")])
     if problems:
-        print("FAIL: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
+        print(f"FAIL: {case}: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
         return False
-    print(f"PASS: 2 ranks for 200 steps, resumed on 3 to 400 s: {final} and its snapshot identical to 1 rank's")
+    print(f"PASS: {case}: 2 ranks for {steps} steps, resumed on 3: {final} and its snapshot identical to 1 rank's")
     return True
 
 
-if not only_limits and not restart_check():
+# The demo (replicated) and the domain-decomposed tree-gravity cloud, whose 1000 steps end between two
+# gravity refreshes (the kept field is read from the checkpoint).
+if not only_limits and not all([restart_check("demo", 200), restart_check("domain-tree", 1000)]):
     failed = True
 
 
@@ -168,26 +171,6 @@ def domain_spin_check():
 
 
 if not only_limits and not domain_spin_check():
-    failed = True
-
-
-def domain_restart_check():
-    """The domain-decomposed tree-gravity case on 2 ranks for 1000 steps (not a refresh step: the kept field
-    is read from the checkpoint), resumed on 3 ranks: 1 rank straight."""
-    split = os.path.join(scratch, "domain-restart-2-3")
-    run(2, cases["domain-tree"] + ["--set", "run.max_steps=1000"], split)
-    run(3, cases["domain-tree"], split, ["--resume"])
-    straight = os.path.join(scratch, "domain-tree-1")
-    final = sorted(f for f in os.listdir(straight) if f.startswith("checkpoint_") and f.endswith(".h5"))[-1]
-    problems, _ = same(straight, split, [final, final.replace("checkpoint_", "snap_")])
-    if problems:
-        print("FAIL: domain: 2 ranks resumed on 3 differ from 1 rank straight:\n  " + "\n  ".join(problems[:10]))
-        return False
-    print(f"PASS: domain-tree: 2 ranks for 1000 steps, resumed on 3: {final} and its snapshot identical to 1 rank's")
-    return True
-
-
-if not only_limits and not domain_restart_check():
     failed = True
 
 

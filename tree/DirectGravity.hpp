@@ -45,30 +45,21 @@ void directGravity( const ExecSpace& space, const ParticleState<MemSpace>& p, co
     directGravityOf( space, p, acc, phi, 0, p.numOwned(), law );
 }
 
-// Adds m_i * acc(i) to the force of every owned particle.
-template <class ExecSpace, class MemSpace, class AccView>
-void addGravityForce( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc )
+// Adds m_i * acc(slot(i)) to the force of every owned particle: slot is the identity on one rank;
+// a domain-decomposed rank's particles read the model's field, kept in the file order
+// (core/app/run/RankDomain.hpp).
+struct SameSlot
+{
+    KOKKOS_INLINE_FUNCTION Index operator()( const Index i ) const { return i; }
+};
+template <class ExecSpace, class MemSpace, class AccView, class SlotView = SameSlot>
+void addGravityForce( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc,
+                      const SlotView& slot = SameSlot() )
 {
     auto f = p.force;
     auto m = p.mass;
     Kokkos::parallel_for(
         "rubble::DirectGravity::addForce", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
-        KOKKOS_LAMBDA( const Index i ) {
-            for ( int d = 0; d < 3; ++d )
-                f( i, d ) += m( i ) * acc( i, d );
-        } );
-}
-
-// The same with each particle's acceleration at acc(slot(i)): a domain-decomposed rank's particles
-// read the model's field, kept in the file order (core/app/run/RankDomain.hpp).
-template <class ExecSpace, class MemSpace, class AccView, class SlotView>
-void addGravityForceAt( const ExecSpace& space, const ParticleState<MemSpace>& p, const AccView& acc,
-                        const SlotView& slot )
-{
-    auto f = p.force;
-    auto m = p.mass;
-    Kokkos::parallel_for(
-        "rubble::DirectGravity::addForceAt", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
         KOKKOS_LAMBDA( const Index i ) {
             for ( int d = 0; d < 3; ++d )
                 f( i, d ) += m( i ) * acc( slot( i ), d );

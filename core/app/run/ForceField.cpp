@@ -48,6 +48,27 @@ std::vector<Wall> configuredWalls( const WallsParams& w, const std::string& sour
 }
 } // namespace
 
+namespace
+{
+// Every rank's (pair contacts, wall contacts, largest overlap[, smallest radius]) rows, `stride`
+// values each, combined: the counts summed, the overlap's maximum, the radius's minimum.
+ContactStats summedStats( const ContactStats& local, const std::vector<double>& rows, std::size_t stride )
+{
+    ContactStats s = local;
+    s.pair_contacts = s.wall_contacts = 0;
+    s.max_overlap = 0;
+    for ( std::size_t k = 0; k + stride <= rows.size(); k += stride )
+    {
+        s.pair_contacts += static_cast<std::size_t>( rows[k] );
+        s.wall_contacts += static_cast<std::size_t>( rows[k + 1] );
+        s.max_overlap = std::max( s.max_overlap, rows[k + 2] );
+        if ( stride > 3 && rows[k + 3] > 0 )
+            s.r_min = std::min( s.r_min > 0 ? s.r_min : rows[k + 3], rows[k + 3] );
+    }
+    return s;
+}
+} // namespace
+
 ForceField::ForceField( const Config& config, const HostState& h, std::string& log )
 {
     const ForceFieldParams fp = ForceFieldParams::fromConfig( config );
@@ -312,15 +333,7 @@ void ForceField::exchangeForces( const State& p )
     Kokkos::deep_copy( p.force, f );
     Kokkos::deep_copy( p.torque, tq );
     Kokkos::deep_copy( _count_all, c );
-    _stats_all = local;
-    _stats_all.pair_contacts = _stats_all.wall_contacts = 0;
-    _stats_all.max_overlap = 0;
-    for ( std::size_t k = 0; k + 3 <= tails.size(); k += 3 )
-    {
-        _stats_all.pair_contacts += static_cast<std::size_t>( tails[k] );
-        _stats_all.wall_contacts += static_cast<std::size_t>( tails[k + 1] );
-        _stats_all.max_overlap = std::max( _stats_all.max_overlap, tails[k + 2] );
-    }
+    _stats_all = summedStats( local, tails, 3 );
 }
 
 namespace
@@ -442,17 +455,7 @@ void ForceField::combineDomainStats()
     const ContactStats& local = _contacts->stats();
     const std::vector<double> all = _domain->allgather( std::vector<double>{
         double( local.pair_contacts ), double( local.wall_contacts ), local.max_overlap, local.r_min } );
-    _stats_all = local;
-    _stats_all.pair_contacts = _stats_all.wall_contacts = 0;
-    _stats_all.max_overlap = 0;
-    for ( std::size_t k = 0; k + 4 <= all.size(); k += 4 )
-    {
-        _stats_all.pair_contacts += static_cast<std::size_t>( all[k] );
-        _stats_all.wall_contacts += static_cast<std::size_t>( all[k + 1] );
-        _stats_all.max_overlap = std::max( _stats_all.max_overlap, all[k + 2] );
-        if ( all[k + 3] > 0 )
-            _stats_all.r_min = std::min( _stats_all.r_min > 0 ? _stats_all.r_min : all[k + 3], all[k + 3] );
-    }
+    _stats_all = summedStats( local, all, 4 );
 }
 
 void ForceField::compute( const State& p, double t, double dt, std::uint64_t step )
@@ -488,7 +491,7 @@ void ForceField::addForces( const State& p, double t, double dt, std::uint64_t s
                 evaluateGravity( p );
         }
         if ( _ranks )
-            addGravityForceAt( space, p, _acc, _ranks->fileOrder() );
+            addGravityForce( space, p, _acc, _ranks->fileOrder() );
         else
             addGravityForce( space, p, _acc );
     }
