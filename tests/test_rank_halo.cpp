@@ -105,7 +105,7 @@ TEST( RankHalo, BoxesHoldTheirParticlesAndTheirLargestRadius )
     for ( Index i = 0; i < c.radius.size(); i += 2 )
         mine.push_back( i );
     const auto boxes = rankRegionBoxes( mine, c.x.data(), c.radius.data(), 32 );
-    EXPECT_EQ( boxes.size(), ( mine.size() + 31 ) / 32 );
+    EXPECT_GE( boxes.size(), ( mine.size() + 31 ) / 32 ); // (more where the Morton order jumps)
     for ( const Index i : mine )
     {
         bool inside = false;
@@ -119,4 +119,27 @@ TEST( RankHalo, BoxesHoldTheirParticlesAndTheirLargestRadius )
         EXPECT_TRUE( inside ) << i;
     }
     EXPECT_TRUE( rankRegionBoxes( {}, c.x.data(), c.radius.data() ).empty() );
+}
+
+// Two clusters far apart in one rank's share: 16 consecutive particles in Morton order would make
+// one box from the end of one and the start of the other, and that box would bring everything
+// between them into the halo. A box is cut where the order jumps (its side stays within 8 of its
+// largest radii; fails without the cut: one box spans the gap).
+TEST( RankHalo, ABoxDoesNotSpanAJumpOfTheMortonOrder )
+{
+    std::vector<double> x, radius;
+    for ( int cluster = 0; cluster < 2; ++cluster )
+        for ( int k = 0; k < 10; ++k )
+        {
+            x.insert( x.end(), { 100.0 * cluster + 0.5 * ( k % 3 ), 0.5 * ( ( k / 3 ) % 3 ), 0.5 * ( k / 9 ) } );
+            radius.push_back( 0.25 );
+        }
+    std::vector<Index> mine( radius.size() );
+    for ( Index i = 0; i < mine.size(); ++i )
+        mine[i] = i;
+    const auto boxes = rankRegionBoxes( mine, x.data(), radius.data(), 16 );
+    ASSERT_GE( boxes.size(), 2u );
+    for ( const auto& b : boxes )
+        for ( int d = 0; d < 3; ++d )
+            EXPECT_LE( b.hi[d] - b.lo[d], 8.0 * b.r_max ) << "axis " << d;
 }
