@@ -79,6 +79,25 @@ struct WallHistoryTable
     }
 };
 
+// One contact's spring of a history table (pairs or walls) as kSpringValues doubles: delta_s,
+// delta_r, normal_prev and the twist (for exchanges between MPI ranks), and back.
+constexpr std::size_t kSpringValues = 10;
+template <class Table>
+void appendSpringValues( const Table& t, std::size_t k, std::vector<double>& out )
+{
+    for ( const auto* v : { &t.delta_s, &t.delta_r, &t.normal_prev } )
+        out.insert( out.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
+    out.push_back( t.twist[k] );
+}
+template <class Table>
+void addSpringValues( Table& t, const double* values )
+{
+    std::vector<double>* dst[3] = { &t.delta_s, &t.delta_r, &t.normal_prev };
+    for ( int f = 0; f < 3; ++f )
+        dst[f]->insert( dst[f]->end(), values + 3 * f, values + 3 * f + 3 );
+    t.twist.push_back( values[9] );
+}
+
 // Everything beyond particle fields that a bitwise restart needs.
 // A checkpoint's pair history as blocks of the table's rows, in its order: what a run on one rank
 // hands the writer instead of the whole table (96 bytes per touching contact not held at once:

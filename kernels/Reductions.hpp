@@ -7,6 +7,25 @@
 
 namespace rubble
 {
+// N sums in one reduction (a Kokkos reducer value: join by +=, also for volatile).
+template <int N>
+struct SumArray
+{
+    double v[N] = {};
+    KOKKOS_INLINE_FUNCTION SumArray() = default;
+    KOKKOS_INLINE_FUNCTION SumArray& operator+=( const SumArray& o )
+    {
+        for ( int k = 0; k < N; ++k )
+            v[k] += o.v[k];
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION void operator+=( const volatile SumArray& o ) volatile
+    {
+        for ( int k = 0; k < N; ++k )
+            v[k] += o.v[k];
+    }
+};
+
 struct Moments
 {
     double mass = 0;

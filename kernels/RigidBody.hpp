@@ -6,26 +6,14 @@
 // spin I_i w_i), second moments sum m x x^T (xx, yy, zz, xy, xz, yz) and the spheres' own
 // moments sum I_i. The host turns them into the centre of mass, the angular momentum and the
 // inertia tensor about it (analysis/BodyFrame).
+#include "Reductions.hpp"
+
 #include "core/ParticleState.hpp"
 
 namespace rubble
 {
-struct BodySums
-{
-    double v[17] = {}; // m, mx[3], p[3], l[3], s[6], sum I_i
-    KOKKOS_INLINE_FUNCTION BodySums() = default;
-    KOKKOS_INLINE_FUNCTION BodySums& operator+=( const BodySums& o )
-    {
-        for ( int k = 0; k < 17; ++k )
-            v[k] += o.v[k];
-        return *this;
-    }
-    KOKKOS_INLINE_FUNCTION void operator+=( const volatile BodySums& o ) volatile
-    {
-        for ( int k = 0; k < 17; ++k )
-            v[k] += o.v[k];
-    }
-};
+// v: m, mx[3], p[3], l[3], s[6], sum I_i
+using BodySums = SumArray<17>;
 
 // Sums over the particles i < numOwned with member(i) != 0.
 template <class ExecSpace, class MemSpace>

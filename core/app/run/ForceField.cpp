@@ -338,31 +338,14 @@ void ForceField::exchangeForces( const State& p )
 
 namespace
 {
-// Every rank's springs of a history table (pairs or walls): delta_s, delta_r, normal_prev and the
-// twist, 10 values per contact, in rank order.
-constexpr std::size_t kSpringValues = 10;
+// Every rank's springs of a history table (pairs or walls), kSpringValues per contact, in rank order.
 template <class Table>
 std::vector<double> gatheredSprings( const Comm& comm, const Table& t )
 {
     std::vector<double> mine;
     for ( std::size_t k = 0; k < t.size(); ++k )
-    {
-        for ( const auto* v : { &t.delta_s, &t.delta_r, &t.normal_prev } )
-            mine.insert( mine.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
-        mine.push_back( t.twist[k] );
-    }
+        appendSpringValues( t, k, mine );
     return comm.allgather( mine );
-}
-
-// Appends contact k of gatheredSprings's values to a table.
-template <class Table>
-void appendSprings( Table& out, const std::vector<double>& values, std::size_t k )
-{
-    std::vector<double>* dst[3] = { &out.delta_s, &out.delta_r, &out.normal_prev };
-    const auto row = values.begin() + kSpringValues * k;
-    for ( int f = 0; f < 3; ++f )
-        dst[f]->insert( dst[f]->end(), row + 3 * f, row + 3 * f + 3 );
-    out.twist.push_back( row[9] );
 }
 
 // The union of every rank's rows of a history table, each contact once (a pair across two ranks'
@@ -383,7 +366,7 @@ PairHistoryTable mergePairTables( const Comm& comm, const PairHistoryTable& t )
         if ( q > 0 && key( order[q - 1] ) == key( k ) )
             continue;
         out.id_pair.insert( out.id_pair.end(), { ids[2 * k], ids[2 * k + 1] } );
-        appendSprings( out, values, k );
+        addSpringValues( out, &values[kSpringValues * k] );
     }
     return out;
 }
@@ -406,7 +389,7 @@ WallHistoryTable mergeWallTables( const Comm& comm, const WallHistoryTable& t )
     {
         out.wall_index.push_back( walls[k] );
         out.particle_id.push_back( ids[k] );
-        appendSprings( out, values, k );
+        addSpringValues( out, &values[kSpringValues * k] );
     }
     return out;
 }
@@ -632,21 +615,14 @@ std::vector<PairForce> ForceField::pairForces() const
     return out;
 }
 
-// A domain-decomposed run: each touching pair from the rank of its list owner (its first particle),
-// by file order, every rank's, in the one-rank order (by the id pair).
-std::vector<PairForce> ForceField::gatherPairForces( const ContactSolver<Exec>::PairForceTable& t ) const
+namespace
 {
-    auto order = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _ranks->fileOrder() );
-    auto mine = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _mine );
-    auto ids = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _contacts->particleIds() );
+// Every rank's touching pairs, each from one rank (rows of 7: i, j, id_i, id_j, the force on i), in
+// the one-rank order (by the id pair; ContactHistoryStore::touchingOrder).
+std::vector<PairForce> gatheredByIdPair( const Comm& comm, const std::vector<double>& rows )
+{
     constexpr std::size_t kRow = 7;
-    std::vector<double> rows;
-    for ( std::size_t k = 0; k < t.i.size(); ++k )
-        if ( mine( t.i[k] ) )
-            rows.insert( rows.end(),
-                         { double( order( t.i[k] ) ), double( order( t.j[k] ) ), double( ids( t.i[k] ) ),
-                           double( ids( t.j[k] ) ), t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] } );
-    const std::vector<double> all = _domain->allgather( rows );
+    const std::vector<double> all = comm.allgather( rows );
     std::vector<std::size_t> pick( all.size() / kRow );
     for ( std::size_t k = 0; k < pick.size(); ++k )
         pick[k] = k;
@@ -666,29 +642,35 @@ std::vector<PairForce> ForceField::gatherPairForces( const ContactSolver<Exec>::
     }
     return out;
 }
+} // namespace
 
-// Several ranks: each touching pair from the rank of its first particle, every rank's, in the one-rank
-// order (by the id pair; ContactHistoryStore::touchingOrder).
+// A domain-decomposed run: each touching pair from the rank of its list owner (its first particle),
+// by file order.
+std::vector<PairForce> ForceField::gatherPairForces( const ContactSolver<Exec>::PairForceTable& t ) const
+{
+    auto order = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _ranks->fileOrder() );
+    auto mine = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _mine );
+    auto ids = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _contacts->particleIds() );
+    std::vector<double> rows;
+    for ( std::size_t k = 0; k < t.i.size(); ++k )
+        if ( mine( t.i[k] ) )
+            rows.insert( rows.end(),
+                         { double( order( t.i[k] ) ), double( order( t.j[k] ) ), double( ids( t.i[k] ) ),
+                           double( ids( t.j[k] ) ), t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] } );
+    return gatheredByIdPair( *_domain, rows );
+}
+
+// Several ranks sharing the state: each touching pair from the rank of its first particle.
 std::vector<PairForce> ForceField::mergePairForces( const ContactSolver<Exec>::PairForceTable& t ) const
 {
-    std::vector<double> mine;
-    for ( std::size_t k = 0; k < t.i.size(); ++k )
-        if ( _partition.owner( t.i[k] ) == _comm->rank() )
-            mine.insert( mine.end(), { double( t.i[k] ), double( t.j[k] ), t.force_i[3 * k], t.force_i[3 * k + 1],
-                                       t.force_i[3 * k + 2] } );
-    const auto all = _comm->allgather( mine );
-    std::vector<PairForce> out;
-    for ( std::size_t k = 0; k + 5 <= all.size(); k += 5 )
-        out.push_back( { Index( all[k] ), Index( all[k + 1] ), Vec3( all[k + 2], all[k + 3], all[k + 4] ) } );
     if ( _ids_host.size() < _partition.size() )
         throw std::logic_error( "ForceField::mergePairForces: no particle ids" );
-    std::sort( out.begin(), out.end(),
-               [&]( const PairForce& a, const PairForce& b )
-               {
-                   const auto ka = std::make_pair( _ids_host[a.i], _ids_host[a.j] );
-                   const auto kb = std::make_pair( _ids_host[b.i], _ids_host[b.j] );
-                   return ka < kb;
-               } );
-    return out;
+    std::vector<double> rows;
+    for ( std::size_t k = 0; k < t.i.size(); ++k )
+        if ( _partition.owner( t.i[k] ) == _comm->rank() )
+            rows.insert( rows.end(),
+                         { double( t.i[k] ), double( t.j[k] ), double( _ids_host[t.i[k]] ), double( _ids_host[t.j[k]] ),
+                           t.force_i[3 * k], t.force_i[3 * k + 1], t.force_i[3 * k + 2] } );
+    return gatheredByIdPair( *_comm, rows );
 }
 } // namespace rubble

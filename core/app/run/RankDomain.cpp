@@ -4,6 +4,7 @@
 #include "RankPartition.hpp"
 
 #include "contact/RigidMotionFit.hpp"
+#include "kernels/Reductions.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,134 +16,129 @@ namespace rubble
 {
 namespace
 {
-// Host access to every field of a state (on a host backend the state's own Views).
+// The row of one particle: every field of ParticleState (visitFields, its one list of fields), each
+// 1 or 3 doubles, the position first and the radius after it (RankHalo reads x, y, z, radius), the
+// others in the list's order, then the particle's place in the file order.
+struct RowLayout
+{
+    std::vector<int> offset; // per field, in visitFields order
+    int width = 0, id = 0, order = 0;
+};
+const RowLayout& rowLayout()
+{
+    static const RowLayout layout = []
+    {
+        RowLayout l;
+        HostState probe;
+        int next = 4;
+        HostState::visitFields(
+            [&]( const char* name, const auto& view )
+            {
+                using V = std::decay_t<decltype( view )>;
+                const int values = V::rank == 1 ? 1 : static_cast<int>( V::static_extent( 1 ) );
+                const std::string field = name;
+                int at = next;
+                if ( field == "position" || field == "radius" )
+                {
+                    at = field == "position" ? 0 : 3;
+                    if ( values != ( at == 0 ? 3 : 1 ) )
+                        throw std::logic_error( "RankDomain: the position must have 3 values, the radius 1" );
+                }
+                else
+                    next += values;
+                if ( field == "id" )
+                    l.id = at;
+                l.offset.push_back( at );
+            },
+            probe );
+        l.order = next;
+        l.width = next + 1;
+        return l;
+    }();
+    return layout;
+}
+// (Functions, not constants: the layout is read from the state's field list after Kokkos starts.)
+std::size_t rowWidth() { return static_cast<std::size_t>( rowLayout().width ); }
+int idColumn() { return rowLayout().id; }
+int orderColumn() { return rowLayout().order; }
+
+// Host access to every field of a state, ghosts included (on a host backend the state's own Views),
+// and a particle's row from it and back.
+// The mirrors keep the state's layout (a CUDA state's Views are LayoutLeft, a HostState's
+// LayoutRight); a field added to ParticleState and not here fails to compile in visitFields below.
 template <class State>
-struct HostFields
+struct HostMirrors
 {
     template <class V>
     using OnHost = Kokkos::View<typename V::data_type, typename V::array_layout, Kokkos::HostSpace>;
-    OnHost<typename State::Vec3View> x, v, w, f, t;
-    OnHost<typename State::ScalarView> r, m, inertia;
+    OnHost<typename State::Vec3View> x, v, omega, force, torque;
+    OnHost<typename State::ScalarView> radius, mass, inertia;
     OnHost<typename State::IdView> id;
     OnHost<typename State::TagView> group;
+};
+template <class State>
+struct HostFields
+{
+    HostMirrors<State> h;
 
     explicit HostFields( const State& s )
-        : x( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.x ) ),
-          v( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.v ) ),
-          w( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.omega ) ),
-          f( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.force ) ),
-          t( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.torque ) ),
-          r( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.radius ) ),
-          m( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.mass ) ),
-          inertia( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.inertia ) ),
-          id( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.id ) ),
-          group( Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), s.group ) )
     {
+        HostState::visitFields( [&]( const char*, auto& hv, const auto& sv )
+                                { hv = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), sv ); },
+                                h, s );
     }
-    // Row layout: RankDomain::kWidth (x, r, v, omega, F, T, m, I, id, group, order).
     void pack( Index i, double order, double* row ) const
     {
-        for ( int d = 0; d < 3; ++d )
-        {
-            row[d] = x( i, d );
-            row[4 + d] = v( i, d );
-            row[7 + d] = w( i, d );
-            row[10 + d] = f( i, d );
-            row[13 + d] = t( i, d );
-        }
-        row[3] = r( i );
-        row[16] = m( i );
-        row[17] = inertia( i );
-        row[RankDomain::kIdColumn] = static_cast<double>( id( i ) );
-        row[RankDomain::kGroupColumn] = group( i );
-        row[RankDomain::kOrderColumn] = order;
+        std::size_t k = 0;
+        HostState::visitFields(
+            [&]( const char*, const auto& view )
+            {
+                double* at = row + rowLayout().offset[k++];
+                if constexpr ( std::decay_t<decltype( view )>::rank == 1 )
+                    at[0] = static_cast<double>( view( i ) );
+                else
+                    for ( int d = 0; d < 3; ++d )
+                        at[d] = view( i, d );
+            },
+            h );
+        row[orderColumn()] = order;
     }
     void unpack( Index i, const double* row ) const
     {
-        for ( int d = 0; d < 3; ++d )
-        {
-            x( i, d ) = row[d];
-            v( i, d ) = row[4 + d];
-            w( i, d ) = row[7 + d];
-            f( i, d ) = row[10 + d];
-            t( i, d ) = row[13 + d];
-        }
-        r( i ) = row[3];
-        m( i ) = row[16];
-        inertia( i ) = row[17];
-        id( i ) = static_cast<ParticleId>( row[RankDomain::kIdColumn] );
-        group( i ) = static_cast<int>( row[RankDomain::kGroupColumn] );
+        std::size_t k = 0;
+        HostState::visitFields(
+            [&]( const char*, const auto& view )
+            {
+                const double* at = row + rowLayout().offset[k++];
+                using V = std::decay_t<decltype( view )>;
+                if constexpr ( V::rank == 1 )
+                    view( i ) = static_cast<typename V::non_const_value_type>( at[0] );
+                else
+                    for ( int d = 0; d < 3; ++d )
+                        view( i, d ) = at[d];
+            },
+            h );
     }
     // Back to the state's memory (a no-op where the mirrors are the state's Views).
     void copyTo( const State& s ) const
     {
-        Kokkos::deep_copy( s.x, x );
-        Kokkos::deep_copy( s.v, v );
-        Kokkos::deep_copy( s.omega, w );
-        Kokkos::deep_copy( s.force, f );
-        Kokkos::deep_copy( s.torque, t );
-        Kokkos::deep_copy( s.radius, r );
-        Kokkos::deep_copy( s.mass, m );
-        Kokkos::deep_copy( s.inertia, inertia );
-        Kokkos::deep_copy( s.id, id );
-        Kokkos::deep_copy( s.group, group );
+        HostState::visitFields( [&]( const char*, const auto& sv, const auto& hv ) { Kokkos::deep_copy( sv, hv ); }, s,
+                                h );
     }
 };
-
-constexpr std::size_t kWidth = RankDomain::kWidth;
 
 // The sums of a rigid-motion fit (RigidMotionFit.hpp) relative to a point o: sum (x0 - o),
 // sum (x - o), sum (x0 - o)(x - o)^T.
-struct FitSums
-{
-    double v[15] = {};
-    KOKKOS_INLINE_FUNCTION FitSums() = default;
-    KOKKOS_INLINE_FUNCTION FitSums& operator+=( const FitSums& o )
-    {
-        for ( int k = 0; k < 15; ++k )
-            v[k] += o.v[k];
-        return *this;
-    }
-    KOKKOS_INLINE_FUNCTION void operator+=( const volatile FitSums& o ) volatile
-    {
-        for ( int k = 0; k < 15; ++k )
-            v[k] += o.v[k];
-    }
-};
-
-// The rows of `flat` sorted by column `col` (a permutation of whole rows).
-std::vector<double> rowsSortedBy( const std::vector<double>& flat, std::size_t width, int col )
-{
-    const std::size_t n = flat.size() / width;
-    std::vector<std::size_t> order( n );
-    std::iota( order.begin(), order.end(), std::size_t( 0 ) );
-    std::sort( order.begin(), order.end(),
-               [&]( std::size_t a, std::size_t b ) { return flat[a * width + col] < flat[b * width + col]; } );
-    std::vector<double> out;
-    out.reserve( flat.size() );
-    for ( const std::size_t k : order )
-        out.insert( out.end(), flat.begin() + k * width, flat.begin() + ( k + 1 ) * width );
-    return out;
-}
+using FitSums = SumArray<15>;
 
 // A spring as one row: the two key columns (pair: id_i, id_j; wall: wall index, particle id), then
-// delta_s, delta_r, normal_prev and the twist.
-constexpr std::size_t kSpringWidth = 12;
+// its kSpringValues (core/Snapshot.hpp).
+constexpr std::size_t kSpringWidth = 2 + kSpringValues;
 template <class Table>
 void packSpring( const Table& t, std::size_t k, double a, double b, std::vector<double>& out )
 {
     out.insert( out.end(), { a, b } );
-    for ( const auto* v : { &t.delta_s, &t.delta_r, &t.normal_prev } )
-        out.insert( out.end(), v->begin() + 3 * k, v->begin() + 3 * k + 3 );
-    out.push_back( t.twist[k] );
-}
-template <class Table>
-void unpackSpring( Table& t, const double* row )
-{
-    std::vector<double>* dst[3] = { &t.delta_s, &t.delta_r, &t.normal_prev };
-    for ( int f = 0; f < 3; ++f )
-        dst[f]->insert( dst[f]->end(), row + 2 + 3 * f, row + 5 + 3 * f );
-    t.twist.push_back( row[11] );
+    appendSpringValues( t, k, out );
 }
 
 // The received springs in key order, each once (a pair across two ranks comes from both, the
@@ -195,14 +191,14 @@ void RankDomain::cutPartition( const std::vector<double>& owned, const std::vect
 {
     constexpr std::size_t kCut = 6;
     std::vector<double> mine;
-    const std::size_t n = owned.size() / kWidth;
+    const std::size_t n = owned.size() / rowWidth();
     mine.reserve( kCut * n );
     for ( std::size_t i = 0; i < n; ++i )
     {
-        const double* row = &owned[i * kWidth];
-        mine.insert( mine.end(), { row[kOrderColumn], row[kIdColumn], row[0], row[1], row[2], cost[i] } );
+        const double* row = &owned[i * rowWidth()];
+        mine.insert( mine.end(), { row[orderColumn()], row[idColumn()], row[0], row[1], row[2], cost[i] } );
     }
-    const std::vector<double> all = rowsSortedBy( _comm.allgather( mine ), kCut, 0 );
+    const std::vector<double> all = sortedRows( _comm.allgather( mine ), kCut, 0, 1 );
     const std::size_t total = all.size() / kCut;
     std::vector<double> x( 3 * total ), c( total );
     std::vector<std::uint64_t> ids( total );
@@ -227,18 +223,18 @@ RankDomain::State RankDomain::distribute( const HostState& all )
     const Index n = all.numOwned();
     const HostFields<HostState> h( all );
     // Every rank holds every row: each keeps its own share (the re-cut's gather is of its own rows).
-    std::vector<double> rows( kWidth * n );
+    std::vector<double> rows( rowWidth() * n );
     for ( Index i = 0; i < n; ++i )
-        h.pack( i, static_cast<double>( i ), &rows[i * kWidth] );
+        h.pack( i, static_cast<double>( i ), &rows[i * rowWidth()] );
     const std::size_t first = std::size_t( n ) * _comm.rank() / _comm.size();
     const std::size_t last = std::size_t( n ) * ( _comm.rank() + 1 ) / _comm.size();
-    const std::vector<double> slice( rows.begin() + first * kWidth, rows.begin() + last * kWidth );
+    const std::vector<double> slice( rows.begin() + first * rowWidth(), rows.begin() + last * rowWidth() );
     cutPartition( slice, std::vector<double>( last - first, 1.0 ) );
     std::vector<double> owned;
     for ( Index i = 0; i < n; ++i )
-        if ( ownerOf( rows[i * kWidth + kIdColumn] ) == _comm.rank() )
-            owned.insert( owned.end(), rows.begin() + i * kWidth, rows.begin() + ( i + 1 ) * kWidth );
-    const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
+        if ( ownerOf( rows[i * rowWidth() + idColumn()] ) == _comm.rank() )
+            owned.insert( owned.end(), rows.begin() + i * rowWidth(), rows.begin() + ( i + 1 ) * rowWidth() );
+    const std::vector<double> ghosts = _halo.plan( _comm, owned, rowWidth(), _skin );
     return localState( owned, ghosts );
 }
 
@@ -246,33 +242,33 @@ std::vector<double> RankDomain::ownedRows( const State& local ) const
 {
     const HostFields<State> h( local );
     const Index n = ownedCount( local );
-    std::vector<double> rows( kWidth * n );
+    std::vector<double> rows( rowWidth() * n );
     for ( Index i = 0; i < n; ++i )
-        h.pack( i, _order[i], &rows[i * kWidth] );
+        h.pack( i, _order[i], &rows[i * rowWidth()] );
     return rows;
 }
 
 RankDomain::State RankDomain::localState( const std::vector<double>& owned, const std::vector<double>& ghosts )
 {
-    const Index n_owned = static_cast<Index>( owned.size() / kWidth );
-    const Index n_ghost = static_cast<Index>( ghosts.size() / kWidth );
+    const Index n_owned = static_cast<Index>( owned.size() / rowWidth() );
+    const Index n_ghost = static_cast<Index>( ghosts.size() / rowWidth() );
     State s( n_owned, n_ghost );
     const HostFields<State> h( s );
     _order.resize( n_owned );
     for ( Index i = 0; i < n_owned; ++i )
     {
-        h.unpack( i, &owned[i * kWidth] );
-        _order[i] = owned[i * kWidth + kOrderColumn];
+        h.unpack( i, &owned[i * rowWidth()] );
+        _order[i] = owned[i * rowWidth() + orderColumn()];
     }
     for ( Index g = 0; g < n_ghost; ++g )
-        h.unpack( n_owned + g, &ghosts[g * kWidth] );
+        h.unpack( n_owned + g, &ghosts[g * rowWidth()] );
     h.copyTo( s );
     _order_view = Kokkos::View<Index*, Mem>( "rubble::RankDomain::file_order", n_owned + n_ghost );
     auto order = Kokkos::create_mirror_view( _order_view );
     for ( Index i = 0; i < n_owned; ++i )
         order( i ) = static_cast<Index>( _order[i] );
     for ( Index g = 0; g < n_ghost; ++g )
-        order( n_owned + g ) = static_cast<Index>( ghosts[g * kWidth + kOrderColumn] );
+        order( n_owned + g ) = static_cast<Index>( ghosts[g * rowWidth() + orderColumn()] );
     Kokkos::deep_copy( _order_view, order );
     _x_plan = Kokkos::View<double* [3], Mem>( "rubble::RankDomain::x_plan", n_owned );
     Kokkos::deep_copy( _x_plan, Kokkos::subview( s.x, Kokkos::make_pair( Index( 0 ), n_owned ), Kokkos::ALL ) );
@@ -282,7 +278,7 @@ RankDomain::State RankDomain::localState( const std::vector<double>& owned, cons
     std::vector<double> centroid( 5, 0.0 );
     for ( Index i = 0; i < n_owned; ++i )
         for ( int d = 0; d < 3; ++d )
-            centroid[d] += owned[i * kWidth + d];
+            centroid[d] += owned[i * rowWidth() + d];
     centroid[3] = n_owned;
     centroid[4] = n_ghost;
     const std::vector<double> sums = _comm.allgather( centroid );
@@ -402,8 +398,8 @@ RankDomain::State RankDomain::replan( const State& local, const Kokkos::View<int
         cutPartition( owned, cost );
         std::vector<int> to( n );
         for ( Index i = 0; i < n; ++i )
-            to[i] = ownerOf( owned[i * kWidth + kIdColumn] );
-        owned = migrateParticles( _comm, owned, kWidth, kOrderColumn, to, {}, 1 ).particles;
+            to[i] = ownerOf( owned[i * rowWidth() + idColumn()] );
+        owned = migrateParticles( _comm, owned, rowWidth(), orderColumn(), to, {}, 1 ).particles;
         // A pair's spring to the ranks of both its particles, a wall's to its particle's.
         std::vector<std::vector<double>> pair_to( _comm.size() ), wall_to( _comm.size() );
         for ( std::size_t k = 0; k < pairs.size(); ++k )
@@ -425,40 +421,30 @@ RankDomain::State RankDomain::replan( const State& local, const Kokkos::View<int
         {
             pairs.id_pair.insert( pairs.id_pair.end(), { static_cast<ParticleId>( pair_rows[q] ),
                                                          static_cast<ParticleId>( pair_rows[q + 1] ) } );
-            unpackSpring( pairs, &pair_rows[q] );
+            addSpringValues( pairs, &pair_rows[q + 2] );
         }
         // (Walls in one rank's order: by wall, then particle id.)
         for ( std::size_t q = 0; q < wall_rows.size(); q += kSpringWidth )
         {
             walls.wall_index.push_back( static_cast<std::uint64_t>( wall_rows[q] ) );
             walls.particle_id.push_back( static_cast<ParticleId>( wall_rows[q + 1] ) );
-            unpackSpring( walls, &wall_rows[q] );
+            addSpringValues( walls, &wall_rows[q + 2] );
         }
     }
-    const std::vector<double> ghosts = _halo.plan( _comm, owned, kWidth, _skin );
+    const std::vector<double> ghosts = _halo.plan( _comm, owned, rowWidth(), _skin );
     return localState( owned, ghosts );
 }
 
 void RankDomain::refreshGhosts( const State& local ) const
 {
     const HostFields<State> h( local );
-    const auto& sends = _halo.sends();
-    std::vector<std::vector<double>> out( _comm.size() );
-    for ( int r = 0; r < _comm.size() && r < static_cast<int>( sends.size() ); ++r )
-    {
-        out[r].resize( sends[r].size() * kWidth );
-        for ( std::size_t k = 0; k < sends[r].size(); ++k )
-            h.pack( sends[r][k], _order[sends[r][k]], &out[r][k * kWidth] );
-    }
-    const auto in = _comm.alltoallv( out );
-    Index g = local.numOwned();
-    for ( int r = 0; r < _comm.size(); ++r )
-        if ( r != _comm.rank() )
-            for ( std::size_t q = 0; q < in[r].size(); q += kWidth, ++g )
-                h.unpack( g, &in[r][q] );
-    if ( g != local.size() )
-        throw std::logic_error( "RankDomain::refreshGhosts: " + std::to_string( g - local.numOwned() ) +
+    const std::vector<double> in =
+        _halo.refreshRows( _comm, [&]( Index i, double* row ) { h.pack( i, _order[i], row ); } );
+    if ( in.size() != rowWidth() * std::size_t( local.numGhost() ) )
+        throw std::logic_error( "RankDomain::refreshGhosts: " + std::to_string( in.size() / rowWidth() ) +
                                 " ghost rows for " + std::to_string( local.numGhost() ) + " ghosts" );
+    for ( Index g = 0; g < local.numGhost(); ++g )
+        h.unpack( local.numOwned() + g, &in[g * rowWidth()] );
     h.copyTo( local );
 }
 
@@ -526,12 +512,13 @@ const RankDomain::State& RankDomain::gatherSources( const State& local ) const
 
 HostState RankDomain::gather( const State& local ) const
 {
-    const std::vector<double> all = rowsSortedBy( _comm.allgather( ownedRows( local ) ), kWidth, kOrderColumn );
-    const Index n = static_cast<Index>( all.size() / kWidth );
+    const std::vector<double> all =
+        sortedRows( _comm.allgather( ownedRows( local ) ), static_cast<int>( rowWidth() ), orderColumn(), 1 );
+    const Index n = static_cast<Index>( all.size() / rowWidth() );
     HostState out( n );
     const HostFields<HostState> h( out );
     for ( Index i = 0; i < n; ++i )
-        h.unpack( i, &all[i * kWidth] );
+        h.unpack( i, &all[i * rowWidth()] );
     return out;
 }
 } // namespace rubble

@@ -71,11 +71,6 @@ class RankDomain
     std::size_t ghostsTotal() const { return _ghosts_total; }
     std::size_t ghostsMax() const { return _ghosts_max; }
 
-    // The row of one particle: x, radius first (RankHalo), then the other fields, the id and the
-    // particle's place in the file order (so that gathered output keeps one rank's order).
-    static constexpr int kWidth = 21;
-    static constexpr int kIdColumn = 18, kGroupColumn = 19, kOrderColumn = 20;
-
   private:
     std::vector<double> ownedRows( const State& local ) const;
     std::vector<double> ownedCosts( const State& local, const Kokkos::View<int*, Mem>& counts ) const;

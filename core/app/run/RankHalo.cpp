@@ -201,15 +201,7 @@ std::vector<double> HaloExchange::plan( const Comm& comm, const std::vector<doub
 
 std::vector<double> HaloExchange::refresh( const Comm& comm, const std::vector<double>& rows ) const
 {
-    std::vector<std::vector<double>> out( comm.size() );
-    for ( int r = 0; r < comm.size() && r < static_cast<int>( _sends.size() ); ++r )
-        for ( const Index i : _sends[r] )
-            out[r].insert( out[r].end(), rows.begin() + i * _width, rows.begin() + ( i + 1 ) * _width );
-    const auto in = comm.alltoallv( out );
-    std::vector<double> ghosts;
-    for ( int r = 0; r < comm.size(); ++r )
-        if ( r != comm.rank() )
-            ghosts.insert( ghosts.end(), in[r].begin(), in[r].end() );
-    return ghosts;
+    return refreshRows( comm, [&]( Index i, double* row )
+                        { std::copy( rows.begin() + i * _width, rows.begin() + ( i + 1 ) * _width, row ); } );
 }
 } // namespace rubble

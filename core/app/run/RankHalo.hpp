@@ -48,6 +48,24 @@ class HaloExchange
     std::vector<double> plan( const Comm& comm, const std::vector<double>& rows, int width, double skin,
                               int per_box = 16 );
     std::vector<double> refresh( const Comm& comm, const std::vector<double>& rows ) const;
+    // The same with pack(i, row) writing row i's `width` doubles: only the rows that are sent are made.
+    template <class Pack>
+    std::vector<double> refreshRows( const Comm& comm, Pack&& pack ) const
+    {
+        std::vector<std::vector<double>> out( comm.size() );
+        for ( int r = 0; r < comm.size() && r < static_cast<int>( _sends.size() ); ++r )
+        {
+            out[r].resize( _sends[r].size() * _width );
+            for ( std::size_t k = 0; k < _sends[r].size(); ++k )
+                pack( _sends[r][k], &out[r][k * _width] );
+        }
+        const auto in = comm.alltoallv( out );
+        std::vector<double> ghosts;
+        for ( int r = 0; r < comm.size(); ++r )
+            if ( r != comm.rank() )
+                ghosts.insert( ghosts.end(), in[r].begin(), in[r].end() );
+        return ghosts;
+    }
     const std::vector<std::vector<Index>>& sends() const { return _sends; }
 
   private:

@@ -8,9 +8,6 @@
 
 namespace rubble
 {
-namespace
-{
-// The rows of `flat` (w doubles each) sorted by their first `key` columns, lexicographically.
 std::vector<double> sortedRows( const std::vector<double>& flat, int w, int first_key, int keys )
 {
     const std::size_t n = flat.size() / static_cast<std::size_t>( w );
@@ -33,7 +30,6 @@ std::vector<double> sortedRows( const std::vector<double>& flat, int w, int firs
         out.insert( out.end(), flat.begin() + r * w, flat.begin() + ( r + 1 ) * w );
     return out;
 }
-} // namespace
 
 RankRows migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
                            const std::vector<int>& new_rank, const std::vector<double>& history, int history_width )

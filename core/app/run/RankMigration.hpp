@@ -20,6 +20,10 @@ struct RankRows
     std::vector<double> history;   // history_width doubles per contact, in ascending (owner id, rest) order
 };
 
+// The rows of `flat` (w doubles each) sorted by their `keys` columns from `first_key` on,
+// lexicographically (ties keep no particular order: pass unique keys).
+std::vector<double> sortedRows( const std::vector<double>& flat, int w, int first_key, int keys );
+
 RankRows migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
                            const std::vector<int>& new_rank, const std::vector<double>& history, int history_width );
 } // namespace rubble

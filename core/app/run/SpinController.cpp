@@ -56,13 +56,19 @@ void SpinController::setDomain( const Comm& comm, const Kokkos::View<Index*, Mem
     _n_mine = n;
 }
 
+// p counting this rank's particles only (its ghosts follow them).
+SpinController::State SpinController::ownParticles( const State& p ) const
+{
+    State own = p;
+    own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 );
+    return own;
+}
+
 // The rank's members farther than the shed radius leave; every rank learns which (by file order).
 Index SpinController::updateDomainMembership( const State& p )
 {
     const Index before = _n_mine;
-    State own = p;
-    own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 ); // (this rank's particles only)
-    _n_mine = updateMembership( Exec(), own, _mine, _centre, _shed_radius );
+    _n_mine = updateMembership( Exec(), ownParticles( p ), _mine, _centre, _shed_radius );
     std::vector<double> shed;
     if ( _n_mine != before )
     {
@@ -91,9 +97,7 @@ void SpinController::measure( const State& p )
         sums = sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
     else
     {
-        State own = p;
-        own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 );
-        const BodySums local = sumBody( Exec(), own, Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
+        const BodySums local = sumBody( Exec(), ownParticles( p ), Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
         const std::vector<double> all = _ranks->allgather( std::vector<double>( local.v, local.v + 17 ) );
         for ( std::size_t k = 0; k + 17 <= all.size(); k += 17 )
             for ( int q = 0; q < 17; ++q )
@@ -127,9 +131,7 @@ void SpinController::apply( const State& p, double t, double dt )
     const Vec3 target = _path.omega( t ) * _axis;
     if ( _ranks )
     {
-        State own = p;
-        own.resize( static_cast<Index>( _mine.extent( 0 ) ), 0 );
-        addRigidRotation( Exec(), own, Kokkos::View<const std::uint8_t*, Mem>( _mine ), _centre,
+        addRigidRotation( Exec(), ownParticles( p ), Kokkos::View<const std::uint8_t*, Mem>( _mine ), _centre,
                           target - _omega_measured );
     }
     else

@@ -72,6 +72,7 @@ class SpinController
   private:
     void measure( const State& p );
     Index updateDomainMembership( const State& p );
+    State ownParticles( const State& p ) const;
     const Comm* _ranks = nullptr;           // a domain-decomposed run
     Kokkos::View<Index*, Mem> _order;       // (its particles' file order)
     Kokkos::View<std::uint8_t*, Mem> _mine; // the membership of its particles
