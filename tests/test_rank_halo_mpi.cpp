@@ -148,12 +148,12 @@ TEST( RankHaloMpi, ARefreshSendsTheSameParticlesCurrentRows )
     }
 }
 
-TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
+TEST( RankHaloMpi, MigrationTakesEachSpringToBothOfItsParticles )
 {
     // Partition A (equal counts), then B (the costs weighted along z, the first axis of the Morton cut: other cuts);
-    // the contacts are the pairs within r_i + r_j + 0.3, owned by the larger sphere (ties: the smaller id), each with
-    // a history row (owner id, partner id, three spring values of the pair). After the migration every
-    // rank holds B's particles and the springs its particles own under B, bit for bit, each once.
+    // the contacts are the pairs within r_i + r_j + 0.3, each with a spring row (id_i, id_j with i < j, three
+    // spring values of the pair), held by the ranks of both particles, as in a domain-decomposed run. After the
+    // migration every rank holds B's particles and the springs of B's particles, bit for bit, each once.
     const Comm& comm = Comm::world();
     const Cloud c;
     const RankPartition a( comm.size(), c.x, c.ids, std::vector<double>( c.n, 1.0 ) );
@@ -161,19 +161,17 @@ TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
     for ( std::size_t i = 0; i < c.n; ++i )
         weight[i] = 1.0 + c.x[3 * i + 2] * c.x[3 * i + 2] / 100.0;
     const RankPartition b( comm.size(), c.x, c.ids, weight );
-    std::vector<std::vector<double>> springs; // every contact's history row, owner by owner
-    std::vector<std::size_t> owner_of;
+    std::vector<std::vector<double>> springs; // every contact's row, in (id_i, id_j) order
+    std::vector<std::pair<std::size_t, std::size_t>> members;
     for ( std::size_t i = 0; i < c.n; ++i )
         for ( std::size_t j = i + 1; j < c.n; ++j )
         {
             const double reach = c.radius[i] + c.radius[j] + 0.3;
             if ( c.distance2( i, j ) > reach * reach )
                 continue;
-            const bool i_owns = c.radius[i] > c.radius[j] || ( c.radius[i] == c.radius[j] && c.ids[i] < c.ids[j] );
-            const std::size_t o = i_owns ? i : j, p = i_owns ? j : i;
-            springs.push_back( { double( c.ids[o] ), double( c.ids[p] ), std::sin( 0.1 * c.ids[o] + 0.01 * c.ids[p] ),
-                                 std::cos( 0.3 * c.ids[p] ), 1e-3 * double( c.ids[o] % 17 ) } );
-            owner_of.push_back( o );
+            springs.push_back( { double( c.ids[i] ), double( c.ids[j] ), std::sin( 0.1 * c.ids[i] + 0.01 * c.ids[j] ),
+                                 std::cos( 0.3 * c.ids[j] ), 1e-3 * double( c.ids[i] % 17 ) } );
+            members.emplace_back( i, j );
         }
     auto mine = [&]( const RankPartition& part, std::vector<double>& rows, std::vector<double>& history )
     {
@@ -183,13 +181,9 @@ TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
                 const auto r = c.row( i );
                 rows.insert( rows.end(), r.begin(), r.end() );
             }
-        std::vector<std::vector<double>> own;
         for ( std::size_t k = 0; k < springs.size(); ++k )
-            if ( part.owner( owner_of[k] ) == comm.rank() )
-                own.push_back( springs[k] );
-        std::sort( own.begin(), own.end() );
-        for ( const auto& s : own )
-            history.insert( history.end(), s.begin(), s.end() );
+            if ( part.owner( members[k].first ) == comm.rank() || part.owner( members[k].second ) == comm.rank() )
+                history.insert( history.end(), springs[k].begin(), springs[k].end() );
     };
     std::vector<double> rows_a, history_a, rows_b, history_b;
     mine( a, rows_a, history_a );
@@ -198,16 +192,21 @@ TEST( RankHaloMpi, MigrationTakesEachSpringWithItsPair )
     for ( std::size_t i = 0; i < c.n; ++i )
         if ( a.owner( i ) == comm.rank() )
             to.push_back( b.owner( i ) );
-    const RankRows out = migrateParticles( comm, rows_a, 5, 4, to, history_a, 5 );
-    EXPECT_EQ( out.particles, rows_b ) << "rank " << comm.rank() << ": not B's particles";
-    EXPECT_EQ( out.history, history_b ) << "rank " << comm.rank() << ": not the springs of B's particles";
+    std::map<double, int> rank_under_b;
+    for ( std::size_t i = 0; i < c.n; ++i )
+        rank_under_b[double( c.ids[i] )] = b.owner( i );
+    const std::vector<double> particles = migrateParticles( comm, rows_a, 5, 4, to );
+    const std::vector<double> history =
+        routeSprings( comm, history_a, 5, 2, { 0, 1 }, [&]( double id ) { return rank_under_b.at( id ); } );
+    EXPECT_EQ( particles, rows_b ) << "rank " << comm.rank() << ": not B's particles";
+    EXPECT_EQ( history, history_b ) << "rank " << comm.rank() << ": not the springs of B's particles";
     if ( comm.size() > 1 )
     {
-        EXPECT_NE( rows_a, rows_b ); // the partition did move particles
+        EXPECT_NE( rows_a, rows_b );       // the partition did move particles
+        EXPECT_NE( history_a, history_b ); // and springs
     }
     std::printf( "rank %d of %d: %zu -> %zu particles, %zu -> %zu springs (of %zu)\n", comm.rank(), comm.size(),
-                 rows_a.size() / 5, out.particles.size() / 5, history_a.size() / 5, out.history.size() / 5,
-                 springs.size() );
+                 rows_a.size() / 5, particles.size() / 5, history_a.size() / 5, history.size() / 5, springs.size() );
 }
 
 int main( int argc, char* argv[] )

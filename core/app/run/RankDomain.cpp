@@ -141,25 +141,6 @@ void packSpring( const Table& t, std::size_t k, double a, double b, std::vector<
     appendSpringValues( t, k, out );
 }
 
-// The received springs in key order, each once (a pair across two ranks comes from both, the
-// same bits).
-std::vector<double> uniqueSprings( const std::vector<std::vector<double>>& in )
-{
-    std::vector<double> flat;
-    for ( const auto& part : in )
-        flat.insert( flat.end(), part.begin(), part.end() );
-    const std::size_t n = flat.size() / kSpringWidth;
-    std::vector<std::size_t> order( n );
-    std::iota( order.begin(), order.end(), std::size_t( 0 ) );
-    auto key = [&]( std::size_t k ) { return std::make_pair( flat[k * kSpringWidth], flat[k * kSpringWidth + 1] ); };
-    std::stable_sort( order.begin(), order.end(), [&]( std::size_t a, std::size_t b ) { return key( a ) < key( b ); } );
-    std::vector<double> out;
-    for ( std::size_t q = 0; q < n; ++q )
-        if ( q == 0 || key( order[q] ) != key( order[q - 1] ) )
-            out.insert( out.end(), flat.begin() + order[q] * kSpringWidth,
-                        flat.begin() + ( order[q] + 1 ) * kSpringWidth );
-    return out;
-}
 } // namespace
 
 RankDomain::RankDomain( const Comm& comm, double skin_m, double rebalance, bool rigid_fit )
@@ -399,22 +380,16 @@ RankDomain::State RankDomain::replan( const State& local, const Kokkos::View<int
         std::vector<int> to( n );
         for ( Index i = 0; i < n; ++i )
             to[i] = ownerOf( owned[i * rowWidth() + idColumn()] );
-        owned = migrateParticles( _comm, owned, rowWidth(), orderColumn(), to, {}, 1 ).particles;
+        owned = migrateParticles( _comm, owned, rowWidth(), orderColumn(), to );
         // A pair's spring to the ranks of both its particles, a wall's to its particle's.
-        std::vector<std::vector<double>> pair_to( _comm.size() ), wall_to( _comm.size() );
+        std::vector<double> pair_rows, wall_rows;
         for ( std::size_t k = 0; k < pairs.size(); ++k )
-        {
-            const double a = double( pairs.id_pair[2 * k] ), b = double( pairs.id_pair[2 * k + 1] );
-            const int ra = ownerOf( a ), rb = ownerOf( b );
-            packSpring( pairs, k, a, b, pair_to[ra] );
-            if ( rb != ra )
-                packSpring( pairs, k, a, b, pair_to[rb] );
-        }
+            packSpring( pairs, k, double( pairs.id_pair[2 * k] ), double( pairs.id_pair[2 * k + 1] ), pair_rows );
         for ( std::size_t k = 0; k < walls.size(); ++k )
-            packSpring( walls, k, double( walls.wall_index[k] ), double( walls.particle_id[k] ),
-                        wall_to[ownerOf( double( walls.particle_id[k] ) )] );
-        const std::vector<double> pair_rows = uniqueSprings( _comm.alltoallv( pair_to ) );
-        const std::vector<double> wall_rows = uniqueSprings( _comm.alltoallv( wall_to ) );
+            packSpring( walls, k, double( walls.wall_index[k] ), double( walls.particle_id[k] ), wall_rows );
+        const auto rank_of = [&]( double id ) { return ownerOf( id ); };
+        pair_rows = routeSprings( _comm, pair_rows, int( kSpringWidth ), 2, { 0, 1 }, rank_of );
+        wall_rows = routeSprings( _comm, wall_rows, int( kSpringWidth ), 2, { 1 }, rank_of );
         pairs = PairHistoryTable();
         walls = WallHistoryTable();
         for ( std::size_t q = 0; q < pair_rows.size(); q += kSpringWidth )

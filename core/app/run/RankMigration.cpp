@@ -4,7 +4,6 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 namespace rubble
 {
@@ -31,46 +30,61 @@ std::vector<double> sortedRows( const std::vector<double>& flat, int w, int firs
     return out;
 }
 
-RankRows migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
-                           const std::vector<int>& new_rank, const std::vector<double>& history, int history_width )
+std::vector<double> migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
+                                      const std::vector<int>& new_rank )
 {
     const std::size_t n = particles.size() / static_cast<std::size_t>( width );
     if ( new_rank.size() != n )
         throw std::logic_error( "migrateParticles: " + std::to_string( new_rank.size() ) + " ranks for " +
                                 std::to_string( n ) + " particles" );
-    // Where each of this rank's particles goes, by id (ids are exact in a double below 2^53).
-    std::unordered_map<double, int> rank_of_id;
+    std::vector<std::vector<double>> rows_to( comm.size() );
     for ( std::size_t i = 0; i < n; ++i )
     {
         if ( new_rank[i] < 0 || new_rank[i] >= comm.size() )
             throw std::logic_error( "migrateParticles: rank " + std::to_string( new_rank[i] ) + " of " +
                                     std::to_string( comm.size() ) );
-        rank_of_id[particles[i * width + id_column]] = new_rank[i];
-    }
-    std::vector<std::vector<double>> rows_to( comm.size() ), history_to( comm.size() );
-    for ( std::size_t i = 0; i < n; ++i )
         rows_to[new_rank[i]].insert( rows_to[new_rank[i]].end(), particles.begin() + i * width,
                                      particles.begin() + ( i + 1 ) * width );
-    const std::size_t m = history.size() / static_cast<std::size_t>( history_width );
-    for ( std::size_t c = 0; c < m; ++c )
-    {
-        const auto it = rank_of_id.find( history[c * history_width] );
-        if ( it == rank_of_id.end() )
-            throw std::logic_error( "migrateParticles: a contact owned by particle id " +
-                                    std::to_string( history[c * history_width] ) + ", which this rank does not hold" );
-        history_to[it->second].insert( history_to[it->second].end(), history.begin() + c * history_width,
-                                       history.begin() + ( c + 1 ) * history_width );
     }
-    const auto rows_in = comm.alltoallv( rows_to ), history_in = comm.alltoallv( history_to );
-    RankRows out;
-    for ( int r = 0; r < comm.size(); ++r )
+    std::vector<double> out;
+    for ( const auto& in : comm.alltoallv( rows_to ) )
+        out.insert( out.end(), in.begin(), in.end() );
+    // A fixed order whatever the ranks were.
+    return sortedRows( out, width, id_column, 1 );
+}
+
+std::vector<double> routeSprings( const Comm& comm, const std::vector<double>& springs, int width, int keys,
+                                  const std::vector<int>& id_columns, const std::function<int( double )>& rank_of_id )
+{
+    std::vector<std::vector<double>> to( comm.size() );
+    const std::size_t n = springs.size() / static_cast<std::size_t>( width );
+    std::vector<int> sent; // the ranks this row went to
+    for ( std::size_t k = 0; k < n; ++k )
     {
-        out.particles.insert( out.particles.end(), rows_in[r].begin(), rows_in[r].end() );
-        out.history.insert( out.history.end(), history_in[r].begin(), history_in[r].end() );
+        const double* row = &springs[k * width];
+        sent.clear();
+        for ( const int c : id_columns )
+        {
+            const int r = rank_of_id( row[c] );
+            if ( r < 0 || r >= comm.size() )
+                throw std::logic_error( "routeSprings: particle id " + std::to_string( row[c] ) + " has rank " +
+                                        std::to_string( r ) + " of " + std::to_string( comm.size() ) );
+            if ( std::find( sent.begin(), sent.end(), r ) != sent.end() )
+                continue;
+            to[r].insert( to[r].end(), row, row + width );
+            sent.push_back( r );
+        }
     }
-    // A fixed order whatever the ranks were (ids; contacts by all their columns from the owner id on).
-    out.particles = sortedRows( out.particles, width, id_column, 1 );
-    out.history = sortedRows( out.history, history_width, 0, history_width );
+    std::vector<double> in;
+    for ( const auto& part : comm.alltoallv( to ) )
+        in.insert( in.end(), part.begin(), part.end() );
+    in = sortedRows( in, width, 0, keys );
+    // Each key once (a pair across two ranks arrives from both, the same bits).
+    std::vector<double> out;
+    out.reserve( in.size() );
+    for ( std::size_t k = 0; k < in.size() / static_cast<std::size_t>( width ); ++k )
+        if ( k == 0 || !std::equal( &in[k * width], &in[k * width] + keys, &in[( k - 1 ) * width] ) )
+            out.insert( out.end(), in.begin() + k * width, in.begin() + ( k + 1 ) * width );
     return out;
 }
 } // namespace rubble
