@@ -1,7 +1,10 @@
 // Study analysis on synthetic data: the T_c1/T_c2 detectors, the creep test, the kappa fit, and the
 // Drucker-Prager upper spin limit against an independent numerical solution.
+#include "TestHelpers.hpp"
+
 #include "analysis/ContinuumTheory.hpp"
 #include "analysis/CriticalLimits.hpp"
+#include "core/Hdf5File.hpp"
 #include "core/Random.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/SpinLimits.hpp"
@@ -202,6 +205,50 @@ TEST( CreepTest, WithEtaEventsOneStepOfEtaBIsNotCreep )
         two.eta[k] += ( two.t[k] > 11000 ? -4e-4 : 0.0 ) + ( two.t[k] > 15500 ? -4e-4 : 0.0 );
     const CreepVerdict t2 = creepTest( two.t, two.theta, two.eta, two.cn, events );
     EXPECT_TRUE( t2.creeping ) << t2.reason;
+}
+
+TEST( CreepTest, AHoldsFileIsJudgedWithTheOptionsGiven )
+{
+    // holdCreepTest reads the hold's rows from a diagnostics file (from hold_from_s on) and judges them
+    // with the options it is given: the one eta_B step above creeps by default, not with eta_events
+    // (the study key creep_eta_events passes them).
+    const Hold step = hold( 11, 0, 0, 0, -5e-4 );
+    const double hold_from = 5000.0;
+    std::vector<double> t, T, disrupted;
+    std::vector<double> th( 10, 40.0 ), eta( 10, 0.66 ), cn( 10, 5.0 ); // rows before the hold: not read
+    for ( int k = 0; k < 10; ++k )
+        t.push_back( 500.0 * k );
+    for ( std::size_t k = 0; k < step.t.size(); ++k )
+    {
+        t.push_back( hold_from + step.t[k] );
+        th.push_back( step.theta[k] );
+        eta.push_back( step.eta[k] );
+        cn.push_back( step.cn[k] );
+    }
+    T.assign( t.size(), 2.4 );
+    disrupted.assign( t.size(), 0.0 );
+    const std::string file = test::freshDir( "creep_file" ) + "/diagnostics.h5";
+    {
+        Hdf5File f( file, Hdf5File::Mode::WriteAtomic );
+        f.createGroup( "/diagnostics" );
+        const std::vector<std::uint64_t> n{ t.size() };
+        f.writeDataset( "/diagnostics/time_s", t, n );
+        f.writeDataset( "/diagnostics/theta_max_deg", th, n );
+        f.writeDataset( "/diagnostics/eta_b", eta, n );
+        f.writeDataset( "/diagnostics/coordination_number", cn, n );
+        f.writeDataset( "/diagnostics/spin_period_target_h", T, n );
+        f.writeDataset( "/diagnostics/disrupted", disrupted, n );
+        f.commit();
+    }
+    const HoldCreep by_default = holdCreepTest( file, hold_from );
+    EXPECT_TRUE( by_default.verdict.creeping ) << by_default.verdict.reason;
+    EXPECT_DOUBLE_EQ( by_default.duration_s, 20000.0 );
+    EXPECT_DOUBLE_EQ( by_default.period_h, 2.4 );
+    CreepTestOptions events;
+    events.eta_events = true;
+    const HoldCreep with_events = holdCreepTest( file, hold_from, events );
+    EXPECT_FALSE( with_events.verdict.creeping ) << with_events.verdict.reason;
+    EXPECT_TRUE( with_events.verdict.eta_one_event );
 }
 
 TEST( KappaFit, RecoversKappaAndTheCriticalDensity )

@@ -163,6 +163,10 @@ TEST( StudyFile, ParsesCasesAndAppliesSetsInOrder )
     ASSERT_EQ( s.cases.size(), 2u );
     EXPECT_EQ( s.name, "s" );
     EXPECT_EQ( s.parallel_jobs, 3 );
+    EXPECT_FALSE( s.creep_eta_events ); // the default
+    StudyOverrides events;
+    events.sets = { "study.creep_eta_events=true" };
+    EXPECT_TRUE( parseStudy( text, dir + "/s.toml", dir, events ).creep_eta_events );
     EXPECT_EQ( s.cases[0].configuration, "a" );
     EXPECT_EQ( s.cases[1].configuration, "PP1" );
     EXPECT_DOUBLE_EQ( caseConfig( s, s.cases[0] ).getFloat( "run.t_end_s" ), 200.0 );

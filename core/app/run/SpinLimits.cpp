@@ -50,7 +50,7 @@ SpinLimits findSpinLimits( const std::vector<double>& t, const std::vector<doubl
     return out;
 }
 
-HoldCreep holdCreepTest( const std::string& file, double hold )
+HoldCreep holdCreepTest( const std::string& file, double hold, const CreepTestOptions& options )
 {
     Hdf5File f( file, Hdf5File::Mode::Read );
     auto col = [&]( const char* name ) { return f.readDataset<double>( std::string( "/diagnostics/" ) + name ); };
@@ -69,7 +69,7 @@ HoldCreep holdCreepTest( const std::string& file, double hold )
             h.disrupted = h.disrupted || dis[k] > 0.5;
         }
     h.duration_s = ht.empty() ? 0.0 : ht.back();
-    h.verdict = creepTest( ht, hth, heta, hcn );
+    h.verdict = creepTest( ht, hth, heta, hcn, options );
     return h;
 }
 

@@ -38,7 +38,8 @@ struct HoldCreep
     bool disrupted = false;
     double period_h = 0, duration_s = 0;
 };
-HoldCreep holdCreepTest( const std::string& diagnostics_file, double hold_from_s );
+HoldCreep holdCreepTest( const std::string& diagnostics_file, double hold_from_s,
+                         const CreepTestOptions& options = CreepTestOptions() );
 
 // Reads the table and prints "T_c1 = ... h at t = ... s (b/a ...)" lines (or "not reached"); for a
 // hold run (spin.hold_from_s >= 0) also the creep test over the hold (analysis/CriticalLimits).

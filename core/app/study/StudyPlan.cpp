@@ -232,7 +232,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         const StudyJob h = holdJob( idx );
         if ( !jobFinished( h ) )
             continue;
-        HoldResult r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+        HoldResult r =
+            holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s, spec.creep_eta_events );
         r.mark_h = br[idx].mark_h;
         r.branch_time_s = br[idx].time_s;
         verdict[idx] = holdVerdictCode( r );
@@ -295,7 +296,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
             if ( jobFinished( h ) )
             {
                 check.done = true;
-                check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s );
+                check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s,
+                                            spec.creep_eta_events );
                 check.result.mark_h = br[idx].mark_h;
                 check.result.branch_time_s = br[idx].time_s;
             }

@@ -132,6 +132,9 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
         "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
         "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a "
         "global disruption (the shape or packing broke with neither first).\n";
+    if ( spec.creep_eta_events )
+        md += "\nHolds judged with [study] creep_eta_events = true: an eta_B fall carried by one event (a boulder's "
+              "Voronoi cell changing) is not creep.\n";
     if ( !spec.convergence.empty() )
     {
         md += "\nT_c3 checks ([study] convergence): the stable hold at T_c3 and the creeping one a step shorter "

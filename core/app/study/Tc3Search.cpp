@@ -82,9 +82,11 @@ std::string searchState( const std::vector<int>& verdict, const std::vector<Bran
            " more round(s) of up to " + std::to_string( w ) + " hold(s)";
 }
 
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s )
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events )
 {
-    const HoldCreep c = holdCreepTest( diagnostics_file, hold_from_s );
+    CreepTestOptions options;
+    options.eta_events = eta_events;
+    const HoldCreep c = holdCreepTest( diagnostics_file, hold_from_s, options );
     HoldResult r;
     r.creeping = c.disrupted || c.verdict.creeping;
     r.disrupted = c.disrupted;

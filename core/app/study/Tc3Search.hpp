@@ -43,8 +43,9 @@ enum HoldVerdict : int
 int holdVerdictCode( const HoldResult& r );
 
 // The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
-// disrupts counts as creeping.
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s );
+// disrupts counts as creeping. `eta_events`: an eta_B fall carried by one event is not creep
+// (CreepTestOptions::eta_events; the study key creep_eta_events).
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events = false );
 
 // The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
 // (HoldVerdict per mark), or empty when the search is decided. The first round is the mark at or
