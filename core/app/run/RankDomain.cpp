@@ -190,6 +190,13 @@ void RankDomain::cutPartition( const std::vector<double>& owned, const std::vect
             x[3 * i + d] = all[i * kCut + 2 + d];
         c[i] = all[i * kCut + 5];
     }
+    cut( x, ids, c );
+}
+
+void RankDomain::cut( const std::vector<double>& x, const std::vector<std::uint64_t>& ids,
+                      const std::vector<double>& c )
+{
+    const std::size_t total = ids.size();
     const RankPartition partition( _comm.size(), x, ids, c );
     _owner_of_id.clear();
     _owner_of_id.reserve( total );
@@ -203,18 +210,24 @@ RankDomain::State RankDomain::distribute( const HostState& all )
 {
     const Index n = all.numOwned();
     const HostFields<HostState> h( all );
-    // Every rank holds every row: each keeps its own share (the re-cut's gather is of its own rows).
-    std::vector<double> rows( rowWidth() * n );
+    // Every rank holds the whole model: each cuts the same partition from it (equal costs, file
+    // order) without a gather, and keeps the rows of its own share.
+    std::vector<double> x( 3 * std::size_t( n ) );
+    std::vector<std::uint64_t> ids( n );
     for ( Index i = 0; i < n; ++i )
-        h.pack( i, static_cast<double>( i ), &rows[i * rowWidth()] );
-    const std::size_t first = std::size_t( n ) * _comm.rank() / _comm.size();
-    const std::size_t last = std::size_t( n ) * ( _comm.rank() + 1 ) / _comm.size();
-    const std::vector<double> slice( rows.begin() + first * rowWidth(), rows.begin() + last * rowWidth() );
-    cutPartition( slice, std::vector<double>( last - first, 1.0 ) );
+    {
+        for ( int d = 0; d < 3; ++d )
+            x[3 * i + d] = all.x( i, d );
+        ids[i] = static_cast<std::uint64_t>( all.id( i ) );
+    }
+    cut( x, ids, std::vector<double>( n, 1.0 ) );
     std::vector<double> owned;
     for ( Index i = 0; i < n; ++i )
-        if ( ownerOf( rows[i * rowWidth() + idColumn()] ) == _comm.rank() )
-            owned.insert( owned.end(), rows.begin() + i * rowWidth(), rows.begin() + ( i + 1 ) * rowWidth() );
+        if ( ownerOf( double( ids[i] ) ) == _comm.rank() )
+        {
+            owned.resize( owned.size() + rowWidth() );
+            h.pack( i, static_cast<double>( i ), &owned[owned.size() - rowWidth()] );
+        }
     const std::vector<double> ghosts = _halo.plan( _comm, owned, rowWidth(), _skin );
     return localState( owned, ghosts );
 }

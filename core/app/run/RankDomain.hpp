@@ -75,7 +75,8 @@ class RankDomain
     std::vector<double> ownedRows( const State& local ) const;
     std::vector<double> ownedCosts( const State& local, const Kokkos::View<int*, Mem>& counts ) const;
     State localState( const std::vector<double>& owned, const std::vector<double>& ghosts );
-    void cutPartition( const std::vector<double>& owned, const std::vector<double>& cost );
+    void cutPartition( const std::vector<double>& owned, const std::vector<double>& cost ); // gathers, then cut
+    void cut( const std::vector<double>& x, const std::vector<std::uint64_t>& ids, const std::vector<double>& cost );
     int ownerOf( double id ) const;
     Index ownedCount( const State& local ) const; // this rank's particles: the first ones of local
 
