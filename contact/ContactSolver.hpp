@@ -4,9 +4,9 @@
 //
 //   build (when some particle moved more than half the skin, or the order changed; without walls,
 //   moved other than with the pile's best-fit rigid motion: RigidMotionFit.hpp):
-//     CellList (hashed cells of 2 r_min + skin) -> PairList (candidate pairs, CSR by owner and
-//     reverse CSR by partner; NeighbourList.hpp) -> WallList (particle-wall slots) -> history
-//     carried over by id pair (ContactHistoryStore).
+//     CellList (hashed cells of 2 r_min + skin; coarser levels for a mixture) -> PairList (candidate
+//     pairs, CSR by owner and reverse CSR by partner; NeighbourList.hpp) -> WallList (particle-wall
+//     slots) -> history carried over by id pair (ContactHistoryStore).
 //   every step: the generic kernels of ContactForces.hpp, templated on the contact model
 //     (SpringDashpotSlider), write each slot's force and torques, and the gather sums them per
 //     particle in a fixed order.

@@ -12,16 +12,33 @@ namespace rubble
 {
 namespace
 {
-// Visits the candidate partners j of owner i: r_j <= r_i (ties: larger id), |x_j - x_i| < r_i + r_j + skin.
+// Visits the candidate partners j of owner i: r_j <= r_i (ties: larger id), |x_j - x_i| < r_i + r_j + skin,
+// from the coarsest level of cells no larger than the owner's search half-width 2 r_i + skin (so a
+// boulder visits ~5^3 cells of its size, not thousands of the smallest spheres' cells).
 template <class MemSpace>
 struct PairSearch
 {
     Kokkos::View<double* [3], MemSpace> x;
     Kokkos::View<double*, MemSpace> r;
     Kokkos::View<ParticleId*, MemSpace> id;
-    Kokkos::View<Index*, MemSpace> bucket_offset, bucket_particles;
-    CellHash hash;
+    Kokkos::View<Index*, MemSpace> bucket_offset[kCellLevels], bucket_particles[kCellLevels];
+    CellHash hashes[kCellLevels];
+    double edges[kCellLevels];
+    int levels;
     double skin;
+
+    template <class ExecSpace>
+    PairSearch( const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells )
+        : x( p.x ), r( p.radius ), id( p.id ), levels( cells.levels ), skin( cells.skin )
+    {
+        for ( int l = 0; l < kCellLevels; ++l )
+        {
+            bucket_offset[l] = cells.offset[l];
+            bucket_particles[l] = cells.particles[l];
+            hashes[l] = cells.hash( l < levels ? l : 0 );
+            edges[l] = cells.edge( l );
+        }
+    }
 
     KOKKOS_INLINE_FUNCTION bool owns( Index i, Index j ) const
     {
@@ -34,6 +51,12 @@ struct PairSearch
         const Vec3 xi = load3( x, i );
         const double ri = r( i );
         const double reach = 2.0 * ri + skin;
+        int level = 0;
+        while ( level + 1 < levels && edges[level + 1] <= reach )
+            ++level;
+        const CellHash& hash = hashes[level];
+        const auto& offsets = bucket_offset[level];
+        const auto& members = bucket_particles[level];
         std::int64_t lo[3], hi[3];
         for ( int d = 0; d < 3; ++d )
         {
@@ -45,9 +68,9 @@ struct PairSearch
                 for ( std::int64_t cz = lo[2]; cz <= hi[2]; ++cz )
                 {
                     const std::uint64_t b = hash.bucket( cx, cy, cz );
-                    for ( Index k = bucket_offset( b ); k < bucket_offset( b + 1 ); ++k )
+                    for ( Index k = offsets( b ); k < offsets( b + 1 ); ++k )
                     {
-                        const Index j = bucket_particles( k );
+                        const Index j = members( k );
                         if ( j == i || !owns( i, j ) )
                             continue;
                         // The bucket may hold other cells (hash collisions): visit j from its own cell only.
@@ -79,7 +102,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         throw std::runtime_error( "rubble: " + std::to_string( p.size() ) +
                                   " particles on one rank; the contact lists index at most " +
                                   std::to_string( kMaxIndex ) + " (run on more MPI ranks)" );
-    const PairSearch<MemSpace> search{ p.x, p.radius, p.id, cells.offset, cells.particles, cells.hash(), cells.skin };
+    const PairSearch<MemSpace> search( p, cells );
     const bool all = mine.extent( 0 ) == 0;
     // (A pair with neither particle this rank's gets no slot here; every particle: all.)
     // count -> scan -> fill

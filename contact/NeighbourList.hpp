@@ -1,8 +1,8 @@
 #pragma once
 // The neighbour list of particle pairs (SPEC "Contact"): candidate pairs within r_i + r_j + skin,
 // each owned by the larger sphere (ties: the smaller id), which searches a cube of half-width
-// 2 r_i + skin in the cell list (a radius ratio of 8 costs each sphere ~(r_i / r_min)^3 cells, not
-// (r_max / r_min)^3). Stored as a per-owner CSR of slots (count -> scan -> fill), each owner's
+// 2 r_i + skin in the coarsest level of the cell list whose cells are no larger (CellList.hpp: a
+// boulder visits ~5^3 cells of its size). Stored as a per-owner CSR of slots (count -> scan -> fill), each owner's
 // partners sorted by id, and a reverse CSR (partner -> its slots, sorted by owner id) so that the
 // force gather sums every particle's contacts in a fixed order without atomics. Slot and particle
 // indices in the lists are 32-bit (4 bytes less per slot and array; a rank holds < 2^32 of each).
