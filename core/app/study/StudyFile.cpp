@@ -21,9 +21,9 @@ namespace rubble
 namespace
 {
 const std::set<std::string> kStudyKeys = {
-    "name",          "base",          "dir",          "parallel_jobs", "threads_per_job",
-    "ranks_per_job", "set",           "search_tc3",   "hold_s",        "search_min_h",
-    "search_max_h",  "search_step_h", "fit_period_h", "batch_header",  "convergence", "creep_eta_events" };
+    "name",         "base",         "dir",         "parallel_jobs",   "threads_per_job", "ranks_per_job",
+    "set",          "search_tc3",   "hold_s",      "search_min_h",    "search_max_h",    "search_step_h",
+    "fit_period_h", "batch_header", "convergence", "creep_eta_events" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
 
