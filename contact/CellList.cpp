@@ -43,14 +43,13 @@ void CellList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
 
     IndexView count( "rubble::ContactSolver::bucket_count", nb );
     auto x = p.x;
-    for ( int l = 0; l < kCellLevels; ++l )
+    for ( int l = levels; l < kCellLevels; ++l ) // (levels a previous build had and this one has not)
     {
-        if ( l >= levels )
-        {
-            offset[l] = IndexView();
-            particles[l] = IndexView();
-            continue;
-        }
+        offset[l] = IndexView();
+        particles[l] = IndexView();
+    }
+    for ( int l = 0; l < levels; ++l )
+    {
         const CellHash h = hash( l );
         ensureSize( offset[l], nb + 1, "rubble::ContactSolver::bucket_offset" );
         ensureSize( particles[l], n_all, "rubble::ContactSolver::bucket_particles" );

@@ -35,7 +35,7 @@ struct PairSearch
         {
             bucket_offset[l] = cells.offset[l];
             bucket_particles[l] = cells.particles[l];
-            hashes[l] = cells.hash( l < levels ? l : 0 );
+            hashes[l] = cells.hash( l );
             edges[l] = cells.edge( l );
         }
     }

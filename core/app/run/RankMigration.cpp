@@ -30,7 +30,7 @@ std::vector<double> sortedRows( const std::vector<double>& flat, int w, int firs
     return out;
 }
 
-std::vector<double> migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
+std::vector<double> migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int key_column,
                                       const std::vector<int>& new_rank )
 {
     const std::size_t n = particles.size() / static_cast<std::size_t>( width );
@@ -50,7 +50,7 @@ std::vector<double> migrateParticles( const Comm& comm, const std::vector<double
     for ( const auto& in : comm.alltoallv( rows_to ) )
         out.insert( out.end(), in.begin(), in.end() );
     // A fixed order whatever the ranks were.
-    return sortedRows( out, width, id_column, 1 );
+    return sortedRows( out, width, key_column, 1 );
 }
 
 std::vector<double> routeSprings( const Comm& comm, const std::vector<double>& springs, int width, int keys,

@@ -2,9 +2,9 @@
 // Particles and springs that change rank when the partition is recomputed (issue 17, "migration
 // carries contact history"; docs/parallel.md). Used by RankDomain at a re-cut.
 //
-// migrateParticles: each rank holds the rows of its own particles (`width` doubles, the id in
-// column `id_column`); given every row's new rank, it sends each particle that leaves it to its new
-// rank (one all-to-all) and keeps the rest.
+// migrateParticles: each rank holds the rows of its own particles (`width` doubles, a key unique to
+// the particle in column `key_column`: its id, or its place in the file order); given every row's
+// new rank, it sends each particle that leaves it to its new rank (one all-to-all) and keeps the rest.
 // routeSprings: each rank holds spring rows whose first `keys` columns name the spring (a pair:
 // id_i, id_j; a wall: wall index, particle id), of which `id_columns` are particle ids; each row goes
 // to the new rank of every particle it names (a pair across two ranks to both: each side evaluates
@@ -20,8 +20,8 @@ namespace rubble
 // lexicographically (ties keep no particular order: pass unique keys).
 std::vector<double> sortedRows( const std::vector<double>& flat, int w, int first_key, int keys );
 
-// This rank's particles after the migration, in ascending id order.
-std::vector<double> migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int id_column,
+// This rank's particles after the migration, in ascending key order.
+std::vector<double> migrateParticles( const Comm& comm, const std::vector<double>& particles, int width, int key_column,
                                       const std::vector<int>& new_rank );
 
 // The springs of this rank's particles after the migration, each once, in ascending key order.
