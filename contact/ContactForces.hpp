@@ -84,20 +84,32 @@ struct PairSlotViews
     typename PairList<ExecSpace>::SlotIndexView sj;
     decltype( ContactSlots<MemSpace>::hist ) hist;
     decltype( ContactSlots<MemSpace>::active ) active;
+    typename PairList<ExecSpace>::SlotIndexView share_at;
     decltype( PairList<ExecSpace>::partner ) partner;
+    decltype( PairList<ExecSpace>::partner_on ) partner_on;
     decltype( PairList<ExecSpace>::owned ) owned;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
-          active( list.slots.active ), partner( list.partner ), owned( list.owned )
+          active( list.slots.active ), share_at( list.share_at ), partner( list.partner ),
+          partner_on( list.partner_on ), owned( list.owned )
     {
     }
+    // Slot s's share of its partner, at its place in the reverse order (NeighbourList.hpp).
+    KOKKOS_FORCEINLINE_FUNCTION void leaveShare( Index s, const ContactResult& out ) const
+    {
+        const Index a = share_at( s );
+        partner( a ) = PartnerShare{ out.force_i, out.torque_j };
+        partner_on( a ) = 1;
+    }
+    KOKKOS_FORCEINLINE_FUNCTION void leaveNoShare( Index s ) const { partner_on( share_at( s ) ) = 0; }
 };
 
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
 // slots in order: it sums its own share (list.owned) and leaves the partner's per slot
-// (list.partner), so the gather adds the same terms in the same order as a sum over every slot's
-// force and torques would, at two thirds of the bytes per slot. On the host with vector lanes
+// (list.partner, at the slot's place in the reverse order), so the gather adds the same terms in
+// the same order as a sum over every slot's force and torques would, at two thirds of the bytes
+// per slot. On the host with vector lanes
 // (kHostContactLanes > 1) the touching slots of a few owners are evaluated in batches
 // (evaluatePairSlotsInLanes); else one slot at a time. The same bits either way.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
@@ -126,8 +138,10 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                 if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
                 {
                     endContact( d.hist( s ), d.active, s );
+                    d.leaveNoShare( s );
                     continue;
                 }
+                d.leaveNoShare( s ); // (until the model says it touches)
                 const ContactPoint cp =
                     pairContact( xi, xj, ri, rj, mi, d.mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
                 evaluateSlot( model, cp, dt, d.hist( s ), d.active, s, mo, nt, own_i,
@@ -135,7 +149,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                                  d.leaveShare( s, out );
                               } );
             }
             d.owned( i ) = sum;
@@ -178,6 +192,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                     if ( !( b.out.overlap[l] > 0.0 ) )
                     {
                         endContact( d.hist( s ), d.active, s );
+                        d.leaveNoShare( s );
                         continue;
                     }
                     ContactResult out;
@@ -195,7 +210,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         mo = b.out.overlap[l];
                     sums[who[l]].force += out.force_i;
                     sums[who[l]].torque += out.torque_i;
-                    d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                    d.leaveShare( s, out );
                 }
                 n = 0;
             };
@@ -223,7 +238,10 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         n_apart += is_apart ? 1 : 0;
                     }
                     for ( int k = 0; k < n_apart; ++k )
+                    {
                         endContact( d.hist( apart[k] ), d.active, apart[k] );
+                        d.leaveNoShare( apart[k] );
+                    }
                     for ( int k = 0; k < n_near; ++k )
                     {
                         const Index s = near[k], j = d.sj( s );
@@ -318,9 +336,9 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
-    auto rslots = pairs.rev_slots;
     auto active = pairs.slots.active;
     auto partner = pairs.partner;
+    auto partner_on = pairs.partner_on;
     auto owned = pairs.owned;
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
@@ -338,15 +356,19 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )
                 c += active( s );
+            // Its shares as partner, one after the other (in owner id order), without a branch
+            // (whether a slot touches is a coin toss for the branch predictor): a share weighs 1 or
+            // 0. A weighed-out share adds ±0, which leaves the sum's bits as they are (a sum that
+            // starts at +0 is never -0, and x + 0 = x - 0 = x for every other x); a share is finite
+            // (zeroed at a build, then an evaluation's).
             for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
             {
-                const Index s = rslots( a );
-                if ( active( s ) )
-                {
-                    fk -= partner( s ).force_i;
-                    tk += partner( s ).torque_j;
-                    ++c;
-                }
+                const int on = partner_on( a );
+                const double weight = on;
+                const PartnerShare ps = partner( a );
+                fk -= weight * ps.force_i;
+                tk += weight * ps.torque_j;
+                c += on;
             }
             for ( Index s = woff( k ); s < woff( k + 1 ); ++s )
                 if ( wactive( s ) )

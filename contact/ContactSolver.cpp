@@ -160,12 +160,14 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     if ( order.empty() )
         return t;
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
+    auto at = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.share_at );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )
     {
         t.i.push_back( keys.owner( s ) );
         t.j.push_back( sj( s ) );
-        t.force_i.insert( t.force_i.end(), { out( s ).force_i.x, out( s ).force_i.y, out( s ).force_i.z } );
+        const Vec3 f = out( at( s ) ).force_i;
+        t.force_i.insert( t.force_i.end(), { f.x, f.y, f.z } );
     }
     return t;
 }
