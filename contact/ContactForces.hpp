@@ -286,13 +286,15 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share );
 }
 
-// Wall slots of the owned particles, walls at time t.
+// Wall slots of the owned particles, walls at time t: one slot at a time, or (the host with vector
+// lanes) the touching slots of kParticlesPerItem consecutive particles in batches of W, their
+// geometry computed one by one and the law in lanes. The same bits either way.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
-ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
-                                 const Kokkos::View<double* [3], MemSpace>& v,
-                                 const Kokkos::View<double* [3], MemSpace>& w,
-                                 const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
-                                 double dt, const RankShare<MemSpace>& share = RankShare<MemSpace>() )
+ContactCounts evaluateWallSlotsOneByOne( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                         const Kokkos::View<double* [3], MemSpace>& v,
+                                         const Kokkos::View<double* [3], MemSpace>& w,
+                                         const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list,
+                                         double t, double dt, const RankShare<MemSpace>& share = RankShare<MemSpace>() )
 {
     ContactCounts c;
     if ( list.slots.size == 0 )
@@ -326,6 +328,102 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
+}
+
+template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                        const Kokkos::View<double* [3], MemSpace>& v,
+                                        const Kokkos::View<double* [3], MemSpace>& w,
+                                        const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
+                                        double dt, const RankShare<MemSpace>& share )
+{
+    constexpr Index kParticlesPerItem = 64;
+    ContactCounts c;
+    auto x = p.x;
+    auto r = p.radius;
+    auto mass = p.mass;
+    auto wslot_wall = list.wall;
+    auto whist = list.slots.hist;
+    auto wactive = list.slots.active;
+    auto wout = list.out;
+    auto woff = list.offset;
+    const auto listed = share.particles;
+    const bool all = share.all();
+    const Index n_listed = all ? p.numOwned() : listed.extent( 0 );
+    Kokkos::parallel_reduce(
+        "rubble::ContactSolver::forces::walls",
+        Kokkos::RangePolicy<ExecSpace>( space, 0, ( n_listed + kParticlesPerItem - 1 ) / kParticlesPerItem ),
+        KOKKOS_LAMBDA( const Index item, double& mo, Index& nt ) {
+            const Index k0 = item * kParticlesPerItem;
+            const Index k1 = k0 + kParticlesPerItem < n_listed ? k0 + kParticlesPerItem : n_listed;
+            WallLanes<W> b;
+            Index slot[W];
+            int n = 0;
+            const auto flush = [&]()
+            {
+                evaluateLanes( model, b, n, dt );
+                for ( int l = 0; l < n; ++l )
+                {
+                    const Index s = slot[l];
+                    if ( b.out.exact[l] != 0.0 )
+                    {
+                        wout( s ) = b.out.get( l );
+                        whist( s ) = b.hist.get( l );
+                    }
+                    else
+                        wout( s ) = model.evaluate( b.in.contact( l ), dt, whist( s ) );
+                    wactive( s ) = 1;
+                    ++nt;
+                    if ( b.out.overlap[l] > mo )
+                        mo = b.out.overlap[l];
+                }
+                n = 0;
+            };
+            for ( Index k = k0; k < k1; ++k )
+            {
+                const Index i = all ? k : listed( k );
+                for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
+                {
+                    const Wall& wall = walls( wslot_wall( s ) );
+                    Vec3 nrm;
+                    double gap;
+                    wall.geometry( load3( x, i ), t, nrm, gap );
+                    const ContactPoint cp =
+                        wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
+                    if ( !( cp.overlap > 0.0 ) )
+                    {
+                        endContact( whist( s ), wactive, s );
+                        continue;
+                    }
+                    b.in.put( n, cp );
+                    b.hist.put( n, whist( s ) );
+                    slot[n] = s;
+                    if ( ++n == W )
+                        flush();
+                }
+            }
+            if ( n > 0 )
+                flush();
+        },
+        Kokkos::Max<double>( c.max_overlap ), c.touching );
+    return c;
+}
+
+template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
+ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
+                                 const Kokkos::View<double* [3], MemSpace>& v,
+                                 const Kokkos::View<double* [3], MemSpace>& w,
+                                 const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
+                                 double dt, const RankShare<MemSpace>& share = RankShare<MemSpace>(),
+                                 bool lanes = true )
+{
+    if ( list.slots.size == 0 )
+        return ContactCounts();
+    constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
+    if constexpr ( host && kHostContactLanes > 1 )
+        if ( lanes )
+            return evaluateWallSlotsInLanes<kHostContactLanes>( space, model, p, v, w, walls, list, t, dt, share );
+    return evaluateWallSlotsOneByOne( space, model, p, v, w, walls, list, t, dt, share );
 }
 
 // Adds each owned particle's contact forces and torques to p.force, p.torque; count(k) = its contacts.

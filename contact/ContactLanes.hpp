@@ -1,5 +1,5 @@
 #pragma once
-// A batch of pair contacts evaluated together in vector lanes (the host kernel of
+// A batch of contacts (pairs, or walls) evaluated together in vector lanes (the host kernels of
 // ContactForces.hpp): each field of the inputs, the histories and the results is an array over the
 // batch (structure of arrays), and one loop runs the geometry and the model's branch-free law
 // (evaluate<true>, SpringDashpotSlider.hpp) over the batch, which the compiler turns into vector
@@ -48,6 +48,43 @@ struct PairInputLanes
     }
 };
 
+// Contacts whose geometry is already computed (wall contacts: a plane's distance is cheaper than
+// the lanes' copies of its inputs): the ContactPoint's fields.
+template <int W>
+struct PointInputLanes
+{
+    Vec3Lanes<W> n, v_c, dw;
+    double overlap[W], l_i[W], l_j[W], roll_lever[W], R[W], mu[W], spin_n[W];
+    KOKKOS_FORCEINLINE_FUNCTION ContactPoint contact( int l ) const
+    {
+        ContactPoint c;
+        c.n = n.get( l );
+        c.overlap = overlap[l];
+        c.l_i = l_i[l];
+        c.l_j = l_j[l];
+        c.roll_lever = roll_lever[l];
+        c.R = R[l];
+        c.mu = mu[l];
+        c.v_c = v_c.get( l );
+        c.dw = dw.get( l );
+        c.spin_n = spin_n[l];
+        return c;
+    }
+    KOKKOS_FORCEINLINE_FUNCTION void put( int l, const ContactPoint& c )
+    {
+        n.put( l, c.n );
+        overlap[l] = c.overlap;
+        l_i[l] = c.l_i;
+        l_j[l] = c.l_j;
+        roll_lever[l] = c.roll_lever;
+        R[l] = c.R;
+        mu[l] = c.mu;
+        v_c.put( l, c.v_c );
+        dw.put( l, c.dw );
+        spin_n[l] = c.spin_n;
+    }
+};
+
 template <int W>
 struct HistoryLanes
 {
@@ -83,22 +120,27 @@ struct ResultLanes
     }
 };
 
-// One batch of up to W pair contacts: inputs and histories in, histories and results out.
-template <int W>
-struct PairLanes
+// One batch of up to W contacts: inputs (PairInputLanes, PointInputLanes) and histories in,
+// histories and results out.
+template <int W, template <int> class Input>
+struct LaneBatch
 {
-    PairInputLanes<W> in;
+    Input<W> in;
     HistoryLanes<W> hist;
     ResultLanes<W> out;
 };
+template <int W>
+using PairLanes = LaneBatch<W, PairInputLanes>;
+template <int W>
+using WallLanes = LaneBatch<W, PointInputLanes>;
 
 // The geometry and the law over lanes [0, n) (the loop that vectorises; no branches inside). Host
 // only, and not inlined: inlined into the kernel, GCC 12 no longer if-converts the loop.
-template <class Model, int W>
-[[gnu::noinline]] void evaluateLanes( const Model& model, PairLanes<W>& b, int n, double dt )
+template <class Model, int W, template <int> class Input>
+[[gnu::noinline]] void evaluateLanes( const Model& model, LaneBatch<W, Input>& b, int n, double dt )
 {
     const Model m = model; // (a local copy: no aliasing with the lanes)
-    const PairInputLanes<W>& in = b.in;
+    const Input<W>& in = b.in;
     HistoryLanes<W>& hist = b.hist;
     ResultLanes<W>& out = b.out;
     for ( int l = 0; l < n; ++l )

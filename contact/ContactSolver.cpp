@@ -118,7 +118,8 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     const ScopedPhase timed( _timers, Phase::ContactForces );
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
     const ContactCounts pairs = evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes );
-    const ContactCounts walls = evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _share );
+    const ContactCounts walls =
+        evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _share, _params.lanes );
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );

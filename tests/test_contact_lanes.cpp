@@ -110,8 +110,9 @@ TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
 TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
 {
     // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
-    // 400 steps with the pair contacts in lanes and one by one: the same bits. (Where the build has
-    // no lanes, both runs are one by one.) With spins large enough that some turns need libm.
+    // 400 steps with the pair and wall contacts in lanes and one by one: the same bits. (Where the
+    // build has no lanes, both runs are one by one.) With spins large enough that some turns need
+    // libm.
     HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
     Random rng( 5 );
     for ( Index i = 0; i < h.numOwned(); ++i )
@@ -120,13 +121,17 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
     ContactParams p;
     p.material.k_n = 1e7;
     p.skin = 0.1;
-    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ) };
+    // A floor and three sides through the clump's edges (enough wall contacts for full batches).
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ), Wall::plane( Vec3(), Vec3( 1, 0, 0 ) ),
+                Wall::plane( Vec3(), Vec3( 0, 1, 0 ) ), Wall::plane( Vec3( 12, 0, 0 ), Vec3( -1, 0, 0 ) ) };
     std::vector<HostState> ends;
     for ( bool lanes : { true, false } )
     {
         p.lanes = lanes;
         const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
         EXPECT_GT( run.stats.pair_contacts, 50u );
+        EXPECT_GT( run.stats.wall_contacts, 20u );
+
         ends.push_back( run.end );
     }
     expectSameTrajectory( ends[0], ends[1], "lanes vs one by one" );
