@@ -41,6 +41,8 @@ def num(s):
 
 
 def fig23(d, out):
+    if not os.path.exists(os.path.join(d, "theory.csv")):  # (a folder of density fits only)
+        return None
     theory = np.genfromtxt(os.path.join(d, "theory.csv"), delimiter=",", names=True)
     fig, ax = plt.subplots(figsize=(7, 5))
     ax.plot(theory["phi_deg"], theory["kappa_upper"], "k-", label="upper: Drucker-Prager, volume average")
