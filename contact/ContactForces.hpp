@@ -84,25 +84,14 @@ struct PairSlotViews
     typename PairList<ExecSpace>::SlotIndexView sj;
     decltype( ContactSlots<MemSpace>::hist ) hist;
     decltype( ContactSlots<MemSpace>::active ) active;
-    typename PairList<ExecSpace>::SlotIndexView share_at;
     decltype( PairList<ExecSpace>::partner ) partner;
-    decltype( PairList<ExecSpace>::partner_on ) partner_on;
     decltype( PairList<ExecSpace>::owned ) owned;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
-          active( list.slots.active ), share_at( list.share_at ), partner( list.partner ),
-          partner_on( list.partner_on ), owned( list.owned )
+          active( list.slots.active ), partner( list.partner ), owned( list.owned )
     {
     }
-    // Slot s's share of its partner, at its place in the reverse order (NeighbourList.hpp).
-    KOKKOS_FORCEINLINE_FUNCTION void leaveShare( Index s, const ContactResult& out ) const
-    {
-        const Index a = share_at( s );
-        partner( a ) = PartnerShare{ out.force_i, out.torque_j };
-        partner_on( a ) = 1;
-    }
-    KOKKOS_FORCEINLINE_FUNCTION void leaveNoShare( Index s ) const { partner_on( share_at( s ) ) = 0; }
 };
 
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
@@ -138,10 +127,8 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                 if ( norm2( xj - xi ) > reach * reach * ( 1.0 + 1e-12 ) )
                 {
                     endContact( d.hist( s ), d.active, s );
-                    d.leaveNoShare( s );
                     continue;
                 }
-                d.leaveNoShare( s ); // (until the model says it touches)
                 const ContactPoint cp =
                     pairContact( xi, xj, ri, rj, mi, d.mass( j ), vi, load3( v, j ), wi, load3( w, j ) );
                 evaluateSlot( model, cp, dt, d.hist( s ), d.active, s, mo, nt, own_i,
@@ -149,7 +136,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  d.leaveShare( s, out );
+                                  d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
                               } );
             }
             d.owned( i ) = sum;
@@ -192,7 +179,6 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                     if ( !( b.out.overlap[l] > 0.0 ) )
                     {
                         endContact( d.hist( s ), d.active, s );
-                        d.leaveNoShare( s );
                         continue;
                     }
                     ContactResult out;
@@ -210,7 +196,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         mo = b.out.overlap[l];
                     sums[who[l]].force += out.force_i;
                     sums[who[l]].torque += out.torque_i;
-                    d.leaveShare( s, out );
+                    d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
                 }
                 n = 0;
             };
@@ -238,10 +224,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         n_apart += is_apart ? 1 : 0;
                     }
                     for ( int k = 0; k < n_apart; ++k )
-                    {
                         endContact( d.hist( apart[k] ), d.active, apart[k] );
-                        d.leaveNoShare( apart[k] );
-                    }
                     for ( int k = 0; k < n_near; ++k )
                     {
                         const Index s = near[k], j = d.sj( s );
@@ -427,16 +410,23 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 }
 
 // Adds each owned particle's contact forces and torques to p.force, p.torque; count(k) = its contacts.
+// weighed: its shares as partner are added without a branch, each weighed by its touching flag (1
+// or 0), which pays on a walled bed (40% of the slots touch, a coin toss for the branch
+// predictor); else only the touching ones are read (faster on a pile, where the apart ones' shares
+// are then not loaded: measured, docs/performance.md). The same bits either way: a
+// weighed-out share adds ±0, which leaves a sum as it is (a sum that starts at +0 is never -0, and
+// x + 0 = x - 0 = x for every other x), and a share is finite (zeroed at a build, then an
+// evaluation's).
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
                           const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count,
-                          const RankShare<MemSpace>& share = RankShare<MemSpace>() )
+                          const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool weighed = false )
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
     auto active = pairs.slots.active;
+    auto rslots = pairs.rev_slots;
     auto partner = pairs.partner;
-    auto partner_on = pairs.partner_on;
     auto owned = pairs.owned;
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
@@ -454,20 +444,29 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )
                 c += active( s );
-            // Its shares as partner, one after the other (in owner id order), without a branch
-            // (whether a slot touches is a coin toss for the branch predictor): a share weighs 1 or
-            // 0. A weighed-out share adds ±0, which leaves the sum's bits as they are (a sum that
-            // starts at +0 is never -0, and x + 0 = x - 0 = x for every other x); a share is finite
-            // (zeroed at a build, then an evaluation's).
-            for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
-            {
-                const int on = partner_on( a );
-                const double weight = on;
-                const PartnerShare ps = partner( a );
-                fk -= weight * ps.force_i;
-                tk += weight * ps.torque_j;
-                c += on;
-            }
+            // Its shares as partner, in owner id order (weighed: see above).
+            if ( weighed )
+                for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
+                {
+                    const Index s = rslots( a );
+                    const int on = active( s );
+                    const double weight = on;
+                    const PartnerShare ps = partner( s );
+                    fk -= weight * ps.force_i;
+                    tk += weight * ps.torque_j;
+                    c += on;
+                }
+            else
+                for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
+                {
+                    const Index s = rslots( a );
+                    if ( active( s ) )
+                    {
+                        fk -= partner( s ).force_i;
+                        tk += partner( s ).torque_j;
+                        ++c;
+                    }
+                }
             for ( Index s = woff( k ); s < woff( k + 1 ); ++s )
                 if ( wactive( s ) )
                 {

@@ -123,7 +123,11 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
-    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share );
+    // The gather weighs the partner shares where fewer than half of the slots touch (measured:
+    // faster on the walled 20k bed, 40% touching; slower on a PP1 pile, 55%; docs/performance.md).
+    // The same bits either way (ContactForces.hpp), only the speed differs.
+    const double touching = _pairs.slots.size > 0 ? double( pairs.touching ) / double( _pairs.slots.size ) : 1.0;
+    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share, touching < 0.5 );
     ++_evaluations_since_build;
 }
 
@@ -161,13 +165,12 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     if ( order.empty() )
         return t;
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
-    auto at = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.share_at );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )
     {
         t.i.push_back( keys.owner( s ) );
         t.j.push_back( sj( s ) );
-        const Vec3 f = out( at( s ) ).force_i;
+        const Vec3 f = out( s ).force_i;
         t.force_i.insert( t.force_i.end(), { f.x, f.y, f.z } );
     }
     return t;

@@ -149,10 +149,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
             insertionSort( sj, own( i ), own( i + 1 ), [&]( Index u, Index w ) { return id( u ) < id( w ); } );
         } );
 
-    // Reverse CSR: for each owned partner j, the places of its slots' shares, in owner id order
-    // (rslots: place -> slot, only while building), and share_at, its inverse. A slot whose
-    // partner is not owned here (a ghost, several ranks) gets a place past rev_offset(n), in slot
-    // order: its share is never gathered here, but exportPairForces reads it.
+    // Reverse CSR: for each owned partner j, the slots where it is j (sorted by owner id).
     Kokkos::deep_copy( space, count, Index( 0 ) );
     Kokkos::parallel_for(
         "rubble::ContactSolver::reverse::count", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
@@ -162,8 +159,9 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
         } );
     ensureSize( rev_offset, n + 1, "rubble::ContactSolver::rev_offset" );
     const Index m_rev = exclusiveScan( space, count, rev_offset, n );
-    SlotIndexView rslots( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::rev_slots" ), m );
+    ensureSize( rev_slots, m_rev, "rubble::ContactSolver::rev_slots" );
     auto rev = rev_offset;
+    auto rslots = rev_slots;
     Kokkos::deep_copy( space, count, Index( 0 ) );
     Kokkos::parallel_for(
         "rubble::ContactSolver::reverse::fill", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
@@ -172,15 +170,6 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
             if ( j < n )
                 rslots( rev( j ) + Kokkos::atomic_fetch_add( &count( j ), Index( 1 ) ) ) = static_cast<SlotIndex>( s );
         } );
-    Kokkos::parallel_scan(
-        "rubble::ContactSolver::reverse::ghosts", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
-        KOKKOS_LAMBDA( const Index s, Index& k, const bool final ) {
-            if ( sj( s ) < n )
-                return;
-            if ( final )
-                rslots( m_rev + k ) = static_cast<SlotIndex>( s );
-            ++k;
-        } );
     Kokkos::parallel_for(
         "rubble::ContactSolver::reverse::sort", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index j ) {
@@ -188,27 +177,19 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                            [&]( Index u, Index w )
                            { return id( ownerOfSlot( own, n, u ) ) < id( ownerOfSlot( own, n, w ) ); } );
         } );
-    ensureSize( share_at, m, "rubble::ContactSolver::share_at" );
-    auto at = share_at;
-    Kokkos::parallel_for(
-        "rubble::ContactSolver::reverse::invert", Kokkos::RangePolicy<ExecSpace>( space, 0, m ),
-        KOKKOS_LAMBDA( const Index a ) { at( rslots( a ) ) = static_cast<SlotIndex>( a ); } );
     _shares_zeroed = false;
 }
 
 template <class ExecSpace>
 void PairList<ExecSpace>::sizeShares()
 {
-    const Index m = slots.size;
-    if ( partner.extent( 0 ) < m || partner_on.extent( 0 ) < m )
+    if ( partner.extent( 0 ) < slots.size )
         _shares_zeroed = false;
-    ensureSize( partner, m, "rubble::ContactSolver::partner_share" );
-    ensureSize( partner_on, m, "rubble::ContactSolver::partner_on" );
+    ensureSize( partner, slots.size, "rubble::ContactSolver::partner_share" );
     ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
     if ( !_shares_zeroed )
     {
         Kokkos::deep_copy( partner, PartnerShare() );
-        Kokkos::deep_copy( partner_on, std::uint8_t( 0 ) );
         _shares_zeroed = true;
     }
 }

@@ -3,13 +3,11 @@
 // each owned by the larger sphere (ties: the smaller id), which searches a cube of half-width
 // 2 r_i + skin in the coarsest level of the cell list whose cells are no larger (CellList.hpp: a
 // boulder visits ~5^3 cells of its size). Stored as a per-owner CSR of slots (count -> scan -> fill), each owner's
-// partners sorted by id, and a reverse CSR (partner j -> the places of its slots' shares, in owner
-// id order) so that the force gather sums every particle's contacts in a fixed order without
-// atomics. Slot and particle indices in the lists are 32-bit (4 bytes less per slot and array; a
-// rank holds < 2^32 of each). An evaluation (ContactForces.hpp) runs per owner: it sums the owner's
-// share as it goes and keeps per slot only the partner's (48 bytes, not the 72 of force and both
-// torques), written at the slot's place in the reverse order (share_at), so that the gather reads
-// each partner's shares one after the other instead of from all over the slot array.
+// partners sorted by id, and a reverse CSR (partner -> its slots, sorted by owner id) so that the
+// force gather sums every particle's contacts in a fixed order without atomics. Slot and particle
+// indices in the lists are 32-bit (4 bytes less per slot and array; a rank holds < 2^32 of each).
+// An evaluation (ContactForces.hpp) runs per owner: it sums the owner's share as it goes and keeps
+// per slot only the partner's (48 bytes, not the 72 of force and both torques).
 #include "CellList.hpp"
 #include "ContactSlots.hpp"
 
@@ -23,16 +21,15 @@ struct PairList
     using SlotIndex = std::uint32_t;
     using SlotIndexView = Kokkos::View<SlotIndex*, MemSpace>;
 
-    IndexView own_offset;         // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
-    SlotIndexView slot_j;         // the slot's partner (its owner: keys().owner(s), from own_offset)
-    IndexView rev_offset;         // partner j's shares: partner(rev_offset(j) .. rev_offset(j + 1) - 1), by owner id
-    SlotIndexView share_at;       // slot s's place in partner (past rev_offset(n) where j is not owned)
-    ContactSlots<MemSpace> slots; // history, touching
-    Kokkos::View<ParticleId*, MemSpace> built_id;     // the particles' ids at the build (the slots' keys)
-    Kokkos::View<PartnerShare*, MemSpace> partner;    // at share_at(s): the last evaluation's share of j
-    Kokkos::View<std::uint8_t*, MemSpace> partner_on; // at share_at(s): slot s touched (its share counts)
-    Kokkos::View<OwnedShare*, MemSpace> owned;        // per owner: the sum over its slots
-    Index n_owners = 0;                               // owners 0 .. n_owners - 1 (the owned particles)
+    IndexView own_offset; // owner i's slots: own_offset(i) .. own_offset(i + 1) - 1
+    SlotIndexView slot_j; // the slot's partner (its owner: keys().owner(s), from own_offset)
+    IndexView rev_offset; // partner j's slots: rev_slots(rev_offset(j) .. rev_offset(j + 1) - 1)
+    SlotIndexView rev_slots;
+    ContactSlots<MemSpace> slots;                  // history, touching
+    Kokkos::View<ParticleId*, MemSpace> built_id;  // the particles' ids at the build (the slots' keys)
+    Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
+    Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots
+    Index n_owners = 0;                            // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
     // Slot s's key (id_i, id_j).
@@ -45,14 +42,14 @@ struct PairList
     // The evaluation's scratch (partner, owned: written by every evaluation, read by its gather and
     // the stress export) is freed during a rebuild, whose carried history is the memory peak
     // (docs/performance.md, "Memory"), and sized by the next evaluation.
-    // After a build the shares are zeroed once (a share whose slot has not touched since holds
-    // zeros or an earlier evaluation's finite values; partner_on says which count).
     void releaseShares()
     {
         partner = Kokkos::View<PartnerShare*, MemSpace>();
-        partner_on = Kokkos::View<std::uint8_t*, MemSpace>();
         owned = Kokkos::View<OwnedShare*, MemSpace>();
     }
+    // After a build the partner shares are zeroed once: the gather weighs every slot's share by
+    // its touching flag, so a slot that has not touched since holds zeros or an earlier
+    // evaluation's finite values, never uninitialised memory.
     void sizeShares();
 
   private:
