@@ -68,8 +68,9 @@ KOKKOS_INLINE_FUNCTION bool isMine( const Mask& mine, Index i )
 template <class MemSpace>
 struct RankShare
 {
+    using ParticleView = Kokkos::View<Index*, MemSpace>;
     OwnedMask<MemSpace> mine;
-    Kokkos::View<Index*, MemSpace> particles; // ascending
+    ParticleView particles; // ascending
     bool all() const { return mine.extent( 0 ) == 0; }
 };
 
@@ -269,70 +270,72 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share );
 }
 
+// What the wall-slot kernels read and write (Views, copied into the kernels), and slot s's contact
+// point for particle i at time t.
+template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
+struct WallSlotViews
+{
+    typename ParticleState<MemSpace>::Vec3View x;
+    typename ParticleState<MemSpace>::ScalarView r, mass;
+    Kokkos::View<double*[3], MemSpace> v, w;
+    Kokkos::View<Wall*, MemSpace> walls;
+    decltype( WallList<ExecSpace>::wall ) wall_of;
+    decltype( WallList<ExecSpace>::offset ) offset;
+    decltype( ContactSlots<MemSpace>::hist ) hist;
+    decltype( ContactSlots<MemSpace>::active ) active;
+    decltype( WallList<ExecSpace>::out ) out;
+    typename RankShare<MemSpace>::ParticleView listed; // (the others' particles: their ranks do them)
+    bool all = true;
+    Index n_listed = 0;
+    double t = 0;
+
+    WallSlotViews( const ParticleState<MemSpace>& p, const Kokkos::View<double* [3], MemSpace>& v_,
+                   const Kokkos::View<double* [3], MemSpace>& w_, const Kokkos::View<Wall*, MemSpace>& walls_,
+                   const WallList<ExecSpace>& list, double t_, const RankShare<MemSpace>& share )
+        : x( p.x ), r( p.radius ), mass( p.mass ), v( v_ ), w( w_ ), walls( walls_ ), wall_of( list.wall ),
+          offset( list.offset ), hist( list.slots.hist ), active( list.slots.active ), out( list.out ),
+          listed( share.particles ), all( share.all() ), n_listed( all ? p.numOwned() : share.particles.extent( 0 ) ),
+          t( t_ )
+    {
+    }
+    KOKKOS_FORCEINLINE_FUNCTION Index particle( Index k ) const { return all ? k : listed( k ); }
+    KOKKOS_FORCEINLINE_FUNCTION ContactPoint contact( Index s, Index i ) const
+    {
+        const Wall& wall = walls( wall_of( s ) );
+        Vec3 nrm;
+        double gap;
+        wall.geometry( load3( x, i ), t, nrm, gap );
+        return wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
+    }
+};
+
 // Wall slots of the owned particles, walls at time t: one slot at a time, or (the host with vector
 // lanes) the touching slots of kParticlesPerItem consecutive particles in batches of W, their
 // geometry computed one by one and the law in lanes. The same bits either way.
-template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
-ContactCounts evaluateWallSlotsOneByOne( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
-                                         const Kokkos::View<double* [3], MemSpace>& v,
-                                         const Kokkos::View<double* [3], MemSpace>& w,
-                                         const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list,
-                                         double t, double dt, const RankShare<MemSpace>& share = RankShare<MemSpace>() )
+template <class ExecSpace, class Model>
+ContactCounts evaluateWallSlotsOneByOne( const ExecSpace& space, const Model& model, const WallSlotViews<ExecSpace>& d,
+                                         double dt )
 {
     ContactCounts c;
-    if ( list.slots.size == 0 )
-        return c;
-    auto x = p.x;
-    auto r = p.radius;
-    auto mass = p.mass;
-    auto wslot_wall = list.wall;
-    auto whist = list.slots.hist;
-    auto wactive = list.slots.active;
-    auto wout = list.out;
-    auto woff = list.offset;
-    const auto listed = share.particles;
-    const bool all = share.all();
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::walls",
-        Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
+        "rubble::ContactSolver::forces::walls", Kokkos::RangePolicy<ExecSpace>( space, 0, d.n_listed ),
         KOKKOS_LAMBDA( const Index k, double& mo, Index& nt ) {
-            const Index i = all ? k : listed( k );
-            for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
-            {
-                const Wall& wall = walls( wslot_wall( s ) );
-                Vec3 nrm;
-                double gap;
-                wall.geometry( load3( x, i ), t, nrm, gap );
-                const ContactPoint cp =
-                    wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
-                evaluateSlot( model, cp, dt, whist( s ), wactive, s, mo, nt, true,
-                              [&]( const ContactResult& out ) { wout( s ) = out; } );
-            }
+            const Index i = d.particle( k );
+            for ( Index s = d.offset( i ); s < d.offset( i + 1 ); ++s )
+                evaluateSlot( model, d.contact( s, i ), dt, d.hist( s ), d.active, s, mo, nt, true,
+                              [&]( const ContactResult& out ) { d.out( s ) = out; } );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
 }
 
-template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
-ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
-                                        const Kokkos::View<double* [3], MemSpace>& v,
-                                        const Kokkos::View<double* [3], MemSpace>& w,
-                                        const Kokkos::View<Wall*, MemSpace>& walls, WallList<ExecSpace>& list, double t,
-                                        double dt, const RankShare<MemSpace>& share )
+template <int W, class ExecSpace, class Model>
+ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& model, const WallSlotViews<ExecSpace>& d,
+                                        double dt )
 {
     constexpr Index kParticlesPerItem = 64;
     ContactCounts c;
-    auto x = p.x;
-    auto r = p.radius;
-    auto mass = p.mass;
-    auto wslot_wall = list.wall;
-    auto whist = list.slots.hist;
-    auto wactive = list.slots.active;
-    auto wout = list.out;
-    auto woff = list.offset;
-    const auto listed = share.particles;
-    const bool all = share.all();
-    const Index n_listed = all ? p.numOwned() : listed.extent( 0 );
+    const Index n_listed = d.n_listed;
     Kokkos::parallel_reduce(
         "rubble::ContactSolver::forces::walls",
         Kokkos::RangePolicy<ExecSpace>( space, 0, ( n_listed + kParticlesPerItem - 1 ) / kParticlesPerItem ),
@@ -350,12 +353,12 @@ ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& mod
                     const Index s = slot[l];
                     if ( b.out.exact[l] != 0.0 )
                     {
-                        wout( s ) = b.out.get( l );
-                        whist( s ) = b.hist.get( l );
+                        d.out( s ) = b.out.get( l );
+                        d.hist( s ) = b.hist.get( l );
                     }
                     else
-                        wout( s ) = model.evaluate( b.in.contact( l ), dt, whist( s ) );
-                    wactive( s ) = 1;
+                        d.out( s ) = model.evaluate( b.in.contact( l ), dt, d.hist( s ) );
+                    d.active( s ) = 1;
                     ++nt;
                     if ( b.out.overlap[l] > mo )
                         mo = b.out.overlap[l];
@@ -364,22 +367,17 @@ ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& mod
             };
             for ( Index k = k0; k < k1; ++k )
             {
-                const Index i = all ? k : listed( k );
-                for ( Index s = woff( i ); s < woff( i + 1 ); ++s )
+                const Index i = d.particle( k );
+                for ( Index s = d.offset( i ); s < d.offset( i + 1 ); ++s )
                 {
-                    const Wall& wall = walls( wslot_wall( s ) );
-                    Vec3 nrm;
-                    double gap;
-                    wall.geometry( load3( x, i ), t, nrm, gap );
-                    const ContactPoint cp =
-                        wallContact( nrm, gap, r( i ), mass( i ), load3( v, i ), load3( w, i ), wall.velocity( t ) );
+                    const ContactPoint cp = d.contact( s, i );
                     if ( !( cp.overlap > 0.0 ) )
                     {
-                        endContact( whist( s ), wactive, s );
+                        endContact( d.hist( s ), d.active, s );
                         continue;
                     }
                     b.in.put( n, cp );
-                    b.hist.put( n, whist( s ) );
+                    b.hist.put( n, d.hist( s ) );
                     slot[n] = s;
                     if ( ++n == W )
                         flush();
@@ -402,11 +400,12 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 {
     if ( list.slots.size == 0 )
         return ContactCounts();
+    const WallSlotViews<ExecSpace> d( p, v, w, walls, list, t, share );
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
-            return evaluateWallSlotsInLanes<kHostContactLanes>( space, model, p, v, w, walls, list, t, dt, share );
-    return evaluateWallSlotsOneByOne( space, model, p, v, w, walls, list, t, dt, share );
+            return evaluateWallSlotsInLanes<kHostContactLanes>( space, model, d, dt );
+    return evaluateWallSlotsOneByOne( space, model, d, dt );
 }
 
 // Adds each owned particle's contact forces and torques to p.force, p.torque; count(k) = its contacts.
