@@ -97,9 +97,8 @@ struct PairSlotViews
 
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
 // slots in order: it sums its own share (list.owned) and leaves the partner's per slot
-// (list.partner, at the slot's place in the reverse order), so the gather adds the same terms in
-// the same order as a sum over every slot's force and torques would, at two thirds of the bytes
-// per slot. On the host with vector lanes
+// (list.partner), so the gather adds the same terms in the same order as a sum over every slot's
+// force and torques would, at two thirds of the bytes per slot. On the host with vector lanes
 // (kHostContactLanes > 1) the touching slots of a few owners are evaluated in batches
 // (evaluatePairSlotsInLanes); else one slot at a time. The same bits either way.
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
@@ -414,7 +413,7 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 // predictor); else only the touching ones are read (faster on a pile, where the apart ones' shares
 // are then not loaded: measured, docs/performance.md). The same bits either way: a
 // weighed-out share adds ±0, which leaves a sum as it is (a sum that starts at +0 is never -0, and
-// x + 0 = x - 0 = x for every other x), and a share is finite (zeroed at a build, then an
+// x + 0 = x - 0 = x for every other x), and a share is finite (zeroed when allocated, then an
 // evaluation's).
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
@@ -423,8 +422,8 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
-    auto active = pairs.slots.active;
     auto rslots = pairs.rev_slots;
+    auto active = pairs.slots.active;
     auto partner = pairs.partner;
     auto owned = pairs.owned;
     auto woff = walls.offset;

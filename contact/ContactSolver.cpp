@@ -170,8 +170,7 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     {
         t.i.push_back( keys.owner( s ) );
         t.j.push_back( sj( s ) );
-        const Vec3 f = out( s ).force_i;
-        t.force_i.insert( t.force_i.end(), { f.x, f.y, f.z } );
+        t.force_i.insert( t.force_i.end(), { out( s ).force_i.x, out( s ).force_i.y, out( s ).force_i.z } );
     }
     return t;
 }

@@ -177,21 +177,16 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                            [&]( Index u, Index w )
                            { return id( ownerOfSlot( own, n, u ) ) < id( ownerOfSlot( own, n, w ) ); } );
         } );
-    _shares_zeroed = false;
 }
 
 template <class ExecSpace>
 void PairList<ExecSpace>::sizeShares()
 {
-    if ( partner.extent( 0 ) < slots.size )
-        _shares_zeroed = false;
+    const bool allocated = partner.extent( 0 ) < slots.size; // (ensureSize keeps no contents)
     ensureSize( partner, slots.size, "rubble::ContactSolver::partner_share" );
     ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
-    if ( !_shares_zeroed )
-    {
+    if ( allocated )
         Kokkos::deep_copy( partner, PartnerShare() );
-        _shares_zeroed = true;
-    }
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( PairList )

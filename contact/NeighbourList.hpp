@@ -47,12 +47,9 @@ struct PairList
         partner = Kokkos::View<PartnerShare*, MemSpace>();
         owned = Kokkos::View<OwnedShare*, MemSpace>();
     }
-    // After a build the partner shares are zeroed once: the gather weighs every slot's share by
-    // its touching flag, so a slot that has not touched since holds zeros or an earlier
-    // evaluation's finite values, never uninitialised memory.
+    // A newly allocated partner array is zeroed: the gather may weigh every slot's share by its
+    // touching flag, so a share must be finite (zeros, or an earlier evaluation's values), never
+    // uninitialised memory.
     void sizeShares();
-
-  private:
-    bool _shares_zeroed = false;
 };
 } // namespace rubble

@@ -131,7 +131,6 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
         const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
         EXPECT_GT( run.stats.pair_contacts, 50u );
         EXPECT_GT( run.stats.wall_contacts, 20u );
-
         ends.push_back( run.end );
     }
     expectSameTrajectory( ends[0], ends[1], "lanes vs one by one" );
