@@ -19,3 +19,9 @@ add_test(NAME peer_bench_tiny
                  --out-dir ${CMAKE_CURRENT_BINARY_DIR}/peer-bench-tiny
                  --results-dir ${CMAKE_CURRENT_BINARY_DIR}/peer-bench-tiny/results)
 set_tests_properties(peer_bench_tiny PROPERTIES LABELS unit ENVIRONMENT "OMP_PROC_BIND=false")
+
+# The machine's cache levels and memory rate as a kernel sees them (docs/performance.md).
+add_executable(rubble-memory-probe memory_probe.cpp)
+rubble_project_warnings(rubble-memory-probe)
+add_test(NAME memory_probe_tiny COMMAND rubble-memory-probe --max-mb 1)
+set_tests_properties(memory_probe_tiny PROPERTIES LABELS unit)
