@@ -152,7 +152,7 @@ template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpa
 ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                         const Kokkos::View<double* [3], MemSpace>& v,
                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
-                                        double dt, const RankShare<MemSpace>& share )
+                                        double dt, const RankShare<MemSpace>& share, bool sort_apart )
 {
     constexpr int kOwnersPerItem = 64, kSortBlock = 32;
     const PairSlotViews<ExecSpace> d( p, list );
@@ -204,46 +204,61 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
             {
                 const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
                 const double ri = d.r( i ), mi = d.mass( i );
+                // Certainly apart: as evaluatePairSlotsOneByOne.
+                const auto apart = [&]( Index s )
+                {
+                    const Index j = d.sj( s );
+                    const double reach = ri + d.r( j );
+                    return norm2( load3( d.x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
+                };
+                const auto put = [&]( Index s )
+                {
+                    const Index j = d.sj( s );
+                    b.in.xi.put( n, xi );
+                    b.in.xj.put( n, load3( d.x, j ) );
+                    b.in.vi.put( n, vi );
+                    b.in.vj.put( n, load3( v, j ) );
+                    b.in.wi.put( n, wi );
+                    b.in.wj.put( n, load3( w, j ) );
+                    b.in.ri[n] = ri;
+                    b.in.rj[n] = d.r( j );
+                    b.in.mi[n] = mi;
+                    b.in.mj[n] = d.mass( j );
+                    b.hist.put( n, d.hist( s ) );
+                    slot[n] = s;
+                    who[n] = int( i - i0 );
+                    if ( ++n == W )
+                        flush();
+                };
+                if ( !sort_apart ) // most slots touch: the branch is predicted
+                {
+                    for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
+                        if ( apart( s ) )
+                            endContact( d.hist( s ), d.active, s );
+                        else
+                            put( s );
+                    continue;
+                }
                 // The owner's slots by blocks: first sorted into apart and near without a branch
                 // (whether a slot touches is a coin toss for the branch predictor), then the apart
-                // ones ended and the near ones put into lanes.
+                // ones ended and the near ones put into lanes, in slot order as above.
                 for ( Index s0 = d.own( i ); s0 < d.own( i + 1 ); s0 += kSortBlock )
                 {
                     const Index s1 = s0 + kSortBlock < d.own( i + 1 ) ? s0 + kSortBlock : d.own( i + 1 );
-                    Index near[kSortBlock], apart[kSortBlock];
-                    int n_near = 0, n_apart = 0;
+                    Index near[kSortBlock], far[kSortBlock];
+                    int n_near = 0, n_far = 0;
                     for ( Index s = s0; s < s1; ++s )
                     {
-                        const Index j = d.sj( s );
-                        const double reach = ri + d.r( j );
-                        // Certainly apart: as evaluatePairSlotsOneByOne.
-                        const bool is_apart = norm2( load3( d.x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
+                        const bool is_apart = apart( s );
                         near[n_near] = s;
-                        apart[n_apart] = s;
+                        far[n_far] = s;
                         n_near += is_apart ? 0 : 1;
-                        n_apart += is_apart ? 1 : 0;
+                        n_far += is_apart ? 1 : 0;
                     }
-                    for ( int k = 0; k < n_apart; ++k )
-                        endContact( d.hist( apart[k] ), d.active, apart[k] );
+                    for ( int k = 0; k < n_far; ++k )
+                        endContact( d.hist( far[k] ), d.active, far[k] );
                     for ( int k = 0; k < n_near; ++k )
-                    {
-                        const Index s = near[k], j = d.sj( s );
-                        b.in.xi.put( n, xi );
-                        b.in.xj.put( n, load3( d.x, j ) );
-                        b.in.vi.put( n, vi );
-                        b.in.vj.put( n, load3( v, j ) );
-                        b.in.wi.put( n, wi );
-                        b.in.wj.put( n, load3( w, j ) );
-                        b.in.ri[n] = ri;
-                        b.in.rj[n] = d.r( j );
-                        b.in.mi[n] = mi;
-                        b.in.mj[n] = d.mass( j );
-                        b.hist.put( n, d.hist( s ) );
-                        slot[n] = s;
-                        who[n] = int( i - i0 );
-                        if ( ++n == W )
-                            flush();
-                    }
+                        put( near[k] );
                 }
             }
             if ( n > 0 )
@@ -259,13 +274,14 @@ template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::mem
 ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
-                                 const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool lanes = true )
+                                 const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool lanes = true,
+                                 bool sort_apart = true )
 {
     list.sizeShares();
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
-            return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share );
+            return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart );
     return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share );
 }
 

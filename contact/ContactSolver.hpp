@@ -116,6 +116,7 @@ class ContactSolver
     Kokkos::View<Wall*, MemSpace> _walls;
     ContactStats _stats;
     bool _valid = false;
+    double _touching_fraction = 0.0; // of the pair slots at the last evaluation (how the kernels loop)
     Index _n_built = 0, _n_all_built = 0;
     double _t_built = 0.0;
     long _evaluations_since_build = 0;

@@ -112,7 +112,8 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
     // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
     // 400 steps with the pair and wall contacts in lanes and one by one: the same bits. (Where the
     // build has no lanes, both runs are one by one.) With spins large enough that some turns need
-    // libm.
+    // libm. Twice: with a wide skin, where fewer than half of the slots touch (the lanes sort each
+    // owner's slots into apart and near first), and with a thin one, where most do (no sort).
     HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
     Random rng( 5 );
     for ( Index i = 0; i < h.numOwned(); ++i )
@@ -120,18 +121,26 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
             h.omega( i, d ) = rng.uniform( -80.0, 80.0 ); // |phi| up to ~1e-2 rad per step
     ContactParams p;
     p.material.k_n = 1e7;
-    p.skin = 0.1;
     // A floor and three sides through the clump's edges (enough wall contacts for full batches).
     p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ), Wall::plane( Vec3(), Vec3( 1, 0, 0 ) ),
                 Wall::plane( Vec3(), Vec3( 0, 1, 0 ) ), Wall::plane( Vec3( 12, 0, 0 ), Vec3( -1, 0, 0 ) ) };
-    std::vector<HostState> ends;
-    for ( bool lanes : { true, false } )
+    for ( const double skin : { 0.3, 0.002 } )
     {
-        p.lanes = lanes;
-        const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
-        EXPECT_GT( run.stats.pair_contacts, 50u );
-        EXPECT_GT( run.stats.wall_contacts, 20u );
-        ends.push_back( run.end );
+        p.skin = skin;
+        std::vector<HostState> ends;
+        for ( bool lanes : { true, false } )
+        {
+            p.lanes = lanes;
+            const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
+            EXPECT_GT( run.stats.pair_contacts, 50u );
+            EXPECT_GT( run.stats.wall_contacts, 20u );
+            const double touching = double( run.stats.pair_contacts ) / double( run.stats.candidate_pairs );
+            if ( skin > 0.1 )
+                EXPECT_LT( touching, 0.5 ) << "the wide skin should leave most slots apart";
+            else
+                EXPECT_GT( touching, 0.5 ) << "the thin skin should leave most slots touching";
+            ends.push_back( run.end );
+        }
+        expectSameTrajectory( ends[0], ends[1], "lanes vs one by one, skin " + std::to_string( skin ) );
     }
-    expectSameTrajectory( ends[0], ends[1], "lanes vs one by one" );
 }
