@@ -117,21 +117,16 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     }
     const ScopedPhase timed( _timers, Phase::ContactForces );
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
-    // The host's lanes sort each owner's slots into apart and near first where fewer than half of
-    // them touched at the last evaluation (a coin toss for the branch predictor; on a pile nearly
-    // every slot touches and the sort is a pass for nothing: docs/performance.md). The same bits.
+    // (fewSlotsTouch: whether the lanes sort the slots; then, with this evaluation's count, whether
+    // the gather weighs the shares. The same bits either way, only the speed differs.)
     const ContactCounts pairs =
-        evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes, _touching_fraction < 0.5 );
+        evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes, fewSlotsTouch() );
     const ContactCounts walls =
         evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _share, _params.lanes );
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
-    // The gather weighs the partner shares where fewer than half of the slots touch (measured:
-    // faster on the walled 20k bed, 40% touching; slower on a PP1 pile, 55%; docs/performance.md).
-    // The same bits either way (ContactForces.hpp), only the speed differs.
-    _touching_fraction = _pairs.slots.size > 0 ? double( pairs.touching ) / double( _pairs.slots.size ) : 1.0;
-    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share, _touching_fraction < 0.5 );
+    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share, fewSlotsTouch() );
     ++_evaluations_since_build;
 }
 

@@ -115,8 +115,13 @@ class ContactSolver
     PhaseTimers* _timers = nullptr;
     Kokkos::View<Wall*, MemSpace> _walls;
     ContactStats _stats;
+    // Whether fewer than half of the pair slots touched at the last evaluation. Where so, the host
+    // lanes sort each owner's slots into apart and near first (whether a slot touches is then a
+    // coin toss for the branch predictor) and the gather weighs every partner share instead of
+    // branching; where most touch (a pile) both would be passes for nothing. Measured: the walled
+    // 20k bed (42%) gains, a PP1 pile (55%) and the HCP piles lose (docs/performance.md).
+    bool fewSlotsTouch() const { return 2 * _stats.pair_contacts < _stats.candidate_pairs; }
     bool _valid = false;
-    double _touching_fraction = 0.0; // of the pair slots at the last evaluation (how the kernels loop)
     Index _n_built = 0, _n_all_built = 0;
     double _t_built = 0.0;
     long _evaluations_since_build = 0;
