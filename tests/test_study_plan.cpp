@@ -318,6 +318,36 @@ TEST( StudyPlan, LongJobsStartFirst )
         ids.push_back( j.id );
     EXPECT_EQ(
         ids, ( std::vector<std::string>{ "piles/d", "b/spinup", "c/spinup", "a/hold_T2.3100h", "a/hold_T2.4100h" } ) );
+
+    // study.order = "rows": case a's holds go before b's and c's spin-ups, so that a study stopped
+    // early has a's row finished (a session that ends unannounced loses no half-done rows).
+    orderReadyJobs( jobs, true );
+    ids.clear();
+    for ( const auto& j : jobs )
+        ids.push_back( j.id );
+    EXPECT_EQ(
+        ids, ( std::vector<std::string>{ "piles/d", "a/hold_T2.3100h", "a/hold_T2.4100h", "b/spinup", "c/spinup" } ) );
+}
+
+TEST( StudyFile, OrderIsMakespanOrRows )
+{
+    const std::string dir = rubble::test::freshDir( "study_order_key" );
+    writeFile( dir, "base.toml", "[spin]\nenabled = true\n" );
+    auto parse = [&]( const std::string& extra )
+    { return parseStudy( "[study]\nbase = \"base.toml\"\n" + extra + "[[case]]\nname = \"a\"\n", "s.toml", dir ); };
+    EXPECT_FALSE( parse( "" ).rows_first );
+    EXPECT_FALSE( parse( "order = \"makespan\"\n" ).rows_first );
+    EXPECT_TRUE( parse( "order = \"rows\"\n" ).rows_first );
+    try
+    {
+        parse( "order = \"fastest\"\n" );
+        FAIL() << "order = 'fastest' was accepted";
+    }
+    catch ( const InputError& e )
+    {
+        EXPECT_NE( std::string( e.what() ).find( "order = 'fastest'" ), std::string::npos ) << e.what();
+        EXPECT_NE( std::string( e.what() ).find( "\"rows\"" ), std::string::npos ) << e.what();
+    }
 }
 
 TEST( StudyPlan, DensityCasesScaleTheMassesOfOnePile )

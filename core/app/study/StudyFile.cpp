@@ -21,9 +21,9 @@ namespace rubble
 namespace
 {
 const std::set<std::string> kStudyKeys = {
-    "name",         "base",         "dir",         "parallel_jobs",   "threads_per_job", "ranks_per_job",
-    "set",          "search_tc3",   "hold_s",      "search_min_h",    "search_max_h",    "search_step_h",
-    "fit_period_h", "batch_header", "convergence", "creep_eta_events" };
+    "name",          "base",         "dir",          "order",       "parallel_jobs",   "threads_per_job",
+    "ranks_per_job", "set",          "search_tc3",   "hold_s",      "search_min_h",    "search_max_h",
+    "search_step_h", "fit_period_h", "batch_header", "convergence", "creep_eta_events" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
 
@@ -258,6 +258,12 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     s.fit_period_h = r.num( "fit_period_h", 2.26, 0.0, true );
     s.creep_eta_events = r.boolean( "creep_eta_events", false );
     s.batch_header = r.strings( "batch_header" );
+    const std::string order = r.str( "order", "makespan" );
+    if ( order != "makespan" && order != "rows" )
+        throw InputError( source + ": [study] order = '" + order +
+                          "'; accepted: \"makespan\" (spin-ups before holds: the shortest study) or \"rows\" "
+                          "(a spun-up case's holds before another case's spin-up: finished rows first)" );
+    s.rows_first = order == "rows";
     s.convergence = r.strings( "convergence" );
     for ( const auto& v : s.convergence )
     {

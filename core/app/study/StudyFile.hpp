@@ -51,6 +51,7 @@ struct StudySpec
     bool creep_eta_events = false;             // an eta_B fall carried by one event is not creep (holds' verdicts)
     std::vector<std::string> convergence;      // checks of a found T_c3 (Tc3Checks.hpp): dt2, an2, long
     std::vector<std::string> batch_header;     // extra lines for the emitted batch scripts
+    bool rows_first = false;                   // order = "rows": holds before other cases' spin-ups (orderReadyJobs)
     std::vector<StudyCase> cases;
 };
 

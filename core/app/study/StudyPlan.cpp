@@ -397,14 +397,18 @@ void StudyPlan::refresh( const std::vector<std::string>& only )
         if ( std::none_of( unique.begin(), unique.end(), [&]( const StudyJob& u ) { return u.id == j.id; } ) )
             unique.push_back( std::move( j ) );
     _ready = std::move( unique );
-    orderReadyJobs( _ready );
+    orderReadyJobs( _ready, _spec.rows_first );
 }
 
-void orderReadyJobs( std::vector<StudyJob>& jobs )
+void orderReadyJobs( std::vector<StudyJob>& jobs, bool rows_first )
 {
     // Piles unlock spin-ups, spin-ups are the long jobs (hours), holds the short ones (minutes):
-    // longest first keeps the slots full to the end (a spin-up started last runs alone).
-    auto rank = []( JobKind k ) { return k == JobKind::Pile ? 0 : k == JobKind::SpinUp ? 1 : 2; };
+    // longest first keeps the slots full to the end (a spin-up started last runs alone). Rows first
+    // (study.order = "rows") takes a spun-up case's holds before the next spin-up, so a study stopped
+    // early has whole rows rather than every case half done; the verdicts are the same either way.
+    const int spin = rows_first ? 2 : 1;
+    const int hold = rows_first ? 1 : 2;
+    auto rank = [&]( JobKind k ) { return k == JobKind::Pile ? 0 : k == JobKind::SpinUp ? spin : hold; };
     std::stable_sort( jobs.begin(), jobs.end(),
                       [&]( const StudyJob& a, const StudyJob& b ) { return rank( a.kind ) < rank( b.kind ); } );
 }

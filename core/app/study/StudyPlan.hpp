@@ -69,8 +69,9 @@ struct CaseResult
 std::string firstFailureMode( double shed_s, double c2_s, double disruption_s );
 
 // The order jobs start in when slots free up: piles, then spin-ups, then holds (case order within
-// each kind; the long jobs first, so that no spin-up is left to run alone at the end).
-void orderReadyJobs( std::vector<StudyJob>& jobs );
+// each kind; the long jobs first, so that no spin-up is left to run alone at the end); with
+// rows_first (study.order = "rows") piles, then holds, then spin-ups.
+void orderReadyJobs( std::vector<StudyJob>& jobs, bool rows_first = false );
 
 class StudyPlan
 {

@@ -385,7 +385,8 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
 
     const FolderLock lock( spec.dir, "rubble study" ); // one study process per study folder
     out << "study " << spec.name << ": " << ( o.only.empty() ? spec.cases.size() : o.only.size() ) << " case(s) in "
-        << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side\n";
+        << spec.dir << "/, up to " << slots << " job(s) of " << threads << " thread(s) side by side"
+        << ( spec.rows_first ? "; order = rows (a spun-up case's holds before the next spin-up)" : "" ) << "\n";
     if ( spec.search_tc3 && slots < spec.parallel_jobs )
         out << "study " << spec.name << ": note: each T_c3 search round holds " << spec.parallel_jobs
             << " marks (study.parallel_jobs, so that -j does not change which marks are held); with " << slots
