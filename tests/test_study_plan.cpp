@@ -64,6 +64,29 @@ std::pair<int, int> search( int K, int first_stable, int start, int width, int b
     return { hi, holds };
 }
 
+// Runs the search as the study runner does: up to `slots` holds at a time, the plan read again after
+// every finished hold (replaySearch over the marks finished so far), the hold that finishes next the
+// first started or, with `last_first`, the last started. Returns the marks held, in index order.
+std::vector<int> heldMarks( int K, int first_stable, int start, int width, int slots, bool last_first )
+{
+    std::vector<int> known( K, -1 ), running, held;
+    for ( int guard = 0; guard < 10 * K; ++guard )
+    {
+        for ( int idx : replaySearch( known, start, width ).pending )
+            if ( int( running.size() ) < slots && std::find( running.begin(), running.end(), idx ) == running.end() )
+                running.push_back( idx );
+        if ( running.empty() )
+            break;
+        const int done = last_first ? running.back() : running.front();
+        running.erase( std::find( running.begin(), running.end(), done ) );
+        EXPECT_EQ( known[done], -1 ) << "mark " << done << " held twice";
+        known[done] = done >= first_stable ? kStable : kCreeping;
+        held.push_back( done );
+    }
+    std::sort( held.begin(), held.end() );
+    return held;
+}
+
 std::string writeFile( const std::string& dir, const std::string& name, const std::string& text )
 {
     const std::string p = dir + "/" + name;
@@ -296,6 +319,35 @@ TEST( StudyPlan, CasesSharingAPileWriteTheSameJob )
     EXPECT_EQ( a.id, b.id );
     EXPECT_EQ( a.config_toml, b.config_toml );
     EXPECT_EQ( Config::fromString( a.config_toml, "pile" ).getString( "build.packing" ), "hcp" );
+}
+
+TEST( Tc3Search, MarksHeldDoNotDependOnWhichHoldFinishesFirst )
+{
+    // study_tiny_resume's holds.csv once differed under load: a round's second hold finishing first
+    // sent the search to other marks (2.30 h instead of 2.35 h). Replayed by rounds, the marks are a
+    // function of the verdicts alone: the same whichever hold of a round ends first, and with one
+    // job slot as with one per hold of the round.
+    for ( int K : { 12, 41 } )
+        for ( int first_stable = 0; first_stable <= K; first_stable += 3 )
+            for ( int start : { 0, K / 3, K - 2 } )
+                for ( int width : { 2, 3 } )
+                {
+                    const auto a = heldMarks( K, first_stable, start, width, width, false );
+                    EXPECT_EQ( a, heldMarks( K, first_stable, start, width, width, true ) )
+                        << "K " << K << " boundary " << first_stable << " start " << start << " width " << width;
+                    EXPECT_EQ( a, heldMarks( K, first_stable, start, width, 1, false ) )
+                        << "one slot: K " << K << " boundary " << first_stable << " start " << start;
+                    // And the search still decides the boundary.
+                    int hi = K;
+                    for ( int k : a )
+                        if ( k >= first_stable )
+                        {
+                            hi = k;
+                            break;
+                        }
+                    EXPECT_EQ( hi, first_stable == K ? K : std::max( first_stable, 0 ) )
+                        << "K " << K << " boundary " << first_stable << " start " << start;
+                }
 }
 
 TEST( StudyPlan, LongJobsStartFirst )

@@ -222,9 +222,12 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         else
             h.args = { "run", conf, "--resume", "--quiet" };
     };
-    // Every finished hold of this configuration counts, whichever round held it (a study begun by
-    // an earlier rubble, whose search took other rounds, is read whole, not re-searched).
-    std::vector<int> verdict( K, -1 );
+    // The finished holds on disk, then the search replayed over them round by round (replaySearch):
+    // the same marks whichever of a round's holds finished first, across stops and for any -j. (A
+    // finished hold at a mark the rounds do not reach, e.g. from an earlier rubble's search rule,
+    // is not counted.)
+    std::vector<int> known( K, -1 );
+    std::vector<HoldResult> finished( K );
     for ( int idx = 0; idx < K; ++idx )
     {
         if ( !fs::exists( holdDir( idx ) ) ) // (most marks are never held: no configuration to build)
@@ -232,28 +235,29 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         const StudyJob h = holdJob( idx );
         if ( !jobFinished( h ) )
             continue;
-        HoldResult r =
-            holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s, spec.creep_eta_events );
+        HoldResult& r = finished[idx];
+        r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s, spec.creep_eta_events );
         r.mark_h = br[idx].mark_h;
         r.branch_time_s = br[idx].time_s;
-        verdict[idx] = holdVerdictCode( r );
-        res.holds.push_back( r );
+        known[idx] = holdVerdictCode( r );
     }
+    const SearchReplay replay = replaySearch( known, start, spec.parallel_jobs );
+    const std::vector<int>& verdict = replay.verdict;
+    for ( int idx = 0; idx < K; ++idx )
+        if ( verdict[idx] >= 0 )
+            res.holds.push_back( finished[idx] );
+    if ( !replay.pending.empty() )
     {
-        const std::vector<int> round = nextSearchRound( verdict, start, spec.parallel_jobs );
         std::vector<StudyJob> pending;
-        for ( int idx : round )
+        for ( int idx : replay.pending )
         {
             StudyJob h = holdJob( idx );
             runArgs( h, idx );
             pending.push_back( h );
         }
-        if ( !pending.empty() )
-        {
-            res.tc3_status = "searching";
-            res.search_state = searchState( verdict, br, spec.parallel_jobs, res.holds.size() );
-            return pending;
-        }
+        res.tc3_status = "searching";
+        res.search_state = searchState( verdict, br, spec.parallel_jobs, res.holds.size() );
+        return pending;
     }
     const int hi = searchBracket( verdict ).hi;
     if ( hi == K )

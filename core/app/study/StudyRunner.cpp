@@ -390,10 +390,10 @@ int runStudy( const StudySpec& spec, const StudyRunOptions& o, std::ostream& out
     if ( spec.search_tc3 && slots < spec.parallel_jobs )
         out << "study " << spec.name << ": note: each T_c3 search round holds " << spec.parallel_jobs
             << " marks (study.parallel_jobs, so that -j does not change which marks are held); with " << slots
-            << " job slot(s) they run one after another, and a round's holds not started when the search is "
-               "decided are skipped (the same T_c3; holds.csv lists fewer holds than with "
-            << spec.parallel_jobs << " slots). --set study.parallel_jobs=" << slots
-            << " makes every round as wide as the slots\n";
+            << " job slot(s) they run one after another (the same holds and table as with " << spec.parallel_jobs
+            << " slots, in more wall time). --set study.parallel_jobs=" << slots
+            << " makes every round as wide as the slots (other marks, the same T_c3 where the verdicts are "
+               "monotone)\n";
     out.flush();
     JobScheduler jobs( o, plan, slots, launch, out );
     bool completed = false;

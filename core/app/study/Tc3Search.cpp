@@ -174,4 +174,22 @@ std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, in
     return out;
 }
 
+SearchReplay replaySearch( const std::vector<int>& known, int start, int width )
+{
+    SearchReplay r;
+    r.verdict.assign( known.size(), -1 );
+    // Each round takes at least one unheld mark, so this ends within known.size() rounds.
+    for ( ;; )
+    {
+        const std::vector<int> round = nextSearchRound( r.verdict, start, width );
+        for ( int idx : round )
+            if ( known[idx] < 0 )
+                r.pending.push_back( idx );
+        if ( round.empty() || !r.pending.empty() )
+            return r;
+        for ( int idx : round )
+            r.verdict[idx] = known[idx];
+    }
+}
+
 } // namespace rubble

@@ -59,6 +59,17 @@ HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s,
 // false alarm or a passing event, that stable mark is now the shortest, and the search goes on below.
 std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, int width );
 
+// The search replayed round by round from the holds finished so far (`known`: a verdict per mark, -1
+// where none): each round is planned from the verdicts of the rounds before it alone, so the marks
+// held do not depend on the order in which a round's holds finish, on stops or on the job slots.
+// `verdict`: the replayed rounds' verdicts (a finished hold at a mark no round reaches does not
+// count); `pending`: the unfinished marks of the first unfinished round, empty when decided.
+struct SearchReplay
+{
+    std::vector<int> verdict, pending;
+};
+SearchReplay replaySearch( const std::vector<int>& known, int start, int width );
+
 // Whether the creep at mark k needs no further hold: a disruption, the window's shortest mark, or
 // creeping at the next shorter mark too.
 bool creepConfirmed( const std::vector<int>& verdict, int k );
