@@ -147,8 +147,9 @@ TEST( StudySearch, AFalseAlarmNextToTheStartIsNotTheBoundary )
     EXPECT_EQ( nextSearchRound( v, 7, 1 ), std::vector<int>{ 3 } ); // the gallop from the start: 7 - 4
 }
 
-// Holds that another search made (a study begun by an earlier rubble) count where they lie: the
-// start is held first when it is open, and a closed bracket needs no more holds.
+// nextSearchRound alone, given verdicts that no round of its own made: they count where they lie,
+// the start is held first when it is open, and a closed bracket needs no more holds. (A study
+// passes it only its replayed rounds' verdicts: replaySearch, MarksHeldDoNotDependOn... below.)
 TEST( StudySearch, VerdictsFromAnotherSearchAreUsedWhereTheyLie )
 {
     std::vector<int> v( 30, -1 );

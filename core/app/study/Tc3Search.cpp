@@ -127,7 +127,8 @@ std::vector<int> nextSearchRound( const std::vector<int>& verdict, int start, in
         any = any || v >= 0;
     if ( !any )
         return { start };
-    // A start not held yet inside an open bracket (holds of another search read from disk): first.
+    // A start not held yet inside an open bracket (verdicts given from elsewhere; a study's replayed
+    // rounds always hold the start first): first.
     if ( verdict[start] < 0 && start > lo && start < hi && ( lo < 0 || hi == K ) )
         return { start };
     const int w = std::max( width, 1 );
