@@ -391,6 +391,15 @@ TEST( StudyFile, OrderIsMakespanOrRows )
     EXPECT_FALSE( parse( "" ).rows_first );
     EXPECT_FALSE( parse( "order = \"makespan\"\n" ).rows_first );
     EXPECT_TRUE( parse( "order = \"rows\"\n" ).rows_first );
+    // On the command line a bare word is a string, as in a run's --set; quoted works too.
+    auto parseSet = [&]( const std::string& set )
+    {
+        return parseStudy( "[study]\nbase = \"base.toml\"\n[[case]]\nname = \"a\"\n", "s.toml", dir,
+                           StudyOverrides{ { set }, "" } );
+    };
+    EXPECT_TRUE( parseSet( "study.order=rows" ).rows_first );
+    EXPECT_TRUE( parseSet( "study.order=\"rows\"" ).rows_first );
+    EXPECT_EQ( parseSet( "study.hold_s=5000" ).hold_s, 5000.0 ); // numbers stay numbers
     try
     {
         parse( "order = \"fastest\"\n" );

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,6 +25,7 @@ const std::set<std::string> kStudyKeys = {
     "name",          "base",         "dir",          "order",       "parallel_jobs",   "threads_per_job",
     "ranks_per_job", "set",          "search_tc3",   "hold_s",      "search_min_h",    "search_max_h",
     "search_step_h", "fit_period_h", "batch_header", "convergence", "creep_eta_events" };
+const std::set<std::string> kStudyStringKeys = { "name", "base", "dir", "order" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
 
@@ -181,6 +183,18 @@ bool safeName( const std::string& s )
             return false;
     return true;
 }
+
+// A word TOML would not read as a value (no quotes, not a number, boolean, array or table).
+bool isBareWord( const std::string& v )
+{
+    if ( v.empty() || v == "true" || v == "false" || v == "inf" || v == "nan" ||
+         !std::isalpha( static_cast<unsigned char>( v.front() ) ) )
+        return false;
+    for ( const char c : v )
+        if ( !std::isalnum( static_cast<unsigned char>( c ) ) && c != '_' && c != '-' && c != '.' && c != '/' )
+            return false;
+    return true;
+}
 } // namespace
 
 bool isStudyKeySet( const std::string& a ) { return a.rfind( "study.", 0 ) == 0; }
@@ -211,7 +225,11 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
         toml::table one;
         try
         {
-            const std::string line = a.substr( 6, eq - 6 ) + " = " + a.substr( eq + 1 );
+            // A bare word for a string key (study.order=rows) is a string, as in a run's --set;
+            // anything else is TOML.
+            const std::string key = a.substr( 6, eq - 6 ), value = a.substr( eq + 1 );
+            const bool quote = kStudyStringKeys.count( key ) && isBareWord( value );
+            const std::string line = key + " = " + ( quote ? "\"" + value + "\"" : value );
             one = toml::parse( std::string_view( line ), std::string_view( "--set" ) );
         }
         catch ( const toml::parse_error& e )
