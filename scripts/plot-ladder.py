@@ -7,7 +7,11 @@ monodisperse pile, the volume-weighted mean size otherwise).
   ladder.png  kappa_1, kappa_2, kappa_3 and phi against N (top, log) and against R/r (bottom), one
               line per configuration (rows without a value are left out of that panel); the grey
               band is the paper's 40,000-100,000 spheres
-  ladder.md   the rows in order of N with R/r, and the change of each quantity per rung
+  ladder.md   the rows in order of N with R/r, the change of each quantity per rung, and per
+              configuration with two or more rungs the fit of kappa_1..3 = q_inf + A/(R/r) (least squares;
+              exact through two rungs) with its largest residual and its value at the paper's N
+              (dashed in the R/r panels). The 1/(R/r) form is the share of a surface layer one
+              sphere thick; it is a model to read the trend, not a measurement at the paper's N.
 
     scripts/plot-ladder.py TABLE.csv [TABLE.csv ...] [-o DIR]
     e.g. scripts/plot-ladder.py output/studies/ladder-hcp-rcp/table.csv -o docs/results/ladder-hcp-rcp
@@ -63,8 +67,45 @@ def read_rows(paths):
     return rows
 
 
+# phi is a maximum over the RVEs, which grows with their number: no 1/(R/r) law to fit.
+FITTED = ("kappa_1", "kappa_2", "kappa_3")
+
+# The paper's models: 40,000-100,000 spheres, R/r = (N / eta)^(1/3) at eta ~ 0.7.
+PAPER_N = (4e4, 1e5)
+PAPER_R_OVER_r = tuple((n / 0.7) ** (1.0 / 3.0) for n in PAPER_N)
+
+
+def fit_inverse(xs, ys):
+    """Least-squares q_inf, A of y = q_inf + A/x and the largest |residual|; None below two points."""
+    pts = [(1.0 / x, y) for x, y in zip(xs, ys) if math.isfinite(x) and math.isfinite(y) and x > 0]
+    n = len(pts)
+    if n < 2:
+        return None
+    mu = sum(u for u, _ in pts) / n
+    mv = sum(v for _, v in pts) / n
+    suu = sum((u - mu) ** 2 for u, _ in pts)
+    if suu <= 0:
+        return None
+    a = sum((u - mu) * (v - mv) for u, v in pts) / suu
+    q_inf = mv - a * mu
+    return q_inf, a, max(abs(q_inf + a * u - v) for u, v in pts), n
+
+
+def fits(rows):
+    """{(configuration, quantity): (q_inf, A, largest residual, rungs)} against R/r."""
+    out = {}
+    for c in sorted({r["configuration"] for r in rows}):
+        mine = [r for r in rows if r["configuration"] == c]
+        for key in FITTED:
+            f = fit_inverse([r["per_radius"] for r in mine], [num(r.get(key)) for r in mine])
+            if f:
+                out[(c, key)] = f
+    return out
+
+
 def plot(rows, out):
     configs = sorted({r["configuration"] for r in rows})
+    fitted = fits(rows)
     fig, axes = plt.subplots(2, len(QUANTITIES), figsize=(4 * len(QUANTITIES), 7), squeeze=False)
     for col, (key, label) in enumerate(QUANTITIES):
         for row, (xkey, xlabel) in enumerate([("n_particles", "N (spheres)"), ("per_radius", r"$R/r$")]):
@@ -73,9 +114,14 @@ def plot(rows, out):
                 pts = [(num(r[xkey]), num(r[key])) for r in rows if r["configuration"] == c]
                 pts = [(x, y) for x, y in pts if math.isfinite(x) and math.isfinite(y)]
                 if pts:
-                    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=c)
-            # The paper's models: 40,000-100,000 spheres (R/r at eta ~ 0.7).
-            lo, hi = (4e4, 1e5) if xkey == "n_particles" else ((4e4 / 0.7) ** (1 / 3), (1e5 / 0.7) ** (1 / 3))
+                    line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=c)
+                    f = fitted.get((c, key))
+                    if xkey == "per_radius" and f:
+                        xs = [min(p[0] for p in pts) + i * (PAPER_R_OVER_r[1] - min(p[0] for p in pts)) / 50
+                              for i in range(51)]
+                        ax.plot(xs, [f[0] + f[1] / x for x in xs], "--", color=line.get_color(), lw=1,
+                                label="%s: q + A/(R/r)" % c if col == 0 else None)
+            lo, hi = PAPER_N if xkey == "n_particles" else PAPER_R_OVER_r
             ax.axvspan(lo, hi, color="0.85", label="paper's N" if col == 0 and row == 0 else None)
             if xkey == "n_particles":
                 ax.set_xscale("log")
@@ -84,7 +130,7 @@ def plot(rows, out):
             ax.set_xlabel(xlabel)
             ax.set_ylabel(label)
             ax.grid(alpha=0.3, which="both")
-            if row == 0 and col == 0:
+            if col == 0:
                 ax.legend(fontsize=8)
     fig.suptitle("resolution ladder: limits against the number of spheres and the spheres per radius")
     fig.tight_layout()
@@ -115,6 +161,18 @@ def table(rows):
             x, y = num(a.get(key)), num(b.get(key))
             d.append("%+.4f" % (y - x) if math.isfinite(x) and math.isfinite(y) else "–")
         lines.append("| %s → %s | %s |" % (a["case"], b["case"], " | ".join(d)))
+    fitted = fits(rows)
+    if fitted:
+        lo, hi = PAPER_R_OVER_r
+        lines += ["", "Fit q = q_inf + A/(R/r) per configuration (least squares; exact through two rungs, so its "
+                  "residual says nothing there); 'paper' is the fit at R/r %.1f-%.1f (%d-%d spheres at "
+                  "eta 0.7), a model, not a measurement:" % (lo, hi, PAPER_N[0], PAPER_N[1]), ""]
+        lines += ["| config | quantity | rungs | q_inf | A | largest residual | at the paper's N |",
+                  "|---|---|---|---|---|---|---|"]
+        for (c, key), (q_inf, a, res, n) in sorted(fitted.items()):
+            lines.append("| %s | %s | %d | %.4f | %.4f | %.4f | %.4f – %.4f |"
+                         % (c, key, n, q_inf, a, res, min(q_inf + a / hi, q_inf + a / lo),
+                            max(q_inf + a / hi, q_inf + a / lo)))
     return "\n".join(lines) + "\n"
 
 

@@ -146,6 +146,12 @@ add_test(NAME files_h5py_xdmf
 set_tests_properties(files_h5py_xdmf PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=2")
 
+# scripts/plot-ladder.py: its 1/(R/r) fit against a known law, and the files it writes.
+add_test(NAME script_plot_ladder
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_ladder.py
+                 ${PROJECT_BINARY_DIR}/test-scratch/plot_ladder)
+set_tests_properties(script_plot_ladder PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # A full output disk: one clear line naming the temporary file and "No space left on device", exit 2
 # (skipped without a tmpfs mount, i.e. not root).
 add_test(NAME run_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_disk_full.sh $<TARGET_FILE:rubble>
