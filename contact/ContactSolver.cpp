@@ -25,31 +25,25 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
         return true;
     if ( _params.rebuild_every_steps > 0 && _evaluations_since_build >= _params.rebuild_every_steps )
         return true;
-    auto x = p.x;
-    auto x0 = _x_built;
-    double max_d2 = 0.0;
-    Kokkos::parallel_reduce(
-        "rubble::ContactSolver::displacement", Kokkos::RangePolicy<ExecSpace>( space, 0, p.size() ),
-        KOKKOS_LAMBDA( const Index i, double& m ) {
-            const double d2 = norm2( load3( x, i ) - load3( x0, i ) );
-            if ( d2 > m )
-                m = d2;
-        },
-        Kokkos::Max<double>( max_d2 ) );
+    const TwoLargest moved = largestDisplacements( space, _x_built, p.x, p.size() );
     double wall_d = 0.0;
     for ( const auto& w : _params.walls )
         wall_d = std::max( wall_d, norm( w.offset( t ) - w.offset( _t_built ) ) );
-    double d = std::sqrt( max_d2 );
+    // Two particles approach by at most the sum of their displacements, so by at most the sum of
+    // the two largest (a single mover may cross the whole skin); a particle and a wall by d + wall_d.
+    double pair_d = moved.first + moved.second;
     // Without walls only pair distances matter: the displacement other than the pile's rigid motion
     // since the build bounds them as well (RigidMotionFit.hpp), and a spinning pile keeps its list.
-    if ( _params.walls.empty() && 2.0 * d >= _cells.skin )
+    if ( _params.walls.empty() && pair_d >= _cells.skin )
     {
-        const RigidMotion motion = _fit.fit( space, x0, x, p.size() );
+        const RigidMotion motion = _fit.fit( space, _x_built, p.x, p.size() );
         if ( motion.valid )
-            d = std::min( d, RigidMotionFit<ExecSpace>::maxResidual( space, x0, x, p.size(), motion ) );
+        {
+            const TwoLargest r = RigidMotionFit<ExecSpace>::largestResiduals( space, _x_built, p.x, p.size(), motion );
+            pair_d = std::min( pair_d, r.first + r.second );
+        }
     }
-    // Two particles approach by at most 2d, a particle and a wall by d + wall_d.
-    return 2.0 * d >= _cells.skin || d + wall_d >= _cells.skin;
+    return pair_d >= _cells.skin || ( !_params.walls.empty() && moved.first + wall_d >= _cells.skin );
 }
 
 template <class ExecSpace>

@@ -4,7 +4,9 @@
 // A list built at positions x0 holds every pair within r_i + r_j + skin; it stays complete while
 // no pair has approached by the skin. Distances do not change under a rigid motion, so for any
 // rotation R and points c0, c the mapped positions y_i = R^T (x_i - c) + c0 have the same pair
-// distances as x_i, and two particles have approached by at most 2 max_i |y_i - x0_i|. With R = I
+// distances as x_i, and two particles i != j have approached by at most |y_i - x0_i| + |y_j - x0_j|,
+// so by at most the sum of the two largest of these (not twice the largest: one sphere that
+// lifted off and flies past the skin while the pile holds still keeps the list twice as long). With R = I
 // that is the plain displacement test; with the best-fit rotation of the particles since the build
 // (Kabsch: the polar factor of sum (x0_i - c0)(x_i - c)^T, c0 and c the centroids) a pile spinning
 // as a body no longer rebuilds every few steps because its surface sweeps through the skin
@@ -17,8 +19,56 @@
 // count (docs/physics.md, "Determinism").
 #include "core/ParticleState.hpp"
 
+#include <cmath>
+
 namespace rubble
 {
+// The two largest of a set of values >= 0 (a reduction value: join by +=; first >= second).
+struct TwoLargest
+{
+    double first = 0.0, second = 0.0;
+    KOKKOS_INLINE_FUNCTION TwoLargest() = default;
+    KOKKOS_INLINE_FUNCTION static void insert( double& first, double& second, double v )
+    {
+        if ( v > first )
+        {
+            second = first;
+            first = v;
+        }
+        else if ( v > second )
+            second = v;
+    }
+    KOKKOS_INLINE_FUNCTION void add( double v ) { insert( first, second, v ); }
+    KOKKOS_INLINE_FUNCTION TwoLargest& operator+=( const TwoLargest& o )
+    {
+        add( o.first );
+        add( o.second );
+        return *this;
+    }
+    KOKKOS_INLINE_FUNCTION void operator+=( const volatile TwoLargest& o ) volatile
+    {
+        double a = first, b = second;
+        insert( a, b, o.first );
+        insert( a, b, o.second );
+        first = a;
+        second = b;
+    }
+};
+
+// The two largest |x_i - x0_i| over i < n (the plain displacement test's bound).
+template <class ExecSpace, class Vec3View>
+TwoLargest largestDisplacements( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n )
+{
+    TwoLargest d2;
+    Kokkos::parallel_reduce(
+        "rubble::largestDisplacements", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
+        KOKKOS_LAMBDA( const Index i, TwoLargest& acc ) { acc.add( norm2( load3( x, i ) - load3( x0, i ) ) ); }, d2 );
+    TwoLargest d;
+    d.first = std::sqrt( d2.first );
+    d.second = std::sqrt( d2.second );
+    return d;
+}
+
 struct RigidMotion
 {
     double R[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }; // x - c ~ R (x0 - c0)
@@ -41,9 +91,15 @@ struct RigidMotionFit
     // The best-fit rigid motion taking x0(0..n-1) to x(0..n-1).
     RigidMotion fit( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n );
 
-    // max_i |R^T (x_i - c) - (x0_i - c0)|: how far a particle moved other than with the body.
+    // The two largest |R^T (x_i - c) - (x0_i - c0)|: how far particles moved other than with the body.
+    static TwoLargest largestResiduals( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n,
+                                        const RigidMotion& motion );
+    // The largest of them.
     static double maxResidual( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n,
-                               const RigidMotion& motion );
+                               const RigidMotion& motion )
+    {
+        return largestResiduals( space, x0, x, n, motion ).first;
+    }
 
     Kokkos::View<double* [18], MemSpace> _blocks; // per block: s0[3], s[3], m[9], and the reference point o
 };

@@ -226,6 +226,45 @@ TEST( ContactDetection, ARigidlyTurningPileKeepsItsListAndFindsEveryContactWhenI
     EXPECT_GT( rig.solver.stats().builds, builds0 + 1 );
 }
 
+TEST( ContactDetection, OneSphereFlyingThroughTheSkinKeepsTheListTwiceAsLong )
+{
+    // A pile turning rigidly while one surface sphere (lifted off, as at T_c1) flies into the
+    // pile at 0.04 m per frame through a skin of 0.3 m. Two spheres approach by at most the sum of
+    // their displacements, so the list lasts until that one sphere has moved a whole skin (the
+    // sum of the two largest movers), not half of it (twice the largest): <= 1.2/0.3 + 1 builds
+    // over 30 frames where the old bound needed ~8. Every frame finds exactly the contacts of an
+    // O(N^2) search, including the flyer's as it lands on the others.
+    HostState h = polydisperse( 800, 0.5, 2.0, 22.0, 4 );
+    const double skin = 0.3;
+    ContactRig rig( h, params( 1e6, skin ) );
+    Vec3 centroid;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        centroid += ( 1.0 / h.numOwned() ) * load3( h.x, i );
+    Index flyer = 0;
+    for ( Index i = 0; i < h.numOwned(); ++i )
+        if ( norm( load3( h.x, i ) - centroid ) > norm( load3( h.x, flyer ) - centroid ) )
+            flyer = i;
+    const Vec3 inwards = ( 1.0 / norm( centroid - load3( h.x, flyer ) ) ) * ( centroid - load3( h.x, flyer ) );
+    const std::size_t builds0 = rig.solver.stats().builds;
+    const Vec3 u = Vec3( 1.0, 2.0, 2.0 ) * ( 1.0 / 3.0 ), pivot( 10.0, -4.0, 7.0 );
+    HostState moved = h;
+    std::size_t flyer_contacts = 0;
+    for ( int k = 1; k <= 30; ++k )
+    {
+        store3( moved.x, flyer, load3( moved.x, flyer ) + 0.04 * inwards );
+        placeRigidly( rig, moved, rotationMatrix( 0.02 * k * u ), pivot, Vec3( 0.05 * k, 0.0, -0.02 * k ) );
+        rig.forces( 0.0 );
+        const auto expected = touchingBruteForce( rig.host() );
+        ASSERT_EQ( touchingFound( rig.solver ), expected ) << "frame " << k;
+        flyer_contacts = 0;
+        for ( const auto& [a, b] : expected )
+            flyer_contacts += ( a == h.id( flyer ) || b == h.id( flyer ) ) ? 1 : 0;
+    }
+    EXPECT_GT( flyer_contacts, 0u ) << "the flyer must have landed on the pile";
+    EXPECT_GE( rig.solver.stats().builds, builds0 + 3 );
+    EXPECT_LE( rig.solver.stats().builds, builds0 + 5 );
+}
+
 TEST( ContactDetection, GrowingListsNeverDropAContact )
 {
     // Start sparse, then squeeze everything into a small box: the lists grow by their counts.

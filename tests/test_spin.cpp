@@ -14,6 +14,7 @@
 #include "core/app/run/RunDriver.hpp"
 #include "core/app/run/SpinLimits.hpp"
 #include "core/app/run/SpinPath.hpp"
+#include "kernels/RigidBody.hpp"
 
 #include "SpinRig.hpp"
 #include "TestHelpers.hpp"
@@ -45,6 +46,54 @@ TEST( SpinPath, Table5PathOne )
     EXPECT_DOUBLE_EQ( t.periodHours( 50 ), 3.5 );
     EXPECT_DOUBLE_EQ( t.omega( 300 ), 2 * units::pi / ( 3 * 3600 ) );
     EXPECT_THROW( SpinPath( { 0, 0 }, { 4, 3 }, "bad" ), InputError );
+}
+
+// The spin control's one-pass shed-and-sum (kernels/RigidBody.hpp) gives the membership, the count
+// and the 17 body sums of updateMembership followed by sumBody, to the bit.
+TEST( RigidBody, ShedAndSumInOnePassEqualsTheTwoPasses )
+{
+    using Exec = Kokkos::DefaultExecutionSpace;
+    using Mem = Exec::memory_space;
+    const Index n = 5000;
+    HostState h( n );
+    std::uint64_t seed = 12345;
+    auto uniform = [&]
+    {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>( seed >> 11 ) * 0x1.0p-53 * 2.0 - 1.0;
+    };
+    auto member_h = Kokkos::View<std::uint8_t*, Kokkos::HostSpace>( "member", n );
+    for ( Index i = 0; i < n; ++i )
+    {
+        for ( int d = 0; d < 3; ++d )
+        {
+            h.x( i, d ) = 100.0 * uniform();
+            h.v( i, d ) = uniform();
+            h.omega( i, d ) = 0.01 * uniform();
+        }
+        h.mass( i ) = 2.0 + uniform();
+        h.inertia( i ) = 5.0 + uniform();
+        member_h( i ) = i % 7 != 0; // some already shed
+    }
+    const ParticleState<Mem> s = copyState<Mem>( h );
+    const Vec3 c( 3.0, -2.0, 1.0 );
+    const double r_shed = 120.0; // past it: the corners of the cube
+    auto two = Kokkos::View<std::uint8_t*, Mem>( "two", n ), one = Kokkos::View<std::uint8_t*, Mem>( "one", n );
+    Kokkos::deep_copy( two, member_h );
+    Kokkos::deep_copy( one, member_h );
+    const Index kept_two = updateMembership( Exec(), s, two, c, r_shed );
+    const BodySums sums_two = sumBody( Exec(), s, Kokkos::View<const std::uint8_t*, Mem>( two ) );
+    Index kept_one = 0;
+    const BodySums sums_one = shedAndSumBody( Exec(), s, one, c, r_shed, kept_one );
+    EXPECT_EQ( kept_one, kept_two );
+    EXPECT_GT( kept_two, n / 2 );
+    EXPECT_LT( kept_two, Index( n * 6 / 7 ) - 100 ) << "some members must be shed by the call";
+    for ( int k = 0; k < 17; ++k )
+        EXPECT_EQ( sums_one.v[k], sums_two.v[k] ) << "sum " << k;
+    const auto two_h = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), two );
+    const auto one_h = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), one );
+    for ( Index i = 0; i < n; ++i )
+        ASSERT_EQ( one_h( i ), two_h( i ) ) << i;
 }
 
 TEST( SpinController, HoldsThePeriodOnThePathAndRestartsBitwise )

@@ -90,19 +90,21 @@ Index SpinController::updateDomainMembership( const State& p )
     return _n_members - static_cast<Index>( all.size() );
 }
 
-void SpinController::measure( const State& p )
+BodySums SpinController::sumMembers( const State& p ) const
 {
     BodySums sums;
     if ( !_ranks )
-        sums = sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
-    else
-    {
-        const BodySums local = sumBody( Exec(), ownParticles( p ), Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
-        const std::vector<double> all = _ranks->allgather( std::vector<double>( local.v, local.v + 17 ) );
-        for ( std::size_t k = 0; k + 17 <= all.size(); k += 17 )
-            for ( int q = 0; q < 17; ++q )
-                sums.v[q] += all[k + q];
-    }
+        return sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
+    const BodySums local = sumBody( Exec(), ownParticles( p ), Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
+    const std::vector<double> all = _ranks->allgather( std::vector<double>( local.v, local.v + 17 ) );
+    for ( std::size_t k = 0; k + 17 <= all.size(); k += 17 )
+        for ( int q = 0; q < 17; ++q )
+            sums.v[q] += all[k + q];
+    return sums;
+}
+
+void SpinController::measure( const BodySums& sums )
+{
     const BodyFrame f = bodyFrame( sums.v );
     _centre = f.centre;
     // Largest-moment axis, its sign continuous with the previous axis.
@@ -119,10 +121,19 @@ void SpinController::apply( const State& p, double t, double dt )
 {
     if ( _n_members == 0 )
         return;
-    _n_members = _ranks ? updateDomainMembership( p ) : updateMembership( Exec(), p, _member, _centre, _shed_radius );
+    // Shed the members past the shed radius, then measure the rest (one pass on one rank).
+    BodySums sums;
+    if ( _ranks )
+    {
+        _n_members = updateDomainMembership( p );
+        if ( _n_members > 0 )
+            sums = sumMembers( p );
+    }
+    else
+        sums = shedAndSumBody( Exec(), p, _member, _centre, _shed_radius, _n_members );
     if ( _n_members == 0 )
         return;
-    measure( p );
+    measure( sums );
     if ( _disrupted )
     {
         _rotation = matmul( rotationMatrix( dt * _omega_measured ), _rotation );

@@ -20,6 +20,7 @@
 #include "core/Comm.hpp"
 #include "core/Config.hpp"
 #include "core/Snapshot.hpp"
+#include "kernels/RigidBody.hpp" // BodySums
 
 #include <array>
 #include <string>
@@ -70,7 +71,8 @@ class SpinController
     void restoreFrom( const CheckpointState& c, const HostState& h );
 
   private:
-    void measure( const State& p );
+    BodySums sumMembers( const State& p ) const; // the members' BodySums (all ranks)
+    void measure( const BodySums& sums );        // centre, axis and spin from them
     Index updateDomainMembership( const State& p );
     State ownParticles( const State& p ) const;
     const Comm* _ranks = nullptr;           // a domain-decomposed run
