@@ -90,11 +90,9 @@ Index SpinController::updateDomainMembership( const State& p )
     return _n_members - static_cast<Index>( all.size() );
 }
 
-BodySums SpinController::sumMembers( const State& p ) const
+BodySums SpinController::sumDomainMembers( const State& p ) const
 {
     BodySums sums;
-    if ( !_ranks )
-        return sumBody( Exec(), p, Kokkos::View<const std::uint8_t*, Mem>( _member ) );
     const BodySums local = sumBody( Exec(), ownParticles( p ), Kokkos::View<const std::uint8_t*, Mem>( _mine ) );
     const std::vector<double> all = _ranks->allgather( std::vector<double>( local.v, local.v + 17 ) );
     for ( std::size_t k = 0; k + 17 <= all.size(); k += 17 )
@@ -127,7 +125,7 @@ void SpinController::apply( const State& p, double t, double dt )
     {
         _n_members = updateDomainMembership( p );
         if ( _n_members > 0 )
-            sums = sumMembers( p );
+            sums = sumDomainMembers( p );
     }
     else
         sums = shedAndSumBody( Exec(), p, _member, _centre, _shed_radius, _n_members );

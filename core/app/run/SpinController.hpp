@@ -71,8 +71,8 @@ class SpinController
     void restoreFrom( const CheckpointState& c, const HostState& h );
 
   private:
-    BodySums sumMembers( const State& p ) const; // the members' BodySums (all ranks)
-    void measure( const BodySums& sums );        // centre, axis and spin from them
+    BodySums sumDomainMembers( const State& p ) const; // the members' BodySums over all ranks
+    void measure( const BodySums& sums );              // centre, axis and spin from them
     Index updateDomainMembership( const State& p );
     State ownParticles( const State& p ) const;
     const Comm* _ranks = nullptr;           // a domain-decomposed run
