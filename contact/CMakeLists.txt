@@ -4,9 +4,10 @@
 #   ContactHistoryStore: id-keyed history across rebuilds and checkpoints;  ContactGeometry and
 #   SpringDashpotSlider: what a model sees and the first model;  ContactForces: the generic kernels,
 #   templated on the model;  ContactSolver: runs them;  StiffnessAdvisor: k_N and dt from the load;
-#   RigidMotionFit: the rebuild test with the pile's rigid motion factored out.
+#   RigidMotionFit: the rebuild test with the pile's rigid motion factored out;  FlyerClearance: its
+#   clearance for the spheres that left the pile.
 add_library(rubble_contact CellList.cpp NeighbourList.cpp WallList.cpp ContactHistoryStore.cpp ContactSolver.cpp
-            StiffnessAdvisor.cpp RigidMotionFit.cpp)
+            StiffnessAdvisor.cpp RigidMotionFit.cpp FlyerClearance.cpp)
 target_link_libraries(rubble_contact PUBLIC rubble_core)
 rubble_project_warnings(rubble_contact)
 if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)

@@ -34,14 +34,21 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
     double pair_d = moved.first + moved.second;
     // Without walls only pair distances matter: the displacement other than the pile's rigid motion
     // since the build bounds them as well (RigidMotionFit.hpp), and a spinning pile keeps its list.
+    _have_motion = false;
     if ( _params.walls.empty() && pair_d >= _cells.skin )
     {
         const RigidMotion motion = _fit.fit( space, _x_built, p.x, p.size() );
+        _motion = motion;
+        _have_motion = true;
         if ( motion.valid )
         {
             const TwoLargest r = RigidMotionFit<ExecSpace>::largestResiduals( space, _x_built, p.x, p.size(), motion );
             pair_d = std::min( pair_d, r.first + r.second );
         }
+        // Spheres that left the pile may move by their own clearance (FlyerClearance.hpp).
+        if ( pair_d >= _cells.skin && _flyers.count() > 0 &&
+             _flyers.listHolds( space, _x_built, p.x, p.size(), motion, _cells.skin ) )
+            pair_d = 0.0;
     }
     return pair_d >= _cells.skin || ( !_params.walls.empty() && moved.first + wall_d >= _cells.skin );
 }
@@ -49,6 +56,8 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
 template <class ExecSpace>
 void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleState<MemSpace>& p, double t )
 {
+    // The same particles as at the last build, all of them here (no ghosts): flyers can be chosen.
+    const bool same_particles = _valid && p.numOwned() == _n_built && p.size() == _n_all_built;
     _pairs.releaseShares(); // (scratch until the next evaluation: not held beside the carried history)
     // History to carry: an imported checkpoint if one is pending, else the touching contacts now.
     _history.collect( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
@@ -68,6 +77,12 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
                        Kokkos::subview( _pairs.slots.active, Kokkos::make_pair( Index( 0 ), _pairs.slots.size ) ), 0 );
     Kokkos::deep_copy(
         space, Kokkos::subview( _wall_list.slots.active, Kokkos::make_pair( Index( 0 ), _wall_list.slots.size ) ), 0 );
+    if ( same_particles && _have_motion && p.size() == p.numOwned() )
+        _flyers.choose( space, _x_built, p.x, p.radius, p.size(), _motion, _cells.skin );
+    else
+        _flyers.clear();
+    _have_motion = false;
+    _stats.flyers = _flyers.count();
     if ( _x_built.extent( 0 ) != p.size() ) // (not reallocated at every build: no second copy at the peak)
         _x_built =
             Vec3View( Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::x_built" ), p.size() );

@@ -2,8 +2,9 @@
 // Contact detection and forces for spheres and walls (SPEC "Contact"), the solver that runs the
 // rooms of contact/:
 //
-//   build (when some particle moved more than half the skin, or the order changed; without walls,
-//   moved other than with the pile's best-fit rigid motion: RigidMotionFit.hpp):
+//   build (when two particles may have approached by the skin, or the order changed; without walls,
+//   by their motion other than the pile's best-fit rigid motion, RigidMotionFit.hpp, and with a
+//   clearance for the spheres that left the pile, FlyerClearance.hpp):
 //     CellList (hashed cells of 2 r_min + skin; coarser levels for a mixture) -> PairList (candidate
 //     pairs, CSR by owner and reverse CSR by partner; NeighbourList.hpp) -> WallList (particle-wall
 //     slots) -> history carried over by id pair (ContactHistoryStore).
@@ -17,6 +18,7 @@
 #include "CellList.hpp"
 #include "ContactForces.hpp"
 #include "ContactHistoryStore.hpp"
+#include "FlyerClearance.hpp"
 #include "NeighbourList.hpp"
 #include "RigidMotionFit.hpp"
 #include "SpringDashpotSlider.hpp"
@@ -51,6 +53,7 @@ struct ContactStats
     double max_overlap = 0.0; // m, pairs and walls
     double r_min = 0.0;       // smallest radius at the last build, m
     std::size_t builds = 0;   // neighbour-list builds so far
+    std::size_t flyers = 0;   // flyers of the last build's clearance test (FlyerClearance.hpp)
 };
 
 template <class ExecSpace>
@@ -127,6 +130,9 @@ class ContactSolver
     long _evaluations_since_build = 0;
     Vec3View _x_built;
     RigidMotionFit<ExecSpace> _fit; // the rebuild test's rigid motion since the build
+    RigidMotion _motion;            // the last test's fit (the next build chooses flyers by it)
+    bool _have_motion = false;
+    FlyerClearance<ExecSpace> _flyers; // the test's clearance of spheres that left the pile
 
     CellList<ExecSpace> _cells;
     PairList<ExecSpace> _pairs;

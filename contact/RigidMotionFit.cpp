@@ -138,25 +138,20 @@ RigidMotion RigidMotionFit<ExecSpace>::fit( const ExecSpace& space, const Vec3Vi
 
 template <class ExecSpace>
 TwoLargest RigidMotionFit<ExecSpace>::largestResiduals( const ExecSpace& space, const Vec3View& x0, const Vec3View& x,
-                                                        Index n, const RigidMotion& motion )
+                                                        Index n, const RigidMotion& motion,
+                                                        const Kokkos::View<const std::uint8_t*, MemSpace>& skip )
 {
     const RigidMotion f = motion; // (captured by value)
+    const bool skipping = skip.extent( 0 ) > 0;
     TwoLargest d2;
     Kokkos::parallel_reduce(
         "rubble::RigidMotionFit::largestResiduals", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index i, TwoLargest& acc ) {
-            const Vec3 b = load3( x, i ) - f.c;
-            // R^T b: column k of R dotted with b.
-            const Vec3 back( f.R[0][0] * b.x + f.R[1][0] * b.y + f.R[2][0] * b.z,
-                             f.R[0][1] * b.x + f.R[1][1] * b.y + f.R[2][1] * b.z,
-                             f.R[0][2] * b.x + f.R[1][2] * b.y + f.R[2][2] * b.z );
-            acc.add( norm2( back - ( load3( x0, i ) - f.c0 ) ) );
+            if ( !skipping || !skip( i ) )
+                acc.add( residual2( f, load3( x, i ), load3( x0, i ) ) );
         },
         d2 );
-    TwoLargest d;
-    d.first = std::sqrt( d2.first );
-    d.second = std::sqrt( d2.second );
-    return d;
+    return d2.roots();
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( RigidMotionFit )

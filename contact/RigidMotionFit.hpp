@@ -20,6 +20,7 @@
 #include "core/ParticleState.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace rubble
 {
@@ -39,6 +40,14 @@ struct TwoLargest
             second = v;
     }
     KOKKOS_INLINE_FUNCTION void add( double v ) { insert( first, second, v ); }
+    // The square roots (the reductions take squared distances).
+    TwoLargest roots() const
+    {
+        TwoLargest d;
+        d.first = std::sqrt( first );
+        d.second = std::sqrt( second );
+        return d;
+    }
     KOKKOS_INLINE_FUNCTION TwoLargest& operator+=( const TwoLargest& o )
     {
         add( o.first );
@@ -63,10 +72,7 @@ TwoLargest largestDisplacements( const ExecSpace& space, const Vec3View& x0, con
     Kokkos::parallel_reduce(
         "rubble::largestDisplacements", Kokkos::RangePolicy<ExecSpace>( space, 0, n ),
         KOKKOS_LAMBDA( const Index i, TwoLargest& acc ) { acc.add( norm2( load3( x, i ) - load3( x0, i ) ) ); }, d2 );
-    TwoLargest d;
-    d.first = std::sqrt( d2.first );
-    d.second = std::sqrt( d2.second );
-    return d;
+    return d2.roots();
 }
 
 struct RigidMotion
@@ -75,6 +81,18 @@ struct RigidMotion
     Vec3 c0, c;                                                 // centroids at the build and now
     bool valid = false; // false: too few particles or a degenerate (planar, collinear) set
 };
+
+// |R^T (x - c) - (x0 - c0)|^2: how far a particle moved other than with the body, squared (with the
+// default motion, R = I and c = c0 = 0, its plain displacement).
+KOKKOS_INLINE_FUNCTION double residual2( const RigidMotion& f, const Vec3& x, const Vec3& x0 )
+{
+    const Vec3 b = x - f.c;
+    // R^T b: column k of R dotted with b.
+    const Vec3 back( f.R[0][0] * b.x + f.R[1][0] * b.y + f.R[2][0] * b.z,
+                     f.R[0][1] * b.x + f.R[1][1] * b.y + f.R[2][1] * b.z,
+                     f.R[0][2] * b.x + f.R[1][2] * b.y + f.R[2][2] * b.z );
+    return norm2( back - ( x0 - f.c0 ) );
+}
 
 // The first-moment and cross-moment sums of n particle pairs (x0_i, x_i), relative to the
 // reference point o (which keeps the cancellation small): s0 = sum (x0 - o), s = sum (x - o),
@@ -91,9 +109,11 @@ struct RigidMotionFit
     // The best-fit rigid motion taking x0(0..n-1) to x(0..n-1).
     RigidMotion fit( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n );
 
-    // The two largest |R^T (x_i - c) - (x0_i - c0)|: how far particles moved other than with the body.
+    // The two largest |R^T (x_i - c) - (x0_i - c0)|: how far particles moved other than with the body;
+    // over the i with skip(i) == 0 where skip is not empty (FlyerClearance.hpp).
     static TwoLargest largestResiduals( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n,
-                                        const RigidMotion& motion );
+                                        const RigidMotion& motion,
+                                        const Kokkos::View<const std::uint8_t*, MemSpace>& skip = {} );
     // The largest of them.
     static double maxResidual( const ExecSpace& space, const Vec3View& x0, const Vec3View& x, Index n,
                                const RigidMotion& motion )

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <vector>
 
@@ -232,8 +233,9 @@ TEST( ContactDetection, OneSphereFlyingThroughTheSkinKeepsTheListTwiceAsLong )
     // pile at 0.04 m per frame through a skin of 0.3 m. Two spheres approach by at most the sum of
     // their displacements, so the list lasts until that one sphere has moved a whole skin (the
     // sum of the two largest movers), not half of it (twice the largest): <= 1.2/0.3 + 1 builds
-    // over 30 frames where the old bound needed ~8. Every frame finds exactly the contacts of an
-    // O(N^2) search, including the flyer's as it lands on the others.
+    // over 30 frames where the old bound needed ~8 (and with the flyer's clearance, the next test,
+    // fewer still; at least one, since the flyer lands on spheres the first list lacks). Every frame
+    // finds exactly the contacts of an O(N^2) search, including the flyer's as it lands on the others.
     HostState h = polydisperse( 800, 0.5, 2.0, 22.0, 4 );
     const double skin = 0.3;
     ContactRig rig( h, params( 1e6, skin ) );
@@ -261,8 +263,58 @@ TEST( ContactDetection, OneSphereFlyingThroughTheSkinKeepsTheListTwiceAsLong )
             flyer_contacts += ( a == h.id( flyer ) || b == h.id( flyer ) ) ? 1 : 0;
     }
     EXPECT_GT( flyer_contacts, 0u ) << "the flyer must have landed on the pile";
-    EXPECT_GE( rig.solver.stats().builds, builds0 + 3 );
+    EXPECT_GE( rig.solver.stats().builds, builds0 + 1 );
     EXPECT_LE( rig.solver.stats().builds, builds0 + 5 );
+}
+
+TEST( ContactDetection, SpheresFlyingFarFromThePileKeepTheListForTheirClearance )
+{
+    // A pile turning rigidly while five of its spheres fly at 0.05-0.1 m per frame, far from it
+    // (as shed spheres do past T_c1), through a skin of 0.3 m: two outwards for ever, two towards
+    // each other until they touch, one onto the pile. The two-largest test rebuilds about every
+    // 1.5 frames here; with a clearance per flyer (FlyerClearance.hpp) the list lasts until a
+    // flyer's own gap is used up. Every frame finds exactly the contacts of an O(N^2) search, so a
+    // clearance that missed the flyer-flyer or the flyer-pile pairs fails here.
+    HostState h = polydisperse( 800, 0.5, 2.0, 22.0, 4 );
+    const double skin = 0.3;
+    const double rc = h.radius( 2 ), rd = h.radius( 3 );
+    const std::array<Vec3, 5> start = { Vec3( 41.0, 11.0, 11.0 ), Vec3( 11.0, 41.0, 11.0 ),
+                                        Vec3( 10.0 - rc, 11.0, 41.0 ), Vec3( 12.0 + rd, 11.0, 41.0 ),
+                                        Vec3( -4.0, 11.0, 11.0 ) };
+    std::array<Vec3, 5> step = { Vec3( 0.1, 0.0, 0.0 ), Vec3( 0.0, 0.1, 0.0 ), Vec3( 0.05, 0.0, 0.0 ),
+                                 Vec3( -0.05, 0.0, 0.0 ), Vec3( 0.1, 0.0, 0.0 ) };
+    for ( Index f = 0; f < 5; ++f )
+        store3( h.x, f, start[f] );
+    ContactRig rig( h, params( 1e6, skin ) );
+    const std::size_t builds0 = rig.solver.stats().builds;
+    const Vec3 u = Vec3( 1.0, 2.0, 2.0 ) * ( 1.0 / 3.0 ), pivot( 10.0, -4.0, 7.0 );
+    HostState moved = h;
+    std::size_t most_flyers = 0;
+    for ( int k = 1; k <= 100; ++k )
+    {
+        for ( Index f = 0; f < 5; ++f )
+        {
+            // A flyer stops once it overlaps another sphere by 0.05 m (it has landed).
+            double gap = 1e300;
+            for ( Index j = 0; j < moved.numOwned(); ++j )
+                if ( j != f )
+                    gap = std::min( gap, norm( load3( moved.x, f ) - load3( moved.x, j ) ) - moved.radius( f ) -
+                                             moved.radius( j ) );
+            if ( gap < -0.05 )
+                step[f] = Vec3();
+            store3( moved.x, f, load3( moved.x, f ) + step[f] );
+        }
+        placeRigidly( rig, moved, rotationMatrix( 0.02 * k * u ), pivot, Vec3( 0.05 * k, 0.0, -0.02 * k ) );
+        rig.forces( 0.0 );
+        ASSERT_EQ( touchingFound( rig.solver ), touchingBruteForce( rig.host() ) ) << "frame " << k;
+        most_flyers = std::max( most_flyers, rig.solver.stats().flyers );
+    }
+    EXPECT_EQ( norm( step[2] ) + norm( step[3] ) + norm( step[4] ), 0.0 ) << "three flyers must have landed";
+    EXPECT_GE( most_flyers, 5u );
+    const std::size_t builds = rig.solver.stats().builds - builds0;
+    EXPECT_GE( builds, 3u );
+    EXPECT_LE( builds, 12u ) << "the two-largest test alone needs ~60";
+    std::printf( "list builds over 100 frames: %zu\n", builds );
 }
 
 TEST( ContactDetection, GrowingListsNeverDropAContact )

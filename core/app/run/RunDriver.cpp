@@ -224,9 +224,10 @@ class Simulation
                           double( _domain->ghostsTotal() ) / double( std::max<Index>( _domain->total(), 1 ) ),
                           _domain->ghostsMax() );
         if ( _forces->contactStats() )
-            std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps)\n",
+            std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps; %zu flyers at the last)\n",
                           static_cast<unsigned long long>( s.list_builds ),
-                          s.list_builds > 0 ? double( s.steps ) / double( s.list_builds ) : double( s.steps ) );
+                          s.list_builds > 0 ? double( s.steps ) / double( s.list_builds ) : double( s.steps ),
+                          _forces->contactStats()->flyers );
     }
 
     void startFresh()
