@@ -40,15 +40,16 @@ bool ContactSolver<ExecSpace>::needsRebuild( const ExecSpace& space, const Parti
         const RigidMotion motion = _fit.fit( space, _x_built, p.x, p.size() );
         _motion = motion;
         _have_motion = true;
+        // Spheres that left the pile may move by their own clearance (FlyerClearance.hpp). Its test
+        // holds wherever the two largest residuals' does (its rest is a subset of all), so it alone
+        // takes the residual pass.
+        if ( _flyers.count() > 0 )
+            return !_flyers.listHolds( space, _x_built, p.x, p.size(), motion, _cells.skin );
         if ( motion.valid )
         {
             const TwoLargest r = RigidMotionFit<ExecSpace>::largestResiduals( space, _x_built, p.x, p.size(), motion );
             pair_d = std::min( pair_d, r.first + r.second );
         }
-        // Spheres that left the pile may move by their own clearance (FlyerClearance.hpp).
-        if ( pair_d >= _cells.skin && _flyers.count() > 0 &&
-             _flyers.listHolds( space, _x_built, p.x, p.size(), motion, _cells.skin ) )
-            pair_d = 0.0;
     }
     return pair_d >= _cells.skin || ( !_params.walls.empty() && moved.first + wall_d >= _cells.skin );
 }

@@ -108,6 +108,8 @@ void FlyerClearance<ExecSpace>::choose( const ExecSpace& space, const Vec3View& 
             at( k, 3 ) = r( a );
         } );
     auto h = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), at );
+    auto hc = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _clearance );
+    _clearance_host.assign( hc.data(), hc.data() + passing ); // (read at every test until the next build)
     _pair_gap.assign( std::size_t( passing ) * passing, kInf );
     for ( Index a = 0; a < passing; ++a )
         for ( Index b = 0; b < passing; ++b )
@@ -136,11 +138,10 @@ bool FlyerClearance<ExecSpace>::listHolds( const ExecSpace& space, const Vec3Vie
             residual( k ) = Kokkos::Experimental::sqrt( residual2( f, load3( x, a ), load3( x0, a ) ) );
         } );
     auto d = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _residual );
-    auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _clearance );
     TwoLargest rest = others; // the non-flyers, and below the flyers not cleared
     for ( Index a = 0; a < _count; ++a )
     {
-        bool cleared = d( a ) + others.first < c( a );
+        bool cleared = d( a ) + others.first < _clearance_host[a];
         for ( Index b = 0; b < _count && cleared; ++b )
             cleared = d( a ) + d( b ) < _pair_gap[std::size_t( a ) * _count + b];
         if ( !cleared )

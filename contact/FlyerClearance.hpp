@@ -56,6 +56,7 @@ struct FlyerClearance
     Kokkos::View<std::uint8_t*, MemSpace> _is_flyer; // per particle, 1 for a flyer
     Kokkos::View<Index*, MemSpace> _flyers;          // kMaxFlyers slots, _count used
     ScalarView _clearance;                           // c_f (the largest double: no non-flyer the list lacks)
+    std::vector<double> _clearance_host;             // the same, on the host for the tests
     ScalarView _residual;                            // d_f at the last test (scratch)
     std::vector<double> _pair_gap;                   // g_ff', count x count (+inf: listed, or f = f')
     Index _count = 0;
