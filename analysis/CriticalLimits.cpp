@@ -245,6 +245,30 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     return v;
 }
 
+std::string creepTrendsCsvHeader()
+{
+    return "theta_max_change_deg,theta_max_t,eta_b_change,eta_b_t,coordination_change,coordination_t";
+}
+
+std::string creepTrendsCsv( const CreepVerdict& v )
+{
+    char buf[200];
+    std::snprintf( buf, sizeof buf, "%.4g,%.3g,%.4g,%.3g,%.4g,%.3g", v.theta_max.change, v.theta_max.t, v.eta_b.change,
+                   v.eta_b.t, v.coordination.change, v.coordination.t );
+    return buf;
+}
+
+std::string creepTrendsText( const CreepVerdict& v, const CreepTestOptions& o )
+{
+    char buf[300];
+    std::snprintf( buf, sizeof buf,
+                   "theta_max %+.3g deg (t %.3g; floor %g), eta_B %+.3g (t %.3g; floor %g), coordination number "
+                   "%+.3g (t %.3g; floor %g)",
+                   v.theta_max.change, v.theta_max.t, o.theta_floor_deg, v.eta_b.change, v.eta_b.t, o.eta_floor,
+                   v.coordination.change, v.coordination.t, o.coordination_floor );
+    return buf;
+}
+
 KappaFit fitKappa( const std::vector<double>& rho, const std::vector<double>& omega, double period_h )
 {
     KappaFit f;

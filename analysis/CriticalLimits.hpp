@@ -53,6 +53,14 @@ struct CreepTestOptions
     bool eta_events = false;
 };
 
+// The verdict's three trends as CSV fields, the change over the analysed part and its t for
+// theta_max (deg), eta_B and the coordination number, so that a stable hold shows how far below its
+// floors it was (creepTrendsCsvHeader: the column names, without a leading comma).
+std::string creepTrendsCsvHeader();
+std::string creepTrendsCsv( const CreepVerdict& v );
+// The same as one line of text, each with its floor: "theta_max +0.12 deg (t 1.3; floor 0.5), ...".
+std::string creepTrendsText( const CreepVerdict& v, const CreepTestOptions& o = CreepTestOptions() );
+
 Trend blockTrend( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
 StepFit bestFall( const std::vector<double>& t, const std::vector<double>& y, int blocks, double floor );
 

@@ -18,6 +18,7 @@ change hands many times and their springs must follow them. Cases:
   limits    (with --limits) the whole demo spin-up: T_c1 and T_c2 on 2 ranks equal 1 rank's, in both
             decompositions
 Usage: test_mpi_ranks.py RUBBLE MPIEXEC SCRATCH_DIR [--limits]"""
+import csv
 import os
 import re
 import shutil
@@ -174,6 +175,30 @@ if not only_limits and not domain_spin_check():
     failed = True
 
 
+# holds.csv's trend columns (the creep test's changes over the hold and their t) are measurements of noise on
+# a stable hold: the domain-decomposed run is 1 rank's only to round-off, so a trend of 1e-9 may differ in every
+# digit. The changes are compared within 1% of their floors (CreepTestOptions); t is not compared.
+TREND_FLOORS = {"theta_max_change_deg": 0.5, "eta_b_change": 2e-4, "coordination_change": 0.02}
+
+
+def holds_rows(path):
+    return list(csv.DictReader(open(path)))
+
+
+def holds_differ(a, b):
+    if len(a) != len(b):
+        return [f"{len(a)} rows against {len(b)}"]
+    problems = []
+    for ra, rb in zip(a, b):
+        for key in ra:
+            if key in TREND_FLOORS:
+                if abs(float(ra[key]) - float(rb[key])) > 0.01 * TREND_FLOORS[key]:
+                    problems.append(f"{ra['period_h']} h {key}: {ra[key]} against {rb[key]}")
+            elif not key.endswith("_t") and ra[key] != rb[key]:
+                problems.append(f"{ra['period_h']} h {key}: {ra[key]!r} against {rb[key]!r}")
+    return problems
+
+
 def study_check():
     """The tiny study, every spin-up and hold on 2 ranks (rubble study --ranks-per-job 2): the same tables."""
     study = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs", "studies", "tiny.toml")
@@ -186,13 +211,17 @@ def study_check():
         if p.returncode != 0:
             print(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-3000:]}")
             return False
-        tables[label] = [open(os.path.join(d, f)).read() for f in ("table.csv", "holds.csv")]
+        tables[label] = (open(os.path.join(d, "table.csv")).read(), holds_rows(os.path.join(d, "holds.csv")))
     for ranks in (2, "2-domain"):
-        if tables[1] != tables[ranks]:
-            print(f"FAIL: the tiny study's table.csv/holds.csv with {ranks} ranks per job differ from 1 rank's")
+        if tables[1][0] != tables[ranks][0]:
+            print(f"FAIL: the tiny study's table.csv with {ranks} ranks per job differs from 1 rank's")
             return False
-    print("PASS: the tiny study with 2 ranks per job (replicated, and domain-decomposed): table.csv and holds.csv "
-          "identical to 1 rank's")
+        problems = holds_differ(tables[1][1], tables[ranks][1])
+        if problems:
+            print(f"FAIL: the tiny study's holds.csv with {ranks} ranks per job differs from 1 rank's: " + "; ".join(problems[:5]))
+            return False
+    print("PASS: the tiny study with 2 ranks per job (replicated, and domain-decomposed): table.csv identical to 1 "
+          "rank's, holds.csv's verdicts and reasons identical and its trends within 1% of their floors")
     return True
 
 

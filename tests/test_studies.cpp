@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 using namespace rubble;
 
@@ -435,4 +436,31 @@ TEST( ContinuumTheory, LowerLimitLiesBelowTheUpperLimit )
     }
     // Stronger material, later yield.
     EXPECT_LT( kappaLowerCentreYield( 0.4 ), kappaLowerCentreYield( 0.6 ) );
+}
+
+TEST( CreepTest, EveryVerdictGivesItsTrendsWithTheirFloors )
+{
+    // A stable hold says how far below its floors it was: eta_B falling by 1e-4 over the hold (2/3 of
+    // it, ~6.7e-5, analysed: a third of the 2e-4 floor) is stable, and its trend fields carry that fall.
+    const Hold h = hold( 12, 0, -1e-4, 0 );
+    const CreepVerdict v = creepTest( h.t, h.theta, h.eta, h.cn );
+    EXPECT_FALSE( v.creeping ) << v.reason;
+    const double analysed_s = 20000.0 * 2 / 3;
+    EXPECT_NEAR( v.eta_b.change, -6.7e-5, 4 * v.eta_b.stderr_slope * analysed_s ); // within 4 standard errors
+    EXPECT_LT( 4 * v.eta_b.stderr_slope * analysed_s, 2e-4 );                      // ... which are below the floor
+    EXPECT_EQ( creepTrendsCsvHeader(),
+               "theta_max_change_deg,theta_max_t,eta_b_change,eta_b_t,coordination_change,coordination_t" );
+    std::vector<double> fields;
+    std::stringstream csv( creepTrendsCsv( v ) );
+    for ( std::string f; std::getline( csv, f, ',' ); )
+        fields.push_back( std::stod( f ) );
+    ASSERT_EQ( fields.size(), 6u );
+    EXPECT_NEAR( fields[0], v.theta_max.change, 1e-3 * std::abs( v.theta_max.change ) + 1e-12 );
+    EXPECT_NEAR( fields[2], v.eta_b.change, 1e-3 * std::abs( v.eta_b.change ) );
+    EXPECT_NEAR( fields[3], v.eta_b.t, 1e-2 * std::abs( v.eta_b.t ) );
+    EXPECT_NEAR( fields[4], v.coordination.change, 1e-3 * std::abs( v.coordination.change ) + 1e-12 );
+    const std::string text = creepTrendsText( v );
+    EXPECT_NE( text.find( "floor 0.0002" ), std::string::npos ) << text;
+    EXPECT_NE( text.find( "floor 0.5" ), std::string::npos ) << text;
+    EXPECT_NE( text.find( "floor 0.02" ), std::string::npos ) << text;
 }

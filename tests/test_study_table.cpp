@@ -117,3 +117,29 @@ TEST( StudyTable, FailureModeIsTheFirstEventOfTheSpinUp )
     EXPECT_EQ( firstFailureMode( 2.0e5, NAN, 2.0e5 ), "surface shedding" ); // shedding as it disrupts
     EXPECT_EQ( firstFailureMode( NAN, 2.0e5, 2.0e5 ), "interior dilation" );
 }
+
+TEST( StudyTable, HoldsCsvCarriesEveryHoldsTrends )
+{
+    // holds.csv gives each hold's length and the creep test's trends beside the verdict, so that a stable
+    // hold shows its margin to the floors (issue 14: a T_c3 that moves with the hold length).
+    const StudySpec spec = tableStudy( "study_table_trends" );
+    CaseResult r = finishedCase( "A", 2100 );
+    HoldResult h;
+    h.mark_h = 2.43;
+    h.branch_time_s = 258527.0;
+    h.hold_s = 59927.0;
+    h.reason = "no significant trend";
+    h.verdict.eta_b.change = -1.4e-4;
+    h.verdict.eta_b.t = -3.2;
+    h.verdict.theta_max.change = 0.25;
+    h.verdict.coordination.change = -0.0259;
+    r.holds.push_back( h );
+    writeStudyTables( spec, { r }, true );
+    std::ifstream in( std::filesystem::path( spec.dir ) / "holds.csv" );
+    std::string header, row;
+    std::getline( in, header );
+    std::getline( in, row );
+    EXPECT_EQ( header, "case,period_h,branch_time_s,verdict,reason,hold_s,theta_max_change_deg,theta_max_t,"
+                       "eta_b_change,eta_b_t,coordination_change,coordination_t" );
+    EXPECT_EQ( row, "A,2.4300,258527,stable,no significant trend,59927,0.25,0,-0.00014,-3.2,-0.0259,0" );
+}

@@ -98,9 +98,9 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
     if ( hold >= 0 )
     {
         const HoldCreep h = holdCreepTest( file, hold );
-        std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: %s\n",
-                       h.period_h, h.duration_s, h.verdict.creeping ? "CREEPING" : "stable", h.verdict.reason.c_str() );
-        out += buf;
+        std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: ", h.period_h,
+                       h.duration_s, h.verdict.creeping ? "CREEPING" : "stable" );
+        out += buf + h.verdict.reason + "\n  trends over the analysed hold: " + creepTrendsText( h.verdict ) + "\n";
     }
     return out;
 }

@@ -111,12 +111,16 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
                  fmt( "%.4f", r.intact_to_period_h ) + "," + csvField( checks ) + "\n";
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
-                       "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "\n";
+                       "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "," +
+                       fmt( "%.6g", h.hold_s ) + "," + creepTrendsCsv( h.verdict ) + "\n";
         for ( const auto& k : r.checks )
             t.checks += csvField( r.name ) + "," + k.variant + "," + fmt( "%.4f", k.mark_h ) + "," +
                         ( k.search_creeping ? "creeping" : "stable" ) + "," +
                         ( k.done ? ( k.result.creeping ? "creeping" : "stable" ) : "running" ) + "," +
-                        ( k.done ? ( k.agrees() ? "yes" : "no" ) : "" ) + "," + csvField( k.result.reason ) + "\n";
+                        ( k.done ? ( k.agrees() ? "yes" : "no" ) : "" ) + "," + csvField( k.result.reason ) + "," +
+                        ( k.done ? fmt( "%.6g", k.result.hold_s ) + "," + creepTrendsCsv( k.result.verdict )
+                                 : std::string( ",,,,,," ) ) +
+                        "\n";
     }
     return t;
 }
@@ -284,12 +288,14 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h,tc3_checks\n" +
             rows.csv );
-    writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason\n" + rows.holds );
+    writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason,hold_s," +
+                                                             creepTrendsCsvHeader() + "\n" + rows.holds );
     const bool checked =
         std::any_of( results.begin(), results.end(), []( const CaseResult& r ) { return !r.checks.empty(); } );
     if ( checked )
         writeTextFileAtomic( ( dir / "checks.csv" ).string(),
-                             "case,check,period_h,search_verdict,check_verdict,agrees,reason\n" + rows.checks );
+                             "case,check,period_h,search_verdict,check_verdict,agrees,reason,hold_s," +
+                                 creepTrendsCsvHeader() + "\n" + rows.checks );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
     writeTextFileAtomic( ( dir / "theory.csv" ).string(), theoryCsv() );
     if ( !kappa.md.empty() )

@@ -91,6 +91,8 @@ HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s,
     r.creeping = c.disrupted || c.verdict.creeping;
     r.disrupted = c.disrupted;
     r.reason = c.disrupted ? "disrupted during the hold" : c.verdict.reason;
+    r.hold_s = c.duration_s;
+    r.verdict = c.verdict;
     return r;
 }
 

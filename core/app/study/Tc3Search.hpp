@@ -3,6 +3,8 @@
 // what is on disk: the branch checkpoints a spin-up listed (branches.csv), the creep verdict of a
 // finished hold, and the rounds of marks to hold next from the verdicts so far. StudyPlan turns the
 // rounds into hold jobs.
+#include "analysis/CriticalLimits.hpp"
+
 #include <cstddef>
 
 #include <string>
@@ -30,6 +32,8 @@ struct HoldResult
     bool creeping = false;
     bool disrupted = false; // the body disrupted during the hold (creeping beyond doubt)
     std::string reason;
+    double hold_s = 0;    // how long it was held (the rows from the branch on)
+    CreepVerdict verdict; // the creep test's trends (holds.csv writes them for every hold)
 };
 
 // A hold's verdict as the search reads it (nextSearchRound, searchBracket).
