@@ -635,17 +635,44 @@ TEST( Tc3Checks, TheSummarySaysWhichWayTheBoundaryMoves )
     std::vector<Tc3Check> moved = same;
     moved[1].result.creeping = false; // dt/2 holds the shorter mark: the boundary is lower
     moved[2].result.creeping = true;  // the longer hold creeps at T_c3: the boundary is higher
-    EXPECT_EQ( tc3CheckSummary( moved ), "dt2: 2.3100 h stable (search: creeping), T_c3 <= 2.3100 h; "
-                                         "long: 2.3200 h creeping (search: stable), T_c3 > 2.3200 h" );
+    EXPECT_EQ( tc3CheckSummary( moved ), "dt2: 2.3100 h stable (search: creeping): T_c3 <= 2.3100 h; "
+                                         "long: 2.3200 h creeping (search: stable): T_c3 > 2.3200 h" );
+    // Followed to the boundary (nextCheckMark): the long hold creeps at 2.33 h too and holds at 2.34 h.
+    std::vector<Tc3Check> followed = moved;
+    followed.push_back( check( "long", 2.33, false, true ) );
+    followed.push_back( check( "long", 2.34, false, false ) );
+    EXPECT_EQ( tc3CheckSummary( followed ),
+               "dt2: 2.3100 h stable (search: creeping): T_c3 <= 2.3100 h; long: 2.3200 h creeping (search: stable), "
+               "2.3300 h creeping (search: stable): T_c3 2.3400 h (search: 2.3200 h)" );
     // Both of one check's verdicts flip: not resolved (PPC at Delta t / 2: 2.36 h creeps, 2.35 h holds).
     std::vector<Tc3Check> both = same;
     both[0].result.creeping = true;
     both[1].result.creeping = false;
-    EXPECT_EQ( tc3CheckSummary( both ), "long: same verdicts; dt2: 2.3200 h creeping (search: stable), T_c3 > "
-                                        "2.3200 h, 2.3100 h stable (search: creeping), T_c3 <= 2.3100 h; both "
-                                        "verdicts flip: not resolved to one search step" );
+    EXPECT_EQ( tc3CheckSummary( both ), "long: same verdicts; dt2: 2.3100 h stable (search: creeping), 2.3200 h "
+                                        "creeping (search: stable): T_c3 > 2.3200 h; a stable mark below a creeping "
+                                        "one: not monotone" );
     moved[3].done = false;
     EXPECT_EQ( tc3CheckSummary( moved ), "running (3 of 4 done)" );
+}
+
+TEST( Tc3Checks, ACheckThatDisagreesFollowsTheBoundaryAMarkAtATime )
+{
+    // Marks 0..9 (2.30, 2.31, ... h); the search: creeping at 3, stable at 4 (T_c3).
+    using V = std::map<int, int>;
+    EXPECT_EQ( nextCheckMark( {}, 10, 6 ), -1 );
+    // Creeping at T_c3 too (a longer hold): one mark up at a time until a stable one is held.
+    EXPECT_EQ( nextCheckMark( V{ { 3, kCreeping }, { 4, kCreeping } }, 10, 6 ), 5 );
+    EXPECT_EQ( nextCheckMark( V{ { 3, kCreeping }, { 4, kCreeping }, { 5, kDisrupted } }, 10, 6 ), 6 );
+    EXPECT_EQ( nextCheckMark( V{ { 3, kCreeping }, { 4, kCreeping }, { 5, kStable } }, 10, 6 ), -1 );
+    // Stable one mark shorter (a smaller step): down until a creeping one; not below the first mark.
+    EXPECT_EQ( nextCheckMark( V{ { 3, kStable }, { 4, kStable } }, 10, 6 ), 2 );
+    EXPECT_EQ( nextCheckMark( V{ { 2, kCreeping }, { 3, kStable }, { 4, kStable } }, 10, 6 ), -1 );
+    EXPECT_EQ( nextCheckMark( V{ { 0, kStable }, { 1, kStable } }, 10, 6 ), -1 );
+    // Not past the last mark, and no more than max_marks holds.
+    EXPECT_EQ( nextCheckMark( V{ { 8, kCreeping }, { 9, kCreeping } }, 10, 6 ), -1 );
+    EXPECT_EQ( nextCheckMark( V{ { 3, kCreeping }, { 4, kCreeping }, { 5, kCreeping } }, 10, 3 ), -1 );
+    // Both decisive verdicts flipped: the creeping one at T_c3 is followed up.
+    EXPECT_EQ( nextCheckMark( V{ { 3, kStable }, { 4, kCreeping } }, 10, 6 ), 5 );
 }
 
 // Issue 14: Table 4 as the paper designed it: all six configurations at >= 4 densities, one pile per

@@ -278,40 +278,66 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
 
     // 4. The convergence checks ([study] convergence; Tc3Checks.hpp): the two holds that decide the
     //    boundary, the stable one at T_c3 and the creeping one a mark shorter, rerun with one parameter
-    //    refined. They do not move T_c3 (the table reports what they say beside it).
+    //    refined; a check that disagrees follows the boundary a mark at a time (nextCheckMark) to its
+    //    own T_c3. They do not move the search's T_c3 (the table reports what they say beside it).
     std::vector<int> decisive = { hi };
     if ( hi > 0 && verdict[hi - 1] > kStable )
         decisive.push_back( hi - 1 );
     std::vector<StudyJob> pending;
     for ( const auto& v : spec.convergence )
-        for ( int idx : decisive )
+    {
+        std::map<int, int> held; // this check's verdicts by mark
+        std::vector<int> marks = decisive;
+        while ( !marks.empty() )
         {
-            StudyJob h;
-            h.kind = JobKind::Hold;
-            h.id = c.name + "/" + checkName( v, br[idx].mark_h );
-            h.dir = ( case_dir / checkName( v, br[idx].mark_h ) ).string();
-            Config hc = holdConfig( idx, h.dir );
-            applyTc3Check( v, hc, br[idx].file, br[idx].time_s, spec.hold_s );
-            h.config_toml = hc.resolvedToml();
-            Tc3Check check;
-            check.variant = v;
-            check.mark_h = br[idx].mark_h;
-            check.search_creeping = verdict[idx] > kStable;
-            if ( jobFinished( h ) )
+            bool waiting = false;
+            for ( int idx : marks )
             {
-                check.done = true;
-                check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s,
-                                            spec.creep_eta_events );
-                check.result.mark_h = br[idx].mark_h;
-                check.result.branch_time_s = br[idx].time_s;
+                StudyJob h;
+                h.kind = JobKind::Hold;
+                h.id = c.name + "/" + checkName( v, br[idx].mark_h );
+                h.dir = ( case_dir / checkName( v, br[idx].mark_h ) ).string();
+                Config hc = holdConfig( idx, h.dir );
+                applyTc3Check( v, hc, br[idx].file, br[idx].time_s, spec.hold_s );
+                h.config_toml = hc.resolvedToml();
+                Tc3Check check;
+                check.variant = v;
+                check.mark_h = br[idx].mark_h;
+                // A mark the search did not hold: its verdict as the search's bracket implies it.
+                check.search_creeping = verdict[idx] >= 0 ? verdict[idx] > kStable : idx < hi;
+                if ( jobFinished( h ) )
+                {
+                    check.done = true;
+                    check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s,
+                                                spec.creep_eta_events );
+                    check.result.mark_h = br[idx].mark_h;
+                    check.result.branch_time_s = br[idx].time_s;
+                    held[idx] = holdVerdictCode( check.result );
+                }
+                else
+                {
+                    runArgs( h, idx );
+                    pending.push_back( h );
+                    waiting = true;
+                }
+                res.checks.push_back( check );
             }
-            else
-            {
-                runArgs( h, idx );
-                pending.push_back( h );
-            }
-            res.checks.push_back( check );
+            if ( waiting )
+                break;
+            // Followed only where the check disagrees with the search (an agreeing pair is the boundary).
+            const bool agrees = std::all_of( marks.begin(), marks.end(),
+                                             [&]( int idx )
+                                             {
+                                                 const bool search =
+                                                     verdict[idx] >= 0 ? verdict[idx] > kStable : idx < hi;
+                                                 return ( held[idx] > kStable ) == search;
+                                             } );
+            const int next = agrees && marks == decisive ? -1 : nextCheckMark( held, K, kMaxCheckMarks );
+            marks.clear();
+            if ( next >= 0 )
+                marks.push_back( next );
         }
+    }
     return pending;
 }
 } // namespace

@@ -147,7 +147,10 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
             md += std::string( k ? "," : "" ) + " " + spec.convergence[k] + " = " +
                   tc3CheckMeaning( spec.convergence[k] );
         md += "; 'same verdicts': T_c3 has converged in that parameter to one search step; otherwise the check "
-              "says where the boundary lies under it (checks.csv).\n";
+              "holds the next marks, one at a time (up to " +
+              std::to_string( kMaxCheckMarks ) +
+              " in all), until it has its own T_c3, given beside the search's (checks.csv: every check hold; "
+              "at a mark the search did not hold, search_verdict is the one its bracket implies).\n";
     }
     for ( const auto& r : results )
         if ( tc3BelowTc2( r ) )

@@ -74,6 +74,23 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
         throw InputError( "convergence check '" + variant + "': accepted: dt2, an2, long" );
 }
 
+int nextCheckMark( const std::map<int, int>& verdicts, int marks, int max_marks )
+{
+    if ( verdicts.empty() || static_cast<int>( verdicts.size() ) >= max_marks )
+        return -1;
+    int creeping = -1;
+    for ( const auto& [idx, v] : verdicts )
+        if ( v > kStable )
+            creeping = idx;
+    if ( creeping < 0 ) // stable at every mark held: the boundary lies lower
+    {
+        const int below = verdicts.begin()->first - 1;
+        return below >= 0 ? below : -1;
+    }
+    const int above = creeping + 1;
+    return above < marks && verdicts.count( above ) == 0 ? above : -1;
+}
+
 std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
 {
     if ( checks.empty() )
@@ -85,35 +102,53 @@ std::string tc3CheckSummary( const std::vector<Tc3Check>& checks )
     std::string same, differ;
     for ( const auto& v : tc3CheckVariants() )
     {
-        bool asked = false, agrees = true, crept_at_tc3 = false;
-        int flips = 0;
-        std::string what;
+        std::vector<const Tc3Check*> mine;
         for ( const auto& c : checks )
-        {
-            if ( c.variant != v )
-                continue;
-            asked = true;
-            if ( c.agrees() )
-                continue;
-            agrees = false;
-            ++flips;
-            crept_at_tc3 = crept_at_tc3 || c.result.creeping;
-            // Stable where the search crept: the boundary lies lower (T_c3 <= this mark); creeping
-            // where it held: T_c3 is above this mark.
-            what += ( what.empty() ? "" : ", " ) + hours( c.mark_h ) + ( c.result.creeping ? " creeping" : " stable" ) +
-                    " (search: " + ( c.search_creeping ? "creeping" : "stable" ) + "), T_c3 " +
-                    ( c.result.creeping ? "> " : "<= " ) + hours( c.mark_h );
-        }
-        if ( !asked )
+            if ( c.variant == v )
+                mine.push_back( &c );
+        if ( mine.empty() )
             continue;
-        // Both marks flipped (the T_c3 mark creeps, the shorter one holds): the refined verdicts are
-        // not monotone across these two marks either, so they do not say which way the boundary moves.
-        if ( flips == 2 && crept_at_tc3 )
-            what += "; both verdicts flip: not resolved to one search step";
-        if ( agrees )
+        std::sort( mine.begin(), mine.end(),
+                   []( const Tc3Check* a, const Tc3Check* b ) { return a->mark_h < b->mark_h; } );
+        // The flipped marks, then the bound the check's verdicts give: the mark above its highest
+        // creeping one when that is held (nextCheckMark followed the boundary there), else one side.
+        std::string what;
+        const Tc3Check *creeping = nullptr, *search_tc3 = nullptr;
+        bool stable_below_creep = false;
+        for ( const Tc3Check* c : mine )
+        {
+            if ( !c->search_creeping && !search_tc3 )
+                search_tc3 = c;
+            if ( c->result.creeping )
+                creeping = c;
+            if ( c->agrees() )
+                continue;
+            what +=
+                ( what.empty() ? "" : ", " ) + hours( c->mark_h ) + ( c->result.creeping ? " creeping" : " stable" );
+            what += std::string( " (search: " ) + ( c->search_creeping ? "creeping" : "stable" ) + ")";
+        }
+        if ( what.empty() )
+        {
             same += ( same.empty() ? "" : " " ) + v;
+            continue;
+        }
+        for ( const Tc3Check* c : mine )
+            stable_below_creep =
+                stable_below_creep || ( creeping && !c->result.creeping && c->mark_h < creeping->mark_h );
+        std::string bound;
+        if ( !creeping )
+            bound = "T_c3 <= " + hours( mine.front()->mark_h );
+        else if ( creeping != mine.back() )
+        {
+            const Tc3Check* above = *( std::find( mine.begin(), mine.end(), creeping ) + 1 );
+            bound = "T_c3 " + hours( above->mark_h ) +
+                    ( search_tc3 ? " (search: " + hours( search_tc3->mark_h ) + ")" : std::string() );
+        }
         else
-            differ += ( differ.empty() ? "" : "; " ) + v + ": " + what;
+            bound = "T_c3 > " + hours( creeping->mark_h );
+        if ( stable_below_creep )
+            bound += "; a stable mark below a creeping one: not monotone";
+        differ += ( differ.empty() ? "" : "; " ) + v + ": " + what + ": " + bound;
     }
     std::string out = same.empty() ? "" : same + ": same verdicts";
     if ( !differ.empty() )

@@ -6,12 +6,14 @@
 //   an2   the analysis interval halved (and the diagnostics rows' with it where theirs is longer:
 //         the analysis runs at those rows only), so the creep test sees twice the analysed rows,
 //   long  the hold 1.5 times longer.
-// A verdict that differs from the search's is a T_c3 that has not converged in that parameter, and
-// the table says which way it moves. (k_N and N are other spin-ups: the convergence and ladder studies.)
+// A verdict that differs from the search's is a T_c3 that has not converged in that parameter: the
+// check then follows the boundary, one mark at a time (nextCheckMark), until it has its own T_c3,
+// and the table gives it beside the search's. (k_N and N are other spin-ups: the convergence and ladder studies.)
 #include "Tc3Search.hpp"
 
 #include "core/Config.hpp"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,8 +44,18 @@ struct Tc3Check
     bool agrees() const { return done && result.creeping == search_creeping; }
 };
 
+// The next mark a check holds (an index into the sorted marks), from its verdicts so far (mark index
+// -> kStable, kCreeping or kDisrupted), or -1: one above its highest creeping mark until that mark is
+// held (then the check's T_c3 is that mark), one below its lowest mark while none creeps; -1 at the
+// ends of the marks and once the check holds max_marks marks. The search's own rule assumes creep
+// monotone in the period; a stable mark below a creeping one is passed over, as there.
+int nextCheckMark( const std::map<int, int>& verdicts, int marks, int max_marks );
+constexpr int kMaxCheckMarks = 6; // the two decisive marks and four followed (a boundary 4 steps away)
+
 // What the checks say about T_c3, for the table: "" (none asked), "dt2 an2 long: same verdicts",
-// "running (2 of 6 done)", or per variant that disagrees "dt2: 2.3100 h stable (search: creeping),
-// T_c3 <= 2.3100 h".
+// "running (2 of 6 done)", or per variant that disagrees the marks where it does and its T_c3:
+// "dt2: 2.3100 h stable (search: creeping): T_c3 <= 2.3100 h" while it follows the boundary down,
+// "long: 2.4100 h creeping, 2.4200 h creeping (search: stable): T_c3 2.4300 h (search: 2.4100 h)"
+// once it has it.
 std::string tc3CheckSummary( const std::vector<Tc3Check>& checks );
 } // namespace rubble
