@@ -283,6 +283,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
     std::vector<int> decisive = { hi };
     if ( hi > 0 && verdict[hi - 1] > kStable )
         decisive.push_back( hi - 1 );
+    // The search's verdict at a mark; at one it did not hold, the one its bracket implies.
+    auto searchCreeps = [&]( int idx ) { return verdict[idx] >= 0 ? verdict[idx] > kStable : idx < hi; };
     std::vector<StudyJob> pending;
     for ( const auto& v : spec.convergence )
     {
@@ -303,8 +305,7 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
                 Tc3Check check;
                 check.variant = v;
                 check.mark_h = br[idx].mark_h;
-                // A mark the search did not hold: its verdict as the search's bracket implies it.
-                check.search_creeping = verdict[idx] >= 0 ? verdict[idx] > kStable : idx < hi;
+                check.search_creeping = searchCreeps( idx );
                 if ( jobFinished( h ) )
                 {
                     check.done = true;
@@ -325,13 +326,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
             if ( waiting )
                 break;
             // Followed only where the check disagrees with the search (an agreeing pair is the boundary).
-            const bool agrees = std::all_of( marks.begin(), marks.end(),
-                                             [&]( int idx )
-                                             {
-                                                 const bool search =
-                                                     verdict[idx] >= 0 ? verdict[idx] > kStable : idx < hi;
-                                                 return ( held[idx] > kStable ) == search;
-                                             } );
+            const bool agrees = std::all_of(
+                marks.begin(), marks.end(), [&]( int idx ) { return ( held[idx] > kStable ) == searchCreeps( idx ); } );
             const int next = agrees && marks == decisive ? -1 : nextCheckMark( held, K, kMaxCheckMarks );
             marks.clear();
             if ( next >= 0 )
