@@ -610,7 +610,9 @@ TEST( Tc3Checks, EachCheckRefinesOneParameterOfTheSearchsHold )
     EXPECT_EQ( checked( "an2" ).getFloat( "run.t_end_s" ), 1600.0 );
     EXPECT_EQ( checked( "long" ).getFloat( "run.t_end_s" ), 1900.0 );
     EXPECT_EQ( checked( "long" ).getFloat( "run.dt_s" ), 0.0 );
-    EXPECT_NE( rubble::test::errorOf( [&] { checked( "kn2" ); } ).find( "accepted: dt2, an2, long" ),
+    EXPECT_EQ( checked( "long2" ).getFloat( "run.t_end_s" ), 2200.0 );
+    EXPECT_EQ( checked( "long2" ).getFloat( "analysis.interval_s" ), 300.0 );
+    EXPECT_NE( rubble::test::errorOf( [&] { checked( "kn2" ); } ).find( "accepted: dt2, an2, long, long2" ),
                std::string::npos );
     EXPECT_EQ( checkName( "dt2", 2.31 ), "check_dt2_T2.3100h" );
 }

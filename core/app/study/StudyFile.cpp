@@ -287,9 +287,13 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     {
         const auto& ok = tc3CheckVariants();
         if ( std::find( ok.begin(), ok.end(), v ) == ok.end() )
+        {
+            std::string accepted;
+            for ( const auto& name : ok )
+                accepted += ( accepted.empty() ? "" : ", " ) + ( "\"" + name + "\" (" ) + tc3CheckMeaning( name ) + ")";
             throw InputError( source + ": [study] convergence = [..., \"" + v +
-                              "\", ...]: unknown check; accepted: \"dt2\" (time step / 2), \"an2\" (analysis "
-                              "interval / 2), \"long\" (hold x 1.5)" );
+                              "\", ...]: unknown check; accepted: " + accepted );
+        }
         if ( std::count( s.convergence.begin(), s.convergence.end(), v ) > 1 )
             throw InputError( source + ": [study] convergence names \"" + v + "\" twice" );
     }

@@ -24,7 +24,7 @@ std::string hours( double h )
 
 const std::vector<std::string>& tc3CheckVariants()
 {
-    static const std::vector<std::string> v = { "dt2", "an2", "long" };
+    static const std::vector<std::string> v = { "dt2", "an2", "long", "long2" };
     return v;
 }
 
@@ -36,6 +36,8 @@ std::string tc3CheckMeaning( const std::string& variant )
         return "analysis interval / 2";
     if ( variant == "long" )
         return "hold x 1.5";
+    if ( variant == "long2" )
+        return "hold x 2";
     return "?";
 }
 
@@ -68,10 +70,10 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
         if ( OutputParams::fromConfig( hold ).diagnostics_interval_s > every )
             hold.set( "output.diagnostics_interval_s=" + number( every ) );
     }
-    else if ( variant == "long" )
-        hold.set( "run.t_end_s=" + number( hold_from_s + 1.5 * hold_s ) );
+    else if ( variant == "long" || variant == "long2" )
+        hold.set( "run.t_end_s=" + number( hold_from_s + ( variant == "long" ? 1.5 : 2.0 ) * hold_s ) );
     else
-        throw InputError( "convergence check '" + variant + "': accepted: dt2, an2, long" );
+        throw InputError( "convergence check '" + variant + "': accepted: dt2, an2, long, long2" );
 }
 
 int nextCheckMark( const std::map<int, int>& verdicts, int marks, int max_marks )

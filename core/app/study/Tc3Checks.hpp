@@ -5,7 +5,9 @@
 //   dt2   the time step halved (the branch checkpoint's dt / 2),
 //   an2   the analysis interval halved (and the diagnostics rows' with it where theirs is longer:
 //         the analysis runs at those rows only), so the creep test sees twice the analysed rows,
-//   long  the hold 1.5 times longer.
+//   long  the hold 1.5 times longer,
+//   long2 the hold twice as long (with long: two hold lengths past the search's, for a T_c3 that
+//         moves with the first; docs/results/ladder-hcp-rcp, HCP-10k's T_c3 against the hold length).
 // A verdict that differs from the search's is a T_c3 that has not converged in that parameter: the
 // check then follows the boundary, one mark at a time (nextCheckMark), until it has its own T_c3,
 // and the table gives it beside the search's. (k_N and N are other spin-ups: the convergence and ladder studies.)
@@ -21,7 +23,7 @@ namespace rubble
 {
 // The accepted names, in the order the checks run.
 const std::vector<std::string>& tc3CheckVariants();
-// "time step / 2", "analysis interval / 2", "hold x 1.5"
+// "time step / 2", "analysis interval / 2", "hold x 1.5", "hold x 2"
 std::string tc3CheckMeaning( const std::string& variant );
 
 // The hold folder of a check: "check_dt2_T2.3100h".
