@@ -245,6 +245,17 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
     return v;
 }
 
+double liftOffTime( const std::vector<double>& t, const std::vector<double>& farthest_m, double fraction )
+{
+    const std::size_t n = std::min( t.size(), farthest_m.size() );
+    if ( n == 0 || !std::isfinite( farthest_m[0] ) )
+        return NAN;
+    for ( std::size_t k = 1; k < n; ++k )
+        if ( farthest_m[k] > farthest_m[0] * ( 1.0 + fraction ) )
+            return t[k] - t[0];
+    return NAN;
+}
+
 std::string creepTrendsCsvHeader()
 {
     return "theta_max_change_deg,theta_max_t,eta_b_change,eta_b_t,coordination_change,coordination_t";

@@ -69,6 +69,14 @@ CreepVerdict creepTest( const std::vector<double>& t, const std::vector<double>&
                         const std::vector<double>& eta_b, const std::vector<double>& coordination,
                         const CreepTestOptions& o = CreepTestOptions() );
 
+// Surface lift-off during a hold: the time (from the first row) of the first row at which the sphere
+// farthest from the centre of mass lies more than `fraction` beyond its distance at the first row, or
+// NaN. A sphere leaving the surface shows here long before eta_B or the coordination number move
+// beyond their floors (docs/results/ladder-hcp-rcp: HCP-10k's holds next to T_c3).
+constexpr double kLiftOffFraction = 0.05;
+double liftOffTime( const std::vector<double>& t, const std::vector<double>& farthest_m,
+                    double fraction = kLiftOffFraction );
+
 struct KappaFit
 {
     double kappa = 0, stderr_kappa = 0;

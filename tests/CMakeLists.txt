@@ -200,7 +200,7 @@ rubble_add_test(test_builder SINGLE SOURCES test_builder.cpp LABELS physics LIBS
 rubble_add_test(test_spin SINGLE SOURCES test_spin.cpp test_granular_stress.cpp LABELS physics LIBS rubble_pile)
 # Issue 13: a settled random pile held far below failure for five rotations does not creep (~5 min).
 rubble_add_test(test_spin_hold SINGLE SOURCES test_spin_hold.cpp LABELS long LIBS rubble_pile)
-rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_run)
+rubble_add_test(test_studies SINGLE SOURCES test_studies.cpp LABELS unit LIBS rubble_study)
 rubble_add_test(test_study_plan SINGLE SOURCES test_study_plan.cpp test_study_table.cpp LABELS unit LIBS rubble_study)
 rubble_add_test(test_cpu_budget SINGLE SOURCES test_cpu_budget.cpp LABELS unit LIBS rubble_core)
 # The tiny end-to-end study: a complete Table-3 row, and the same table after two hard kills (~25 s).

@@ -8,6 +8,7 @@
 #include "core/Random.hpp"
 #include "core/Units.hpp"
 #include "core/app/run/SpinLimits.hpp"
+#include "core/app/study/Tc3Search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -215,7 +216,7 @@ TEST( CreepTest, AHoldsFileIsJudgedWithTheOptionsGiven )
     // (the study key creep_eta_events passes them).
     const Hold step = hold( 11, 0, 0, 0, -5e-4 );
     const double hold_from = 5000.0;
-    std::vector<double> t, T, disrupted;
+    std::vector<double> t, T, disrupted, far;
     std::vector<double> th( 10, 40.0 ), eta( 10, 0.66 ), cn( 10, 5.0 ); // rows before the hold: not read
     for ( int k = 0; k < 10; ++k )
         t.push_back( 500.0 * k );
@@ -228,6 +229,8 @@ TEST( CreepTest, AHoldsFileIsJudgedWithTheOptionsGiven )
     }
     T.assign( t.size(), 2.4 );
     disrupted.assign( t.size(), 0.0 );
+    for ( double tk : t ) // a sphere leaving the surface 12,000 s into the hold (and one far out before it)
+        far.push_back( tk < hold_from ? 900.0 : tk < hold_from + 12000 ? 400.0 : 450.0 );
     const std::string file = test::freshDir( "creep_file" ) + "/diagnostics.h5";
     {
         Hdf5File f( file, Hdf5File::Mode::WriteAtomic );
@@ -239,9 +242,11 @@ TEST( CreepTest, AHoldsFileIsJudgedWithTheOptionsGiven )
         f.writeDataset( "/diagnostics/coordination_number", cn, n );
         f.writeDataset( "/diagnostics/spin_period_target_h", T, n );
         f.writeDataset( "/diagnostics/disrupted", disrupted, n );
+        f.writeDataset( "/diagnostics/max_distance_m", far, n );
         f.commit();
     }
     const HoldCreep by_default = holdCreepTest( file, hold_from );
+    EXPECT_DOUBLE_EQ( by_default.lift_off_s, 12000.0 );
     EXPECT_TRUE( by_default.verdict.creeping ) << by_default.verdict.reason;
     EXPECT_DOUBLE_EQ( by_default.duration_s, 20000.0 );
     EXPECT_DOUBLE_EQ( by_default.period_h, 2.4 );
@@ -250,6 +255,15 @@ TEST( CreepTest, AHoldsFileIsJudgedWithTheOptionsGiven )
     const HoldCreep with_events = holdCreepTest( file, hold_from, events );
     EXPECT_FALSE( with_events.verdict.creeping ) << with_events.verdict.reason;
     EXPECT_TRUE( with_events.verdict.eta_one_event );
+    // The study's verdict (Tc3Search): stable with eta_events; creeping by the lift-off with creep_lift_off.
+    EXPECT_FALSE( holdVerdict( file, hold_from, true ).creeping );
+    EXPECT_DOUBLE_EQ( holdVerdict( file, hold_from, true ).lift_off_s, 12000.0 );
+    const HoldResult lifted = holdVerdict( file, hold_from, true, true );
+    EXPECT_TRUE( lifted.creeping );
+    EXPECT_FALSE( lifted.disrupted );
+    EXPECT_NE( lifted.reason.find( "lifted off the surface at 12000 s" ), std::string::npos ) << lifted.reason;
+    // A reason of the creep test itself is kept: the default verdict creeps by eta_B already.
+    EXPECT_EQ( holdVerdict( file, hold_from, false, true ).reason, by_default.verdict.reason );
 }
 
 TEST( KappaFit, RecoversKappaAndTheCriticalDensity )
@@ -463,4 +477,22 @@ TEST( CreepTest, EveryVerdictGivesItsTrendsWithTheirFloors )
     EXPECT_NE( text.find( "floor 0.0002" ), std::string::npos ) << text;
     EXPECT_NE( text.find( "floor 0.5" ), std::string::npos ) << text;
     EXPECT_NE( text.find( "floor 0.02" ), std::string::npos ) << text;
+}
+
+TEST( CreepTest, ASphereLeavingTheSurfaceIsALiftOff )
+{
+    // liftOffTime: the first row at which the farthest sphere lies 5% beyond where it was at the start
+    // (HCP-10k at 2.44 h: frozen for 55,000 s, then spheres leave the surface).
+    std::vector<double> t, far;
+    for ( int k = 0; k <= 200; ++k )
+    {
+        t.push_back( 1000.0 + 300.0 * k );
+        far.push_back( 413.0 * ( 1 + ( k >= 150 ? 0.0021 * ( k - 149 ) : 1e-9 * ( k % 3 ) ) ) );
+    }
+    // 413 (1 + 0.0021 (k - 149)) > 413 x 1.05 from k = 173 on (0.0504): 300 s x 173 after the first row.
+    EXPECT_DOUBLE_EQ( liftOffTime( t, far ), 300.0 * 173 );
+    EXPECT_DOUBLE_EQ( liftOffTime( t, far, 0.01 ), 300.0 * 154 );
+    std::vector<double> frozen( far.size(), 413.0 );
+    EXPECT_TRUE( std::isnan( liftOffTime( t, frozen ) ) );
+    EXPECT_TRUE( std::isnan( liftOffTime( {}, {} ) ) );
 }

@@ -133,6 +133,7 @@ TEST( StudyTable, HoldsCsvCarriesEveryHoldsTrends )
     h.verdict.eta_b.t = -3.2;
     h.verdict.theta_max.change = 0.25;
     h.verdict.coordination.change = -0.0259;
+    h.lift_off_s = 56700.0;
     r.holds.push_back( h );
     writeStudyTables( spec, { r }, true );
     std::ifstream in( std::filesystem::path( spec.dir ) / "holds.csv" );
@@ -140,6 +141,6 @@ TEST( StudyTable, HoldsCsvCarriesEveryHoldsTrends )
     std::getline( in, header );
     std::getline( in, row );
     EXPECT_EQ( header, "case,period_h,branch_time_s,verdict,reason,hold_s,theta_max_change_deg,theta_max_t,"
-                       "eta_b_change,eta_b_t,coordination_change,coordination_t" );
-    EXPECT_EQ( row, "A,2.4300,258527,stable,no significant trend,59927,0.25,0,-0.00014,-3.2,-0.0259,0" );
+                       "eta_b_change,eta_b_t,coordination_change,coordination_t,lift_off_s" );
+    EXPECT_EQ( row, "A,2.4300,258527,stable,no significant trend,59927,0.25,0,-0.00014,-3.2,-0.0259,0,56700" );
 }

@@ -70,6 +70,15 @@ HoldCreep holdCreepTest( const std::string& file, double hold, const CreepTestOp
         }
     h.duration_s = ht.empty() ? 0.0 : ht.back();
     h.verdict = creepTest( ht, hth, heta, hcn, options );
+    if ( f.exists( "/diagnostics/max_distance_m" ) )
+    {
+        const auto far = col( "max_distance_m" );
+        std::vector<double> hfar;
+        for ( std::size_t k = 0; k < t.size() && k < far.size(); ++k )
+            if ( t[k] >= hold - 1e-9 )
+                hfar.push_back( far[k] );
+        h.lift_off_s = liftOffTime( ht, hfar );
+    }
     return h;
 }
 
@@ -101,6 +110,14 @@ std::string spinLimitsReport( const std::string& file, const Config& config )
         std::snprintf( buf, sizeof buf, "creep test over the hold at T = %.4f h (%.6g s, last 2/3): %s: ", h.period_h,
                        h.duration_s, h.verdict.creeping ? "CREEPING" : "stable" );
         out += buf + h.verdict.reason + "\n  trends over the analysed hold: " + creepTrendsText( h.verdict ) + "\n";
+        if ( std::isfinite( h.lift_off_s ) )
+        {
+            std::snprintf( buf, sizeof buf,
+                           "  surface lift-off at %.6g s of the hold (the farthest sphere %g%% farther out than at its "
+                           "start)\n",
+                           h.lift_off_s, 100 * kLiftOffFraction );
+            out += buf;
+        }
     }
     return out;
 }

@@ -8,6 +8,7 @@
 #include "analysis/CriticalLimits.hpp"
 #include "core/Config.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct HoldCreep
     CreepVerdict verdict;
     bool disrupted = false;
     double period_h = 0, duration_s = 0;
+    double lift_off_s = NAN; // liftOffTime over the hold (NaN: none, or no max_distance_m column)
 };
 HoldCreep holdCreepTest( const std::string& diagnostics_file, double hold_from_s,
                          const CreepTestOptions& options = CreepTestOptions() );

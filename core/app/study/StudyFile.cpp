@@ -22,9 +22,9 @@ namespace rubble
 namespace
 {
 const std::set<std::string> kStudyKeys = {
-    "name",          "base",         "dir",          "order",       "parallel_jobs",   "threads_per_job",
-    "ranks_per_job", "set",          "search_tc3",   "hold_s",      "search_min_h",    "search_max_h",
-    "search_step_h", "fit_period_h", "batch_header", "convergence", "creep_eta_events" };
+    "name",          "base",         "dir",          "order",       "parallel_jobs",    "threads_per_job",
+    "ranks_per_job", "set",          "search_tc3",   "hold_s",      "search_min_h",     "search_max_h",
+    "search_step_h", "fit_period_h", "batch_header", "convergence", "creep_eta_events", "creep_lift_off" };
 const std::set<std::string> kStudyStringKeys = { "name", "base", "dir", "order" };
 const std::set<std::string> kCaseKeys = { "name", "configuration", "label", "build_file", "set" };
 const std::set<std::string> kConfigurationKeys = { "build_file", "set" };
@@ -275,6 +275,7 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     s.search_step_h = r.num( "search_step_h", 0.01, 0.0, true );
     s.fit_period_h = r.num( "fit_period_h", 2.26, 0.0, true );
     s.creep_eta_events = r.boolean( "creep_eta_events", false );
+    s.creep_lift_off = r.boolean( "creep_lift_off", false );
     s.batch_header = r.strings( "batch_header" );
     const std::string order = r.str( "order", "makespan" );
     if ( order != "makespan" && order != "rows" )

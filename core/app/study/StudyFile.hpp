@@ -49,6 +49,7 @@ struct StudySpec
     double search_step_h = 0.01;               // the grid of T_final candidates
     double fit_period_h = 2.26;                // critical densities are solved at this period
     bool creep_eta_events = false;             // an eta_B fall carried by one event is not creep (holds' verdicts)
+    bool creep_lift_off = false;               // a sphere lifting off the surface in a hold is creep (holds' verdicts)
     std::vector<std::string> convergence;      // checks of a found T_c3 (Tc3Checks.hpp): dt2, an2, long
     std::vector<std::string> batch_header;     // extra lines for the emitted batch scripts
     bool rows_first = false;                   // order = "rows": holds before other cases' spin-ups (orderReadyJobs)

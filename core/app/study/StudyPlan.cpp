@@ -236,7 +236,8 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
         if ( !jobFinished( h ) )
             continue;
         HoldResult& r = finished[idx];
-        r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s, spec.creep_eta_events );
+        r = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s, spec.creep_eta_events,
+                         spec.creep_lift_off );
         r.mark_h = br[idx].mark_h;
         r.branch_time_s = br[idx].time_s;
         known[idx] = holdVerdictCode( r );
@@ -310,7 +311,7 @@ std::vector<StudyJob> searchTc3( const StudySpec& spec, const StudyCase& c, cons
                 {
                     check.done = true;
                     check.result = holdVerdict( ( fs::path( h.dir ) / "diagnostics.h5" ).string(), br[idx].time_s,
-                                                spec.creep_eta_events );
+                                                spec.creep_eta_events, spec.creep_lift_off );
                     check.result.mark_h = br[idx].mark_h;
                     check.result.branch_time_s = br[idx].time_s;
                     held[idx] = holdVerdictCode( check.result );

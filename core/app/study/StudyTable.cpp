@@ -112,14 +112,17 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
                        "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "," +
-                       fmt( "%.6g", h.hold_s ) + "," + creepTrendsCsv( h.verdict ) + "\n";
+                       fmt( "%.6g", h.hold_s ) + "," + creepTrendsCsv( h.verdict ) + "," +
+                       ( std::isfinite( h.lift_off_s ) ? fmt( "%.0f", h.lift_off_s ) : std::string() ) + "\n";
         for ( const auto& k : r.checks )
             t.checks += csvField( r.name ) + "," + k.variant + "," + fmt( "%.4f", k.mark_h ) + "," +
                         ( k.search_creeping ? "creeping" : "stable" ) + "," +
                         ( k.done ? ( k.result.creeping ? "creeping" : "stable" ) : "running" ) + "," +
                         ( k.done ? ( k.agrees() ? "yes" : "no" ) : "" ) + "," + csvField( k.result.reason ) + "," +
-                        ( k.done ? fmt( "%.6g", k.result.hold_s ) + "," + creepTrendsCsv( k.result.verdict )
-                                 : std::string( ",,,,,," ) ) +
+                        ( k.done ? fmt( "%.6g", k.result.hold_s ) + "," + creepTrendsCsv( k.result.verdict ) + "," +
+                                       ( std::isfinite( k.result.lift_off_s ) ? fmt( "%.0f", k.result.lift_off_s )
+                                                                              : std::string() )
+                                 : std::string( ",,,,,,," ) ) +
                         "\n";
     }
     return t;
@@ -136,6 +139,9 @@ std::string tableNotes( const StudySpec& spec, const std::vector<CaseResult>& re
         "step of T_c3; kappa_3 = Omega_c3 / sqrt(4 pi G rho_B / 3). Failure mode: whichever came first in the "
         "spin-up, surface shedding (the main body lost >= max(1, N/1000) particles), interior dilation (T_c2) or a "
         "global disruption (the shape or packing broke with neither first).\n";
+    if ( spec.creep_lift_off )
+        md += "\nHolds judged with [study] creep_lift_off = true: a hold in which a sphere lifts off the surface (the "
+              "farthest sphere 5% farther out than at the branch) creeps.\n";
     if ( spec.creep_eta_events )
         md += "\nHolds judged with [study] creep_eta_events = true: an eta_B fall carried by one event (a boulder's "
               "Voronoi cell changing) is not creep.\n";
@@ -292,13 +298,13 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h,tc3_checks\n" +
             rows.csv );
     writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason,hold_s," +
-                                                             creepTrendsCsvHeader() + "\n" + rows.holds );
+                                                             creepTrendsCsvHeader() + ",lift_off_s\n" + rows.holds );
     const bool checked =
         std::any_of( results.begin(), results.end(), []( const CaseResult& r ) { return !r.checks.empty(); } );
     if ( checked )
         writeTextFileAtomic( ( dir / "checks.csv" ).string(),
                              "case,check,period_h,search_verdict,check_verdict,agrees,reason,hold_s," +
-                                 creepTrendsCsvHeader() + "\n" + rows.checks );
+                                 creepTrendsCsvHeader() + ",lift_off_s\n" + rows.checks );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
     writeTextFileAtomic( ( dir / "theory.csv" ).string(), theoryCsv() );
     if ( !kappa.md.empty() )

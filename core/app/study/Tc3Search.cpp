@@ -82,7 +82,7 @@ std::string searchState( const std::vector<int>& verdict, const std::vector<Bran
            " more round(s) of up to " + std::to_string( w ) + " hold(s)";
 }
 
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events )
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events, bool lift_off )
 {
     CreepTestOptions options;
     options.eta_events = eta_events;
@@ -93,6 +93,17 @@ HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s,
     r.reason = c.disrupted ? "disrupted during the hold" : c.verdict.reason;
     r.hold_s = c.duration_s;
     r.verdict = c.verdict;
+    r.lift_off_s = c.lift_off_s;
+    if ( lift_off && !r.creeping && std::isfinite( c.lift_off_s ) )
+    {
+        char buf[160];
+        std::snprintf( buf, sizeof buf,
+                       "a sphere lifted off the surface at %.0f s of the hold (the farthest sphere %g%% farther out "
+                       "than at the branch; creep_lift_off)",
+                       c.lift_off_s, 100 * kLiftOffFraction );
+        r.creeping = true;
+        r.reason = buf;
+    }
     return r;
 }
 

@@ -5,6 +5,7 @@
 // rounds into hold jobs.
 #include "analysis/CriticalLimits.hpp"
 
+#include <cmath>
 #include <cstddef>
 
 #include <string>
@@ -32,8 +33,9 @@ struct HoldResult
     bool creeping = false;
     bool disrupted = false; // the body disrupted during the hold (creeping beyond doubt)
     std::string reason;
-    double hold_s = 0;    // how long it was held (the rows from the branch on)
-    CreepVerdict verdict; // the creep test's trends (holds.csv writes them for every hold)
+    double hold_s = 0;       // how long it was held (the rows from the branch on)
+    CreepVerdict verdict;    // the creep test's trends (holds.csv writes them for every hold)
+    double lift_off_s = NAN; // the first surface lift-off in the hold (liftOffTime), NaN: none
 };
 
 // A hold's verdict as the search reads it (nextSearchRound, searchBracket).
@@ -48,8 +50,10 @@ int holdVerdictCode( const HoldResult& r );
 
 // The creep verdict of a hold run from its diagnostics (rows from hold_from_s on); a hold that
 // disrupts counts as creeping. `eta_events`: an eta_B fall carried by one event is not creep
-// (CreepTestOptions::eta_events; the study key creep_eta_events).
-HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events = false );
+// (CreepTestOptions::eta_events; the study key creep_eta_events). `lift_off`: a hold in which a sphere
+// lifts off the surface (liftOffTime) creeps too (the study key creep_lift_off).
+HoldResult holdVerdict( const std::string& diagnostics_file, double hold_from_s, bool eta_events = false,
+                        bool lift_off = false );
 
 // The next round of T_c3 candidates (indices into the sorted marks) from the verdicts so far
 // (HoldVerdict per mark), or empty when the search is decided. The first round is the mark at or
