@@ -13,11 +13,17 @@ monodisperse pile, the volume-weighted mean size otherwise).
               (dashed in the R/r panels). The 1/(R/r) form is the share of a surface layer one
               sphere thick; it is a model to read the trend, not a measurement at the paper's N.
 
-    scripts/plot-ladder.py TABLE.csv [TABLE.csv ...] [-o DIR]
+    scripts/plot-ladder.py TABLE.csv [TABLE.csv ...] [-o DIR] [--name NAME] [--tc3 CASE=HOURS[:SOURCE] ...]
     e.g. scripts/plot-ladder.py output/studies/ladder-hcp-rcp/table.csv -o docs/results/ladder-hcp-rcp
 
 Several tables (e.g. rungs run into different --dir folders) are merged; a case named twice keeps
 its last row with a T_c3.
+
+Another reading of T_c3 (a convergence check's, a longer hold's, the surface lift-off's) replaces
+the search's with --tc3 CASE=HOURS:SOURCE: kappa_3 is rescaled with it (kappa ~ 1/T at the row's
+density) and phi is left out of that row, since phi is read within a step of the search's T_c3
+and the table does not hold theta_max at other periods. --name writes NAME.png and NAME.md, whose
+head lists every replaced value and its source.
 """
 import argparse
 import csv
@@ -73,6 +79,29 @@ FITTED = ("kappa_1", "kappa_2", "kappa_3")
 # The paper's models: 40,000-100,000 spheres, R/r = (N / eta)^(1/3) at eta ~ 0.7.
 PAPER_N = (4e4, 1e5)
 PAPER_R_OVER_r = tuple((n / 0.7) ** (1.0 / 3.0) for n in PAPER_N)
+
+
+def apply_tc3(rows, overrides):
+    """Replace T_c3 of the named cases (CASE=HOURS[:SOURCE]); returns the notes for the table's head."""
+    by_case = {r["case"]: r for r in rows}
+    notes = []
+    for o in overrides:
+        case, eq, rest = o.partition("=")
+        hours, _, source = rest.partition(":")
+        t_new = num(hours)
+        if not eq or case not in by_case or not (t_new > 0):
+            sys.exit("plot-ladder: --tc3 '%s': expected CASE=HOURS[:SOURCE] with CASE one of %s and HOURS > 0"
+                     % (o, ", ".join(sorted(by_case)) or "(no rows)"))
+        r = by_case[case]
+        t_old, k_old = num(r.get("t_c3_h")), num(r.get("kappa_3"))
+        if not (t_old > 0 and math.isfinite(k_old)):
+            sys.exit("plot-ladder: --tc3 '%s': case %s has no T_c3 and kappa_3 to rescale" % (o, case))
+        r["t_c3_h"] = "%.4f" % t_new
+        r["kappa_3"] = "%.6f" % (k_old * t_old / t_new)
+        r["phi_deg"] = ""
+        notes.append("%s: T_c3 %.4f h (search: %.4f h), kappa_3 %s (search: %.6f)%s"
+                     % (case, t_new, t_old, r["kappa_3"], k_old, "; " + source if source else ""))
+    return notes
 
 
 def fit_inverse(xs, ys):
@@ -137,7 +166,7 @@ def plot(rows, out):
     fig.savefig(out, dpi=110)
 
 
-def table(rows):
+def table(rows, notes=()):
     cols = ["case", "configuration", "n_particles", "per_radius", "eta_b_initial", "t_c1_h", "t_c2_h", "t_c3_h",
             "phi_deg", "kappa_1", "kappa_2", "kappa_3", "failure_mode"]
     head = ["case", "config", "N", "R/r", "η_B,0", "T_c1 (h)", "T_c2 (h)", "T_c3 (h)", "φ (°)", "κ_1", "κ_2",
@@ -149,7 +178,11 @@ def table(rows):
             return "%.1f" % v if math.isfinite(v) else ""
         return v if v not in (None, "") else "–"
 
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = []
+    if notes:
+        lines += ["T_c3 of these rows is not the search's (kappa_3 rescaled, phi left out):", ""]
+        lines += ["- " + n for n in notes] + [""]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(cell(r, c) for c in cols) + " |" for r in rows]
     lines += ["", "Change per rung (the next larger N of the same configuration minus this one):", ""]
     lines += ["| from → to | Δκ_1 | Δκ_2 | Δκ_3 | Δφ (°) |", "|---|---|---|---|---|"]
@@ -179,17 +212,21 @@ def table(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("tables", nargs="+", help="table.csv of ladder studies")
-    ap.add_argument("-o", "--out", default=".", help="folder for ladder.png and ladder.md (default: here)")
+    ap.add_argument("-o", "--out", default=".", help="folder for NAME.png and NAME.md (default: here)")
+    ap.add_argument("--name", default="ladder", help="base name of the outputs (default: ladder)")
+    ap.add_argument("--tc3", action="append", default=[], metavar="CASE=HOURS[:SOURCE]",
+                    help="another reading of a case's T_c3 (repeatable; see above)")
     a = ap.parse_args()
     rows = read_rows(a.tables)
     if not rows:
         sys.exit("plot-ladder: no case with a spin-up in %s" % ", ".join(a.tables))
+    notes = apply_tc3(rows, a.tc3)
     os.makedirs(a.out, exist_ok=True)
-    plot(rows, os.path.join(a.out, "ladder.png"))
-    with open(os.path.join(a.out, "ladder.md"), "w") as f:
-        f.write(table(rows))
-    print("plot-ladder: %d row(s): %s, %s" % (len(rows), os.path.join(a.out, "ladder.png"),
-                                                 os.path.join(a.out, "ladder.md")))
+    png, md = (os.path.join(a.out, a.name + ext) for ext in (".png", ".md"))
+    plot(rows, png)
+    with open(md, "w") as f:
+        f.write(table(rows, notes))
+    print("plot-ladder: %d row(s): %s, %s" % (len(rows), png, md))
 
 
 if __name__ == "__main__":

@@ -51,4 +51,24 @@ lo, hi = (0.93 + 0.4 / ((n / 0.7) ** (1.0 / 3.0)) for n in (1e5, 4e4))
 assert cells[6] == "%.4f – %.4f" % (lo, hi), (cells[6], lo, hi)
 assert "| HCP | phi_deg |" not in md, md
 assert "HCP-20k" not in md
+
+# Another reading of T_c3: kappa_3 scales as 1/T, phi is left out of that row, the head names it.
+rows = list(csv.DictReader(open(table)))
+for r in rows[:3]:
+    r["t_c3_h"] = "2.40"
+with open(table, "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=cols)
+    w.writeheader()
+    w.writerows(rows)
+subprocess.run([sys.executable, script, table, "-o", out, "--name", "held", "--tc3", "HCP-1=2.50:hold x 2"],
+               check=True)
+md = open(os.path.join(out, "held.md")).read()
+assert os.path.getsize(os.path.join(out, "held.png")) > 10000
+row = [line for line in md.splitlines() if line.startswith("| HCP-1 |")]
+cells = [c.strip() for c in row[0].strip("|").split("|")]
+k1 = 0.93 + 0.4 / ((5000 / 0.74) ** (1.0 / 3.0))
+assert cells[7] == "2.5000" and abs(float(cells[11]) - k1 * 2.40 / 2.50) < 1e-6 and cells[8] == "–", cells
+assert "HCP-1: T_c3 2.5000 h (search: 2.4000 h)" in md and "hold x 2" in md, md
+bad = subprocess.run([sys.executable, script, table, "-o", out, "--tc3", "HCP-9=2.5"], capture_output=True, text=True)
+assert bad.returncode != 0 and "HCP-9" in bad.stderr and "HCP-0" in bad.stderr, bad.stderr
 print("plot-ladder: fit and files as expected")
