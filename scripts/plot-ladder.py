@@ -132,7 +132,7 @@ def fits(rows):
     return out
 
 
-def plot(rows, out):
+def plot(rows, out, name="ladder"):
     configs = sorted({r["configuration"] for r in rows})
     fitted = fits(rows)
     fig, axes = plt.subplots(2, len(QUANTITIES), figsize=(4 * len(QUANTITIES), 7), squeeze=False)
@@ -161,7 +161,8 @@ def plot(rows, out):
             ax.grid(alpha=0.3, which="both")
             if col == 0:
                 ax.legend(fontsize=8)
-    fig.suptitle("resolution ladder: limits against the number of spheres and the spheres per radius")
+    fig.suptitle("resolution ladder%s: limits against the number of spheres and the spheres per radius"
+                 % ("" if name == "ladder" else " (%s)" % name))
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 
@@ -223,7 +224,7 @@ def main():
     notes = apply_tc3(rows, a.tc3)
     os.makedirs(a.out, exist_ok=True)
     png, md = (os.path.join(a.out, a.name + ext) for ext in (".png", ".md"))
-    plot(rows, png)
+    plot(rows, png, a.name)
     with open(md, "w") as f:
         f.write(table(rows, notes))
     print("plot-ladder: %d row(s): %s, %s" % (len(rows), png, md))
