@@ -42,7 +42,8 @@ def read_hold(folder):
 
 
 def onset(t, r, lift):
-    """Time from the start of the first row where r exceeds its first value by the fraction lift."""
+    """Time from the start of the first row where r exceeds its first value by the fraction lift
+    (the rule of liftOffTime, analysis/CriticalLimits.hpp, which gives holds.csv's lift_off_s)."""
     above = np.nonzero(r > r[0] * (1.0 + lift))[0]
     return float(t[above[0]] - t[0]) if len(above) else None
 

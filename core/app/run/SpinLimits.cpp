@@ -57,10 +57,12 @@ HoldCreep holdCreepTest( const std::string& file, double hold, const CreepTestOp
     const auto t = col( "time_s" ), th = col( "theta_max_deg" ), eta = col( "eta_b" ),
                cn = col( "coordination_number" ), T = col( "spin_period_target_h" ), dis = col( "disrupted" );
     std::vector<double> ht, hth, heta, hcn;
+    std::vector<std::size_t> rows; // the hold's rows
     HoldCreep h;
     for ( std::size_t k = 0; k < t.size(); ++k )
         if ( t[k] >= hold - 1e-9 )
         {
+            rows.push_back( k );
             ht.push_back( t[k] - hold );
             hth.push_back( th[k] );
             heta.push_back( eta[k] );
@@ -74,8 +76,8 @@ HoldCreep holdCreepTest( const std::string& file, double hold, const CreepTestOp
     {
         const auto far = col( "max_distance_m" );
         std::vector<double> hfar;
-        for ( std::size_t k = 0; k < t.size() && k < far.size(); ++k )
-            if ( t[k] >= hold - 1e-9 )
+        for ( std::size_t k : rows )
+            if ( k < far.size() )
                 hfar.push_back( far[k] );
         h.lift_off_s = liftOffTime( ht, hfar );
     }

@@ -288,13 +288,8 @@ StudySpec parseStudy( const std::string& text, const std::string& source, const 
     {
         const auto& ok = tc3CheckVariants();
         if ( std::find( ok.begin(), ok.end(), v ) == ok.end() )
-        {
-            std::string accepted;
-            for ( const auto& name : ok )
-                accepted += ( accepted.empty() ? "" : ", " ) + ( "\"" + name + "\" (" ) + tc3CheckMeaning( name ) + ")";
             throw InputError( source + ": [study] convergence = [..., \"" + v +
-                              "\", ...]: unknown check; accepted: " + accepted );
-        }
+                              "\", ...]: unknown check; accepted: " + tc3CheckAccepted() );
         if ( std::count( s.convergence.begin(), s.convergence.end(), v ) > 1 )
             throw InputError( source + ": [study] convergence names \"" + v + "\" twice" );
     }

@@ -37,6 +37,19 @@ std::string csvField( const std::string& s )
 {
     return s.find_first_of( ",\"" ) == std::string::npos ? s : "\"" + s + "\"";
 }
+
+// The columns holds.csv and checks.csv share after a hold's reason: its length, the creep test's
+// trends and the lift-off (kHoldColumnsHeader names them; an unfinished check leaves them empty).
+const std::string kHoldColumnsHeader = "hold_s," + creepTrendsCsvHeader() + ",lift_off_s";
+std::string holdColumnsCsv( const HoldResult& h )
+{
+    return fmt( "%.6g", h.hold_s ) + "," + creepTrendsCsv( h.verdict ) + "," +
+           ( std::isfinite( h.lift_off_s ) ? fmt( "%.0f", h.lift_off_s ) : std::string() );
+}
+std::string emptyHoldColumnsCsv()
+{
+    return std::string( std::count( kHoldColumnsHeader.begin(), kHoldColumnsHeader.end(), ',' ), ',' );
+}
 } // namespace
 
 double omegaOfPeriod( double period_h ) { return 2.0 * units::pi / ( period_h * units::hour_s ); }
@@ -112,18 +125,13 @@ CaseRows caseRows( const StudySpec& spec, const std::vector<CaseResult>& results
         for ( const auto& h : r.holds )
             t.holds += csvField( r.name ) + "," + fmt( "%.4f", h.mark_h ) + "," + fmt( "%.10g", h.branch_time_s ) +
                        "," + ( h.creeping ? "creeping" : "stable" ) + "," + csvField( h.reason ) + "," +
-                       fmt( "%.6g", h.hold_s ) + "," + creepTrendsCsv( h.verdict ) + "," +
-                       ( std::isfinite( h.lift_off_s ) ? fmt( "%.0f", h.lift_off_s ) : std::string() ) + "\n";
+                       holdColumnsCsv( h ) + "\n";
         for ( const auto& k : r.checks )
             t.checks += csvField( r.name ) + "," + k.variant + "," + fmt( "%.4f", k.mark_h ) + "," +
                         ( k.search_creeping ? "creeping" : "stable" ) + "," +
                         ( k.done ? ( k.result.creeping ? "creeping" : "stable" ) : "running" ) + "," +
                         ( k.done ? ( k.agrees() ? "yes" : "no" ) : "" ) + "," + csvField( k.result.reason ) + "," +
-                        ( k.done ? fmt( "%.6g", k.result.hold_s ) + "," + creepTrendsCsv( k.result.verdict ) + "," +
-                                       ( std::isfinite( k.result.lift_off_s ) ? fmt( "%.0f", k.result.lift_off_s )
-                                                                              : std::string() )
-                                 : std::string( ",,,,,,," ) ) +
-                        "\n";
+                        ( k.done ? holdColumnsCsv( k.result ) : emptyHoldColumnsCsv() ) + "\n";
     }
     return t;
 }
@@ -297,14 +305,14 @@ std::string writeStudyTables( const StudySpec& spec, const std::vector<CaseResul
         "quantity,t_c2_h,t_c3_h,t_c3_status,kappa_1,kappa_2,kappa_3,failure_mode,first_shed_period_"
         "h,shed_fraction_end,disruption_period_h,holds,resolution_warning,intact_to_period_h,tc3_checks\n" +
             rows.csv );
-    writeTextFileAtomic( ( dir / "holds.csv" ).string(), "case,period_h,branch_time_s,verdict,reason,hold_s," +
-                                                             creepTrendsCsvHeader() + ",lift_off_s\n" + rows.holds );
+    writeTextFileAtomic( ( dir / "holds.csv" ).string(),
+                         "case,period_h,branch_time_s,verdict,reason," + kHoldColumnsHeader + "\n" + rows.holds );
     const bool checked =
         std::any_of( results.begin(), results.end(), []( const CaseResult& r ) { return !r.checks.empty(); } );
     if ( checked )
         writeTextFileAtomic( ( dir / "checks.csv" ).string(),
-                             "case,check,period_h,search_verdict,check_verdict,agrees,reason,hold_s," +
-                                 creepTrendsCsvHeader() + ",lift_off_s\n" + rows.checks );
+                             "case,check,period_h,search_verdict,check_verdict,agrees,reason," + kHoldColumnsHeader +
+                                 "\n" + rows.checks );
     writeTextFileAtomic( ( dir / "fig19.csv" ).string(), kappa.fig19 );
     writeTextFileAtomic( ( dir / "theory.csv" ).string(), theoryCsv() );
     if ( !kappa.md.empty() )

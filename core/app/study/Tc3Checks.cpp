@@ -41,6 +41,14 @@ std::string tc3CheckMeaning( const std::string& variant )
     return "?";
 }
 
+std::string tc3CheckAccepted()
+{
+    std::string accepted;
+    for ( const auto& name : tc3CheckVariants() )
+        accepted += ( accepted.empty() ? "\"" : ", \"" ) + name + "\" (" + tc3CheckMeaning( name ) + ")";
+    return accepted;
+}
+
 std::string checkName( const std::string& variant, double mark_h )
 {
     char buf[64];
@@ -73,7 +81,12 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
     else if ( variant == "long" || variant == "long2" )
         hold.set( "run.t_end_s=" + number( hold_from_s + ( variant == "long" ? 1.5 : 2.0 ) * hold_s ) );
     else
-        throw InputError( "convergence check '" + variant + "': accepted: dt2, an2, long, long2" );
+    {
+        std::string names;
+        for ( const auto& name : tc3CheckVariants() )
+            names += ( names.empty() ? "" : ", " ) + name;
+        throw InputError( "convergence check '" + variant + "': accepted: " + names );
+    }
 }
 
 int nextCheckMark( const std::map<int, int>& verdicts, int marks, int max_marks )

@@ -25,6 +25,8 @@ namespace rubble
 const std::vector<std::string>& tc3CheckVariants();
 // "time step / 2", "analysis interval / 2", "hold x 1.5", "hold x 2"
 std::string tc3CheckMeaning( const std::string& variant );
+// The accepted names with their meanings, for errors: "\"dt2\" (time step / 2), ...".
+std::string tc3CheckAccepted();
 
 // The hold folder of a check: "check_dt2_T2.3100h".
 std::string checkName( const std::string& variant, double mark_h );
