@@ -5,6 +5,14 @@
 // model; the gather then sums, per particle and in a fixed order, the slots it owns, those it is
 // partner of and its wall slots. No atomics: the result does not depend on the thread count (bitwise).
 //
+// Force sums (contact.force_sum). "gather" (the default): the pair kernel leaves each partner's
+// share per slot and the gather adds them per particle in owner id order, so the bits do not depend
+// on the thread count. "scatter" (host only, one rank): the pair kernel adds each partner term at
+// once to a buffer of its host thread (PairList::received; a thread's owners are a fixed range for a
+// given thread count: Kokkos's static partition), and the gather adds the threads' buffers in thread
+// order: no per-slot share is written or read back (1.2-1.25x at 100,000 spheres,
+// docs/performance.md), and the bits are the same for the same thread count only.
+//
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
 // evaluated on both, with the same inputs and so the same bits), counts a pair where it owns the
@@ -15,6 +23,9 @@
 #include "WallList.hpp"
 
 #include <type_traits>
+#if defined( KOKKOS_ENABLE_OPENMP )
+#include <omp.h>
+#endif
 
 namespace rubble
 {
@@ -52,6 +63,41 @@ KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const Contact
         endContact( hist, active, s );
 }
 
+// The host thread that runs the calling work item, 0 .. concurrency - 1 (the scatter buffers).
+template <class ExecSpace>
+inline int hostThreadRank()
+{
+#if defined( KOKKOS_ENABLE_OPENMP )
+    if constexpr ( std::is_same<ExecSpace, Kokkos::OpenMP>::value )
+        return omp_get_thread_num();
+#endif
+    return 0;
+}
+
+// How an evaluation leaves the partner terms (Force sums, above): per-slot shares for the gather
+// (or for exportPairForces), and/or added to the host thread's buffer.
+struct PartnerTerms
+{
+    bool shares = true;
+    bool scatter = false;
+};
+
+// Adds a partner term of a pair to particle j's entry of a scatter buffer row (force on j, torque
+// on j, one contact).
+template <class Received>
+KOKKOS_FORCEINLINE_FUNCTION void addReceived( const Received& received, int q, Index j, const Vec3& force_i,
+                                              const Vec3& torque_j )
+{
+    double* r = &received( q, j, 0 );
+    r[0] -= force_i.x;
+    r[1] -= force_i.y;
+    r[2] -= force_i.z;
+    r[3] += torque_j.x;
+    r[4] += torque_j.y;
+    r[5] += torque_j.z;
+    r[6] += 1.0;
+}
+
 template <class MemSpace>
 using OwnedMask = Kokkos::View<std::uint8_t*, MemSpace>;
 
@@ -87,11 +133,21 @@ struct PairSlotViews
     decltype( ContactSlots<MemSpace>::active ) active;
     decltype( PairList<ExecSpace>::partner ) partner;
     decltype( PairList<ExecSpace>::owned ) owned;
+    decltype( PairList<ExecSpace>::received ) received;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
-          active( list.slots.active ), partner( list.partner ), owned( list.owned )
+          active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received )
     {
+    }
+    // Leaves slot s's partner term (partner j) as `terms` says; q: the host thread.
+    KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, int q, Index s, Index j,
+                                            const ContactResult& out ) const
+    {
+        if ( terms.shares )
+            partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+        if ( terms.scatter )
+            addReceived( received, q, j, out.force_i, out.torque_j );
     }
 };
 
@@ -105,7 +161,7 @@ template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::mem
 ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                          const Kokkos::View<double* [3], MemSpace>& v,
                                          const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
-                                         double dt, const RankShare<MemSpace>& share )
+                                         double dt, const RankShare<MemSpace>& share, PartnerTerms terms = {} )
 {
     const PairSlotViews<ExecSpace> d( p, list );
     ContactCounts c;
@@ -114,6 +170,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
         "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.n_owners ),
         KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
             const bool own_i = isMine( mine, i );
+            const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
             const double ri = d.r( i ), mi = d.mass( i );
             OwnedShare sum;
@@ -136,7 +193,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                                  d.leave( terms, q, s, j, out );
                               } );
             }
             d.owned( i ) = sum;
@@ -152,7 +209,8 @@ template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpa
 ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                         const Kokkos::View<double* [3], MemSpace>& v,
                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
-                                        double dt, const RankShare<MemSpace>& share, bool sort_apart )
+                                        double dt, const RankShare<MemSpace>& share, bool sort_apart,
+                                        PartnerTerms terms = {} )
 {
     constexpr int kOwnersPerItem = 64, kSortBlock = 32;
     const PairSlotViews<ExecSpace> d( p, list );
@@ -165,6 +223,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
         KOKKOS_LAMBDA( const Index item, double& mo, Index& nt ) {
             const Index i0 = item * kOwnersPerItem;
             const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
+            const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
             OwnedShare sums[kOwnersPerItem];
             PairLanes<W> b;
             Index slot[W];
@@ -196,7 +255,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         mo = b.out.overlap[l];
                     sums[who[l]].force += out.force_i;
                     sums[who[l]].torque += out.torque_i;
-                    d.partner( s ) = PartnerShare{ out.force_i, out.torque_j };
+                    d.leave( terms, q, s, d.sj( s ), out );
                 }
                 n = 0;
             };
@@ -275,14 +334,17 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
                                  const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool lanes = true,
-                                 bool sort_apart = true )
+                                 bool sort_apart = true, PartnerTerms terms = {} )
 {
-    list.sizeShares();
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
+    if ( !host || !share.all() )
+        terms = PartnerTerms(); // (scatter: host, one rank; ForceField checks the configuration)
+    list.sizeShares( terms.shares || !terms.scatter, terms.scatter ? space.concurrency() : 0, p.size() );
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
-            return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart );
-    return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share );
+            return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart,
+                                                                terms );
+    return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share, terms );
 }
 
 // What the wall-slot kernels read and write (Views, copied into the kernels), and slot s's contact
@@ -442,6 +504,8 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto active = pairs.slots.active;
     auto partner = pairs.partner;
     auto owned = pairs.owned;
+    auto received = pairs.received; // (scatter: the threads' buffers; else empty)
+    const int n_received = int( received.extent( 0 ) );
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
     auto wout = walls.out;
@@ -458,8 +522,19 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             int c = 0;
             for ( Index s = own( k ); s < own( k + 1 ); ++s )
                 c += active( s );
-            // Its shares as partner, in owner id order (weighed: see above).
-            if ( weighed )
+            // What it received as partner: the threads' buffers in thread order (scatter), else its
+            // shares in owner id order (weighed: see above).
+            if ( n_received > 0 )
+                for ( int t = 0; t < n_received; ++t )
+                {
+                    double* r = &received( t, k, 0 );
+                    fk += Vec3( r[0], r[1], r[2] );
+                    tk += Vec3( r[3], r[4], r[5] );
+                    c += int( r[6] );
+                    for ( int e = 0; e < 7; ++e )
+                        r[e] = 0.0;
+                }
+            else if ( weighed )
                 for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
                 {
                     const Index s = rslots( a );

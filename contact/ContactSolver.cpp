@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace rubble
@@ -129,8 +130,9 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     const SpringDashpotSlider model( _params.material ); // the contact model (SPEC "Contact")
     // (fewSlotsTouch: whether the lanes sort the slots; then, with this evaluation's count, whether
     // the gather weighs the shares. The same bits either way, only the speed differs.)
+    const PartnerTerms terms{ !_params.scatter || _params.keep_pair_forces, _params.scatter };
     const ContactCounts pairs =
-        evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes, fewSlotsTouch() );
+        evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes, fewSlotsTouch(), terms );
     const ContactCounts walls =
         evaluateWallSlots( space, model, p, v, w, _walls, _wall_list, t, dt, _share, _params.lanes );
     _stats.pair_contacts = pairs.touching;
@@ -173,6 +175,9 @@ typename ContactSolver<ExecSpace>::PairForceTable ContactSolver<ExecSpace>::expo
     const auto order = ContactHistoryStore<ExecSpace>::touchingOrder( _pairs.slots, keys, false );
     if ( order.empty() )
         return t;
+    if ( !_pairs.hasShares() )
+        throw std::logic_error( "rubble::ContactSolver::exportPairForces: the pair forces were not kept "
+                                "(contact.force_sum = \"scatter\" without keepPairForces(true))" );
     auto out = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.partner );
     auto sj = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), _pairs.slot_j );
     for ( Index s : order )

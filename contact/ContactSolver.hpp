@@ -43,6 +43,13 @@ struct ContactParams
     // Pair contacts in batches of vector lanes where the build has them (ContactLanes.hpp); false:
     // one by one. The same bits either way (contact.lanes; for tests and A/B timings).
     bool lanes = true;
+    // How each particle's force is summed (contact.force_sum; ContactForces.hpp "Force sums"):
+    // false = the gather (the same bits for every thread count), true = the partner terms scattered
+    // into one buffer per host thread (faster on large beds; the same bits for the same thread count).
+    bool scatter = false;
+    // Scatter: also keep each slot's partner share, which exportPairForces reads (the RVE stress
+    // analysis). The gather always keeps them.
+    bool keep_pair_forces = true;
 };
 
 struct ContactStats
@@ -85,6 +92,9 @@ class ContactSolver
     const ContactStats& stats() const { return _stats; }
     const ContactMaterial& material() const { return _params.material; }
     void setMaterial( const ContactMaterial& m ) { _params.material = m; }
+    // Whether exportPairForces will be called (with contact.force_sum = "scatter" the shares it
+    // reads are otherwise not written).
+    void keepPairForces( bool keep ) { _params.keep_pair_forces = keep; }
     const std::vector<Wall>& walls() const { return _params.walls; }
     // The ids of the particles of the last list build (the indices of exportPairForces).
     Kokkos::View<ParticleId*, MemSpace> particleIds() const { return _pairs.built_id; }

@@ -180,13 +180,25 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
 }
 
 template <class ExecSpace>
-void PairList<ExecSpace>::sizeShares()
+void PairList<ExecSpace>::sizeShares( bool shares, int scatter_threads, Index n_all )
 {
-    const bool allocated = partner.extent( 0 ) < slots.size; // (ensureSize keeps no contents)
-    ensureSize( partner, slots.size, "rubble::ContactSolver::partner_share" );
+    if ( shares )
+    {
+        const bool allocated = partner.extent( 0 ) < slots.size; // (ensureSize keeps no contents)
+        ensureSize( partner, slots.size, "rubble::ContactSolver::partner_share" );
+        if ( allocated )
+            Kokkos::deep_copy( partner, PartnerShare() );
+    }
+    else
+        partner = Kokkos::View<PartnerShare*, MemSpace>();
     ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
-    if ( allocated )
-        Kokkos::deep_copy( partner, PartnerShare() );
+    if ( scatter_threads == 0 )
+        received = Kokkos::View<double** [8], MemSpace>();
+    else if ( received.extent( 0 ) != std::size_t( scatter_threads ) || received.extent( 1 ) < n_all )
+    {
+        received = Kokkos::View<double** [8], MemSpace>(); // (freed before its replacement)
+        received = Kokkos::View<double** [8], MemSpace>( "rubble::ContactSolver::received", scatter_threads, n_all );
+    }
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( PairList )

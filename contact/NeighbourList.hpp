@@ -29,7 +29,11 @@ struct PairList
     Kokkos::View<ParticleId*, MemSpace> built_id;  // the particles' ids at the build (the slots' keys)
     Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
     Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots
-    Index n_owners = 0;                            // owners 0 .. n_owners - 1 (the owned particles)
+    // contact.force_sum = "scatter": per host thread q and particle k, what k received as partner at
+    // this evaluation from the owners q evaluated (force, torque, contacts, one pad: 64 bytes);
+    // the gather adds and zeroes it (ContactForces.hpp "Force sums").
+    Kokkos::View<double** [8], MemSpace> received;
+    Index n_owners = 0; // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
     // Slot s's key (id_i, id_j).
@@ -47,9 +51,14 @@ struct PairList
         partner = Kokkos::View<PartnerShare*, MemSpace>();
         owned = Kokkos::View<OwnedShare*, MemSpace>();
     }
+    // Whether this evaluation's partner shares are there (exportPairForces reads them).
+    bool hasShares() const { return slots.size == 0 || partner.extent( 0 ) >= slots.size; }
     // A newly allocated partner array is zeroed: the gather may weigh every slot's share by its
     // touching flag, so a share must be finite (zeros, or an earlier evaluation's values), never
     // uninitialised memory.
-    void sizeShares();
+    // shares: the per-slot partner shares (the gather's, or kept for exportPairForces);
+    // scatter_threads > 0: the received buffers for that many host threads and n_all particles
+    // (zeroed when allocated; each gather leaves them zeroed).
+    void sizeShares( bool shares = true, int scatter_threads = 0, Index n_all = 0 );
 };
 } // namespace rubble

@@ -186,7 +186,8 @@ add_test(NAME run_signal_resume
 set_tests_properties(run_signal_resume PROPERTIES LABELS unit SKIP_RETURN_CODE 77
                      ENVIRONMENT "OMP_PROC_BIND=false;OMP_NUM_THREADS=1")
 
-rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp test_contact_lanes.cpp LABELS physics
+rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp test_contact_lanes.cpp
+                test_force_sum.cpp LABELS physics
                 LIBS rubble_contact rubble_kernels)
 if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
   # The branch-free law in the vector code that the kernels run (contact/CMakeLists.txt).

@@ -102,6 +102,15 @@ ForceField::ForceField( const Config& config, const HostState& h, std::string& l
     params.skin = cp.skin_m;
     params.rebuild_every_steps = cp.rebuild_every_steps;
     params.lanes = cp.lanes;
+    params.scatter = cp.force_sum == "scatter";
+    if ( params.scatter && Comm::world().parallel() )
+        throw InputError( config.sourceName() +
+                          ": contact.force_sum = \"scatter\" runs on one MPI rank (this run has " +
+                          std::to_string( Comm::world().size() ) +
+                          "); use contact.force_sum = \"gather\", the default, on several ranks" );
+    if ( params.scatter && !std::is_same<Mem, Kokkos::HostSpace>::value )
+        throw InputError( config.sourceName() + ": contact.force_sum = \"scatter\" needs a host backend (OpenMP or "
+                                                "Serial); on a GPU use contact.force_sum = \"gather\", the default" );
     params.walls = configuredWalls( fp.walls, config.sourceName() );
     // Inputs of the stiffness advisor, from the particles: the settled body is assumed at a
     // packing fraction of 0.6 of the grains' mean density.

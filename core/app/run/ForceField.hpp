@@ -82,6 +82,13 @@ class ForceField
     Kokkos::View<int*, Mem> localContactCount() const;
     // Touching pairs of the last evaluation with the contact force on i (host copy).
     std::vector<PairForce> pairForces() const;
+    // Whether pairForces will be called (the analysis): with contact.force_sum = "scatter" the
+    // per-pair forces are otherwise not kept.
+    void keepPairForces( bool keep )
+    {
+        if ( _contacts )
+            _contacts->keepPairForces( keep );
+    }
     double kN() const { return _k_n; }
     // contact.calibrate_stiffness_at_s: where k_N is automatic and `overlap` (the largest measured,
     // a fraction of the smallest radius) exceeds contact.overlap_target_fraction, raises k_N by

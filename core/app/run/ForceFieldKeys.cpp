@@ -114,6 +114,14 @@ std::vector<ConfigKey> contactConfigKeys()
                  "Evaluate the pair contacts in batches of vector lanes (16 contacts, AVX2 or wider) where the "
                  "build has them (RUBBLE_NATIVE, the default, on such a CPU); false = one contact at a time. The "
                  "same bits either way; for A/B timings (docs/performance.md)." ),
+        stringKey( "contact.force_sum", "gather",
+                   "How each particle's contact force is summed. 'gather' = per particle, its own pairs, then those "
+                   "it is partner of in owner id order: the same bits for every thread count (and Serial). "
+                   "'scatter' = each pair's partner term added at once to a buffer per thread, the buffers then "
+                   "summed in thread order: 1.2-1.25x faster on large contact-bound beds (docs/performance.md), the "
+                   "same bits for the same thread count only (like LAMMPS's OPENMP package). 'scatter' needs a host "
+                   "backend and one MPI rank.",
+                   { "gather", "scatter" } ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
         floatKey( "contact.overlap_stop_fraction", 0.05, "",

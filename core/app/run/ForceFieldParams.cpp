@@ -31,6 +31,7 @@ ForceFieldParams ForceFieldParams::fromConfig( const Config& c )
     k.skin_m = c.getFloat( "contact.skin_m" );
     k.rebuild_every_steps = static_cast<long>( c.getInt( "contact.rebuild_every_steps" ) );
     k.lanes = c.getBool( "contact.lanes" );
+    k.force_sum = c.getString( "contact.force_sum" );
     k.rank_rebalance_imbalance = c.getFloat( "contact.rank_rebalance_imbalance" );
     k.rank_decomposition = c.getString( "contact.rank_decomposition" );
     k.stiffness_load = c.getString( "contact.stiffness_load" );

@@ -25,9 +25,10 @@ struct ContactSettings
     bool enabled = true;
     ContactMaterial material; // k_n 0: chosen by the stiffness advisor
     double skin_m = 0;
-    long rebuild_every_steps = 0; // also rebuild the list every this many steps (0: by displacement only)
-    bool lanes = true;            // pair contacts in vector lanes where the build has them
-    std::string stiffness_load;   // "static", "impact"
+    long rebuild_every_steps = 0;     // also rebuild the list every this many steps (0: by displacement only)
+    bool lanes = true;                // pair contacts in vector lanes where the build has them
+    std::string force_sum = "gather"; // "gather" (thread-count independent bits) or "scatter"
+    std::string stiffness_load;       // "static", "impact"
     double load_factor = 1, overlap_target_fraction = 0.01, steps_per_collision = 40;
     double calibrate_stiffness_at_s = 0; // 0: never
     double overlap_warn_fraction = 0, overlap_stop_fraction = 0;

@@ -281,6 +281,7 @@ class Simulation
             _spin = std::make_unique<SpinController>( _config, host );
         if ( _analysis_params.enabled && _forces->hasContacts() )
             _granular = std::make_unique<GranularDiagnostics>( _config, pileShapeOf( _config ), host );
+        _forces->keepPairForces( _granular != nullptr ); // (its stresses read them)
     }
 
     static double minRadius( const HostState& h )

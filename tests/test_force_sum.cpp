@@ -1,0 +1,101 @@
+// contact.force_sum = "scatter" (contact/ContactForces.hpp, "Force sums"): the partner terms added at
+// once to a buffer per host thread give the gather's forces, torques and contact counts to
+// round-off at every step (so the buffers are read whole and left zeroed by each gather), with the
+// lanes and one by one; two scatter runs give the same bits; and the per-pair forces of the stress
+// analysis are there only where they were asked for.
+#include "ContactRig.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+using namespace rubble;
+using namespace rubble::test;
+
+namespace
+{
+struct Sums
+{
+    HostState state;
+    std::vector<int> count;
+};
+
+Sums sumsOf( const ContactRig& rig )
+{
+    Sums s{ rig.host(), {} };
+    auto c = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), rig.solver.contactCount() );
+    for ( Index i = 0; i < s.state.numOwned(); ++i )
+        s.count.push_back( c( i ) );
+    return s;
+}
+
+// Largest |a - b| over the particles' forces and torques, relative to the largest |a|.
+double relativeDifference( const HostState& a, const HostState& b )
+{
+    double diff = 0, scale = 0;
+    for ( Index i = 0; i < a.numOwned(); ++i )
+        for ( int d = 0; d < 3; ++d )
+        {
+            diff = std::max( { diff, std::abs( a.force( i, d ) - b.force( i, d ) ),
+                               std::abs( a.torque( i, d ) - b.torque( i, d ) ) } );
+            scale = std::max( { scale, std::abs( a.force( i, d ) ), std::abs( a.torque( i, d ) ) } );
+        }
+    return diff / scale;
+}
+} // namespace
+
+TEST( ForceSum, ScatterGivesTheGathersForcesToRoundOff )
+{
+    // The falling clump of ContactLanes.LanesGiveTheOneByOneKernelsTrajectory: pairs and walls, new
+    // and ended contacts; a wide skin, so that most slots are apart (sorted lanes, weighed gather).
+    HostState h = polydisperse( 300, 0.5, 1.0, 12.0, 5 );
+    ContactParams p;
+    p.material.k_n = 1e7;
+    p.skin = 0.3;
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ), Wall::plane( Vec3(), Vec3( 1, 0, 0 ) ),
+                Wall::plane( Vec3(), Vec3( 0, 1, 0 ) ), Wall::plane( Vec3( 12, 0, 0 ), Vec3( -1, 0, 0 ) ) };
+    const Vec3 g( 0, 0, -9.81 );
+    for ( bool lanes : { true, false } )
+    {
+        p.lanes = lanes;
+        ContactParams ps = p;
+        ps.scatter = true;
+        ContactRig gather( h, p, g ), scatter( h, ps, g ), again( h, ps, g );
+        double worst = 0;
+        std::size_t touching = 0;
+        for ( int k = 0; k < 300; ++k )
+        {
+            gather.step( 2e-4 );
+            scatter.step( 2e-4 );
+            again.step( 2e-4 );
+            const Sums a = sumsOf( gather ), b = sumsOf( scatter ), c = sumsOf( again );
+            worst = std::max( worst, relativeDifference( a.state, b.state ) );
+            ASSERT_EQ( a.count, b.count ) << "contacts per particle, step " << k << ", lanes " << lanes;
+            ASSERT_EQ( relativeDifference( b.state, c.state ), 0.0 ) << "two scatter runs, step " << k;
+            touching = std::max( touching, scatter.solver.stats().pair_contacts );
+        }
+        EXPECT_LT( worst, 1e-10 ) << "lanes " << lanes;
+        EXPECT_GT( touching, 50u );
+        expectSameTrajectory( scatter.host(), again.host(), "two scatter runs" );
+    }
+}
+
+TEST( ForceSum, ScatterKeepsThePairForcesOnlyWhereAsked )
+{
+    HostState h = polydisperse( 200, 0.5, 1.0, 8.0, 9 );
+    ContactParams p;
+    p.material.k_n = 1e7;
+    ContactRig gather( h, p );
+    p.scatter = true;
+    ContactRig kept( h, p );
+    p.keep_pair_forces = false;
+    ContactRig dropped( h, p );
+    const auto a = gather.solver.exportPairForces(), b = kept.solver.exportPairForces();
+    ASSERT_GT( a.i.size(), 20u );
+    ASSERT_EQ( a.i, b.i );
+    ASSERT_EQ( a.j, b.j );
+    EXPECT_EQ( a.force_i, b.force_i ) << "the same law on the same state: the same per-pair forces";
+    EXPECT_THROW( dropped.solver.exportPairForces(), std::logic_error );
+}
