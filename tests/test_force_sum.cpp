@@ -1,8 +1,10 @@
 // contact.force_sum = "scatter" (contact/ContactForces.hpp, "Force sums"): the partner terms added at
 // once to a buffer per host thread give the gather's forces, torques and contact counts to
 // round-off at every step (so the buffers are read whole and left zeroed by each gather), with the
-// lanes and one by one; two scatter runs give the same bits; and the per-pair forces of the stress
-// analysis are there only where they were asked for.
+// lanes and one by one; two scatter runs give the same bits, also where one rebuilds its list every
+// third step (the sum order does not depend on the list: a restart, which rebuilds it, gives an
+// uninterrupted run's bits); and the per-pair forces of the stress analysis are there only where
+// they were asked for.
 #include "ContactRig.hpp"
 
 #include <gtest/gtest.h>
@@ -62,7 +64,9 @@ TEST( ForceSum, ScatterGivesTheGathersForcesToRoundOff )
         p.lanes = lanes;
         ContactParams ps = p;
         ps.scatter = true;
-        ContactRig gather( h, p, g ), scatter( h, ps, g ), again( h, ps, g );
+        ContactParams rebuilt = ps;
+        rebuilt.rebuild_every_steps = 3;
+        ContactRig gather( h, p, g ), scatter( h, ps, g ), again( h, rebuilt, g );
         double worst = 0;
         std::size_t touching = 0;
         for ( int k = 0; k < 300; ++k )
@@ -73,12 +77,13 @@ TEST( ForceSum, ScatterGivesTheGathersForcesToRoundOff )
             const Sums a = sumsOf( gather ), b = sumsOf( scatter ), c = sumsOf( again );
             worst = std::max( worst, relativeDifference( a.state, b.state ) );
             ASSERT_EQ( a.count, b.count ) << "contacts per particle, step " << k << ", lanes " << lanes;
-            ASSERT_EQ( relativeDifference( b.state, c.state ), 0.0 ) << "two scatter runs, step " << k;
+            ASSERT_EQ( relativeDifference( b.state, c.state ), 0.0 ) << "scatter, rebuilt lists, step " << k;
             touching = std::max( touching, scatter.solver.stats().pair_contacts );
         }
         EXPECT_LT( worst, 1e-10 ) << "lanes " << lanes;
         EXPECT_GT( touching, 50u );
-        expectSameTrajectory( scatter.host(), again.host(), "two scatter runs" );
+        EXPECT_GT( again.solver.stats().builds, 90u );
+        expectSameTrajectory( scatter.host(), again.host(), "scatter, a list rebuilt every third step" );
     }
 }
 
