@@ -134,11 +134,21 @@ struct PairSlotViews
     decltype( PairList<ExecSpace>::partner ) partner;
     decltype( PairList<ExecSpace>::owned ) owned;
     decltype( PairList<ExecSpace>::received ) received;
+    decltype( PairList<ExecSpace>::received_first ) received_first, received_last;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
-          active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received )
+          active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received ),
+          received_first( list.received_first ), received_last( list.received_last )
     {
+    }
+    // Thread q wrote into particles first .. last (scatter: the rows its gather reads).
+    KOKKOS_FORCEINLINE_FUNCTION void wrote( int q, Index first, Index last ) const
+    {
+        if ( first < received_first( q ) )
+            received_first( q ) = first;
+        if ( last > received_last( q ) )
+            received_last( q ) = last;
     }
     // Leaves slot s's partner term (partner j) as `terms` says; q: the host thread.
     KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, int q, Index s, Index j,
@@ -174,6 +184,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
             const double ri = d.r( i ), mi = d.mass( i );
             OwnedShare sum;
+            Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
             for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
             {
                 const Index j = d.sj( s );
@@ -194,9 +205,13 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
                                   d.leave( terms, q, s, j, out );
+                                  first = j < first ? j : first;
+                                  last = j > last ? j : last;
                               } );
             }
             d.owned( i ) = sum;
+            if ( terms.scatter )
+                d.wrote( q, first, last );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -224,6 +239,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
             const Index i0 = item * kOwnersPerItem;
             const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
             const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
+            Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
             OwnedShare sums[kOwnersPerItem];
             PairLanes<W> b;
             Index slot[W];
@@ -255,7 +271,10 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                         mo = b.out.overlap[l];
                     sums[who[l]].force += out.force_i;
                     sums[who[l]].torque += out.torque_i;
-                    d.leave( terms, q, s, d.sj( s ), out );
+                    const Index j = d.sj( s );
+                    d.leave( terms, q, s, j, out );
+                    first = j < first ? j : first;
+                    last = j > last ? j : last;
                 }
                 n = 0;
             };
@@ -324,6 +343,8 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                 flush();
             for ( Index i = i0; i < i1; ++i )
                 d.owned( i ) = sums[i - i0];
+            if ( terms.scatter )
+                d.wrote( q, first, last );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -505,6 +526,7 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto partner = pairs.partner;
     auto owned = pairs.owned;
     auto received = pairs.received; // (scatter: the threads' buffers; else empty)
+    auto received_first = pairs.received_first, received_last = pairs.received_last;
     const int n_received = int( received.extent( 0 ) );
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
@@ -527,6 +549,8 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             if ( n_received > 0 )
                 for ( int t = 0; t < n_received; ++t )
                 {
+                    if ( k < received_first( t ) || k > received_last( t ) )
+                        continue; // (thread t wrote nothing here)
                     double* r = &received( t, k, 0 );
                     fk += Vec3( r[0], r[1], r[2] );
                     tk += Vec3( r[3], r[4], r[5] );

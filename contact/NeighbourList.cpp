@@ -193,11 +193,21 @@ void PairList<ExecSpace>::sizeShares( bool shares, int scatter_threads, Index n_
         partner = Kokkos::View<PartnerShare*, MemSpace>();
     ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
     if ( scatter_threads == 0 )
+    {
         received = Kokkos::View<double** [8], MemSpace>();
+        received_first = received_last = IndexView();
+    }
     else if ( received.extent( 0 ) != std::size_t( scatter_threads ) || received.extent( 1 ) < n_all )
     {
         received = Kokkos::View<double** [8], MemSpace>(); // (freed before its replacement)
         received = Kokkos::View<double** [8], MemSpace>( "rubble::ContactSolver::received", scatter_threads, n_all );
+        received_first = IndexView( "rubble::ContactSolver::received_first", scatter_threads );
+        received_last = IndexView( "rubble::ContactSolver::received_last", scatter_threads );
+    }
+    if ( scatter_threads > 0 ) // (none written yet)
+    {
+        Kokkos::deep_copy( received_first, Index( n_all ) );
+        Kokkos::deep_copy( received_last, Index( 0 ) );
     }
 }
 

@@ -33,6 +33,9 @@ struct PairList
     // this evaluation from the owners q evaluated (force, torque, contacts, one pad: 64 bytes);
     // the gather adds and zeroes it (ContactForces.hpp "Force sums").
     Kokkos::View<double** [8], MemSpace> received;
+    // The particles thread q wrote into at this evaluation: received_first(q) .. received_last(q)
+    // (first > last: none), so that the gather reads only those rows.
+    IndexView received_first, received_last;
     Index n_owners = 0; // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
