@@ -63,11 +63,12 @@ KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const Contact
         endContact( hist, active, s );
 }
 
-// The host thread that runs the calling work item, 0 .. concurrency - 1 (the scatter buffers).
+// The host thread that runs the calling work item, 0 .. concurrency - 1 (the scatter buffers; 0
+// on a device, where the scatter is not used).
 template <class ExecSpace>
-inline int hostThreadRank()
+KOKKOS_INLINE_FUNCTION int hostThreadRank()
 {
-#if defined( KOKKOS_ENABLE_OPENMP )
+#if defined( KOKKOS_ENABLE_OPENMP ) && !defined( __CUDA_ARCH__ ) && !defined( __HIP_DEVICE_COMPILE__ )
     if constexpr ( std::is_same<ExecSpace, Kokkos::OpenMP>::value )
         return omp_get_thread_num();
 #endif
