@@ -233,121 +233,131 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
     const Index n_owners = list.n_owners;
     ContactCounts c;
     const auto mine = share.mine;
-    Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs",
-        Kokkos::RangePolicy<ExecSpace>( space, 0, ( n_owners + kOwnersPerItem - 1 ) / kOwnersPerItem ),
-        KOKKOS_LAMBDA( const Index item, double& mo, Index& nt ) {
-            const Index i0 = item * kOwnersPerItem;
-            const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
-            const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
-            Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
-            OwnedShare sums[kOwnersPerItem];
-            PairLanes<W> b;
-            Index slot[W];
-            int who[W]; // the owner, from i0
-            int n = 0;
-            const auto flush = [&]()
+    const Index n_items = ( n_owners + kOwnersPerItem - 1 ) / kOwnersPerItem;
+    const auto kernel = KOKKOS_LAMBDA( const Index item, double& mo, Index& nt )
+    {
+        const Index i0 = item * kOwnersPerItem;
+        const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
+        const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
+        Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
+        OwnedShare sums[kOwnersPerItem];
+        PairLanes<W> b;
+        Index slot[W];
+        int who[W]; // the owner, from i0
+        int n = 0;
+        const auto flush = [&]()
+        {
+            evaluateLanes( model, b, n, dt );
+            for ( int l = 0; l < n; ++l )
             {
-                evaluateLanes( model, b, n, dt );
-                for ( int l = 0; l < n; ++l )
+                const Index s = slot[l];
+                if ( !( b.out.overlap[l] > 0.0 ) )
                 {
-                    const Index s = slot[l];
-                    if ( !( b.out.overlap[l] > 0.0 ) )
-                    {
-                        endContact( d.hist( s ), d.active, s );
-                        continue;
-                    }
-                    ContactResult out;
-                    if ( b.out.exact[l] != 0.0 )
-                    {
-                        out = b.out.get( l );
-                        d.hist( s ) = b.hist.get( l );
-                    }
-                    else
-                        out = model.evaluate( b.in.contact( l ), dt, d.hist( s ) );
-                    d.active( s ) = 1;
-                    if ( isMine( mine, i0 + who[l] ) )
-                        ++nt;
-                    if ( b.out.overlap[l] > mo )
-                        mo = b.out.overlap[l];
-                    sums[who[l]].force += out.force_i;
-                    sums[who[l]].torque += out.torque_i;
-                    const Index j = d.sj( s );
-                    d.leave( terms, q, s, j, out );
-                    first = j < first ? j : first;
-                    last = j > last ? j : last;
-                }
-                n = 0;
-            };
-            for ( Index i = i0; i < i1; ++i )
-            {
-                const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
-                const double ri = d.r( i ), mi = d.mass( i );
-                // Certainly apart: as evaluatePairSlotsOneByOne.
-                const auto apart = [&]( Index s )
-                {
-                    const Index j = d.sj( s );
-                    const double reach = ri + d.r( j );
-                    return norm2( load3( d.x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
-                };
-                const auto put = [&]( Index s )
-                {
-                    const Index j = d.sj( s );
-                    b.in.xi.put( n, xi );
-                    b.in.xj.put( n, load3( d.x, j ) );
-                    b.in.vi.put( n, vi );
-                    b.in.vj.put( n, load3( v, j ) );
-                    b.in.wi.put( n, wi );
-                    b.in.wj.put( n, load3( w, j ) );
-                    b.in.ri[n] = ri;
-                    b.in.rj[n] = d.r( j );
-                    b.in.mi[n] = mi;
-                    b.in.mj[n] = d.mass( j );
-                    b.hist.put( n, d.hist( s ) );
-                    slot[n] = s;
-                    who[n] = int( i - i0 );
-                    if ( ++n == W )
-                        flush();
-                };
-                if ( !sort_apart ) // most slots touch: the branch is predicted
-                {
-                    for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
-                        if ( apart( s ) )
-                            endContact( d.hist( s ), d.active, s );
-                        else
-                            put( s );
+                    endContact( d.hist( s ), d.active, s );
                     continue;
                 }
-                // The owner's slots by blocks: first sorted into apart and near without a branch
-                // (whether a slot touches is a coin toss for the branch predictor), then the apart
-                // ones ended and the near ones put into lanes, in slot order as above.
-                for ( Index s0 = d.own( i ); s0 < d.own( i + 1 ); s0 += kSortBlock )
+                ContactResult out;
+                if ( b.out.exact[l] != 0.0 )
                 {
-                    const Index s1 = s0 + kSortBlock < d.own( i + 1 ) ? s0 + kSortBlock : d.own( i + 1 );
-                    Index near[kSortBlock], far[kSortBlock];
-                    int n_near = 0, n_far = 0;
-                    for ( Index s = s0; s < s1; ++s )
-                    {
-                        const bool is_apart = apart( s );
-                        near[n_near] = s;
-                        far[n_far] = s;
-                        n_near += is_apart ? 0 : 1;
-                        n_far += is_apart ? 1 : 0;
-                    }
-                    for ( int k = 0; k < n_far; ++k )
-                        endContact( d.hist( far[k] ), d.active, far[k] );
-                    for ( int k = 0; k < n_near; ++k )
-                        put( near[k] );
+                    out = b.out.get( l );
+                    d.hist( s ) = b.hist.get( l );
                 }
+                else
+                    out = model.evaluate( b.in.contact( l ), dt, d.hist( s ) );
+                d.active( s ) = 1;
+                if ( isMine( mine, i0 + who[l] ) )
+                    ++nt;
+                if ( b.out.overlap[l] > mo )
+                    mo = b.out.overlap[l];
+                sums[who[l]].force += out.force_i;
+                sums[who[l]].torque += out.torque_i;
+                const Index j = d.sj( s );
+                d.leave( terms, q, s, j, out );
+                first = j < first ? j : first;
+                last = j > last ? j : last;
             }
-            if ( n > 0 )
-                flush();
-            for ( Index i = i0; i < i1; ++i )
-                d.owned( i ) = sums[i - i0];
-            if ( terms.scatter )
-                d.wrote( q, first, last );
-        },
-        Kokkos::Max<double>( c.max_overlap ), c.touching );
+            n = 0;
+        };
+        for ( Index i = i0; i < i1; ++i )
+        {
+            const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
+            const double ri = d.r( i ), mi = d.mass( i );
+            // Certainly apart: as evaluatePairSlotsOneByOne.
+            const auto apart = [&]( Index s )
+            {
+                const Index j = d.sj( s );
+                const double reach = ri + d.r( j );
+                return norm2( load3( d.x, j ) - xi ) > reach * reach * ( 1.0 + 1e-12 );
+            };
+            const auto put = [&]( Index s )
+            {
+                const Index j = d.sj( s );
+                b.in.xi.put( n, xi );
+                b.in.xj.put( n, load3( d.x, j ) );
+                b.in.vi.put( n, vi );
+                b.in.vj.put( n, load3( v, j ) );
+                b.in.wi.put( n, wi );
+                b.in.wj.put( n, load3( w, j ) );
+                b.in.ri[n] = ri;
+                b.in.rj[n] = d.r( j );
+                b.in.mi[n] = mi;
+                b.in.mj[n] = d.mass( j );
+                b.hist.put( n, d.hist( s ) );
+                slot[n] = s;
+                who[n] = int( i - i0 );
+                if ( ++n == W )
+                    flush();
+            };
+            if ( !sort_apart ) // most slots touch: the branch is predicted
+            {
+                for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
+                    if ( apart( s ) )
+                        endContact( d.hist( s ), d.active, s );
+                    else
+                        put( s );
+                continue;
+            }
+            // The owner's slots by blocks: first sorted into apart and near without a branch
+            // (whether a slot touches is a coin toss for the branch predictor), then the apart
+            // ones ended and the near ones put into lanes, in slot order as above.
+            for ( Index s0 = d.own( i ); s0 < d.own( i + 1 ); s0 += kSortBlock )
+            {
+                const Index s1 = s0 + kSortBlock < d.own( i + 1 ) ? s0 + kSortBlock : d.own( i + 1 );
+                Index near[kSortBlock], far[kSortBlock];
+                int n_near = 0, n_far = 0;
+                for ( Index s = s0; s < s1; ++s )
+                {
+                    const bool is_apart = apart( s );
+                    near[n_near] = s;
+                    far[n_far] = s;
+                    n_near += is_apart ? 0 : 1;
+                    n_far += is_apart ? 1 : 0;
+                }
+                for ( int k = 0; k < n_far; ++k )
+                    endContact( d.hist( far[k] ), d.active, far[k] );
+                for ( int k = 0; k < n_near; ++k )
+                    put( near[k] );
+            }
+        }
+        if ( n > 0 )
+            flush();
+        for ( Index i = i0; i < i1; ++i )
+            d.owned( i ) = sums[i - i0];
+        if ( terms.scatter )
+            d.wrote( q, first, last );
+    };
+    // Which thread runs an item: the gather's sums do not depend on it, so dynamically (a bed's lower
+    // layers touch more than its top: 2 threads, 20k bed, 1.59-1.69 -> 1.44-1.53 s, the same bits);
+    // the scatter's buffers do, so the same items per thread at every step (static; and on one thread,
+    // where there is nothing to balance).
+    if ( terms.scatter || space.concurrency() == 1 )
+        Kokkos::parallel_reduce( "rubble::ContactSolver::forces::pairs",
+                                 Kokkos::RangePolicy<ExecSpace>( space, 0, n_items ), kernel,
+                                 Kokkos::Max<double>( c.max_overlap ), c.touching );
+    else
+        Kokkos::parallel_reduce( "rubble::ContactSolver::forces::pairs",
+                                 Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, n_items ),
+                                 kernel, Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
 }
 
@@ -436,8 +446,9 @@ ContactCounts evaluateWallSlotsInLanes( const ExecSpace& space, const Model& mod
     ContactCounts c;
     const Index n_listed = d.n_listed;
     Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::walls",
-        Kokkos::RangePolicy<ExecSpace>( space, 0, ( n_listed + kParticlesPerItem - 1 ) / kParticlesPerItem ),
+        "rubble::ContactSolver::forces::walls", // (each slot's result its own: dynamically, as the pairs)
+        Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>(
+            space, 0, ( n_listed + kParticlesPerItem - 1 ) / kParticlesPerItem ),
         KOKKOS_LAMBDA( const Index item, double& mo, Index& nt ) {
             const Index k0 = item * kParticlesPerItem;
             const Index k1 = k0 + kParticlesPerItem < n_listed ? k0 + kParticlesPerItem : n_listed;
