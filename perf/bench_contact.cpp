@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
 
 namespace rubble::bench
 {
@@ -59,10 +60,13 @@ HostState packing( Index n, bool poly )
     return h;
 }
 
-ContactParams nominal()
+// scatter: contact.force_sum = "scatter" (no per-pair forces kept: no analysis reads them).
+ContactParams nominal( bool scatter )
 {
     ContactParams p;
     p.material.k_n = 1e7;
+    p.scatter = scatter;
+    p.keep_pair_forces = !scatter;
     return p;
 }
 
@@ -71,8 +75,8 @@ struct Setup
     ParticleState<Mem> p;
     ContactSolver<Exec> solver;
     Kokkos::View<double*[3], Mem> vp, wp;
-    Setup( Index n, bool poly )
-        : p( copyState<Mem>( packing( n, poly ) ) ), solver( nominal() ), vp( "vp", n ), wp( "wp", n )
+    Setup( Index n, bool poly, bool scatter = false )
+        : p( copyState<Mem>( packing( n, poly ) ) ), solver( nominal( scatter ) ), vp( "vp", n ), wp( "wp", n )
     {
         Kokkos::deep_copy( vp, p.v );
         Kokkos::deep_copy( wp, p.omega );
@@ -80,9 +84,9 @@ struct Setup
     }
 };
 
-void contactForces( benchmark::State& state )
+void contactForces( benchmark::State& state, bool scatter )
 {
-    Setup s( static_cast<Index>( state.range( 0 ) ), state.range( 1 ) != 0 );
+    Setup s( static_cast<Index>( state.range( 0 ) ), state.range( 1 ) != 0, scatter );
     Exec space;
     for ( auto _ : state )
     {
@@ -98,9 +102,9 @@ void contactForces( benchmark::State& state )
     state.counters["candidates_per_particle"] = double( st.candidate_pairs ) / double( s.p.numOwned() );
 }
 
-void contactStep( benchmark::State& state )
+void contactStep( benchmark::State& state, bool scatter )
 {
-    Setup s( static_cast<Index>( state.range( 0 ) ), state.range( 1 ) != 0 );
+    Setup s( static_cast<Index>( state.range( 0 ) ), state.range( 1 ) != 0, scatter );
     Exec space;
     const double dt = 1e-3;
     for ( auto _ : state )
@@ -149,19 +153,24 @@ void registerContactBenchmarks()
     for ( auto n : sizes( { 20000, 100000 }, 1000 ) )
         for ( int poly : { 0, 1 } )
         {
-            benchmark::RegisterBenchmark( "contact_forces", contactForces )
-                ->Args( { n, poly } )
-                ->ArgNames( { "n", "poly" } )
-                ->UseManualTime()
-                ->Unit( benchmark::kMillisecond );
-            // The polydisperse set is random and overlapping (not settled: that needs the builder),
-            // so only its static costs are measured; a step would measure its explosion.
-            if ( !poly )
-                benchmark::RegisterBenchmark( "contact_step", contactStep )
+            // The default force sum (the gather) and contact.force_sum = "scatter" (_scatter).
+            for ( bool scatter : { false, true } )
+            {
+                const std::string sum = scatter ? "_scatter" : "";
+                benchmark::RegisterBenchmark( ( "contact_forces" + sum ).c_str(), contactForces, scatter )
                     ->Args( { n, poly } )
                     ->ArgNames( { "n", "poly" } )
                     ->UseManualTime()
                     ->Unit( benchmark::kMillisecond );
+                // The polydisperse set is random and overlapping (not settled: that needs the
+                // builder), so only its static costs are measured; a step would measure its explosion.
+                if ( !poly )
+                    benchmark::RegisterBenchmark( ( "contact_step" + sum ).c_str(), contactStep, scatter )
+                        ->Args( { n, poly } )
+                        ->ArgNames( { "n", "poly" } )
+                        ->UseManualTime()
+                        ->Unit( benchmark::kMillisecond );
+            }
             benchmark::RegisterBenchmark( "neighbour_build", neighbourBuild )
                 ->Args( { n, poly } )
                 ->ArgNames( { "n", "poly" } )
