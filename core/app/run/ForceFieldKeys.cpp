@@ -118,7 +118,8 @@ std::vector<ConfigKey> contactConfigKeys()
                    "How each particle's contact force is summed. 'gather' = per particle, its own pairs, then those "
                    "it is partner of in owner id order: the same bits for every thread count (and Serial). "
                    "'scatter' = each pair's partner term added at once to a buffer per thread, the buffers then "
-                   "summed in thread order: 1.2-1.25x faster on large contact-bound beds (docs/performance.md), the "
+                   "summed in thread order: 1.1-1.3x faster on contact-bound beds of 20,000-100,000 spheres "
+                   "(docs/performance.md), the "
                    "same bits for the same thread count only (like LAMMPS's OPENMP package). 'scatter' needs a host "
                    "backend and one MPI rank.",
                    { "gather", "scatter" } ),
