@@ -3,14 +3,15 @@
 // model is a copyable type with KOKKOS_INLINE_FUNCTION ContactResult evaluate(const ContactPoint&,
 // double dt, ContactHistory&) const). One kernel per list evaluates each slot's geometry and the
 // model; the gather then sums, per particle and in a fixed order, the slots it owns, those it is
-// partner of and its wall slots. No atomics: the result does not depend on the thread count (bitwise).
+// partner of and its wall slots. No atomics: with the default force sum (below) the result does not
+// depend on the thread count (bitwise).
 //
 // Force sums (contact.force_sum). "gather" (the default): the pair kernel leaves each partner's
 // share per slot and the gather adds them per particle in owner id order, so the bits do not depend
 // on the thread count. "scatter" (host only, one rank): the pair kernel adds each partner term at
 // once to a buffer of its host thread (PairList::received; a thread's owners are a fixed range for a
 // given thread count: Kokkos's static partition), and the gather adds the threads' buffers in thread
-// order: no per-slot share is written or read back (1.2-1.25x at 100,000 spheres,
+// order: no per-slot share is written or read back (1.25-1.35x on a 100,000-sphere bed, one thread,
 // docs/performance.md), and the bits are the same for the same thread count only.
 //
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
