@@ -84,6 +84,17 @@ struct PartnerTerms
     bool scatter = false;
 };
 
+// The particle rows a work item wrote into (scatter): first .. last, none while first > last.
+struct WrittenRows
+{
+    Index first = ~Index( 0 ), last = 0;
+    KOKKOS_FORCEINLINE_FUNCTION void add( Index j )
+    {
+        first = j < first ? j : first;
+        last = j > last ? j : last;
+    }
+};
+
 // Adds a partner term of a pair to particle j's entry of a scatter buffer row (force on j, torque
 // on j, one contact).
 template <class Received>
@@ -144,22 +155,26 @@ struct PairSlotViews
           received_first( list.received_first ), received_last( list.received_last )
     {
     }
-    // Thread q wrote into particles first .. last (scatter: the rows its gather reads).
-    KOKKOS_FORCEINLINE_FUNCTION void wrote( int q, Index first, Index last ) const
+    // Thread q wrote into the rows of a work item (scatter: the rows its gather reads).
+    KOKKOS_FORCEINLINE_FUNCTION void wrote( int q, const WrittenRows& rows ) const
     {
-        if ( first < received_first( q ) )
-            received_first( q ) = first;
-        if ( last > received_last( q ) )
-            received_last( q ) = last;
+        if ( rows.first < received_first( q ) )
+            received_first( q ) = rows.first;
+        if ( rows.last > received_last( q ) )
+            received_last( q ) = rows.last;
     }
-    // Leaves slot s's partner term (partner j) as `terms` says; q: the host thread.
+    // Leaves slot s's partner term (partner j) as `terms` says; q: the host thread, rows: what the
+    // work item wrote into.
     KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, int q, Index s, Index j,
-                                            const ContactResult& out ) const
+                                            const ContactResult& out, WrittenRows& rows ) const
     {
         if ( terms.shares )
             partner( s ) = PartnerShare{ out.force_i, out.torque_j };
         if ( terms.scatter )
+        {
             addReceived( received, q, j, out.force_i, out.torque_j );
+            rows.add( j );
+        }
     }
 };
 
@@ -186,7 +201,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
             const double ri = d.r( i ), mi = d.mass( i );
             OwnedShare sum;
-            Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
+            WrittenRows rows;
             for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
             {
                 const Index j = d.sj( s );
@@ -206,14 +221,12 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  d.leave( terms, q, s, j, out );
-                                  first = j < first ? j : first;
-                                  last = j > last ? j : last;
+                                  d.leave( terms, q, s, j, out, rows );
                               } );
             }
             d.owned( i ) = sum;
             if ( terms.scatter )
-                d.wrote( q, first, last );
+                d.wrote( q, rows );
         },
         Kokkos::Max<double>( c.max_overlap ), c.touching );
     return c;
@@ -240,7 +253,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
         const Index i0 = item * kOwnersPerItem;
         const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
         const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
-        Index first = ~Index( 0 ), last = 0; // (the partners written, scatter)
+        WrittenRows rows;
         OwnedShare sums[kOwnersPerItem];
         PairLanes<W> b;
         Index slot[W];
@@ -272,10 +285,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                     mo = b.out.overlap[l];
                 sums[who[l]].force += out.force_i;
                 sums[who[l]].torque += out.torque_i;
-                const Index j = d.sj( s );
-                d.leave( terms, q, s, j, out );
-                first = j < first ? j : first;
-                last = j > last ? j : last;
+                d.leave( terms, q, s, d.sj( s ), out, rows );
             }
             n = 0;
         };
@@ -345,7 +355,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
         for ( Index i = i0; i < i1; ++i )
             d.owned( i ) = sums[i - i0];
         if ( terms.scatter )
-            d.wrote( q, first, last );
+            d.wrote( q, rows );
     };
     // Which thread runs an item: the gather's sums do not depend on it, so dynamically (a bed's lower
     // layers touch more than its top: 2 threads, 20k bed, 1.59-1.69 -> 1.44-1.53 s, the same bits);
