@@ -3,16 +3,17 @@
 // model is a copyable type with KOKKOS_INLINE_FUNCTION ContactResult evaluate(const ContactPoint&,
 // double dt, ContactHistory&) const). One kernel per list evaluates each slot's geometry and the
 // model; the gather then sums, per particle and in a fixed order, the slots it owns, those it is
-// partner of and its wall slots. No atomics: with the default force sum (below) the result does not
+// partner of and its wall slots. No atomics: with either force sum (below) the result does not
 // depend on the thread count (bitwise).
 //
 // Force sums (contact.force_sum). "gather" (the default): the pair kernel leaves each partner's
-// share per slot and the gather adds them per particle in owner id order, so the bits do not depend
-// on the thread count. "scatter" (host only, one rank): the pair kernel adds each partner term at
-// once to a buffer of its host thread (PairList::received; a thread's owners are a fixed range for a
-// given thread count: Kokkos's static partition), and the gather adds the threads' buffers in thread
-// order: no per-slot share is written or read back (1.25-1.35x on a 100,000-sphere bed, one thread,
-// docs/performance.md), and the bits are the same for the same thread count only.
+// share per slot and the gather adds them per particle in owner id order. "scatter" (host only,
+// one rank): the owners fall into kScatterGroups fixed groups (NeighbourList.hpp), each evaluated
+// in order by one thread (the groups go to the threads as they come free), and each group adds its
+// partner terms at once to its own window of rows (PairList::received); the gather adds, per
+// particle, the windows that hold it in group order. No per-slot share is written or read back
+// (1.25-1.35x on a 100,000-sphere bed, one thread, docs/performance.md). Either way the bits do not
+// depend on the thread count, nor on when the list was built; the two sums differ in round-off.
 //
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
@@ -24,9 +25,6 @@
 #include "WallList.hpp"
 
 #include <type_traits>
-#if defined( KOKKOS_ENABLE_OPENMP )
-#include <omp.h>
-#endif
 
 namespace rubble
 {
@@ -64,44 +62,20 @@ KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const Contact
         endContact( hist, active, s );
 }
 
-// The host thread that runs the calling work item, 0 .. concurrency - 1 (the scatter buffers; 0
-// on a device, where the scatter is not used).
-template <class ExecSpace>
-KOKKOS_INLINE_FUNCTION int hostThreadRank()
-{
-#if defined( KOKKOS_ENABLE_OPENMP ) && !defined( __CUDA_ARCH__ ) && !defined( __HIP_DEVICE_COMPILE__ )
-    if constexpr ( std::is_same<ExecSpace, Kokkos::OpenMP>::value )
-        return omp_get_thread_num();
-#endif
-    return 0;
-}
-
 // How an evaluation leaves the partner terms (Force sums, above): per-slot shares for the gather
-// (or for exportPairForces), and/or added to the host thread's buffer.
+// (or for exportPairForces), and/or added to the owner's group's window.
 struct PartnerTerms
 {
     bool shares = true;
     bool scatter = false;
 };
 
-// The particle rows a work item wrote into (scatter): first .. last, none while first > last.
-struct WrittenRows
-{
-    Index first = ~Index( 0 ), last = 0;
-    KOKKOS_FORCEINLINE_FUNCTION void add( Index j )
-    {
-        first = j < first ? j : first;
-        last = j > last ? j : last;
-    }
-};
-
-// Adds a partner term of a pair to particle j's entry of a scatter buffer row (force on j, torque
-// on j, one contact).
+// Adds a partner term of a pair to a row of a scatter window (force on j, torque on j, one contact).
 template <class Received>
-KOKKOS_FORCEINLINE_FUNCTION void addReceived( const Received& received, int q, Index j, const Vec3& force_i,
+KOKKOS_FORCEINLINE_FUNCTION void addReceived( const Received& received, Index row, const Vec3& force_i,
                                               const Vec3& torque_j )
 {
-    double* r = &received( q, j, 0 );
+    double* r = &received( row, 0 );
     r[0] -= force_i.x;
     r[1] -= force_i.y;
     r[2] -= force_i.z;
@@ -147,36 +121,84 @@ struct PairSlotViews
     decltype( PairList<ExecSpace>::partner ) partner;
     decltype( PairList<ExecSpace>::owned ) owned;
     decltype( PairList<ExecSpace>::received ) received;
-    decltype( PairList<ExecSpace>::received_first ) received_first, received_last;
+    decltype( PairList<ExecSpace>::received_first ) received_first, received_offset;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
           active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received ),
-          received_first( list.received_first ), received_last( list.received_last )
+          received_first( list.received_first ), received_offset( list.received_offset )
     {
     }
-    // Thread q wrote into the rows of a work item (scatter: the rows its gather reads).
-    KOKKOS_FORCEINLINE_FUNCTION void wrote( int q, const WrittenRows& rows ) const
+    // Scatter group g's row of particle j: windowBase(g) + j (modulo 2^64: j >= its window's first).
+    KOKKOS_FORCEINLINE_FUNCTION Index windowBase( int g ) const { return received_offset( g ) - received_first( g ); }
+    // Leaves owner i's sum over its slots (and, scatter, its count of touching ones: the gather's
+    // from the window, where the gather counts the rest from the slots' flags).
+    KOKKOS_FORCEINLINE_FUNCTION void keep( const PartnerTerms& terms, Index base, Index i, const OwnedShare& sum,
+                                           int touching ) const
     {
-        if ( rows.first < received_first( q ) )
-            received_first( q ) = rows.first;
-        if ( rows.last > received_last( q ) )
-            received_last( q ) = rows.last;
+        if ( !terms.scatter )
+        {
+            owned( i ) = sum;
+            return;
+        }
+        double* row = &received( base + i, 0 );
+        row[0] += sum.force.x;
+        row[1] += sum.force.y;
+        row[2] += sum.force.z;
+        row[3] += sum.torque.x;
+        row[4] += sum.torque.y;
+        row[5] += sum.torque.z;
+        row[6] += touching;
     }
-    // Leaves slot s's partner term (partner j) as `terms` says; q: the host thread, rows: what the
-    // work item wrote into.
-    KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, int q, Index s, Index j,
-                                            const ContactResult& out, WrittenRows& rows ) const
+    // Leaves slot s's partner term (partner j) as `terms` says; base: the owner's group's windowBase.
+    KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, Index base, Index s, Index j,
+                                            const ContactResult& out ) const
     {
         if ( terms.shares )
             partner( s ) = PartnerShare{ out.force_i, out.torque_j };
         if ( terms.scatter )
-        {
-            addReceived( received, q, j, out.force_i, out.torque_j );
-            rows.add( j );
-        }
+            addReceived( received, base + j, out.force_i, out.torque_j );
     }
 };
+
+// Runs body(i0, i1, base, mo, nt) over the owners in ranges of at most `chunk`: the gather's
+// ranges as work items (taken dynamically where `dynamic`: each owner's sums are its own), the
+// scatter's by groups, each group's ranges in order on one thread (base: the group's windowBase).
+template <class ExecSpace, class Body>
+ContactCounts forOwnerRanges( const ExecSpace& space, const PairSlotViews<ExecSpace>& d, Index n_owners, Index chunk,
+                              bool scatter, bool dynamic, const Body& body )
+{
+    ContactCounts c;
+    if ( scatter )
+        Kokkos::parallel_reduce(
+            "rubble::ContactSolver::forces::pairs",
+            Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, kScatterGroups ),
+            KOKKOS_LAMBDA( const int g, double& mo, Index& nt ) {
+                const Index end = scatterGroupStart( g + 1, n_owners ), base = d.windowBase( g );
+                for ( Index i0 = scatterGroupStart( g, n_owners ); i0 < end; i0 += chunk )
+                    body( i0, i0 + chunk < end ? i0 + chunk : end, base, mo, nt );
+            },
+            Kokkos::Max<double>( c.max_overlap ), c.touching );
+    else
+    {
+        const auto item = KOKKOS_LAMBDA( const Index k, double& mo, Index& nt )
+        {
+            const Index i0 = k * chunk;
+            body( i0, i0 + chunk < n_owners ? i0 + chunk : n_owners, Index( 0 ), mo, nt );
+        };
+        const Index n_items = ( n_owners + chunk - 1 ) / chunk;
+        if ( dynamic )
+            Kokkos::parallel_reduce(
+                "rubble::ContactSolver::forces::pairs",
+                Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, n_items ), item,
+                Kokkos::Max<double>( c.max_overlap ), c.touching );
+        else
+            Kokkos::parallel_reduce( "rubble::ContactSolver::forces::pairs",
+                                     Kokkos::RangePolicy<ExecSpace>( space, 0, n_items ), item,
+                                     Kokkos::Max<double>( c.max_overlap ), c.touching );
+    }
+    return c;
+}
 
 // Pair slots: contact velocities v, w (SPEC "Integration"); springs advance by dt. Each owner's
 // slots in order: it sums its own share (list.owned) and leaves the partner's per slot
@@ -191,17 +213,15 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                                          double dt, const RankShare<MemSpace>& share, PartnerTerms terms = {} )
 {
     const PairSlotViews<ExecSpace> d( p, list );
-    ContactCounts c;
     const auto mine = share.mine;
-    Kokkos::parallel_reduce(
-        "rubble::ContactSolver::forces::pairs", Kokkos::RangePolicy<ExecSpace>( space, 0, list.n_owners ),
-        KOKKOS_LAMBDA( const Index i, double& mo, Index& nt ) {
+    return forOwnerRanges(
+        space, d, list.n_owners, 1, terms.scatter, false,
+        KOKKOS_LAMBDA( const Index i, const Index, const Index base, double& mo, Index& nt ) {
             const bool own_i = isMine( mine, i );
-            const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
             const double ri = d.r( i ), mi = d.mass( i );
             OwnedShare sum;
-            WrittenRows rows;
+            int touching = 0;
             for ( Index s = d.own( i ); s < d.own( i + 1 ); ++s )
             {
                 const Index j = d.sj( s );
@@ -221,15 +241,12 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                               {
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
-                                  d.leave( terms, q, s, j, out, rows );
+                                  ++touching;
+                                  d.leave( terms, base, s, j, out );
                               } );
             }
-            d.owned( i ) = sum;
-            if ( terms.scatter )
-                d.wrote( q, rows );
-        },
-        Kokkos::Max<double>( c.max_overlap ), c.touching );
-    return c;
+            d.keep( terms, base, i, sum, touching );
+        } );
 }
 
 // The same with the touching slots of kOwnersPerItem consecutive owners gathered into batches of W
@@ -244,17 +261,11 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
 {
     constexpr int kOwnersPerItem = 64, kSortBlock = 32;
     const PairSlotViews<ExecSpace> d( p, list );
-    const Index n_owners = list.n_owners;
-    ContactCounts c;
     const auto mine = share.mine;
-    const Index n_items = ( n_owners + kOwnersPerItem - 1 ) / kOwnersPerItem;
-    const auto kernel = KOKKOS_LAMBDA( const Index item, double& mo, Index& nt )
+    const auto kernel = KOKKOS_LAMBDA( const Index i0, const Index i1, const Index base, double& mo, Index& nt )
     {
-        const Index i0 = item * kOwnersPerItem;
-        const Index i1 = i0 + kOwnersPerItem < n_owners ? i0 + kOwnersPerItem : n_owners;
-        const int q = terms.scatter ? hostThreadRank<ExecSpace>() : 0;
-        WrittenRows rows;
         OwnedShare sums[kOwnersPerItem];
+        int touching[kOwnersPerItem] = {};
         PairLanes<W> b;
         Index slot[W];
         int who[W]; // the owner, from i0
@@ -285,7 +296,8 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                     mo = b.out.overlap[l];
                 sums[who[l]].force += out.force_i;
                 sums[who[l]].torque += out.torque_i;
-                d.leave( terms, q, s, d.sj( s ), out, rows );
+                ++touching[who[l]];
+                d.leave( terms, base, s, d.sj( s ), out );
             }
             n = 0;
         };
@@ -353,23 +365,11 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
         if ( n > 0 )
             flush();
         for ( Index i = i0; i < i1; ++i )
-            d.owned( i ) = sums[i - i0];
-        if ( terms.scatter )
-            d.wrote( q, rows );
+            d.keep( terms, base, i, sums[i - i0], touching[i - i0] );
     };
-    // Which thread runs an item: the gather's sums do not depend on it, so dynamically (a bed's lower
-    // layers touch more than its top: 2 threads, 20k bed, 1.59-1.69 -> 1.44-1.53 s, the same bits);
-    // the scatter's buffers do, so the same items per thread at every step (static; and on one thread,
-    // where there is nothing to balance).
-    if ( terms.scatter || space.concurrency() == 1 )
-        Kokkos::parallel_reduce( "rubble::ContactSolver::forces::pairs",
-                                 Kokkos::RangePolicy<ExecSpace>( space, 0, n_items ), kernel,
-                                 Kokkos::Max<double>( c.max_overlap ), c.touching );
-    else
-        Kokkos::parallel_reduce( "rubble::ContactSolver::forces::pairs",
-                                 Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, n_items ),
-                                 kernel, Kokkos::Max<double>( c.max_overlap ), c.touching );
-    return c;
+    // The gather's items dynamically (a bed's lower layers touch more than its top: 2 threads, 20k
+    // bed, 1.59-1.69 -> 1.44-1.53 s, the same bits); on one thread statically (nothing to balance).
+    return forOwnerRanges( space, d, list.n_owners, kOwnersPerItem, terms.scatter, space.concurrency() > 1, kernel );
 }
 
 template <class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
@@ -382,7 +382,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
     if ( !host || !share.all() )
         terms = PartnerTerms(); // (scatter: host, one rank; ForceField checks the configuration)
-    list.sizeShares( terms.shares || !terms.scatter, terms.scatter ? space.concurrency() : 0, p.size() );
+    list.sizeShares( space, terms.shares || !terms.scatter, terms.scatter );
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
             return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart,
@@ -548,9 +548,11 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto active = pairs.slots.active;
     auto partner = pairs.partner;
     auto owned = pairs.owned;
-    auto received = pairs.received; // (scatter: the threads' buffers; else empty)
-    auto received_first = pairs.received_first, received_last = pairs.received_last;
-    const int n_received = int( received.extent( 0 ) );
+    auto received = pairs.received; // (scatter: the groups' windows; else empty)
+    auto received_first = pairs.received_first, received_offset = pairs.received_offset;
+    auto received_from = pairs.received_from;
+    const bool scattered = received_from.extent( 0 ) > 0;
+    const Index n_owners = pairs.n_owners;
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
     auto wout = walls.out;
@@ -563,24 +565,34 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
         Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
         KOKKOS_LAMBDA( const Index q ) {
             const Index k = all ? q : listed( q );
-            Vec3 fk = owned( k ).force, tk = owned( k ).torque; // its own slots, summed in order
+            // Its own slots, summed in order (scatter: in its window), and what it received as
+            // partner: the windows that hold it in group order (scatter), else its shares in owner id
+            // order (weighed: see above).
+            Vec3 fk, tk;
             int c = 0;
-            for ( Index s = own( k ); s < own( k + 1 ); ++s )
-                c += active( s );
-            // What it received as partner: the threads' buffers in thread order (scatter), else its
-            // shares in owner id order (weighed: see above).
-            if ( n_received > 0 )
-                for ( int t = 0; t < n_received; ++t )
+            if ( !scattered )
+            {
+                fk = owned( k ).force;
+                tk = owned( k ).torque;
+                for ( Index s = own( k ); s < own( k + 1 ); ++s )
+                    c += active( s );
+            }
+            if ( scattered )
+            {
+                const int h = scatterGroupOf( k, n_owners );
+                for ( int g = received_from( h, 0 ); g < received_from( h, 1 ); ++g )
                 {
-                    if ( k < received_first( t ) || k > received_last( t ) )
-                        continue; // (thread t wrote nothing here)
-                    double* r = &received( t, k, 0 );
+                    const Index row = k - received_first( g ); // (k not in g's window: wraps to >= its size)
+                    if ( row >= received_offset( g + 1 ) - received_offset( g ) )
+                        continue;
+                    double* r = &received( received_offset( g ) + row, 0 );
                     fk += Vec3( r[0], r[1], r[2] );
                     tk += Vec3( r[3], r[4], r[5] );
                     c += int( r[6] );
                     for ( int e = 0; e < 7; ++e )
                         r[e] = 0.0;
                 }
+            }
             else if ( weighed )
                 for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
                 {

@@ -4,6 +4,7 @@
 
 #include "core/DeviceAlgorithms.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -103,6 +104,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                                   " particles on one rank; the contact lists index at most " +
                                   std::to_string( kMaxIndex ) + " (run on more MPI ranks)" );
     const PairSearch<MemSpace> search( p, cells );
+    windows_built = false; // (the scatter's windows follow the slots)
     const bool all = mine.extent( 0 ) == 0;
     // (A pair with neither particle this rank's gets no slot here; every particle: all.)
     // count -> scan -> fill
@@ -180,7 +182,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
 }
 
 template <class ExecSpace>
-void PairList<ExecSpace>::sizeShares( bool shares, int scatter_threads, Index n_all )
+void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool scatter )
 {
     if ( shares )
     {
@@ -191,24 +193,68 @@ void PairList<ExecSpace>::sizeShares( bool shares, int scatter_threads, Index n_
     }
     else
         partner = Kokkos::View<PartnerShare*, MemSpace>();
-    ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
-    if ( scatter_threads == 0 )
+    if ( !scatter )
     {
-        received = Kokkos::View<double** [8], MemSpace>();
-        received_first = received_last = IndexView();
+        ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
+        received = Kokkos::View<double* [8], MemSpace>();
+        received_first = received_offset = IndexView();
+        received_from = Kokkos::View<int* [2], MemSpace>();
+        windows_built = false;
+        return;
     }
-    else if ( received.extent( 0 ) != std::size_t( scatter_threads ) || received.extent( 1 ) < n_all )
+    owned = Kokkos::View<OwnedShare*, MemSpace>(); // (the owners' sums go into their windows)
+    if ( windows_built )
+        return;
+    // Each group's window: its owners and their partners, lowest .. highest (none: empty).
+    IndexView first( "rubble::ContactSolver::received_first", kScatterGroups ),
+        last( "rubble::ContactSolver::received_last", kScatterGroups );
+    const auto own = own_offset;
+    const auto sj = slot_j;
+    const Index n = n_owners;
+    Kokkos::parallel_for(
+        "rubble::ContactSolver::scatter::windows", Kokkos::RangePolicy<ExecSpace>( space, 0, kScatterGroups ),
+        KOKKOS_LAMBDA( const int g ) {
+            const Index i0 = scatterGroupStart( g, n ), i1 = scatterGroupStart( g + 1, n );
+            Index lo = i0 < i1 ? i0 : ~Index( 0 ), hi = i0 < i1 ? i1 - 1 : 0;
+            for ( Index s = own( i0 ); s < own( i1 ); ++s )
+            {
+                lo = sj( s ) < lo ? Index( sj( s ) ) : lo;
+                hi = sj( s ) > hi ? Index( sj( s ) ) : hi;
+            }
+            first( g ) = lo <= hi ? lo : 0;
+            last( g ) = lo <= hi ? hi + 1 : 0; // (one past)
+        } );
+    auto h_first = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), first );
+    auto h_end = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), last );
+    IndexView offset( "rubble::ContactSolver::received_offset", kScatterGroups + 1 );
+    Kokkos::View<int* [2], MemSpace> from( "rubble::ContactSolver::received_from", kScatterGroups );
+    auto h_offset = Kokkos::create_mirror_view( offset );
+    auto h_from = Kokkos::create_mirror_view( from );
+    h_offset( 0 ) = 0;
+    for ( int g = 0; g < kScatterGroups; ++g )
+        h_offset( g + 1 ) = h_offset( g ) + ( h_end( g ) - h_first( g ) );
+    // The groups whose windows meet the particles of group h (the owners' partition): the first
+    // and one past the last (none: an empty range).
+    for ( int h = 0; h < kScatterGroups; ++h )
     {
-        received = Kokkos::View<double** [8], MemSpace>(); // (freed before its replacement)
-        received = Kokkos::View<double** [8], MemSpace>( "rubble::ContactSolver::received", scatter_threads, n_all );
-        received_first = IndexView( "rubble::ContactSolver::received_first", scatter_threads );
-        received_last = IndexView( "rubble::ContactSolver::received_last", scatter_threads );
+        h_from( h, 0 ) = kScatterGroups;
+        h_from( h, 1 ) = 0;
+        for ( int g = 0; g < kScatterGroups; ++g )
+            if ( h_first( g ) < h_end( g ) && h_first( g ) < scatterGroupStart( h + 1, n ) &&
+                 h_end( g ) > scatterGroupStart( h, n ) )
+            {
+                h_from( h, 0 ) = std::min( h_from( h, 0 ), g );
+                h_from( h, 1 ) = g + 1;
+            }
     }
-    if ( scatter_threads > 0 ) // (none written yet)
-    {
-        Kokkos::deep_copy( received_first, Index( n_all ) );
-        Kokkos::deep_copy( received_last, Index( 0 ) );
-    }
+    received = Kokkos::View<double* [8], MemSpace>(); // (freed before its replacement)
+    received = Kokkos::View<double* [8], MemSpace>( "rubble::ContactSolver::received", h_offset( kScatterGroups ) );
+    received_first = first;
+    Kokkos::deep_copy( offset, h_offset );
+    Kokkos::deep_copy( from, h_from );
+    received_offset = offset;
+    received_from = from;
+    windows_built = true;
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( PairList )

@@ -13,6 +13,31 @@
 
 namespace rubble
 {
+// contact.force_sum = "scatter": the owners' fixed groups (a group's owners are evaluated by one
+// thread, in order; the groups go to the threads as they come free). 16: eight per thread at two
+// threads, and a window (its owners' partners) twice the group's size on the peer beds.
+inline constexpr int kScatterGroups = 8;
+
+// The first owner of scatter group g (g = kScatterGroups: n_owners): fixed by the owner count alone,
+// so that the sums do not depend on the thread count or on when the list was built.
+KOKKOS_INLINE_FUNCTION Index scatterGroupStart( int g, Index n_owners )
+{
+    return Index( ( std::uint64_t( g ) * n_owners ) / kScatterGroups );
+}
+
+// The group of owner k < n_owners: the last g with scatterGroupStart(g) <= k (from a guess in
+// floating point, corrected: no integer division).
+KOKKOS_INLINE_FUNCTION int scatterGroupOf( Index k, Index n_owners )
+{
+    int g = int( double( k ) * ( double( kScatterGroups ) / double( n_owners ) ) );
+    g = g < kScatterGroups ? g : kScatterGroups - 1;
+    while ( g + 1 < kScatterGroups && scatterGroupStart( g + 1, n_owners ) <= k )
+        ++g;
+    while ( g > 0 && scatterGroupStart( g, n_owners ) > k )
+        --g;
+    return g;
+}
+
 template <class ExecSpace>
 struct PairList
 {
@@ -28,14 +53,19 @@ struct PairList
     ContactSlots<MemSpace> slots;                  // history, touching
     Kokkos::View<ParticleId*, MemSpace> built_id;  // the particles' ids at the build (the slots' keys)
     Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
-    Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots
-    // contact.force_sum = "scatter": per host thread q and particle k, what k received as partner at
-    // this evaluation from the owners q evaluated (force, torque, contacts, one pad: 64 bytes);
-    // the gather adds and zeroes it (ContactForces.hpp "Force sums").
-    Kokkos::View<double** [8], MemSpace> received;
-    // The particles thread q wrote into at this evaluation: received_first(q) .. received_last(q)
-    // (first > last: none), so that the gather reads only those rows.
-    IndexView received_first, received_last;
+    Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots (gather)
+    // contact.force_sum = "scatter" (ContactForces.hpp "Force sums"): the owners fall into
+    // kScatterGroups fixed groups (scatterGroupStart); group g adds its owners' sums and partner
+    // terms to its own window of rows, particles received_first(g) .. received_first(g) + rows - 1
+    // (its owners and their partners: force, torque, touching contacts, one pad: 64 bytes), at rows
+    // received_offset(g) .. of `received`. The gather adds, per particle, the windows that hold it
+    // in group order (received_from(h): the groups g = [0] .. [1] - 1 whose windows meet group h's
+    // particles) and zeroes them. The windows are set by the first scatter evaluation after a build
+    // (sizeShares).
+    Kokkos::View<double* [8], MemSpace> received;
+    IndexView received_first, received_offset;
+    Kokkos::View<int* [2], MemSpace> received_from;
+    bool windows_built = false;
     Index n_owners = 0; // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
@@ -60,8 +90,7 @@ struct PairList
     // touching flag, so a share must be finite (zeros, or an earlier evaluation's values), never
     // uninitialised memory.
     // shares: the per-slot partner shares (the gather's, or kept for exportPairForces);
-    // scatter_threads > 0: the received buffers for that many host threads and n_all particles
-    // (zeroed when allocated; each gather leaves them zeroed).
-    void sizeShares( bool shares = true, int scatter_threads = 0, Index n_all = 0 );
+    // scatter: the groups' windows (zeroed when allocated; each gather leaves them zeroed).
+    void sizeShares( const ExecSpace& space, bool shares = true, bool scatter = false );
 };
 } // namespace rubble

@@ -20,23 +20,26 @@ namespace rubble::test
 using State = ParticleState<MemSpace>;
 using Vec3View = Kokkos::View<double* [3], MemSpace>;
 
-struct ContactRig
+// On Space (the test's by default; another host space where a test compares two).
+template <class Space>
+struct BasicContactRig
 {
-    State p;
-    ContactSolver<ExecSpace> solver;
-    Vec3View v_pred, w_pred;
+    using Mem = typename Space::memory_space;
+    ParticleState<Mem> p;
+    ContactSolver<Space> solver;
+    Kokkos::View<double*[3], Mem> v_pred, w_pred;
     Vec3 g;
     double t = 0.0;
 
-    ContactRig( const HostState& h, const ContactParams& params, const Vec3& gravity = Vec3() )
-        : p( copyState<MemSpace>( h ) ), solver( params ), v_pred( "v_pred", h.numOwned() ),
+    BasicContactRig( const HostState& h, const ContactParams& params, const Vec3& gravity = Vec3() )
+        : p( copyState<Mem>( h ) ), solver( params ), v_pred( "v_pred", h.numOwned() ),
           w_pred( "w_pred", h.numOwned() ), g( gravity )
     {
         forces( 0.0 ); // F_0; springs do not advance
     }
     void forces( double dt )
     {
-        ExecSpace space;
+        Space space;
         predictVelocities( space, p, dt, v_pred, w_pred );
         zeroForces( space, p );
         addUniformField( space, p, g );
@@ -44,7 +47,7 @@ struct ContactRig
     }
     void step( double dt )
     {
-        leapfrogStep( ExecSpace(), p, dt,
+        leapfrogStep( Space(), p, dt,
                       [&]
                       {
                           t += dt;
@@ -53,6 +56,7 @@ struct ContactRig
     }
     HostState host() const { return copyState<Kokkos::HostSpace>( p ); }
 };
+using ContactRig = BasicContactRig<ExecSpace>;
 
 // dN/dr ~ r^-3 on [r_min, r_max] (SPEC "Rubble piles"), positions uniform in a cube.
 inline HostState polydisperse( Index n, double r_min, double r_max, double side, std::uint64_t seed )

@@ -1,10 +1,11 @@
 // contact.force_sum = "scatter" (contact/ContactForces.hpp, "Force sums"): the partner terms added at
-// once to a buffer per host thread give the gather's forces, torques and contact counts to
-// round-off at every step (so the buffers are read whole and left zeroed by each gather), with the
+// once to the windows of fixed owner groups give the gather's forces, torques and contact counts to
+// round-off at every step (so the windows are read whole and left zeroed by each gather), with the
 // lanes and one by one; two scatter runs give the same bits, also where one rebuilds its list every
 // third step (the sum order does not depend on the list: a restart, which rebuilds it, gives an
-// uninterrupted run's bits); and the per-pair forces of the stress analysis are there only where
-// they were asked for.
+// uninterrupted run's bits), and also on one thread (Serial) against the test's threads (the groups
+// go to the threads as they come free, but each group's sums are its own); and the per-pair forces
+// of the stress analysis are there only where they were asked for.
 #include "ContactRig.hpp"
 
 #include <gtest/gtest.h>
@@ -104,3 +105,31 @@ TEST( ForceSum, ScatterKeepsThePairForcesOnlyWhereAsked )
     EXPECT_EQ( a.force_i, b.force_i ) << "the same law on the same state: the same per-pair forces";
     EXPECT_THROW( dropped.solver.exportPairForces(), std::logic_error );
 }
+
+#if defined( KOKKOS_ENABLE_SERIAL )
+TEST( ForceSum, ScatterGivesTheSameBitsOnOneThreadAsOnMany )
+{
+    // A clump big enough that every group has owners and the windows overlap (pairs across groups),
+    // with the threads of the test's space (2 on CI) against Kokkos::Serial.
+    HostState h = polydisperse( 2000, 0.5, 1.0, 26.0, 11 );
+    ContactParams p;
+    p.material.k_n = 1e7;
+    p.skin = 0.3;
+    p.scatter = true;
+    p.keep_pair_forces = false;
+    p.walls = { Wall::plane( Vec3(), Vec3( 0, 0, 1 ) ) };
+    const Vec3 g( 0, 0, -9.81 );
+    ContactRig many( h, p, g );
+    BasicContactRig<Kokkos::Serial> one( h, p, g );
+    if ( ExecSpace().concurrency() < 2 )
+        GTEST_SKIP() << "the test's space runs one thread: nothing to compare";
+    for ( int k = 0; k < 100; ++k )
+    {
+        many.step( 2e-4 );
+        one.step( 2e-4 );
+        ASSERT_EQ( relativeDifference( many.host(), one.host() ), 0.0 ) << "step " << k;
+    }
+    EXPECT_GT( many.solver.stats().pair_contacts, 1000u );
+    expectSameTrajectory( many.host(), one.host(), "scatter, Serial against the test's threads" );
+}
+#endif
