@@ -2,7 +2,7 @@
 // A batch of contacts (pairs, or walls) evaluated together in vector lanes (the host kernels of
 // ContactForces.hpp): each field of the inputs, the histories and the results is an array over the
 // batch (structure of arrays), and one loop runs the geometry and the model's branch-free law
-// (evaluate<true>, SpringDashpotSlider.hpp) over the batch, which the compiler turns into vector
+// (evaluate<true, Lean>, SpringDashpotSlider.hpp) over the batch, which the compiler turns into vector
 // instructions (AVX2: 4 contacts per instruction). Every lane computes what the one-contact
 // evaluation computes, in the same order, so the bits are the same (no fused multiply-adds:
 // -ffp-contract=off). A lane whose branch-free evaluation is not its exact one (the model says so:
@@ -134,10 +134,11 @@ using PairLanes = LaneBatch<W, PairInputLanes>;
 template <int W>
 using WallLanes = LaneBatch<W, PointInputLanes>;
 
-// The geometry and the law over lanes [0, n) (the loop that vectorises; no branches inside). Host
-// only, and not inlined: inlined into the kernel, GCC 12 no longer if-converts the loop.
-template <class Model, int W, template <int> class Input>
-[[gnu::noinline]] void evaluateLanes( const Model& model, LaneBatch<W, Input>& b, int n, double dt )
+// The geometry and the law over lanes [0, n) (the loop that vectorises; no branches inside), in the
+// model's lanes form (Lean: evaluate<true, Lean>, exact where eagerIsExact<Lean>). Host only, and
+// not inlined: inlined into the kernel, GCC 12 no longer if-converts the loop.
+template <bool Lean, class Model, int W, template <int> class Input>
+[[gnu::noinline]] void evaluateLanesAs( const Model& model, LaneBatch<W, Input>& b, int n, double dt )
 {
     const Model m = model; // (a local copy: no aliasing with the lanes)
     const Input<W>& in = b.in;
@@ -147,13 +148,22 @@ template <class Model, int W, template <int> class Input>
     {
         const ContactPoint cp = in.contact( l );
         ContactHistory h = hist.get( l );
-        const ContactResult r = m.template evaluate<true>( cp, dt, h );
+        out.exact[l] = m.template eagerIsExact<Lean>( cp, dt, h ) ? 1.0 : 0.0;
+        const ContactResult r = m.template evaluate<true, Lean>( cp, dt, h );
         hist.put( l, h );
         out.force_i.put( l, r.force_i );
         out.torque_i.put( l, r.torque_i );
         out.torque_j.put( l, r.torque_j );
         out.overlap[l] = cp.overlap;
-        out.exact[l] = m.eagerIsExact( cp, dt ) ? 1.0 : 0.0;
     }
+}
+
+template <class Model, int W, template <int> class Input>
+void evaluateLanes( const Model& model, LaneBatch<W, Input>& b, int n, double dt )
+{
+    if ( model.leanLanes() )
+        evaluateLanesAs<true>( model, b, n, dt );
+    else
+        evaluateLanesAs<false>( model, b, n, dt );
 }
 } // namespace rubble

@@ -81,6 +81,14 @@ struct PairTurn
     bool spin = false;           // turn about n by phi = spin_n dt (Rodrigues)
     TurnTrig trig;
 
+    // Whether the springs follow the normal from n_prev to n_now (else only the projection): the
+    // "pair" update of a contact that had a normal not flipped since (n_prev = 0: a new contact, or
+    // springs set without a normal: no plane to follow from. `&`, not `&&`: no branches).
+    KOKKOS_FORCEINLINE_FUNCTION static bool follows( bool pair, const Vec3& n_prev, const Vec3& n_now )
+    {
+        return pair & ( dot( n_prev, n_now ) > -0.5 ) & ( norm2( n_prev ) > 0.0 );
+    }
+
     // pair: the "pair" update, else the "normal" one (the projection alone). A new contact has
     // n_prev = 0: nothing to follow (projection at length).
     template <bool Eager = false>
@@ -89,9 +97,7 @@ struct PairTurn
         PairTurn t;
         t.n = Vec3( n_now.x, n_now.y, n_now.z ); // (by component: an aggregate copy stops the vectoriser)
         const double c = dot( n_prev, n_now );
-        // (n_prev = 0: a new contact, or springs set without a normal: no plane to follow from.
-        // `&`, not `&&`: no branches.)
-        t.follow_normal = pair & ( c > -0.5 ) & ( norm2( n_prev ) > 0.0 );
+        t.follow_normal = follows( pair, n_prev, n_now );
         t.s = cross( n_prev, n_now );
         t.inv_one_plus_dot = 1.0 / ( 1.0 + c );
         t.spin = pair & ( phi != 0.0 );
@@ -99,12 +105,13 @@ struct PairTurn
         return t;
     }
 
-    template <bool Eager = false>
+    // Lean (the lanes' form, with Eager): the follow_normal case only, whatever follow_normal is.
+    template <bool Eager = false, bool Lean = false>
     KOKKOS_FORCEINLINE_FUNCTION Vec3 apply( const Vec3& delta ) const
     {
         const double cp = trig.cos_phi, sp = trig.sin_phi;
         return either<Eager>(
-            follow_normal,
+            Lean || follow_normal,
             [&]
             {
                 // delta lies in the plane of n_prev (it was projected there, and its increments
@@ -124,7 +131,10 @@ struct PairTurn
                 const Vec3 d = either<Eager>(
                     spin, [&] { return cp * delta + sp * cross( n, delta ) + ( ( 1.0 - cp ) * dot( n, delta ) ) * n; },
                     [&] { return delta; } );
-                return rotateIntoPlane<Eager>( d, n );
+                if constexpr ( Lean )
+                    return Vec3(); // (not computed: the caller evaluates such a contact on its own)
+                else
+                    return rotateIntoPlane<Eager>( d, n );
             } );
     }
 };
@@ -188,16 +198,27 @@ struct SpringDashpotSlider
     {
     }
 
-    // Whether the branch-free evaluation (Eager) of this contact is its exact one: the turn's
-    // trigonometry by the series (turnTrig). Else the kernels evaluate it on its own.
-    KOKKOS_FORCEINLINE_FUNCTION bool eagerIsExact( const ContactPoint& c, double dt ) const
+    // The lanes' form (ContactLanes.hpp) is evaluate<true, leanLanes()>: branch-free, and in the
+    // "pair" frame (Lean) with the springs' turn of a contact that follows its last normal only: a
+    // new contact or a flipped normal (a few per step) goes to the one-contact evaluation, which saves
+    // the lanes the projection's square root and division on both springs (the 20k peer bed, one
+    // thread: 2.37-2.41 -> 2.24-2.26 s, docs/performance.md).
+    KOKKOS_FORCEINLINE_FUNCTION bool leanLanes() const { return m.spring_frame_pair; }
+    // Whether the lanes' evaluation of this contact (history `before` it) is its exact one: the
+    // turn's trigonometry by the series (turnTrig) and, Lean, a turn that follows the normal. Else the
+    // kernels evaluate it on its own.
+    template <bool Lean = false>
+    KOKKOS_FORCEINLINE_FUNCTION bool eagerIsExact( const ContactPoint& c, double dt,
+                                                   const ContactHistory& before = ContactHistory() ) const
     {
-        return turnTrigBySeries( c.spin_n * dt );
+        return turnTrigBySeries( c.spin_n * dt ) &&
+               ( !Lean || PairTurn::follows( m.spring_frame_pair, before.normal_prev, c.n ) );
     }
 
     // Advances the history by dt (0 for an evaluation that does not advance time) and returns the
-    // forces and torques. c.overlap must be > 0. Eager: without branches (see the top of the file).
-    template <bool Eager = false>
+    // forces and torques. c.overlap must be > 0. Eager: without branches (see the top of the file);
+    // Lean: the lanes' form (leanLanes), exact only where eagerIsExact<true> says so.
+    template <bool Eager = false, bool Lean = false>
     KOKKOS_FORCEINLINE_FUNCTION ContactResult evaluate( const ContactPoint& c, double dt, ContactHistory& h ) const
     {
         ContactResult out;
@@ -214,7 +235,7 @@ struct SpringDashpotSlider
         const double k_s = m.kS();
         const double c_s = c_hat_t * sqrt_kt_ratio * sqrt_k_mu;
         const PairTurn turn = PairTurn::make<Eager>( m.spring_frame_pair, h.normal_prev, c.n, c.spin_n * dt );
-        h.delta_s = turn.apply<Eager>( h.delta_s );
+        h.delta_s = turn.apply<Eager, Lean>( h.delta_s );
         h.delta_s += dt * u_t;
         const Vec3 f_s = springDashpotSlider<Eager>( k_s, c_s, h.delta_s, u_t, m.mu_s * fn );
 
@@ -231,7 +252,7 @@ struct SpringDashpotSlider
 
         // Rolling (Eqs. 6-12): omega_R = dw - (dw.n) n + 1/2 (1/l_i - 1/l_j) n x u_t; delta_R turned like delta_S.
         const Vec3 w_r = ( c.dw - w_t ) + c.roll_lever * cross( c.n, u_t );
-        h.delta_r = turn.apply<Eager>( h.delta_r );
+        h.delta_r = turn.apply<Eager, Lean>( h.delta_r );
         h.delta_r += dt * w_r;
         const Vec3 m_r = springDashpotSlider<Eager>( m.k_n * bR2, c_n * bR2, h.delta_r, w_r, m.mu_r * bR * fn );
 

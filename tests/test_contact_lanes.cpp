@@ -2,7 +2,9 @@
 // every case computed and one selected) gives the branching form's bits on every case of the law
 // (new, followed and flipped normals; turned or not about n; sticking, slipping and capped
 // sliders; the "normal" spring frame), and says where it does not apply (a turn that needs libm's
-// trigonometry). Compiled for this machine's CPU where RUBBLE_NATIVE is on, as the kernels are.
+// trigonometry); so does the lanes' lean form (evaluate<true, true>: in the "pair" frame, the turn of
+// a followed normal only), which must say that a new contact or a flipped normal is not its case.
+// Compiled for this machine's CPU where RUBBLE_NATIVE is on, as the kernels are.
 #include "ContactRig.hpp"
 
 #include "contact/ContactLanes.hpp"
@@ -75,7 +77,7 @@ TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
         mat.spring_frame_pair = pair_frame;
         const SpringDashpotSlider model( mat );
         Random rng( 11 );
-        int exact = 0, libm = 0, slipped = 0;
+        int exact = 0, libm = 0, slipped = 0, lean = 0, not_lean = 0;
         for ( int k = 0; k < 4000; ++k )
         {
             ContactPoint c;
@@ -85,6 +87,24 @@ TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
             ContactHistory ha = h0, hb = h0;
             const ContactResult a = model.evaluate( c, dt, ha );
             const ContactResult b = model.evaluate<true>( c, dt, hb );
+            if ( pair_frame && model.eagerIsExact( c, dt ) )
+            {
+                ContactHistory hl = h0;
+                const ContactResult l = model.evaluate<true, true>( c, dt, hl );
+                if ( model.eagerIsExact<true>( c, dt, h0 ) )
+                {
+                    ++lean;
+                    ASSERT_TRUE( sameBits( a.force_i, l.force_i ) && sameBits( a.torque_i, l.torque_i ) &&
+                                 sameBits( a.torque_j, l.torque_j ) && sameBits( ha.delta_s, hl.delta_s ) &&
+                                 sameBits( ha.delta_r, hl.delta_r ) )
+                        << "lean lanes, contact " << k;
+                }
+                else
+                {
+                    ++not_lean;
+                    ASSERT_LT( k % 6, 2 ) << "only new contacts and flipped normals leave the lean form, " << k;
+                }
+            }
             if ( !model.eagerIsExact( c, dt ) )
             {
                 ++libm;
@@ -104,6 +124,11 @@ TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
         EXPECT_GT( libm, 300 ); // (every 11th, in the "normal" frame too: the lanes still check it)
         EXPECT_GT( exact, 3000 );
         EXPECT_GT( slipped, 100 ); // the sliders' cut was visited
+        if ( pair_frame )
+        {
+            EXPECT_GT( lean, 2000 );
+            EXPECT_GT( not_lean, 1000 ); // (a third of the cases: new and flipped)
+        }
     }
 }
 
