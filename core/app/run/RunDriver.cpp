@@ -223,11 +223,13 @@ class Simulation
                           static_cast<unsigned long long>( _state.numGhost() ), _domain->ghostsTotal(),
                           double( _domain->ghostsTotal() ) / double( std::max<Index>( _domain->total(), 1 ) ),
                           _domain->ghostsMax() );
-        if ( _forces->contactStats() )
-            std::fprintf( stderr, "  neighbour-list builds: %llu (one per %.4g steps; %zu flyers at the last)\n",
+        if ( const auto* c = _forces->contactStats() )
+            std::fprintf( stderr,
+                          "  neighbour-list builds: %llu (one per %.4g steps; %zu flyers at the last); %zu pair "
+                          "slots, %zu touching\n",
                           static_cast<unsigned long long>( s.list_builds ),
                           s.list_builds > 0 ? double( s.steps ) / double( s.list_builds ) : double( s.steps ),
-                          _forces->contactStats()->flyers );
+                          c->flyers, c->candidate_pairs, c->pair_contacts );
     }
 
     void startFresh()
