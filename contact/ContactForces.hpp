@@ -342,7 +342,9 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
             }
             // The owner's slots by blocks: first sorted into apart and near without a branch
             // (whether a slot touches is a coin toss for the branch predictor), then the apart
-            // ones ended and the near ones put into lanes, in slot order as above.
+            // ones that touched at the last evaluation ended (the others' history is zero already:
+            // not written again; ContactSolver::build marks every slot touching) and the near ones
+            // put into lanes, in slot order as above.
             for ( Index s0 = d.own( i ); s0 < d.own( i + 1 ); s0 += kSortBlock )
             {
                 const Index s1 = s0 + kSortBlock < d.own( i + 1 ) ? s0 + kSortBlock : d.own( i + 1 );
@@ -351,10 +353,11 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                 for ( Index s = s0; s < s1; ++s )
                 {
                     const bool is_apart = apart( s );
+                    const bool ended = is_apart & ( d.active( s ) != 0 );
                     near[n_near] = s;
                     far[n_far] = s;
                     n_near += is_apart ? 0 : 1;
-                    n_far += is_apart ? 1 : 0;
+                    n_far += ended ? 1 : 0;
                 }
                 for ( int k = 0; k < n_far; ++k )
                     endContact( d.hist( far[k] ), d.active, far[k] );

@@ -73,10 +73,12 @@ void ContactSolver<ExecSpace>::build( const ExecSpace& space, const ParticleStat
     _cells.release(); // (25 bytes per particle that no step needs until the next build)
     _history.apply( space, _pairs.slots, _pairs.keys(), _wall_list.slots, _wall_list.keys() );
     _history.release();
-    // Slots start inactive until evaluated.
+    // Pair slots start as touching until evaluated (so that the first evaluation ends the carried
+    // history of every pair now apart: the lanes then skip the apart slots that were already apart,
+    // whose history is zero), wall slots as not.
     ensureSize( _contact_count, p.numOwned(), "rubble::ContactSolver::contact_count" );
     Kokkos::deep_copy( space,
-                       Kokkos::subview( _pairs.slots.active, Kokkos::make_pair( Index( 0 ), _pairs.slots.size ) ), 0 );
+                       Kokkos::subview( _pairs.slots.active, Kokkos::make_pair( Index( 0 ), _pairs.slots.size ) ), 1 );
     Kokkos::deep_copy(
         space, Kokkos::subview( _wall_list.slots.active, Kokkos::make_pair( Index( 0 ), _wall_list.slots.size ) ), 0 );
     if ( same_particles && _have_motion && p.size() == p.numOwned() )

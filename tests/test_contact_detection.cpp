@@ -331,6 +331,62 @@ TEST( ContactDetection, GrowingListsNeverDropAContact )
     EXPECT_GT( dense.solver.stats().pair_contacts, 500u );
 }
 
+TEST( ContactDetection, AContactThatEndsAtARebuildLeavesNoSpringBehind )
+{
+    // A sheared pair (0, 1) loads its springs; then sphere 1 is moved off, still within the skin,
+    // and the list is rebuilt at that evaluation (the history carried over, the contact then found
+    // apart), then moved back: it touches as a new contact, springs from zero, as a solver without
+    // that past finds it. Beside it, pairs that stay apart within the skin, so that most slots are
+    // apart (the lanes sort the slots and leave the history of slots that were already apart).
+    const Index n = 12;
+    HostState h = spheres( n, 1.0, 1000.0 );
+    h.x( 1, 0 ) = 1.999; // overlap 1 mm
+    h.v( 1, 1 ) = 1e-3;
+    h.omega( 1, 0 ) = 0.05;
+    for ( Index i = 2; i < n; ++i )
+    {
+        h.x( i, 0 ) = 10.0 * double( i / 2 ) + ( i % 2 == 0 ? 0.0 : 2.05 ); // gap 0.05 m < skin
+        h.id( i ) = 100 + i;
+    }
+    h.id( 0 ) = 40;
+    h.id( 1 ) = 10;
+    const ContactParams p = params( 1e4, 0.2 );
+    ContactRig rig( h, p );
+    for ( int s = 0; s < 20; ++s )
+        rig.step( 1e-3 );
+    ContactHistory loaded;
+    ASSERT_TRUE( rig.solver.findPairHistory( 10, 40, loaded ) );
+    ASSERT_GT( norm( loaded.delta_s ), 1e-6 );
+    const auto moveSphere1 = [&]( double x )
+    {
+        auto hx = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), rig.p.x );
+        hx( 1, 0 ) = x;
+        Kokkos::deep_copy( rig.p.x, hx );
+    };
+    ExecSpace space;
+    moveSphere1( 2.05 ); // apart, within the skin
+    rig.solver.invalidate();
+    zeroForces( space, rig.p );
+    rig.solver.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 1e-3 );
+    EXPECT_EQ( rig.solver.stats().pair_contacts, 0u );
+    moveSphere1( 1.999 ); // back: a new contact (no rebuild: within the skin of the last build)
+    const auto builds = rig.solver.stats().builds;
+    zeroForces( space, rig.p );
+    rig.solver.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 1e-3 );
+    EXPECT_EQ( rig.solver.stats().builds, builds );
+    ContactSolver<ExecSpace> fresh( p );
+    zeroForces( space, rig.p );
+    fresh.addForces( space, rig.p, rig.p.v, rig.p.omega, rig.t, 1e-3 );
+    ContactHistory again, first;
+    ASSERT_TRUE( rig.solver.findPairHistory( 10, 40, again ) );
+    ASSERT_TRUE( fresh.findPairHistory( 10, 40, first ) );
+    EXPECT_EQ( again.delta_s.x, first.delta_s.x );
+    EXPECT_EQ( again.delta_s.y, first.delta_s.y );
+    EXPECT_EQ( again.delta_s.z, first.delta_s.z );
+    EXPECT_EQ( again.delta_t, first.delta_t );
+    EXPECT_LT( norm( again.delta_s ), 0.1 * norm( loaded.delta_s ) ) << "the old spring came back";
+}
+
 TEST( ContactDetection, ListsRebuiltEveryStepGiveTheSameTrajectory )
 {
     // contact.rebuild_every_steps: when the list is rebuilt does not change the result (each
