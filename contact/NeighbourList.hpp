@@ -14,8 +14,9 @@
 namespace rubble
 {
 // contact.force_sum = "scatter": the owners' fixed groups (a group's owners are evaluated by one
-// thread, in order; the groups go to the threads as they come free). 16: eight per thread at two
-// threads, and a window (its owners' partners) twice the group's size on the peer beds.
+// thread, in order; the groups go to the threads as they come free). 8: four per thread at two
+// threads, and the windows hold 1.6 rows per particle on the peer beds (16 groups: 2-3, slower;
+// docs/performance.md). At most this many threads share the evaluation.
 inline constexpr int kScatterGroups = 8;
 
 // The first owner of scatter group g (g = kScatterGroups: n_owners): fixed by the owner count alone,
