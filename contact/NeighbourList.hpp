@@ -77,13 +77,15 @@ struct PairList
     // rank get a slot: each rank stores its share of the list, not all of it.
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells,
                 const Kokkos::View<std::uint8_t*, MemSpace>& mine = Kokkos::View<std::uint8_t*, MemSpace>() );
-    // The evaluation's scratch (partner, owned: written by every evaluation, read by its gather and
-    // the stress export) is freed during a rebuild, whose carried history is the memory peak
+    // The evaluation's scratch (partner, owned, the scatter's windows: written by every evaluation, read by
+    // its gather and the stress export) is freed during a rebuild, whose carried history is the memory peak
     // (docs/performance.md, "Memory"), and sized by the next evaluation.
     void releaseShares()
     {
         partner = Kokkos::View<PartnerShare*, MemSpace>();
         owned = Kokkos::View<OwnedShare*, MemSpace>();
+        received = Kokkos::View<double* [8], MemSpace>();
+        windows_built = false;
     }
     // Whether this evaluation's partner shares are there (exportPairForces reads them).
     bool hasShares() const { return slots.size == 0 || partner.extent( 0 ) >= slots.size; }
