@@ -10,10 +10,10 @@
 // share per slot and the gather adds them per particle in owner id order. "scatter" (host only,
 // one rank): the owners fall into kScatterGroups fixed groups (NeighbourList.hpp), each evaluated
 // in order by one thread (the groups go to the threads as they come free), and each group adds its
-// partner terms at once to its own window of rows (PairList::received); the gather adds, per
-// particle, the windows that hold it in group order. No per-slot share is written or read back
-// (1.25-1.35x on a 100,000-sphere bed, one thread, docs/performance.md). Either way the bits do not
-// depend on the thread count, nor on when the list was built; the two sums differ in round-off.
+// owners' sums and partner terms at once to its own rows (PairList::received: one per owner and
+// per outside partner); the gather adds, per particle, its rows in group order. No per-slot share is written or read
+// back (1.25-1.35x on a 100,000-sphere bed, one thread, docs/performance.md). Either way the bits do not depend on the
+// thread count, nor on when the list was built; the two sums differ in round-off.
 //
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
@@ -63,14 +63,14 @@ KOKKOS_FORCEINLINE_FUNCTION void evaluateSlot( const Model& model, const Contact
 }
 
 // How an evaluation leaves the partner terms (Force sums, above): per-slot shares for the gather
-// (or for exportPairForces), and/or added to the owner's group's window.
+// (or for exportPairForces), and/or added to the owner's group's rows.
 struct PartnerTerms
 {
     bool shares = true;
     bool scatter = false;
 };
 
-// Adds a partner term of a pair to a row of a scatter window (force on j, torque on j, one contact).
+// Adds a partner term of a pair to a scatter row (force on j, torque on j, one contact).
 template <class Received>
 KOKKOS_FORCEINLINE_FUNCTION void addReceived( const Received& received, Index row, const Vec3& force_i,
                                               const Vec3& torque_j )
@@ -121,18 +121,22 @@ struct PairSlotViews
     decltype( PairList<ExecSpace>::partner ) partner;
     decltype( PairList<ExecSpace>::owned ) owned;
     decltype( PairList<ExecSpace>::received ) received;
-    decltype( PairList<ExecSpace>::received_first ) received_first, received_offset;
+    decltype( PairList<ExecSpace>::slot_row ) slot_row;
+    decltype( PairList<ExecSpace>::group_row ) group_row;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
           active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received ),
-          received_first( list.received_first ), received_offset( list.received_offset )
+          slot_row( list.slot_row ), group_row( list.group_row )
     {
     }
-    // Scatter group g's row of particle j: windowBase(g) + j (modulo 2^64: j >= its window's first).
-    KOKKOS_FORCEINLINE_FUNCTION Index windowBase( int g ) const { return received_offset( g ) - received_first( g ); }
+    // Scatter group g's row of its owner i: ownerBase(g) + i (modulo 2^64: i >= the group's first).
+    KOKKOS_FORCEINLINE_FUNCTION Index ownerBase( int g, Index n_owners ) const
+    {
+        return group_row( g ) - scatterGroupStart( g, n_owners );
+    }
     // Leaves owner i's sum over its slots (and, scatter, its count of touching ones: the gather's
-    // from the window, where the gather counts the rest from the slots' flags).
+    // from its row, where the gather counts the rest from the slots' flags).
     KOKKOS_FORCEINLINE_FUNCTION void keep( const PartnerTerms& terms, Index base, Index i, const OwnedShare& sum,
                                            int touching ) const
     {
@@ -150,20 +154,19 @@ struct PairSlotViews
         row[5] += sum.torque.z;
         row[6] += touching;
     }
-    // Leaves slot s's partner term (partner j) as `terms` says; base: the owner's group's windowBase.
-    KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, Index base, Index s, Index j,
-                                            const ContactResult& out ) const
+    // Leaves slot s's partner term (partner j) as `terms` says (scatter: into slot_row(s)).
+    KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, Index s, const ContactResult& out ) const
     {
         if ( terms.shares )
             partner( s ) = PartnerShare{ out.force_i, out.torque_j };
         if ( terms.scatter )
-            addReceived( received, base + j, out.force_i, out.torque_j );
+            addReceived( received, slot_row( s ), out.force_i, out.torque_j );
     }
 };
 
 // Runs body(i0, i1, base, mo, nt) over the owners in ranges of at most `chunk`: the gather's
 // ranges as work items (taken dynamically where `dynamic`: each owner's sums are its own), the
-// scatter's by groups, each group's ranges in order on one thread (base: the group's windowBase).
+// scatter's by groups, each group's ranges in order on one thread (base: the group's ownerBase).
 template <class ExecSpace, class Body>
 ContactCounts forOwnerRanges( const ExecSpace& space, const PairSlotViews<ExecSpace>& d, Index n_owners, Index chunk,
                               bool scatter, bool dynamic, const Body& body )
@@ -174,7 +177,7 @@ ContactCounts forOwnerRanges( const ExecSpace& space, const PairSlotViews<ExecSp
             "rubble::ContactSolver::forces::pairs",
             Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, kScatterGroups ),
             KOKKOS_LAMBDA( const int g, double& mo, Index& nt ) {
-                const Index end = scatterGroupStart( g + 1, n_owners ), base = d.windowBase( g );
+                const Index end = scatterGroupStart( g + 1, n_owners ), base = d.ownerBase( g, n_owners );
                 for ( Index i0 = scatterGroupStart( g, n_owners ); i0 < end; i0 += chunk )
                     body( i0, i0 + chunk < end ? i0 + chunk : end, base, mo, nt );
             },
@@ -242,7 +245,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
                                   sum.force += out.force_i;
                                   sum.torque += out.torque_i;
                                   ++touching;
-                                  d.leave( terms, base, s, j, out );
+                                  d.leave( terms, s, out );
                               } );
             }
             d.keep( terms, base, i, sum, touching );
@@ -297,7 +300,7 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                 sums[who[l]].force += out.force_i;
                 sums[who[l]].torque += out.torque_i;
                 ++touching[who[l]];
-                d.leave( terms, base, s, d.sj( s ), out );
+                d.leave( terms, s, out );
             }
             n = 0;
         };
@@ -551,10 +554,11 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto active = pairs.slots.active;
     auto partner = pairs.partner;
     auto owned = pairs.owned;
-    auto received = pairs.received; // (scatter: the groups' windows; else empty)
-    auto received_first = pairs.received_first, received_offset = pairs.received_offset;
-    auto received_from = pairs.received_from;
-    const bool scattered = received_from.extent( 0 ) > 0;
+    auto received = pairs.received; // (scatter: the groups' rows; else empty)
+    auto group_row = pairs.group_row;
+    auto extra_offset = pairs.extra_offset;
+    auto extra_row = pairs.extra_row;
+    const bool scattered = group_row.extent( 0 ) > 0;
     const Index n_owners = pairs.n_owners;
     auto woff = walls.offset;
     auto wactive = walls.slots.active;
@@ -568,9 +572,9 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
         Kokkos::RangePolicy<ExecSpace>( space, 0, all ? p.numOwned() : listed.extent( 0 ) ),
         KOKKOS_LAMBDA( const Index q ) {
             const Index k = all ? q : listed( q );
-            // Its own slots, summed in order (scatter: in its window), and what it received as
-            // partner: the windows that hold it in group order (scatter), else its shares in owner id
-            // order (weighed: see above).
+            // Its own slots, summed in order (scatter: in its owner row), and what it received as
+            // partner: its rows in group order (scatter), else its shares in owner id order
+            // (weighed: see above).
             Vec3 fk, tk;
             int c = 0;
             if ( !scattered )
@@ -582,19 +586,24 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             }
             if ( scattered )
             {
+                // (rows ascend with the group: the other groups' rows below its owner row come first)
                 const int h = scatterGroupOf( k, n_owners );
-                for ( int g = received_from( h, 0 ); g < received_from( h, 1 ); ++g )
+                const Index own_row = group_row( h ) + ( k - scatterGroupStart( h, n_owners ) );
+                const auto take = [&]( Index row )
                 {
-                    const Index row = k - received_first( g ); // (k not in g's window: wraps to >= its size)
-                    if ( row >= received_offset( g + 1 ) - received_offset( g ) )
-                        continue;
-                    double* r = &received( received_offset( g ) + row, 0 );
+                    double* r = &received( row, 0 );
                     fk += Vec3( r[0], r[1], r[2] );
                     tk += Vec3( r[3], r[4], r[5] );
                     c += int( r[6] );
                     for ( int e = 0; e < 7; ++e )
                         r[e] = 0.0;
-                }
+                };
+                Index a = extra_offset( k );
+                for ( ; a < extra_offset( k + 1 ) && extra_row( a ) < own_row; ++a )
+                    take( extra_row( a ) );
+                take( own_row );
+                for ( ; a < extra_offset( k + 1 ); ++a )
+                    take( extra_row( a ) );
             }
             else if ( weighed )
                 for ( Index a = rev( k ); a < rev( k + 1 ); ++a )

@@ -44,7 +44,7 @@ struct ContactParams
     // one by one. The same bits either way (contact.lanes; for tests and A/B timings).
     bool lanes = true;
     // How each particle's force is summed (contact.force_sum; ContactForces.hpp "Force sums"):
-    // false = the gather, true = the partner terms scattered into the windows of fixed owner groups
+    // false = the gather, true = the partner terms scattered into the rows of fixed owner groups
     // (faster on large beds). Either gives the same bits for every thread count.
     bool scatter = false;
     // Scatter: also keep each slot's partner share, which exportPairForces reads (the RVE stress

@@ -4,10 +4,12 @@
 
 #include "core/DeviceAlgorithms.hpp"
 
-#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace rubble
 {
@@ -104,7 +106,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                                   " particles on one rank; the contact lists index at most " +
                                   std::to_string( kMaxIndex ) + " (run on more MPI ranks)" );
     const PairSearch<MemSpace> search( p, cells );
-    windows_built = false; // (the scatter's windows follow the slots)
+    rows_built = false; // (the scatter's rows follow the slots)
     const bool all = mine.extent( 0 ) == 0;
     // (A pair with neither particle this rank's gets no slot here; every particle: all.)
     // count -> scan -> fill
@@ -196,65 +198,69 @@ void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool 
     if ( !scatter )
     {
         ensureSize( owned, n_owners, "rubble::ContactSolver::owned_share" );
-        received = Kokkos::View<double* [8], MemSpace>();
-        received_first = received_offset = IndexView();
-        received_from = Kokkos::View<int* [2], MemSpace>();
-        windows_built = false;
+        releaseRows();
         return;
     }
-    owned = Kokkos::View<OwnedShare*, MemSpace>(); // (the owners' sums go into their windows)
-    if ( windows_built )
+    owned = Kokkos::View<OwnedShare*, MemSpace>(); // (the owners' sums go into their rows)
+    if ( rows_built )
         return;
-    // Each group's window: its owners and their partners, lowest .. highest (none: empty).
-    IndexView first( "rubble::ContactSolver::received_first", kScatterGroups ),
-        last( "rubble::ContactSolver::received_last", kScatterGroups );
-    const auto own = own_offset;
-    const auto sj = slot_j;
-    const Index n = n_owners;
-    Kokkos::parallel_for(
-        "rubble::ContactSolver::scatter::windows", Kokkos::RangePolicy<ExecSpace>( space, 0, kScatterGroups ),
-        KOKKOS_LAMBDA( const int g ) {
-            const Index i0 = scatterGroupStart( g, n ), i1 = scatterGroupStart( g + 1, n );
-            Index lo = i0 < i1 ? i0 : ~Index( 0 ), hi = i0 < i1 ? i1 - 1 : 0;
-            for ( Index s = own( i0 ); s < own( i1 ); ++s )
-            {
-                lo = sj( s ) < lo ? Index( sj( s ) ) : lo;
-                hi = sj( s ) > hi ? Index( sj( s ) ) : hi;
-            }
-            first( g ) = lo <= hi ? lo : 0;
-            last( g ) = lo <= hi ? hi + 1 : 0; // (one past)
-        } );
-    auto h_first = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), first );
-    auto h_end = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), last );
-    IndexView offset( "rubble::ContactSolver::received_offset", kScatterGroups + 1 );
-    Kokkos::View<int* [2], MemSpace> from( "rubble::ContactSolver::received_from", kScatterGroups );
-    auto h_offset = Kokkos::create_mirror_view( offset );
-    auto h_from = Kokkos::create_mirror_view( from );
-    h_offset( 0 ) = 0;
-    for ( int g = 0; g < kScatterGroups; ++g )
-        h_offset( g + 1 ) = h_offset( g ) + ( h_end( g ) - h_first( g ) );
-    // The groups whose windows meet the particles of group h (the owners' partition): the first
-    // and one past the last (none: an empty range).
-    for ( int h = 0; h < kScatterGroups; ++h )
+    if constexpr ( !std::is_same<MemSpace, Kokkos::HostSpace>::value )
+        throw std::logic_error( "rubble::PairList::sizeShares: the scatter's rows are host memory only" );
+    else
     {
-        h_from( h, 0 ) = kScatterGroups;
-        h_from( h, 1 ) = 0;
+        (void)space;
+        // The groups in order, each its owners' rows, then a row for each outside partner at its
+        // first slot (slot order): O(slots), once per build.
+        const Index n = n_owners, m = slots.size;
+        slot_row = Kokkos::View<std::uint32_t*, MemSpace>(
+            Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::slot_row" ), m );
+        group_row = IndexView( "rubble::ContactSolver::group_row", kScatterGroups + 1 );
+        std::vector<int> stamp( n, -1 );
+        std::vector<std::uint32_t> row_of( n );
+        std::vector<std::pair<Index, std::uint32_t>> extras; // (particle, row), by group
+        Index rows = 0;
         for ( int g = 0; g < kScatterGroups; ++g )
-            if ( h_first( g ) < h_end( g ) && h_first( g ) < scatterGroupStart( h + 1, n ) &&
-                 h_end( g ) > scatterGroupStart( h, n ) )
+        {
+            const Index i0 = scatterGroupStart( g, n ), i1 = scatterGroupStart( g + 1, n );
+            group_row( g ) = rows;
+            rows += i1 - i0;
+            for ( Index s = own_offset( i0 ); s < own_offset( i1 ); ++s )
             {
-                h_from( h, 0 ) = std::min( h_from( h, 0 ), g );
-                h_from( h, 1 ) = g + 1;
+                const Index j = slot_j( s );
+                if ( j >= n )
+                    throw std::logic_error( "rubble::PairList::sizeShares: a partner beyond the owners (ghosts "
+                                            "need the gather)" );
+                if ( j >= i0 && j < i1 )
+                {
+                    slot_row( s ) = static_cast<std::uint32_t>( group_row( g ) + ( j - i0 ) );
+                    continue;
+                }
+                if ( stamp[j] != g )
+                {
+                    stamp[j] = g;
+                    row_of[j] = static_cast<std::uint32_t>( rows++ );
+                    extras.emplace_back( j, row_of[j] );
+                }
+                slot_row( s ) = row_of[j];
             }
+        }
+        group_row( kScatterGroups ) = rows;
+        if ( rows > Index( std::numeric_limits<std::uint32_t>::max() ) )
+            throw std::runtime_error( "rubble: too many scatter rows on one rank; use contact.force_sum = \"gather\"" );
+        extra_offset = IndexView( "rubble::ContactSolver::extra_offset", n + 1 );
+        for ( const auto& e : extras )
+            ++extra_offset( e.first + 1 );
+        for ( Index k = 0; k < n; ++k )
+            extra_offset( k + 1 ) += extra_offset( k );
+        extra_row = Kokkos::View<std::uint32_t*, MemSpace>(
+            Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::extra_row" ), extras.size() );
+        std::vector<Index> fill( n, 0 );
+        for ( const auto& e : extras ) // (ascending groups, so each particle's rows ascend)
+            extra_row( extra_offset( e.first ) + fill[e.first]++ ) = e.second;
+        received = Kokkos::View<double* [8], MemSpace>(); // (freed before its replacement)
+        received = Kokkos::View<double* [8], MemSpace>( "rubble::ContactSolver::received", rows );
+        rows_built = true;
     }
-    received = Kokkos::View<double* [8], MemSpace>(); // (freed before its replacement)
-    received = Kokkos::View<double* [8], MemSpace>( "rubble::ContactSolver::received", h_offset( kScatterGroups ) );
-    received_first = first;
-    Kokkos::deep_copy( offset, h_offset );
-    Kokkos::deep_copy( from, h_from );
-    received_offset = offset;
-    received_from = from;
-    windows_built = true;
 }
 
 RUBBLE_INSTANTIATE_FOR_BACKENDS( PairList )

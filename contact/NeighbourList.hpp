@@ -15,8 +15,8 @@ namespace rubble
 {
 // contact.force_sum = "scatter": the owners' fixed groups (a group's owners are evaluated by one
 // thread, in order; the groups go to the threads as they come free). 8: four per thread at two
-// threads, and the windows hold 1.6 rows per particle on the peer beds (16 groups: 2-3, slower;
-// docs/performance.md). At most this many threads share the evaluation.
+// threads, and 1.6 rows per particle on the peer beds, 1.3 on a Morton-ordered pile (16 groups:
+// more rows, slower; docs/performance.md). At most this many threads share the evaluation.
 inline constexpr int kScatterGroups = 8;
 
 // The first owner of scatter group g (g = kScatterGroups: n_owners): fixed by the owner count alone,
@@ -56,17 +56,17 @@ struct PairList
     Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
     Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots (gather)
     // contact.force_sum = "scatter" (ContactForces.hpp "Force sums"): the owners fall into
-    // kScatterGroups fixed groups (scatterGroupStart); group g adds its owners' sums and partner
-    // terms to its own window of rows, particles received_first(g) .. received_first(g) + rows - 1
-    // (its owners and their partners: force, torque, touching contacts, one pad: 64 bytes), at rows
-    // received_offset(g) .. of `received`. The gather adds, per particle, the windows that hold it
-    // in group order (received_from(h): the groups g = [0] .. [1] - 1 whose windows meet group h's
-    // particles) and zeroes them. The windows are set by the first scatter evaluation after a build
-    // (sizeShares).
+    // kScatterGroups fixed groups (scatterGroupStart); group g adds its owners' sums and its partner
+    // terms to its own rows of `received` (force, torque, touching contacts, one pad: 64 bytes):
+    // rows group_row(g) .. for its owners in order, then one for each particle outside the group
+    // that is partner of one of its owners (slot_row(s): the row of slot s's partner). The gather
+    // adds, per particle k, its rows in group order: its owner row, and the rows other groups gave
+    // it (extra_row(extra_offset(k) ..), ascending), and zeroes them. Set by the first scatter
+    // evaluation after a build (sizeShares; host code: the scatter runs on host backends only).
     Kokkos::View<double* [8], MemSpace> received;
-    IndexView received_first, received_offset;
-    Kokkos::View<int* [2], MemSpace> received_from;
-    bool windows_built = false;
+    Kokkos::View<std::uint32_t*, MemSpace> slot_row, extra_row;
+    IndexView group_row, extra_offset;
+    bool rows_built = false;
     Index n_owners = 0; // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
@@ -77,15 +77,21 @@ struct PairList
     // rank get a slot: each rank stores its share of the list, not all of it.
     void build( const ExecSpace& space, const ParticleState<MemSpace>& p, const CellList<ExecSpace>& cells,
                 const Kokkos::View<std::uint8_t*, MemSpace>& mine = Kokkos::View<std::uint8_t*, MemSpace>() );
-    // The evaluation's scratch (partner, owned, the scatter's windows: written by every evaluation, read by
+    // The evaluation's scratch (partner, owned, the scatter's rows: written by every evaluation, read by
     // its gather and the stress export) is freed during a rebuild, whose carried history is the memory peak
     // (docs/performance.md, "Memory"), and sized by the next evaluation.
     void releaseShares()
     {
         partner = Kokkos::View<PartnerShare*, MemSpace>();
         owned = Kokkos::View<OwnedShare*, MemSpace>();
+        releaseRows();
+    }
+    void releaseRows()
+    {
         received = Kokkos::View<double* [8], MemSpace>();
-        windows_built = false;
+        slot_row = extra_row = Kokkos::View<std::uint32_t*, MemSpace>();
+        group_row = extra_offset = IndexView();
+        rows_built = false;
     }
     // Whether this evaluation's partner shares are there (exportPairForces reads them).
     bool hasShares() const { return slots.size == 0 || partner.extent( 0 ) >= slots.size; }
@@ -93,7 +99,7 @@ struct PairList
     // touching flag, so a share must be finite (zeros, or an earlier evaluation's values), never
     // uninitialised memory.
     // shares: the per-slot partner shares (the gather's, or kept for exportPairForces);
-    // scatter: the groups' windows (zeroed when allocated; each gather leaves them zeroed).
+    // scatter: the groups' rows (zeroed when allocated; each gather leaves them zeroed).
     void sizeShares( const ExecSpace& space, bool shares = true, bool scatter = false );
 };
 } // namespace rubble

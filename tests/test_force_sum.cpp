@@ -1,6 +1,6 @@
 // contact.force_sum = "scatter" (contact/ContactForces.hpp, "Force sums"): the partner terms added at
-// once to the windows of fixed owner groups give the gather's forces, torques and contact counts to
-// round-off at every step (so the windows are read whole and left zeroed by each gather), with the
+// once to the rows of fixed owner groups give the gather's forces, torques and contact counts to
+// round-off at every step (so the rows are all read and left zeroed by each gather), with the
 // lanes and one by one; two scatter runs give the same bits, also where one rebuilds its list every
 // third step (the sum order does not depend on the list: a restart, which rebuilds it, gives an
 // uninterrupted run's bits), and also on one thread (Serial) against the test's threads (the groups
@@ -109,7 +109,7 @@ TEST( ForceSum, ScatterKeepsThePairForcesOnlyWhereAsked )
 #if defined( KOKKOS_ENABLE_SERIAL )
 TEST( ForceSum, ScatterGivesTheSameBitsOnOneThreadAsOnMany )
 {
-    // A clump big enough that every group has owners and the windows overlap (pairs across groups),
+    // A clump big enough that every group has owners and pairs across groups (outside partners' rows),
     // with the threads of the test's space (2 on CI) against Kokkos::Serial.
     HostState h = polydisperse( 2000, 0.5, 1.0, 26.0, 11 );
     ContactParams p;
