@@ -154,7 +154,7 @@ struct PairSlotViews
         row[5] += sum.torque.z;
         row[6] += touching;
     }
-    // Leaves slot s's partner term (partner j) as `terms` says (scatter: into slot_row(s)).
+    // Leaves slot s's partner term as `terms` says (scatter: into its partner's row, slot_row(s)).
     KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, Index s, const ContactResult& out ) const
     {
         if ( terms.shares )
@@ -218,7 +218,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
     const PairSlotViews<ExecSpace> d( p, list );
     const auto mine = share.mine;
     return forOwnerRanges(
-        space, d, list.n_owners, 1, terms.scatter, false,
+        space, d, list.n_owners, 1, terms.scatter, false, // (ranges of one owner: i .. i + 1)
         KOKKOS_LAMBDA( const Index i, const Index, const Index base, double& mo, Index& nt ) {
             const bool own_i = isMine( mine, i );
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
