@@ -133,3 +133,41 @@ TEST( ForceSum, ScatterGivesTheSameBitsOnOneThreadAsOnMany )
     expectSameTrajectory( many.host(), one.host(), "scatter, Serial against the test's threads" );
 }
 #endif
+
+TEST( ForceSum, ScatterHandlesFewerParticlesThanGroups )
+{
+    // 1 to 11 spheres in a touching row (some scatter groups empty, a group of one, no pairs at
+    // all): the scatter gives the gather's forces, torques and counts to round-off. The ids ascend
+    // or descend along the row, so that each pair's owner (the smaller id) comes before or after its
+    // partner in the order: the rows other groups give a particle lie below or above its own.
+    for ( Index n : { 1, 2, 3, 5, 8, 11 } )
+        for ( bool descending : { false, true } )
+        {
+            HostState h = spheres( n, 0.5, 1.0 );
+            for ( Index i = 0; i < n; ++i )
+            {
+                h.id( i ) = descending ? n - i : i;
+                h.x( i, 0 ) = 0.999 * double( i );
+                h.v( i, 1 ) = 0.01 * double( i % 3 );
+                h.omega( i, 2 ) = 0.1 * double( i % 2 );
+            }
+            ContactParams p;
+            p.material.k_n = 1e4;
+            ContactRig gather( h, p );
+            p.scatter = true;
+            p.keep_pair_forces = false;
+            ContactRig scatter( h, p );
+            for ( int k = 0; k < 20; ++k ) // (1 ms: they stay pressed together)
+            {
+                gather.step( 5e-5 );
+                scatter.step( 5e-5 );
+            }
+            const Sums a = sumsOf( gather ), b = sumsOf( scatter );
+            EXPECT_EQ( a.count, b.count ) << n << " spheres";
+            if ( n > 1 )
+            {
+                EXPECT_LT( relativeDifference( a.state, b.state ), 1e-12 ) << n << " spheres";
+            }
+            EXPECT_EQ( gather.solver.stats().pair_contacts, std::size_t( n - 1 ) ) << n << " spheres";
+        }
+}
