@@ -70,19 +70,19 @@ struct PartnerTerms
     bool scatter = false;
 };
 
-// Adds a partner term of a pair to a scatter row (force on j, torque on j, one contact).
+// Adds a force, a torque and a contact count to a scatter row (PairList::received).
 template <class Received>
-KOKKOS_FORCEINLINE_FUNCTION void addReceived( const Received& received, Index row, const Vec3& force_i,
-                                              const Vec3& torque_j )
+KOKKOS_FORCEINLINE_FUNCTION void addToRow( const Received& received, Index row, const Vec3& force, const Vec3& torque,
+                                           double contacts )
 {
     double* r = &received( row, 0 );
-    r[0] -= force_i.x;
-    r[1] -= force_i.y;
-    r[2] -= force_i.z;
-    r[3] += torque_j.x;
-    r[4] += torque_j.y;
-    r[5] += torque_j.z;
-    r[6] += 1.0;
+    r[0] += force.x;
+    r[1] += force.y;
+    r[2] += force.z;
+    r[3] += torque.x;
+    r[4] += torque.y;
+    r[5] += torque.z;
+    r[6] += contacts;
 }
 
 template <class MemSpace>
@@ -145,14 +145,7 @@ struct PairSlotViews
             owned( i ) = sum;
             return;
         }
-        double* row = &received( base + i, 0 );
-        row[0] += sum.force.x;
-        row[1] += sum.force.y;
-        row[2] += sum.force.z;
-        row[3] += sum.torque.x;
-        row[4] += sum.torque.y;
-        row[5] += sum.torque.z;
-        row[6] += touching;
+        addToRow( received, base + i, sum.force, sum.torque, touching );
     }
     // Leaves slot s's partner term as `terms` says (scatter: into its partner's row, slot_row(s)).
     KOKKOS_FORCEINLINE_FUNCTION void leave( const PartnerTerms& terms, Index s, const ContactResult& out ) const
@@ -160,7 +153,7 @@ struct PairSlotViews
         if ( terms.shares )
             partner( s ) = PartnerShare{ out.force_i, out.torque_j };
         if ( terms.scatter )
-            addReceived( received, slot_row( s ), out.force_i, out.torque_j );
+            addToRow( received, slot_row( s ), -out.force_i, out.torque_j, 1.0 ); // (a + (-b) = a - b, bitwise)
     }
 };
 
@@ -388,7 +381,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
     if ( !host || !share.all() )
         terms = PartnerTerms(); // (scatter: host, one rank; ForceField checks the configuration)
-    list.sizeShares( space, terms.shares || !terms.scatter, terms.scatter );
+    list.sizeShares( terms.shares || !terms.scatter, terms.scatter );
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
             return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart,
@@ -577,13 +570,6 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             // (weighed: see above).
             Vec3 fk, tk;
             int c = 0;
-            if ( !scattered )
-            {
-                fk = owned( k ).force;
-                tk = owned( k ).torque;
-                for ( Index s = own( k ); s < own( k + 1 ); ++s )
-                    c += active( s );
-            }
             if ( scattered )
             {
                 // (rows ascend with the group: the other groups' rows below its owner row come first)
@@ -605,28 +591,35 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
                 for ( ; a < extra_offset( k + 1 ); ++a )
                     take( extra_row( a ) );
             }
-            else if ( weighed )
-                for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
-                {
-                    const Index s = rslots( a );
-                    const int on = active( s );
-                    const double weight = on;
-                    const PartnerShare ps = partner( s );
-                    fk -= weight * ps.force_i;
-                    tk += weight * ps.torque_j;
-                    c += on;
-                }
             else
-                for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
-                {
-                    const Index s = rslots( a );
-                    if ( active( s ) )
+            {
+                fk = owned( k ).force;
+                tk = owned( k ).torque;
+                for ( Index s = own( k ); s < own( k + 1 ); ++s )
+                    c += active( s );
+                if ( weighed )
+                    for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
                     {
-                        fk -= partner( s ).force_i;
-                        tk += partner( s ).torque_j;
-                        ++c;
+                        const Index s = rslots( a );
+                        const int on = active( s );
+                        const double weight = on;
+                        const PartnerShare ps = partner( s );
+                        fk -= weight * ps.force_i;
+                        tk += weight * ps.torque_j;
+                        c += on;
                     }
-                }
+                else
+                    for ( Index a = rev( k ); a < rev( k + 1 ); ++a )
+                    {
+                        const Index s = rslots( a );
+                        if ( active( s ) )
+                        {
+                            fk -= partner( s ).force_i;
+                            tk += partner( s ).torque_j;
+                            ++c;
+                        }
+                    }
+            }
             for ( Index s = woff( k ); s < woff( k + 1 ); ++s )
                 if ( wactive( s ) )
                 {

@@ -106,7 +106,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
                                   " particles on one rank; the contact lists index at most " +
                                   std::to_string( kMaxIndex ) + " (run on more MPI ranks)" );
     const PairSearch<MemSpace> search( p, cells );
-    rows_built = false; // (the scatter's rows follow the slots)
+    releaseRows(); // (the scatter's rows follow the slots)
     const bool all = mine.extent( 0 ) == 0;
     // (A pair with neither particle this rank's gets no slot here; every particle: all.)
     // count -> scan -> fill
@@ -184,7 +184,7 @@ void PairList<ExecSpace>::build( const ExecSpace& space, const ParticleState<Mem
 }
 
 template <class ExecSpace>
-void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool scatter )
+void PairList<ExecSpace>::sizeShares( bool shares, bool scatter )
 {
     if ( shares )
     {
@@ -202,19 +202,23 @@ void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool 
         return;
     }
     owned = Kokkos::View<OwnedShare*, MemSpace>(); // (the owners' sums go into their rows)
-    if ( rows_built )
-        return;
+    if ( group_row.extent( 0 ) == 0 )
+        buildScatterRows();
+}
+
+template <class ExecSpace>
+void PairList<ExecSpace>::buildScatterRows()
+{
     if constexpr ( !std::is_same<MemSpace, Kokkos::HostSpace>::value )
-        throw std::logic_error( "rubble::PairList::sizeShares: the scatter's rows are host memory only" );
+        throw std::logic_error( "rubble::PairList::buildScatterRows: the scatter's rows are host memory only" );
     else
     {
-        (void)space;
         // The groups in order, each its owners' rows, then a row for each outside partner at its
         // first slot (slot order): O(slots), once per build.
         const Index n = n_owners, m = slots.size;
         slot_row = Kokkos::View<std::uint32_t*, MemSpace>(
             Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::slot_row" ), m );
-        group_row = IndexView( "rubble::ContactSolver::group_row", kScatterGroups + 1 );
+        IndexView first_row( "rubble::ContactSolver::group_row", kScatterGroups + 1 ); // (group_row: at the end)
         std::vector<int> stamp( n, -1 );
         std::vector<std::uint32_t> row_of( n );
         std::vector<std::pair<Index, std::uint32_t>> extras; // (particle, row), by group
@@ -222,17 +226,17 @@ void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool 
         for ( int g = 0; g < kScatterGroups; ++g )
         {
             const Index i0 = scatterGroupStart( g, n ), i1 = scatterGroupStart( g + 1, n );
-            group_row( g ) = rows;
+            first_row( g ) = rows;
             rows += i1 - i0;
             for ( Index s = own_offset( i0 ); s < own_offset( i1 ); ++s )
             {
                 const Index j = slot_j( s );
                 if ( j >= n )
-                    throw std::logic_error( "rubble::PairList::sizeShares: a partner beyond the owners (ghosts "
+                    throw std::logic_error( "rubble::PairList::buildScatterRows: a partner beyond the owners (ghosts "
                                             "need the gather)" );
                 if ( j >= i0 && j < i1 )
                 {
-                    slot_row( s ) = static_cast<std::uint32_t>( group_row( g ) + ( j - i0 ) );
+                    slot_row( s ) = static_cast<std::uint32_t>( first_row( g ) + ( j - i0 ) );
                     continue;
                 }
                 if ( stamp[j] != g )
@@ -244,7 +248,7 @@ void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool 
                 slot_row( s ) = row_of[j];
             }
         }
-        group_row( kScatterGroups ) = rows;
+        first_row( kScatterGroups ) = rows;
         if ( rows > Index( std::numeric_limits<std::uint32_t>::max() ) )
             throw std::runtime_error( "rubble: too many scatter rows on one rank; use contact.force_sum = \"gather\"" );
         extra_offset = IndexView( "rubble::ContactSolver::extra_offset", n + 1 );
@@ -259,7 +263,7 @@ void PairList<ExecSpace>::sizeShares( const ExecSpace& space, bool shares, bool 
             extra_row( extra_offset( e.first ) + fill[e.first]++ ) = e.second;
         received = Kokkos::View<double* [8], MemSpace>(); // (freed before its replacement)
         received = Kokkos::View<double* [8], MemSpace>( "rubble::ContactSolver::received", rows );
-        rows_built = true;
+        group_row = first_row;
     }
 }
 

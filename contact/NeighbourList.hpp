@@ -65,9 +65,8 @@ struct PairList
     // evaluation after a build (sizeShares; host code: the scatter runs on host backends only).
     Kokkos::View<double* [8], MemSpace> received;
     Kokkos::View<std::uint32_t*, MemSpace> slot_row, extra_row;
-    IndexView group_row, extra_offset;
-    bool rows_built = false;
-    Index n_owners = 0; // owners 0 .. n_owners - 1 (the owned particles)
+    IndexView group_row, extra_offset; // (group_row empty: no rows built since the last build)
+    Index n_owners = 0;                // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();
     // Slot s's key (id_i, id_j).
@@ -91,7 +90,6 @@ struct PairList
         received = Kokkos::View<double* [8], MemSpace>();
         slot_row = extra_row = Kokkos::View<std::uint32_t*, MemSpace>();
         group_row = extra_offset = IndexView();
-        rows_built = false;
     }
     // Whether this evaluation's partner shares are there (exportPairForces reads them).
     bool hasShares() const { return slots.size == 0 || partner.extent( 0 ) >= slots.size; }
@@ -100,6 +98,10 @@ struct PairList
     // uninitialised memory.
     // shares: the per-slot partner shares (the gather's, or kept for exportPairForces);
     // scatter: the groups' rows (zeroed when allocated; each gather leaves them zeroed).
-    void sizeShares( const ExecSpace& space, bool shares = true, bool scatter = false );
+    void sizeShares( bool shares = true, bool scatter = false );
+
+  private:
+    // The scatter's rows of the slots now (host memory: the scatter runs on host backends only).
+    void buildScatterRows();
 };
 } // namespace rubble
