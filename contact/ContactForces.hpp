@@ -21,6 +21,7 @@
 // pair's first particle, and gathers only its own particles. Empty mask: every particle.
 #include "ContactGeometry.hpp"
 #include "ContactLanes.hpp"
+#include "HistoryPrefetch.hpp"
 #include "NeighbourList.hpp"
 #include "WallList.hpp"
 
@@ -247,19 +248,21 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
 
 // The same with the touching slots of kOwnersPerItem consecutive owners gathered into batches of W
 // (ContactLanes.hpp), in slot order, so that each owner's sum and each partner's share get the same
-// terms in the same order.
+// terms in the same order. prefetch: the histories are streamed ahead (HistoryPrefetch.hpp; for a long
+// list, ContactSolver decides).
 template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                         const Kokkos::View<double* [3], MemSpace>& v,
                                         const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list,
                                         double dt, const RankShare<MemSpace>& share, bool sort_apart,
-                                        PartnerTerms terms = {} )
+                                        PartnerTerms terms = {}, bool prefetch = false )
 {
     constexpr int kOwnersPerItem = 64, kSortBlock = 32;
     const PairSlotViews<ExecSpace> d( p, list );
     const auto mine = share.mine;
     const auto kernel = KOKKOS_LAMBDA( const Index i0, const Index i1, const Index base, double& mo, Index& nt )
     {
+        HistoryPrefetch ahead;
         OwnedShare sums[kOwnersPerItem];
         int touching[kOwnersPerItem] = {};
         PairLanes<W> b;
@@ -299,6 +302,8 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
         };
         for ( Index i = i0; i < i1; ++i )
         {
+            if ( prefetch )
+                ahead.upTo( d.hist.data() + d.own( i ) ); // (the stream's next histories)
             const Vec3 xi = load3( d.x, i ), vi = load3( v, i ), wi = load3( w, i );
             const double ri = d.r( i ), mi = d.mass( i );
             // Certainly apart: as evaluatePairSlotsOneByOne.
@@ -376,7 +381,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
                                  const Kokkos::View<double* [3], MemSpace>& v,
                                  const Kokkos::View<double* [3], MemSpace>& w, PairList<ExecSpace>& list, double dt,
                                  const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool lanes = true,
-                                 bool sort_apart = true, PartnerTerms terms = {} )
+                                 bool sort_apart = true, PartnerTerms terms = {}, bool prefetch = false )
 {
     constexpr bool host = std::is_same<MemSpace, Kokkos::HostSpace>::value;
     if ( !host || !share.all() )
@@ -385,7 +390,7 @@ ContactCounts evaluatePairSlots( const ExecSpace& space, const Model& model, con
     if constexpr ( host && kHostContactLanes > 1 )
         if ( lanes )
             return evaluatePairSlotsInLanes<kHostContactLanes>( space, model, p, v, w, list, dt, share, sort_apart,
-                                                                terms );
+                                                                terms, prefetch );
     return evaluatePairSlotsOneByOne( space, model, p, v, w, list, dt, share, terms );
 }
 

@@ -43,6 +43,9 @@ struct ContactParams
     // Pair contacts in batches of vector lanes where the build has them (ContactLanes.hpp); false:
     // one by one. The same bits either way (contact.lanes; for tests and A/B timings).
     bool lanes = true;
+    // The lanes prefetch a long list's histories (HistoryPrefetch.hpp: above
+    // kPrefetchHistoriesAboveBytes); true: however short (tests). No change in the bits.
+    bool prefetch_any_size = false;
     // How each particle's force is summed (contact.force_sum; ContactForces.hpp "Force sums"):
     // false = the gather, true = the partner terms scattered into the rows of fixed owner groups
     // (faster on large beds). Either gives the same bits for every thread count.

@@ -135,7 +135,8 @@ TEST( ContactLanes, BranchFreeLawGivesTheBranchingLawsBits )
 TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
 {
     // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
-    // 400 steps with the pair and wall contacts in lanes and one by one: the same bits. (Where the
+    // 400 steps with the pair and wall contacts in lanes, one by one, and in lanes with the histories
+    // prefetched (HistoryPrefetch.hpp, on whatever the list's length): the same bits. (Where the
     // build has no lanes, both runs are one by one.) With spins large enough that some turns need
     // libm. Twice: with a wide skin, where fewer than half of the slots touch (the lanes sort each
     // owner's slots into apart and near first), and with a thin one, where most do (no sort).
@@ -153,9 +154,10 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
     {
         p.skin = skin;
         std::vector<HostState> ends;
-        for ( bool lanes : { true, false } )
+        for ( int run_kind = 0; run_kind < 3; ++run_kind ) // lanes, one by one, lanes with prefetch
         {
-            p.lanes = lanes;
+            p.lanes = run_kind != 1;
+            p.prefetch_any_size = run_kind == 2;
             const RigRun run = runRig( h, p, Vec3( 0, 0, -9.81 ), 400, 2e-4 );
             EXPECT_GT( run.stats.pair_contacts, 50u );
             EXPECT_GT( run.stats.wall_contacts, 20u );
@@ -167,5 +169,6 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
             ends.push_back( run.end );
         }
         expectSameTrajectory( ends[0], ends[1], "lanes vs one by one, skin " + std::to_string( skin ) );
+        expectSameTrajectory( ends[0], ends[2], "lanes vs lanes prefetching, skin " + std::to_string( skin ) );
     }
 }
