@@ -612,7 +612,8 @@ TEST( Tc3Checks, EachCheckRefinesOneParameterOfTheSearchsHold )
     EXPECT_EQ( checked( "long" ).getFloat( "run.dt_s" ), 0.0 );
     EXPECT_EQ( checked( "long2" ).getFloat( "run.t_end_s" ), 2200.0 );
     EXPECT_EQ( checked( "long2" ).getFloat( "analysis.interval_s" ), 300.0 );
-    EXPECT_NE( rubble::test::errorOf( [&] { checked( "kn2" ); } ).find( "accepted: dt2, an2, long, long2" ),
+    EXPECT_NE( rubble::test::errorOf( [&] { checked( "kn2" ); } )
+                   .find( "'kn2': unknown; accepted: \"dt2\" (time step / 2), \"an2\"" ),
                std::string::npos );
     EXPECT_EQ( checkName( "dt2", 2.31 ), "check_dt2_T2.3100h" );
 }

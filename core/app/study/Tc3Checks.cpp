@@ -81,12 +81,7 @@ void applyTc3Check( const std::string& variant, Config& hold, const std::string&
     else if ( variant == "long" || variant == "long2" )
         hold.set( "run.t_end_s=" + number( hold_from_s + ( variant == "long" ? 1.5 : 2.0 ) * hold_s ) );
     else
-    {
-        std::string names;
-        for ( const auto& name : tc3CheckVariants() )
-            names += ( names.empty() ? "" : ", " ) + name;
-        throw InputError( "convergence check '" + variant + "': accepted: " + names );
-    }
+        throw InputError( "convergence check '" + variant + "': unknown; accepted: " + tc3CheckAccepted() );
 }
 
 int nextCheckMark( const std::map<int, int>& verdicts, int marks, int max_marks )
