@@ -14,7 +14,8 @@
 
 namespace rubble
 {
-// Prefetch only where the histories exceed this (between the beds' 7 MB, slower, and 37 MB, faster).
+// Prefetch only where the histories exceed this: on the beds, 7 MB (20k) +2-3% slower, 11 MB (30k)
+// the same to 1-3% slower, 18.5 MB (50k) 4-14% faster, 37 MB (100k) 8-11% faster.
 inline constexpr std::size_t kPrefetchHistoriesAboveBytes = std::size_t( 16 ) << 20;
 // How far ahead of the slot being read (32 histories; 1, 2.5 and 5 KB measured the same at 100k).
 inline constexpr std::uintptr_t kPrefetchAheadBytes = 2560;
