@@ -21,8 +21,8 @@
 // pair's first particle, and gathers only its own particles. Empty mask: every particle.
 #include "ContactGeometry.hpp"
 #include "ContactLanes.hpp"
-#include "HistoryPrefetch.hpp"
 #include "NeighbourList.hpp"
+#include "SlotPrefetch.hpp"
 #include "WallList.hpp"
 
 #include <type_traits>
@@ -248,7 +248,7 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
 
 // The same with the touching slots of kOwnersPerItem consecutive owners gathered into batches of W
 // (ContactLanes.hpp), in slot order, so that each owner's sum and each partner's share get the same
-// terms in the same order. prefetch: the histories are streamed ahead (HistoryPrefetch.hpp; for a long
+// terms in the same order. prefetch: the histories are streamed ahead (SlotPrefetch.hpp; for a long
 // list, ContactSolver decides).
 template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
@@ -537,14 +537,16 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 // weighed: its shares as partner are added without a branch, each weighed by its touching flag (1
 // or 0), which pays on a walled bed (40% of the slots touch, a coin toss for the branch
 // predictor); else only the touching ones are read (faster on a pile, where the apart ones' shares
-// are then not loaded: measured, docs/performance.md). The same bits either way: a
+// are then not loaded: measured, docs/performance.md); prefetch: the shares of the particle
+// kPrefetchSharesAhead on are asked for ahead (SlotPrefetch.hpp; a long list). The same bits either way: a
 // weighed-out share adds ±0, which leaves a sum as it is (a sum that starts at +0 is never -0, and
 // x + 0 = x - 0 = x for every other x), and a share is finite (zeroed when allocated, then an
 // evaluation's).
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
                           const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count,
-                          const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool weighed = false )
+                          const RankShare<MemSpace>& share = RankShare<MemSpace>(), bool weighed = false,
+                          bool prefetch = false )
 {
     auto own = pairs.own_offset;
     auto rev = pairs.rev_offset;
@@ -598,6 +600,10 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             }
             else
             {
+                const Index ahead = k + kPrefetchSharesAhead;
+                if ( prefetch && all && ahead < n_owners )
+                    for ( Index a = rev( ahead ); a < rev( ahead + 1 ); ++a )
+                        prefetchLine( reinterpret_cast<std::uintptr_t>( &partner( rslots( a ) ) ) );
                 fk = owned( k ).force;
                 tk = owned( k ).torque;
                 for ( Index s = own( k ); s < own( k + 1 ); ++s )

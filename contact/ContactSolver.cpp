@@ -141,7 +141,7 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     _stats.pair_contacts = pairs.touching;
     _stats.wall_contacts = walls.touching;
     _stats.max_overlap = std::max( pairs.max_overlap, walls.max_overlap );
-    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share, fewSlotsTouch() );
+    gatherContactForces( space, p, _pairs, _wall_list, _contact_count, _share, fewSlotsTouch(), prefetch );
     ++_evaluations_since_build;
 }
 

@@ -43,7 +43,7 @@ struct ContactParams
     // Pair contacts in batches of vector lanes where the build has them (ContactLanes.hpp); false:
     // one by one. The same bits either way (contact.lanes; for tests and A/B timings).
     bool lanes = true;
-    // The lanes prefetch a long list's histories (HistoryPrefetch.hpp: above
+    // The lanes and the gather prefetch a long list's histories and shares (SlotPrefetch.hpp: above
     // kPrefetchHistoriesAboveBytes); true: however short (tests). No change in the bits.
     bool prefetch_any_size = false;
     // How each particle's force is summed (contact.force_sum; ContactForces.hpp "Force sums"):

@@ -136,7 +136,7 @@ TEST( ContactLanes, LanesGiveTheOneByOneKernelsTrajectory )
 {
     // A dense polydisperse clump falling onto a floor (pairs, walls, slips, new and ended contacts),
     // 400 steps with the pair and wall contacts in lanes, one by one, and in lanes with the histories
-    // prefetched (HistoryPrefetch.hpp, on whatever the list's length): the same bits. (Where the
+    // prefetched (SlotPrefetch.hpp, on whatever the list's length): the same bits. (Where the
     // build has no lanes, both runs are one by one.) With spins large enough that some turns need
     // libm. Twice: with a wide skin, where fewer than half of the slots touch (the lanes sort each
     // owner's slots into apart and near first), and with a thin one, where most do (no sort).
