@@ -11,9 +11,10 @@
 // one rank): the owners fall into kScatterGroups fixed groups (NeighbourList.hpp), each evaluated
 // in order by one thread (the groups go to the threads as they come free), and each group adds its
 // owners' sums and partner terms at once to its own rows (PairList::received: one per owner and
-// per outside partner); the gather adds, per particle, its rows in group order. No per-slot share is written or read
-// back (1.25-1.35x on a 100,000-sphere bed, one thread, docs/performance.md). Either way the bits do not depend on the
-// thread count, nor on when the list was built; the two sums differ in round-off.
+// per outside partner); the gather adds, per particle, its rows in group order. No per-slot share
+// is written or read back (1.25-1.35x on a 100,000-sphere bed, one thread, docs/performance.md).
+// Either way the bits do not depend on the thread count, nor on when the list was built; the two
+// sums differ in round-off.
 //
 // Rank share (a run on several MPI ranks, docs/parallel.md): with a non-empty mask a rank
 // evaluates only the slots that touch a particle it owns (a pair across two ranks' particles is
@@ -538,10 +539,10 @@ ContactCounts evaluateWallSlots( const ExecSpace& space, const Model& model, con
 // or 0), which pays on a walled bed (40% of the slots touch, a coin toss for the branch
 // predictor); else only the touching ones are read (faster on a pile, where the apart ones' shares
 // are then not loaded: measured, docs/performance.md); prefetch: the shares of the particle
-// kPrefetchSharesAhead on are asked for ahead (SlotPrefetch.hpp; a long list). The same bits either way: a
-// weighed-out share adds ±0, which leaves a sum as it is (a sum that starts at +0 is never -0, and
-// x + 0 = x - 0 = x for every other x), and a share is finite (zeroed when allocated, then an
-// evaluation's).
+// kPrefetchSharesAhead on are asked for ahead (SlotPrefetch.hpp; a long list). The same bits
+// either way: a weighed-out share adds ±0, which leaves a sum as it is (a sum that starts at +0 is
+// never -0, and x + 0 = x - 0 = x for every other x), and a share is finite (zeroed when
+// allocated, then an evaluation's).
 template <class ExecSpace, class MemSpace = typename ExecSpace::memory_space>
 void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>& p, const PairList<ExecSpace>& pairs,
                           const WallList<ExecSpace>& walls, const Kokkos::View<int*, MemSpace>& count,

@@ -133,7 +133,7 @@ void ContactSolver<ExecSpace>::addForces( const ExecSpace& space, const Particle
     // (fewSlotsTouch: whether the lanes sort the slots; then, with this evaluation's count, whether
     // the gather weighs the shares. The same bits either way, only the speed differs.)
     const PartnerTerms terms{ !_params.scatter || _params.keep_pair_forces, _params.scatter };
-    const bool prefetch = _params.prefetch_any_size || prefetchesHistories( _pairs.slots.size );
+    const bool prefetch = _params.prefetch_any_size || prefetchesSlotData( _pairs.slots.size );
     const ContactCounts pairs =
         evaluatePairSlots( space, model, p, v, w, _pairs, dt, _share, _params.lanes, fewSlotsTouch(), terms, prefetch );
     const ContactCounts walls =

@@ -25,7 +25,7 @@ inline constexpr std::size_t kPrefetchHistoriesAboveBytes = std::size_t( 16 ) <<
 inline constexpr std::uintptr_t kPrefetchAheadBytes = 2560;
 
 // Whether a list of this many pair slots prefetches (its histories, its partner shares).
-inline bool prefetchesHistories( std::size_t slots )
+inline bool prefetchesSlotData( std::size_t slots )
 {
     return slots * sizeof( ContactHistory ) > kPrefetchHistoriesAboveBytes;
 }

@@ -118,11 +118,10 @@ std::vector<ConfigKey> contactConfigKeys()
                    "How each particle's contact force is summed. 'gather' = per particle, its own pairs, then those "
                    "it is partner of in owner id order: the same bits for every thread count (and Serial). "
                    "'scatter' = the owners in 8 fixed groups, each adding its pairs' terms at once to its own "
-                   "rows (one per owner and per outside partner), each particle's rows then summed in group order: up "
-                   "to 1.3x faster on "
-                   "contact-bound beds of 20,000-100,000 spheres (docs/performance.md), also the same bits for "
-                   "every thread count (but not the gather's: round-off apart); at most 8 threads share its "
-                   "evaluation. 'scatter' needs a host backend and one MPI rank.",
+                   "rows (one per owner and per outside partner), each particle's rows then summed in group order: "
+                   "up to 1.3x faster on contact-bound beds of 20,000-100,000 spheres (docs/performance.md), "
+                   "also the same bits for every thread count (but not the gather's: round-off apart); at most 8 "
+                   "threads share its evaluation. 'scatter' needs a host backend and one MPI rank.",
                    { "gather", "scatter" } ),
         floatKey( "contact.overlap_warn_fraction", 0.01, "",
                   "Warn when the largest overlap exceeds this fraction of the smallest radius.", 0.0, 1.0, true ),
