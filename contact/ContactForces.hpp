@@ -125,18 +125,16 @@ struct PairSlotViews
     decltype( PairList<ExecSpace>::received ) received;
     decltype( PairList<ExecSpace>::slot_row ) slot_row;
     decltype( PairList<ExecSpace>::group_row ) group_row;
+    ScatterGroups groups;
 
     PairSlotViews( const ParticleState<MemSpace>& p, const PairList<ExecSpace>& list )
         : x( p.x ), r( p.radius ), mass( p.mass ), own( list.own_offset ), sj( list.slot_j ), hist( list.slots.hist ),
           active( list.slots.active ), partner( list.partner ), owned( list.owned ), received( list.received ),
-          slot_row( list.slot_row ), group_row( list.group_row )
+          slot_row( list.slot_row ), group_row( list.group_row ), groups( list.groups )
     {
     }
     // Scatter group g's row of its owner i: ownerBase(g) + i (modulo 2^64: i >= the group's first).
-    KOKKOS_FORCEINLINE_FUNCTION Index ownerBase( int g, Index n_owners ) const
-    {
-        return group_row( g ) - scatterGroupStart( g, n_owners );
-    }
+    KOKKOS_FORCEINLINE_FUNCTION Index ownerBase( int g ) const { return group_row( g ) - groups.start[g]; }
     // Leaves owner i's sum over its slots (and, scatter, its count of touching ones: the gather's
     // from its row, where the gather counts the rest from the slots' flags).
     KOKKOS_FORCEINLINE_FUNCTION void keep( const PartnerTerms& terms, Index base, Index i, const OwnedShare& sum,
@@ -172,8 +170,8 @@ ContactCounts forOwnerRanges( const ExecSpace& space, const PairSlotViews<ExecSp
             "rubble::ContactSolver::forces::pairs",
             Kokkos::RangePolicy<ExecSpace, Kokkos::Schedule<Kokkos::Dynamic>>( space, 0, kScatterGroups ),
             KOKKOS_LAMBDA( const int g, double& mo, Index& nt ) {
-                const Index end = scatterGroupStart( g + 1, n_owners ), base = d.ownerBase( g, n_owners );
-                for ( Index i0 = scatterGroupStart( g, n_owners ); i0 < end; i0 += chunk )
+                const Index end = d.groups.start[g + 1], base = d.ownerBase( g );
+                for ( Index i0 = d.groups.start[g]; i0 < end; i0 += chunk )
                     body( i0, i0 + chunk < end ? i0 + chunk : end, base, mo, nt );
             },
             Kokkos::Max<double>( c.max_overlap ), c.touching );
@@ -557,6 +555,7 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
     auto owned = pairs.owned;
     auto received = pairs.received; // (scatter: the groups' rows; else empty)
     auto group_row = pairs.group_row;
+    const ScatterGroups groups = pairs.groups;
     auto extra_offset = pairs.extra_offset;
     auto extra_row = pairs.extra_row;
     const bool scattered = group_row.extent( 0 ) > 0;
@@ -581,8 +580,8 @@ void gatherContactForces( const ExecSpace& space, const ParticleState<MemSpace>&
             if ( scattered )
             {
                 // (rows ascend with the group: the other groups' rows below its owner row come first)
-                const int h = scatterGroupOf( k, n_owners );
-                const Index own_row = group_row( h ) + ( k - scatterGroupStart( h, n_owners ) );
+                const int h = groups.of( k );
+                const Index own_row = group_row( h ) + ( k - groups.start[h] );
                 const auto take = [&]( Index row )
                 {
                     double* r = &received( row, 0 );

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace rubble
@@ -168,6 +170,35 @@ void ContactSolver<ExecSpace>::importHistory( const PairHistoryTable& pairs, con
 {
     _history.seed( pairs, walls );
     _valid = false;
+}
+
+template <class ExecSpace>
+std::vector<double> ContactSolver<ExecSpace>::scatterGroups() const
+{
+    if ( !_pairs.groups.cover( _pairs.n_owners ) )
+        return {};
+    return std::vector<double>( std::begin( _pairs.groups.start ), std::end( _pairs.groups.start ) );
+}
+
+template <class ExecSpace>
+void ContactSolver<ExecSpace>::setScatterGroups( const std::vector<double>& starts, const std::string& source )
+{
+    ScatterGroups g;
+    bool ok = starts.size() == std::size_t( kScatterGroups + 1 ) && starts[0] == 0.0;
+    for ( std::size_t k = 0; ok && k < starts.size(); ++k )
+    {
+        ok = starts[k] >= 0 && starts[k] < 9.0e15 && starts[k] == std::floor( starts[k] ) &&
+             ( k == 0 || starts[k] >= starts[k - 1] );
+        if ( ok )
+            g.start[k] = static_cast<Index>( starts[k] );
+    }
+    if ( !ok )
+        throw std::runtime_error( source + ": the scatter's owner groups must be " +
+                                  std::to_string( kScatterGroups + 1 ) +
+                                  " ascending whole numbers from 0 (the first owner of each group, then the "
+                                  "owner count); the file is damaged or not a rubble checkpoint" );
+    _pairs.groups = g;
+    _pairs.releaseRows(); // (rebuilt with these groups at the next evaluation)
 }
 
 template <class ExecSpace>

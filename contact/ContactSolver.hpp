@@ -109,6 +109,13 @@ class ContactSolver
     PairHistoryTable exportPairHistory() const;
     WallHistoryTable exportWallHistory() const;
     void importHistory( const PairHistoryTable& pairs, const WallHistoryTable& walls );
+    // The scatter's owner groups (NeighbourList.hpp ScatterGroups: chosen at the run's first scatter
+    // evaluation, then kept), for checkpoints: kScatterGroups + 1 first owners, or none where not
+    // chosen yet. A resumed run sets them before its first evaluation, so that its sums are the
+    // uninterrupted run's (bitwise); `source` names where they came from in the error for a set that
+    // is not ascending from 0.
+    std::vector<double> scatterGroups() const;
+    void setScatterGroups( const std::vector<double>& starts, const std::string& source );
 
     // Touching pairs at the last evaluation: local indices (i, j) and the contact force on i, in a
     // fixed order (by id pair), for stress analysis.

@@ -216,6 +216,8 @@ void PairList<ExecSpace>::buildScatterRows()
         // The groups in order, each its owners' rows, then a row for each outside partner at its
         // first slot (slot order): O(slots), once per build.
         const Index n = n_owners, m = slots.size;
+        if ( !groups.cover( n ) )
+            groups = ScatterGroups::balanced( own_offset, n );
         slot_row = Kokkos::View<std::uint32_t*, MemSpace>(
             Kokkos::view_alloc( Kokkos::WithoutInitializing, "rubble::ContactSolver::slot_row" ), m );
         IndexView first_row( "rubble::ContactSolver::group_row", kScatterGroups + 1 ); // (group_row: at the end)
@@ -225,7 +227,7 @@ void PairList<ExecSpace>::buildScatterRows()
         Index rows = 0;
         for ( int g = 0; g < kScatterGroups; ++g )
         {
-            const Index i0 = scatterGroupStart( g, n ), i1 = scatterGroupStart( g + 1, n );
+            const Index i0 = groups.start[g], i1 = groups.start[g + 1];
             first_row( g ) = rows;
             rows += i1 - i0;
             for ( Index s = own_offset( i0 ); s < own_offset( i1 ); ++s )

@@ -19,25 +19,46 @@ namespace rubble
 // more rows, slower; docs/performance.md). At most this many threads share the evaluation.
 inline constexpr int kScatterGroups = 8;
 
-// The first owner of scatter group g (g = kScatterGroups: n_owners): fixed by the owner count alone,
-// so that the sums do not depend on the thread count or on when the list was built.
-KOKKOS_INLINE_FUNCTION Index scatterGroupStart( int g, Index n_owners )
+// The scatter's owner groups: group g holds owners start[g] .. start[g + 1] - 1. Chosen once, at
+// the run's first scatter evaluation, from that list (balanced(): even cost by slot count, so that
+// the threads' halves finish together: a pair is owned by one of its spheres, so a group owns the
+// pairs across its boundary with the groups after it and the last owns none), then kept for the
+// run, also across list builds and in its checkpoints (ContactSolver::scatterGroups): the sums do not
+// depend on the thread count or on when the list was built.
+struct ScatterGroups
 {
-    return Index( ( std::uint64_t( g ) * n_owners ) / kScatterGroups );
-}
+    Index start[kScatterGroups + 1] = {};
 
-// The group of owner k < n_owners: the last g with scatterGroupStart(g) <= k (from a guess in
-// floating point, corrected: no integer division).
-KOKKOS_INLINE_FUNCTION int scatterGroupOf( Index k, Index n_owners )
-{
-    int g = int( double( k ) * ( double( kScatterGroups ) / double( n_owners ) ) );
-    g = g < kScatterGroups ? g : kScatterGroups - 1;
-    while ( g + 1 < kScatterGroups && scatterGroupStart( g + 1, n_owners ) <= k )
-        ++g;
-    while ( g > 0 && scatterGroupStart( g, n_owners ) > k )
-        --g;
-    return g;
-}
+    // Whether these are groups of n_owners owners (a default-constructed set is of none).
+    bool cover( Index n_owners ) const { return start[kScatterGroups] == n_owners && n_owners > 0; }
+    // The group of owner k: the last g with start[g] <= k (a group may be empty).
+    KOKKOS_INLINE_FUNCTION int of( Index k ) const
+    {
+        int g = 0;
+        while ( g + 1 < kScatterGroups && start[g + 1] <= k )
+            ++g;
+        return g;
+    }
+    // Groups of even cost, an owner costing 1 and each of its slots 2 (from the owners' slot offsets
+    // own_offset(0 .. n_owners), host memory).
+    template <class OffsetView>
+    static ScatterGroups balanced( const OffsetView& own_offset, Index n_owners )
+    {
+        ScatterGroups out;
+        const double slot_cost = 2.0;
+        const double total = double( n_owners ) + slot_cost * double( own_offset( n_owners ) );
+        Index i = 0;
+        for ( int g = 1; g < kScatterGroups; ++g )
+        {
+            const double target = total * g / kScatterGroups;
+            while ( i < n_owners && double( i ) + slot_cost * double( own_offset( i ) ) < target )
+                ++i;
+            out.start[g] = i;
+        }
+        out.start[kScatterGroups] = n_owners;
+        return out;
+    }
+};
 
 template <class ExecSpace>
 struct PairList
@@ -56,7 +77,7 @@ struct PairList
     Kokkos::View<PartnerShare*, MemSpace> partner; // per slot: the last evaluation's share of j
     Kokkos::View<OwnedShare*, MemSpace> owned;     // per owner: the sum over its slots (gather)
     // contact.force_sum = "scatter" (ContactForces.hpp "Force sums"): the owners fall into
-    // kScatterGroups fixed groups (scatterGroupStart); group g adds its owners' sums and its partner
+    // kScatterGroups fixed groups (`groups`); group g adds its owners' sums and its partner
     // terms to its own rows of `received` (force, torque, touching contacts, one pad: 64 bytes):
     // rows group_row(g) .. for its owners in order, then one for each particle outside the group
     // that is partner of one of its owners (slot_row(s): the row of slot s's partner). The gather
@@ -66,6 +87,7 @@ struct PairList
     Kokkos::View<double* [8], MemSpace> received;
     Kokkos::View<std::uint32_t*, MemSpace> slot_row, extra_row;
     IndexView group_row, extra_offset; // (group_row empty: no rows built since the last build)
+    ScatterGroups groups;              // (kept across builds; chosen by the first rows built)
     Index n_owners = 0;                // owners 0 .. n_owners - 1 (the owned particles)
 
     PairList();

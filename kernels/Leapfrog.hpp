@@ -106,16 +106,20 @@ void predictVelocities( const ExecSpace& space, const ParticleState<MemSpace>& p
 // predict (velocity-dependent forces) — predictVelocities(dt), then zeroForces: the same updates in
 // the same order per particle as those four kernels, so the same bits, in one parallel region
 // instead of four (fewer barriers on shared cores, fewer launches on a GPU, one pass over the
-// state's memory).
+// state's memory). pending_dt_half > 0: the previous step's closing kick(pending_dt_half), left
+// pending by the caller, comes first (the same bits as that kick's own kernel before this one).
 template <class ExecSpace, class MemSpace, class VecView>
 void kickDriftPredict( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt, bool predict,
-                       const VecView& v_pred, const VecView& w_pred )
+                       const VecView& v_pred, const VecView& w_pred, double pending_dt_half = 0.0 )
 {
     const LeapfrogParticles<MemSpace> lp( p );
     const double dt_half = 0.5 * dt;
+    const bool pending = pending_dt_half > 0.0; // (a kick by 0 is not a no-op: -0.0 + 0.0 is +0.0)
     Kokkos::parallel_for(
         "rubble::Leapfrog::kickDriftPredict", Kokkos::RangePolicy<ExecSpace>( space, 0, p.numOwned() ),
         KOKKOS_LAMBDA( const Index i ) {
+            if ( pending )
+                lp.kick( i, pending_dt_half );
             lp.kick( i, dt_half );
             lp.drift( i, dt );
             if ( predict )

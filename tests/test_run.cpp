@@ -109,43 +109,57 @@ TEST( Run, WritesOutputsAndConservesEnergy )
     EXPECT_NE( snap.meta.config_toml.find( "n_particles = 150" ), std::string::npos );
 }
 
+// Both force sums (contact.force_sum): the scatter's owner groups, chosen from the run's first list
+// (NeighbourList.hpp ScatterGroups), go into the checkpoint; a resumed run that chose them again
+// from its own first list, a pile not a cloud, would sum in other groups (other bits).
 TEST( Run, RestartIsBitwiseTheSameAsNoRestart )
 {
-    const auto straight = freshDir( "straight" ), split = freshDir( "split" );
-    RunOptions o;
-    o.quiet = true;
-    const RunSummary full = runSimulation( pileRun( straight ), o );
+    for ( const std::string force_sum : { "gather", "scatter" } )
+    {
+        SCOPED_TRACE( "contact.force_sum = " + force_sum );
+        const auto straight = freshDir( "straight-" + force_sum ), split = freshDir( "split-" + force_sum );
+        auto config = [&]( const std::string& dir )
+        {
+            Config c = pileRun( dir );
+            c.set( "contact.force_sum=\"" + force_sum + "\"" );
+            return c;
+        };
+        RunOptions o;
+        o.quiet = true;
+        const RunSummary full = runSimulation( config( straight ), o );
 
-    Config first = pileRun( split );
-    first.set( "run.max_steps=5432" ); // stops between checkpoints and between gravity refreshes
-    const RunSummary part = runSimulation( first, o );
-    EXPECT_EQ( part.final_step, 5432u );
-    RunOptions resume = o;
-    resume.resume_latest = true;
-    const RunSummary rest = runSimulation( pileRun( split ), resume );
-    EXPECT_EQ( rest.final_step, full.final_step );
-    EXPECT_EQ( rest.steps, full.final_step - 5432u );
+        Config first = config( split );
+        first.set( "run.max_steps=5432" ); // stops between checkpoints and between gravity refreshes
+        const RunSummary part = runSimulation( first, o );
+        EXPECT_EQ( part.final_step, 5432u );
+        RunOptions resume = o;
+        resume.resume_latest = true;
+        const RunSummary rest = runSimulation( config( split ), resume );
+        EXPECT_EQ( rest.final_step, full.final_step );
+        EXPECT_EQ( rest.steps, full.final_step - 5432u );
 
-    const std::string last = "/checkpoint_" + std::string( 10 - std::to_string( full.final_step ).size(), '0' ) +
-                             std::to_string( full.final_step ) + ".h5";
-    const SnapshotData a = readSnapshot( straight + last, true );
-    const SnapshotData b = readSnapshot( split + last, true );
-    expectSameParticles( a.particles, b.particles );
-    EXPECT_GT( a.checkpoint.contacts.size(), 100u ); // a pile has formed: history was carried
-    EXPECT_GT( a.checkpoint.walls.size(), 10u );
-    EXPECT_TRUE( a.checkpoint == b.checkpoint );
-    EXPECT_EQ( a.meta.time_s, b.meta.time_s );
-    // The diagnostics table continues without duplicate rows.
-    Hdf5File fa( straight + "/diagnostics.h5", Hdf5File::Mode::Read ),
-        fb( split + "/diagnostics.h5", Hdf5File::Mode::Read );
-    const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ),
-               tb = fb.readDataset<double>( "/diagnostics/time_s" );
-    const auto ea = fa.readDataset<double>( "/diagnostics/kinetic_energy_J" ),
-               eb = fb.readDataset<double>( "/diagnostics/kinetic_energy_J" );
-    // The split run has one extra row: the final state of its first part.
-    ASSERT_EQ( tb.size(), ta.size() + 1 );
-    EXPECT_EQ( ta.back(), tb.back() );
-    EXPECT_EQ( ea.back(), eb.back() );
+        const std::string last = "/checkpoint_" + std::string( 10 - std::to_string( full.final_step ).size(), '0' ) +
+                                 std::to_string( full.final_step ) + ".h5";
+        const SnapshotData a = readSnapshot( straight + last, true );
+        const SnapshotData b = readSnapshot( split + last, true );
+        expectSameParticles( a.particles, b.particles );
+        EXPECT_GT( a.checkpoint.contacts.size(), 100u ); // a pile has formed: history was carried
+        EXPECT_GT( a.checkpoint.walls.size(), 10u );
+        EXPECT_EQ( a.checkpoint.modules.count( "contact_scatter_groups" ), force_sum == "scatter" ? 1u : 0u );
+        EXPECT_TRUE( a.checkpoint == b.checkpoint );
+        EXPECT_EQ( a.meta.time_s, b.meta.time_s );
+        // The diagnostics table continues without duplicate rows.
+        Hdf5File fa( straight + "/diagnostics.h5", Hdf5File::Mode::Read ),
+            fb( split + "/diagnostics.h5", Hdf5File::Mode::Read );
+        const auto ta = fa.readDataset<double>( "/diagnostics/time_s" ),
+                   tb = fb.readDataset<double>( "/diagnostics/time_s" );
+        const auto ea = fa.readDataset<double>( "/diagnostics/kinetic_energy_J" ),
+                   eb = fb.readDataset<double>( "/diagnostics/kinetic_energy_J" );
+        // The split run has one extra row: the final state of its first part.
+        ASSERT_EQ( tb.size(), ta.size() + 1 );
+        EXPECT_EQ( ta.back(), tb.back() );
+        EXPECT_EQ( ea.back(), eb.back() );
+    }
 }
 
 TEST( Run, ContactsSettleAPileAndReportTheirState )

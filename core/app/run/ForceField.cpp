@@ -459,9 +459,9 @@ void ForceField::compute( const State& p, double t, double dt, std::uint64_t ste
     addForces( p, t, dt, step );
 }
 
-void ForceField::kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step )
+void ForceField::kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step, double pending_dt_half )
 {
-    kickDriftPredict( Exec(), p, dt, static_cast<bool>( _contacts ), _v_pred, _w_pred );
+    kickDriftPredict( Exec(), p, dt, static_cast<bool>( _contacts ), _v_pred, _w_pred, pending_dt_half );
     addForces( p, t, dt, step );
 }
 
@@ -574,6 +574,9 @@ void ForceField::saveTo( CheckpointState& c ) const
             c.walls = _contacts->exportWallHistory();
         }
         c.modules["contact"] = { _k_n };
+        const std::vector<double> groups = _contacts->scatterGroups(); // (contact.force_sum = "scatter")
+        if ( !groups.empty() )
+            c.modules["contact_scatter_groups"] = groups;
     }
     if ( _self_gravity && _refresh > 1 )
     {
@@ -583,7 +586,7 @@ void ForceField::saveTo( CheckpointState& c ) const
     }
 }
 
-void ForceField::restoreFrom( const CheckpointState& c, const State& p )
+void ForceField::restoreFrom( const CheckpointState& c, const State& p, const std::string& path )
 {
     if ( _contacts )
     {
@@ -596,6 +599,9 @@ void ForceField::restoreFrom( const CheckpointState& c, const State& p )
             _contacts->setMaterial( m );
         }
         _contacts->importHistory( c.contacts, c.walls );
+        const auto groups = c.modules.find( "contact_scatter_groups" );
+        if ( groups != c.modules.end() )
+            _contacts->setScatterGroups( groups->second, "'" + path + "' /checkpoint/modules/contact_scatter_groups" );
         _evaluated = false;
     }
     if ( _self_gravity )

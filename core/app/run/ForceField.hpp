@@ -38,8 +38,9 @@ class ForceField
     // The first half of a leapfrog step of length dt and the forces at its end, t: kick(dt/2),
     // drift(dt) and what compute() does, with the kick, the drift, the predicted velocities and the
     // zeroing in one pass (kernels/Leapfrog.hpp kickDriftPredict; the same bits as kick, drift,
-    // compute). The caller ends the step with kick(dt/2).
-    void kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step );
+    // compute). The caller ends the step with kick(dt/2), or leaves that kick pending and passes it
+    // to the next step as pending_dt_half (kickDriftPredict applies it first: the same bits).
+    void kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step, double pending_dt_half = 0.0 );
     // Time contacts and gravity by phase into these (null: untimed; core/PhaseTimers).
     void setTimers( PhaseTimers* timers );
 
@@ -100,7 +101,7 @@ class ForceField
     bool kNAutomatic() const { return _k_n_auto; } // k_N from the load estimate (contact.k_n_N_m = 0)
 
     void saveTo( CheckpointState& c ) const;
-    void restoreFrom( const CheckpointState& c, const State& p );
+    void restoreFrom( const CheckpointState& c, const State& p, const std::string& path );
 
   private:
     // compute() after the forces were zeroed and the velocities predicted.

@@ -175,6 +175,7 @@ class Simulation
                 summary.list_builds = _forces->contactStats()->builds - builds_start;
             _forces->setTimers( nullptr );
         }
+        applyPendingKick(); // (the state at the end of the run, written or not)
         summary.steps = _step - first_step;
 
         // Close with a complete set: diagnostics, snapshot and checkpoint of the final state. A run
@@ -323,7 +324,7 @@ class Simulation
         _resumed = true;
         // Forces and torques of the last step come from the file (not recomputed), and the contact
         // history and kept gravity from /checkpoint: bitwise resume.
-        _forces->restoreFrom( data.checkpoint, _state );
+        _forces->restoreFrom( data.checkpoint, _state, path );
         if ( _domain_decomposed )
             enterDomain( data.particles ); // (the history imported above seeds every rank's first build)
         makeModules( data.particles );
@@ -363,8 +364,17 @@ class Simulation
         _time += h;
         // (A domain-decomposed rank advances its ghosts' first half-step as their owners do, then
         // takes their rows from the owners: RankDomain.)
-        _forces->kickDriftAndCompute( _domain ? _state.withGhostsAsOwned() : _state, _time, h, _step + 1 );
-        kick( Exec(), _state, 0.5 * h );
+        const double pending = _pending_kick;
+        _pending_kick = 0.0;
+        _forces->kickDriftAndCompute( _domain ? _state.withGhostsAsOwned() : _state, _time, h, _step + 1, pending );
+        // The closing kick(h/2): left pending for the next step's first pass where nothing reads the
+        // velocities in between (no spin control, no rank domain; wholeState() applies it for every
+        // reader); the same bits either way. The health scan between reads x, f and v at the half
+        // step, which is finite where v is.
+        if ( _spin || _domain )
+            kick( Exec(), _state, 0.5 * h );
+        else
+            _pending_kick = 0.5 * h;
         stateChanged();
         Kokkos::fence();
         const double whole = std::chrono::duration<double>( std::chrono::steady_clock::now() - start ).count();
@@ -406,6 +416,7 @@ class Simulation
     // an uninterrupted one does).
     void calibrateStiffness( double at_s )
     {
+        applyPendingKick();
         const ContactStats* stats = _forces->contactStats();
         if ( !stats || !( stats->r_min > 0 ) )
             return;
@@ -526,6 +537,7 @@ class Simulation
     // rank's particles gathered (once per step, for the diagnostics, files and health dumps).
     const DeviceState& wholeState()
     {
+        applyPendingKick();
         if ( !_domain )
             return _state;
         if ( !_whole_fresh )
@@ -534,6 +546,14 @@ class Simulation
             _whole_fresh = true;
         }
         return _whole;
+    }
+    // The last step's closing kick, where step() left it pending: the velocities at the step's end.
+    void applyPendingKick()
+    {
+        if ( !( _pending_kick > 0.0 ) )
+            return;
+        kick( Exec(), _state, _pending_kick );
+        _pending_kick = 0.0;
     }
     void stateChanged()
     {
@@ -669,6 +689,7 @@ class Simulation
     std::uint64_t _steps_since_plan = 0;
     DeviceState _whole; // wholeState()'s gather of this step
     bool _whole_fresh = false;
+    double _pending_kick = 0.0; // s: the last step's closing kick(dt/2), not yet applied (step())
     std::unique_ptr<RunHealth> _health;
     std::uint64_t _scanned_step = std::numeric_limits<std::uint64_t>::max(); // the step whose state was scanned last
     double _r_min = 1.0;
