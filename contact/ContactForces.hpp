@@ -8,7 +8,8 @@
 //
 // Force sums (contact.force_sum). "gather" (the default): the pair kernel leaves each partner's
 // share per slot and the gather adds them per particle in owner id order. "scatter" (host only,
-// one rank): the owners fall into kScatterGroups fixed groups (NeighbourList.hpp), each evaluated
+// one rank): the owners fall into kScatterGroups groups of even cost, chosen from the run's first
+// list and then kept (NeighbourList.hpp ScatterGroups; in checkpoints), each evaluated
 // in order by one thread (the groups go to the threads as they come free), and each group adds its
 // owners' sums and partner terms at once to its own rows (PairList::received: one per owner and
 // per outside partner); the gather adds, per particle, its rows in group order. No per-slot share

@@ -117,7 +117,8 @@ std::vector<ConfigKey> contactConfigKeys()
         stringKey( "contact.force_sum", "gather",
                    "How each particle's contact force is summed. 'gather' = per particle, its own pairs, then those "
                    "it is partner of in owner id order: the same bits for every thread count (and Serial). "
-                   "'scatter' = the owners in 8 fixed groups, each adding its pairs' terms at once to its own "
+                   "'scatter' = the owners in 8 groups of even cost (chosen from the run's first list, kept in its "
+                   "checkpoints), each adding its pairs' terms at once to its own "
                    "rows (one per owner and per outside partner), each particle's rows then summed in group order: "
                    "up to 1.3x faster on contact-bound beds of 20,000-100,000 spheres (docs/performance.md), "
                    "also the same bits for every thread count (but not the gather's: round-off apart); at most 8 "
