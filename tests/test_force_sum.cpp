@@ -5,7 +5,8 @@
 // third step (the sum order does not depend on the list: a restart, which rebuilds it, gives an
 // uninterrupted run's bits), and also on one thread (Serial) against the test's threads (the groups
 // go to the threads as they come free, but each group's sums are its own); and the per-pair forces
-// of the stress analysis are there only where they were asked for.
+// of the stress analysis are there only where they were asked for. The groups are of even cost
+// and a checkpoint's are checked before they are taken.
 #include "ContactRig.hpp"
 
 #include <gtest/gtest.h>
@@ -170,4 +171,70 @@ TEST( ForceSum, ScatterHandlesFewerParticlesThanGroups )
             }
             EXPECT_EQ( gather.solver.stats().pair_contacts, std::size_t( n - 1 ) ) << n << " spheres";
         }
+}
+
+// The scatter's owner groups (NeighbourList.hpp ScatterGroups::balanced): ascending from 0 to the
+// owner count, each group's cost (an owner 1, a slot 2) within one owner's cost of an eighth of the
+// total, on a list whose first half of owners holds all the slots (equal owner counts would give
+// the first four groups 21 times the cost of the last four).
+TEST( ForceSum, ScatterGroupsAreOfEvenCost )
+{
+    const Index n = 800;
+    Kokkos::View<Index*, Kokkos::HostSpace> own( "own", n + 1 );
+    for ( Index i = 0; i < n; ++i )
+        own( i + 1 ) = own( i ) + ( i < n / 2 ? 10 : 0 );
+    const ScatterGroups g = ScatterGroups::balanced( own, n );
+    ASSERT_TRUE( g.cover( n ) );
+    EXPECT_FALSE( g.cover( n + 1 ) );
+    const double total = double( n ) + 2.0 * double( own( n ) ), largest_owner = 1.0 + 2.0 * 10.0;
+    for ( int k = 0; k < kScatterGroups; ++k )
+    {
+        ASSERT_LE( g.start[k], g.start[k + 1] ) << "group " << k;
+        const double cost =
+            double( g.start[k + 1] - g.start[k] ) + 2.0 * double( own( g.start[k + 1] ) - own( g.start[k] ) );
+        EXPECT_NEAR( cost, total / kScatterGroups, largest_owner ) << "group " << k;
+        for ( Index i = g.start[k]; i < g.start[k + 1]; ++i )
+            ASSERT_EQ( g.of( i ), k ) << "owner " << i;
+    }
+    EXPECT_EQ( g.start[0], 0u );
+}
+
+// A checkpoint's groups that are not 9 ascending whole numbers from 0 are refused, naming where
+// they came from; good ones are taken (and given back as they were).
+TEST( ForceSum, ScatterGroupsFromACheckpointAreChecked )
+{
+    ContactParams p;
+    p.scatter = true;
+    ContactSolver<ExecSpace> solver( p );
+    const std::vector<double> good = { 0, 3, 3, 7, 9, 12, 15, 18, 20 };
+    for ( const std::vector<double>& bad : std::vector<std::vector<double>>{ { 0, 3, 2, 7, 9, 12, 15, 18, 20 },
+                                                                             { 1, 3, 3, 7, 9, 12, 15, 18, 20 },
+                                                                             { 0, 3, 3.5, 7, 9, 12, 15, 18, 20 },
+                                                                             { 0, 3, 7, 9, 12, 15, 18, 20 },
+                                                                             { 0, -1, 3, 7, 9, 12, 15, 18, 20 } } )
+    {
+        try
+        {
+            solver.setScatterGroups( bad, "'cp.h5' /checkpoint/modules/contact_scatter_groups" );
+            ADD_FAILURE() << "accepted a bad set";
+        }
+        catch ( const std::runtime_error& e )
+        {
+            EXPECT_NE( std::string( e.what() ).find( "'cp.h5' /checkpoint/modules/contact_scatter_groups" ),
+                       std::string::npos )
+                << e.what();
+            EXPECT_NE( std::string( e.what() ).find( "ascending" ), std::string::npos ) << e.what();
+        }
+    }
+    EXPECT_TRUE( solver.scatterGroups().empty() ); // (no list built: none chosen)
+    // Good ones are kept through the first evaluation (not chosen again from its list).
+    solver.setScatterGroups( good, "test" );
+    HostState h = spheres( 20, 0.5, 1.0 );
+    for ( Index i = 0; i < 20; ++i )
+        h.x( i, 0 ) = 0.999 * double( i );
+    auto state = copyState<MemSpace>( h );
+    Kokkos::View<double*[3], MemSpace> v_pred( "v_pred", 20 ), w_pred( "w_pred", 20 );
+    solver.addForces( ExecSpace(), state, v_pred, w_pred, 0.0, 0.0 );
+    EXPECT_EQ( solver.scatterGroups(), good );
+    EXPECT_EQ( solver.stats().pair_contacts, 19u );
 }
