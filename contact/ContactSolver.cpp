@@ -187,8 +187,7 @@ void ContactSolver<ExecSpace>::setScatterGroups( const std::vector<double>& star
     bool ok = starts.size() == std::size_t( kScatterGroups + 1 ) && starts[0] == 0.0;
     for ( std::size_t k = 0; ok && k < starts.size(); ++k )
     {
-        ok = starts[k] >= 0 && starts[k] < 9.0e15 && starts[k] == std::floor( starts[k] ) &&
-             ( k == 0 || starts[k] >= starts[k - 1] );
+        ok = starts[k] < 9.0e15 && starts[k] == std::floor( starts[k] ) && ( k == 0 || starts[k] >= starts[k - 1] );
         if ( ok )
             g.start[k] = static_cast<Index>( starts[k] );
     }

@@ -241,7 +241,8 @@ TEST( Leapfrog, EnergyAndMomentumOfACloud )
 }
 
 // The run's step fuses kick, drift, the predicted velocities and the zeroing into one kernel
-// (kickDriftPredict); it must give the bits of the four separate kernels, ghosts included.
+// (kickDriftPredict), with the last step's closing kick where it was left pending; it must give the
+// bits of the separate kernels, ghosts included.
 TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
 {
     const Index n = 257, n_ghost = 31;
@@ -260,31 +261,34 @@ TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
         }
     }
     const double dt = 0.37;
-    for ( const bool predict : { true, false } )
-    {
-        State a = copyState<test::MemSpace>( h ), b = copyState<test::MemSpace>( h );
-        a.resize( n - n_ghost, n_ghost ); // the last rows as ghosts: the same data in both states
-        b.resize( n - n_ghost, n_ghost );
-        AccView va( "va", n ), wa( "wa", n ), vb( "vb", n ), wb( "wb", n );
-        kick( test::ExecSpace(), a, 0.5 * dt );
-        drift( test::ExecSpace(), a, dt );
-        if ( predict )
-            predictVelocities( test::ExecSpace(), a, dt, va, wa );
-        zeroForces( test::ExecSpace(), a );
-        kickDriftPredict( test::ExecSpace(), b, dt, predict, vb, wb );
-        const std::vector<std::pair<AccView, AccView>> pairs = {
-            { a.x, b.x }, { a.v, b.v }, { a.omega, b.omega }, { a.force, b.force }, { a.torque, b.torque },
-            { va, vb },   { wa, wb } };
-        for ( const auto& [ua, ub] : pairs )
+    for ( const double pending : { 0.0, 0.29 } )
+        for ( const bool predict : { true, false } )
         {
-            auto ha = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ua );
-            auto hb = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ub );
-            for ( Index i = 0; i < n; ++i )
-                for ( int d = 0; d < 3; ++d )
-                    ASSERT_EQ( ha( i, d ), hb( i, d ) )
-                        << ua.label() << " of particle " << i << ", predict " << predict;
+            State a = copyState<test::MemSpace>( h ), b = copyState<test::MemSpace>( h );
+            a.resize( n - n_ghost, n_ghost ); // the last rows as ghosts: the same data in both states
+            b.resize( n - n_ghost, n_ghost );
+            AccView va( "va", n ), wa( "wa", n ), vb( "vb", n ), wb( "wb", n );
+            if ( pending > 0 )
+                kick( test::ExecSpace(), a, pending );
+            kick( test::ExecSpace(), a, 0.5 * dt );
+            drift( test::ExecSpace(), a, dt );
+            if ( predict )
+                predictVelocities( test::ExecSpace(), a, dt, va, wa );
+            zeroForces( test::ExecSpace(), a );
+            kickDriftPredict( test::ExecSpace(), b, dt, predict, vb, wb, pending );
+            const std::vector<std::pair<AccView, AccView>> pairs = {
+                { a.x, b.x }, { a.v, b.v }, { a.omega, b.omega }, { a.force, b.force }, { a.torque, b.torque },
+                { va, vb },   { wa, wb } };
+            for ( const auto& [ua, ub] : pairs )
+            {
+                auto ha = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ua );
+                auto hb = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ub );
+                for ( Index i = 0; i < n; ++i )
+                    for ( int d = 0; d < 3; ++d )
+                        ASSERT_EQ( ha( i, d ), hb( i, d ) )
+                            << ua.label() << " of particle " << i << ", predict " << predict << ", pending " << pending;
+            }
         }
-    }
 }
 
 #if defined( KOKKOS_ENABLE_SERIAL )

@@ -416,7 +416,6 @@ class Simulation
     // an uninterrupted one does).
     void calibrateStiffness( double at_s )
     {
-        applyPendingKick();
         const ContactStats* stats = _forces->contactStats();
         if ( !stats || !( stats->r_min > 0 ) )
             return;
