@@ -23,5 +23,5 @@ set_tests_properties(peer_bench_tiny PROPERTIES LABELS unit ENVIRONMENT "OMP_PRO
 # The machine's cache levels and memory rate as a kernel sees them (docs/performance.md).
 add_executable(rubble-memory-probe memory_probe.cpp)
 rubble_project_warnings(rubble-memory-probe)
-add_test(NAME memory_probe_tiny COMMAND rubble-memory-probe --max-mb 1)
+add_test(NAME memory_probe_tiny COMMAND rubble-memory-probe --max-mb 1 --cores)
 set_tests_properties(memory_probe_tiny PROPERTIES LABELS unit)

@@ -2,10 +2,15 @@
 // per particle"): for working sets of 64 KB to --max-mb, the latency of a dependent load (a
 // pointer chase over one pointer per 64-byte line in a random cyclic order: where the latency
 // jumps, a cache level ends) and the rate of a streaming read (8 independent sums). A VM often
-// reports no cache sizes; this measures what they are in effect.
+// reports no cache sizes; this measures what they are in effect. With --cores, also what two
+// threads on two cores pay to share data (docs/performance.md, "Two threads, two cache domains"):
+// the round trip of a cache line between them, and the rate at which one reads lines the other
+// has just written, against re-reading them itself: where the two cores share no cache, both
+// are several times worse, and a kernel's threads had better keep to their own particles.
 //
-//   rubble-memory-probe [--max-mb 256]
+//   rubble-memory-probe [--max-mb 256] [--cores]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -13,7 +18,13 @@
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <vector>
+
+#if defined( __linux__ )
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 namespace
 {
@@ -63,18 +74,103 @@ double streamRate( std::size_t bytes )
         std::abort();
     return double( reps ) * double( bytes ) / ( t1 - t0 ) / 1e9;
 }
+// Puts the calling thread on CPU `cpu` where the system allows it (else leaves it to the scheduler:
+// two busy threads on two free cores land on both anyway).
+void pinTo( int cpu )
+{
+#if defined( __linux__ )
+    cpu_set_t set;
+    CPU_ZERO( &set );
+    CPU_SET( cpu, &set );
+    pthread_setaffinity_np( pthread_self(), sizeof set, &set );
+#else
+    (void)cpu;
+#endif
+}
+
+// ns for a cache line to go from one core to the other and back (two threads, one flag).
+double roundTrip()
+{
+    alignas( 64 ) std::atomic<int> flag{ 0 };
+    const int n = 200'000;
+    std::thread other(
+        [&]
+        {
+            pinTo( 1 );
+            for ( int k = 0; k < n; ++k )
+            {
+                while ( flag.load( std::memory_order_acquire ) != 2 * k + 1 )
+                {
+                }
+                flag.store( 2 * k + 2, std::memory_order_release );
+            }
+        } );
+    const double t0 = seconds();
+    for ( int k = 0; k < n; ++k )
+    {
+        flag.store( 2 * k + 1, std::memory_order_release );
+        while ( flag.load( std::memory_order_acquire ) != 2 * k + 2 )
+        {
+        }
+    }
+    const double t1 = seconds();
+    other.join();
+    return ( t1 - t0 ) / n * 1e9;
+}
+
+// GB/s of reading `bytes` (one load per line, 8 independent sums) that the other core has just
+// written, and of reading them once more (then from this core's own caches).
+void readOthersLines( std::size_t bytes, double& from_other, double& again )
+{
+    std::vector<double> a( bytes / sizeof( double ), 0.0 );
+    std::atomic<int> stage{ 0 };
+    std::thread writer(
+        [&]
+        {
+            pinTo( 1 );
+            std::fill( a.begin(), a.end(), 1.0 );
+            stage.store( 1, std::memory_order_release );
+            while ( stage.load( std::memory_order_acquire ) != 2 ) // (stays on its core meanwhile)
+            {
+            }
+        } );
+    while ( stage.load( std::memory_order_acquire ) != 1 )
+    {
+    }
+    const auto read = [&]
+    {
+        double s[8] = {};
+        const double t0 = seconds();
+        for ( std::size_t i = 0; i + 64 <= a.size(); i += 64 ) // 8 lines per round, one load each
+            for ( int l = 0; l < 8; ++l )
+                s[l] += a[i + 8 * l];
+        const double t1 = seconds();
+        if ( std::accumulate( s, s + 8, 0.0 ) < 0.0 )
+            std::abort();
+        return double( bytes ) / ( t1 - t0 ) / 1e9;
+    };
+    from_other = read();
+    again = read();
+    stage.store( 2, std::memory_order_release );
+    writer.join();
+}
 } // namespace
 
 int main( int argc, char** argv )
 {
     long max_mb = 256;
+    bool cores = false;
     for ( int k = 1; k < argc; ++k )
     {
         if ( std::strcmp( argv[k], "--max-mb" ) == 0 && k + 1 < argc )
             max_mb = std::atol( argv[++k] );
+        else if ( std::strcmp( argv[k], "--cores" ) == 0 )
+            cores = true;
         else
         {
-            std::fprintf( stderr, "rubble-memory-probe: unknown argument '%s' (accepted: --max-mb MB, default 256)\n",
+            std::fprintf( stderr,
+                          "rubble-memory-probe: unknown argument '%s' (accepted: --max-mb MB, default 256; "
+                          "--cores)\n",
                           argv[k] );
             return 2;
         }
@@ -87,5 +183,21 @@ int main( int argc, char** argv )
     std::printf( "%10s %14s %14s\n", "working set", "load latency", "stream read" );
     for ( std::size_t kb = 64; kb <= std::size_t( max_mb ) * 1024; kb *= 2 )
         std::printf( "%7zu KB %11.1f ns %9.1f GB/s\n", kb, chaseLatency( kb * 1024 ), streamRate( kb * 1024 ) );
+    if ( !cores )
+        return 0;
+    if ( std::thread::hardware_concurrency() < 2 )
+    {
+        std::printf( "--cores: one CPU only, nothing to measure\n" );
+        return 0;
+    }
+    pinTo( 0 );
+    std::printf( "\ntwo cores (CPUs 0 and 1): a cache line's round trip %.0f ns\n", roundTrip() );
+    std::printf( "%10s %22s %22s\n", "written", "read by the other core", "read again by it" );
+    for ( std::size_t kb = 256; kb <= std::min<std::size_t>( 16384, std::size_t( max_mb ) * 1024 ); kb *= 4 )
+    {
+        double other = 0, again = 0;
+        readOthersLines( kb * 1024, other, again );
+        std::printf( "%7zu KB %17.1f GB/s %17.1f GB/s\n", kb, other, again );
+    }
     return 0;
 }
