@@ -32,11 +32,12 @@ find_package(tomlplusplus 3 REQUIRED)
 #  -ffp-contract=off: no fused multiply-adds, so vectorised and scalar code give the same bits.
 #  -fno-trapping-math: no code traps floating-point exceptions, and without it GCC will not turn the
 #    contact law's selects into branch-free code (a division it may not speculate). Values unchanged.
-#  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt) and the contact kernels
-#    (contact/CMakeLists.txt) are compiled with -march=native, the vector units of the build
-#    machine: the walk 2.5x faster here, the contact law in batches of 16 lanes (AVX2 or wider;
+#  RUBBLE_NATIVE (default ON): the tree walk (tree/CMakeLists.txt), the contact kernels
+#    (contact/CMakeLists.txt) and the leapfrog's passes (core/app/run/CMakeLists.txt) are compiled
+#    with -march=native, the vector units of the build machine: the walk 2.5x faster here, the
+#    contact law in batches of 16 lanes (AVX2 or wider), the integration pass 2.4x (AVX-512;
 #    docs/performance.md). The same bits either way. OFF for a binary that must run on other CPUs.
-option(RUBBLE_NATIVE "Compile the tree walk and the contact kernels for this machine's CPU (-march=native)" ON)
+option(RUBBLE_NATIVE "Compile the tree walk, the contact kernels and the leapfrog's passes for this machine's CPU (-march=native)" ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
   add_compile_options(-fno-math-errno -ffp-contract=off -fno-trapping-math)
 endif()

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 using namespace rubble;
 using State = ParticleState<test::MemSpace>;
@@ -241,11 +243,13 @@ TEST( Leapfrog, EnergyAndMomentumOfACloud )
 }
 
 // The run's step fuses kick, drift, the predicted velocities and the zeroing into one kernel
-// (kickDriftPredict), with the last step's closing kick where it was left pending; it must give the
-// bits of the separate kernels, ghosts included.
-TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
+// (kickDriftPredict), with the last step's closing kick where it was left pending; on the host it
+// and kick take blocks of particles as flat arrays (vector lanes). Both must give the bits of the
+// per-particle updates (LeapfrogParticles, one particle at a time on the host), ghosts included,
+// with a block left part-full (226 owned particles: 3 blocks of 64 and 34).
+TEST( Leapfrog, FusedFirstHalfGivesThePerParticleBits )
 {
-    const Index n = 257, n_ghost = 31;
+    const Index n = 257, n_ghost = 31, n_owned = n - n_ghost;
     HostState h = uniformBall( n, 100.0, 1.0, 1e9, 21 );
     Random rng( 5 );
     for ( Index i = 0; i < n; ++i )
@@ -261,12 +265,31 @@ TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
         }
     }
     const double dt = 0.37;
-    for ( const double pending : { 0.0, 0.29 } )
+    using HostVec = Kokkos::View<double* [3], Kokkos::HostSpace>;
+    for ( const double pending : { 0.0, 0.29, 0.5 * dt } ) // (none, its own factors, the step's factors)
         for ( const bool predict : { true, false } )
         {
+            // The reference: one particle at a time.
+            HostState r = copyState<Kokkos::HostSpace>( h );
+            r.resize( n_owned, n_ghost );
+            HostVec vr( "vr", n ), wr( "wr", n );
+            const LeapfrogParticles<Kokkos::HostSpace> lp( r );
+            for ( Index i = 0; i < n_owned; ++i )
+            {
+                if ( pending > 0 )
+                    lp.kick( i, pending );
+                lp.kick( i, 0.5 * dt );
+                lp.drift( i, dt );
+                if ( predict )
+                    lp.predict( i, 0.5 * dt, true, vr, wr );
+                lp.zero( i );
+            }
+            for ( Index i = n_owned; predict && i < n; ++i )
+                lp.predict( i, 0.5 * dt, false, vr, wr );
+            // The separate kernels and the fused one (the last rows ghosts: the same data in all).
             State a = copyState<test::MemSpace>( h ), b = copyState<test::MemSpace>( h );
-            a.resize( n - n_ghost, n_ghost ); // the last rows as ghosts: the same data in both states
-            b.resize( n - n_ghost, n_ghost );
+            a.resize( n_owned, n_ghost );
+            b.resize( n_owned, n_ghost );
             AccView va( "va", n ), wa( "wa", n ), vb( "vb", n ), wb( "wb", n );
             if ( pending > 0 )
                 kick( test::ExecSpace(), a, pending );
@@ -276,17 +299,25 @@ TEST( Leapfrog, FusedFirstHalfGivesTheSeparateKernelsBits )
                 predictVelocities( test::ExecSpace(), a, dt, va, wa );
             zeroForces( test::ExecSpace(), a );
             kickDriftPredict( test::ExecSpace(), b, dt, predict, vb, wb, pending );
-            const std::vector<std::pair<AccView, AccView>> pairs = {
-                { a.x, b.x }, { a.v, b.v }, { a.omega, b.omega }, { a.force, b.force }, { a.torque, b.torque },
-                { va, vb },   { wa, wb } };
-            for ( const auto& [ua, ub] : pairs )
+            const std::vector<std::tuple<HostVec, AccView, AccView>> fields = { { r.x, a.x, b.x },
+                                                                                { r.v, a.v, b.v },
+                                                                                { r.omega, a.omega, b.omega },
+                                                                                { vr, va, vb },
+                                                                                { wr, wa, wb },
+                                                                                { r.force, a.force, b.force },
+                                                                                { r.torque, a.torque, b.torque } };
+            for ( const auto& [ur, ua, ub] : fields )
             {
                 auto ha = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ua );
                 auto hb = Kokkos::create_mirror_view_and_copy( Kokkos::HostSpace(), ub );
                 for ( Index i = 0; i < n; ++i )
                     for ( int d = 0; d < 3; ++d )
-                        ASSERT_EQ( ha( i, d ), hb( i, d ) )
-                            << ua.label() << " of particle " << i << ", predict " << predict << ", pending " << pending;
+                    {
+                        ASSERT_EQ( ur( i, d ), ha( i, d ) ) << ua.label() << " (separate kernels) of particle " << i
+                                                            << ", predict " << predict << ", pending " << pending;
+                        ASSERT_EQ( ur( i, d ), hb( i, d ) ) << ub.label() << " (fused) of particle " << i
+                                                            << ", predict " << predict << ", pending " << pending;
+                    }
             }
         }
 }

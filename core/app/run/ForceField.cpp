@@ -465,6 +465,8 @@ void ForceField::kickDriftAndCompute( const State& p, double t, double dt, std::
     addForces( p, t, dt, step );
 }
 
+void ForceField::kick( const State& p, double dt_half ) const { rubble::kick( Exec(), p, dt_half ); }
+
 void ForceField::addForces( const State& p, double t, double dt, std::uint64_t step )
 {
     Exec space;

@@ -41,6 +41,9 @@ class ForceField
     // compute). The caller ends the step with kick(dt/2), or leaves that kick pending and passes it
     // to the next step as pending_dt_half (kickDriftPredict applies it first: the same bits).
     void kickDriftAndCompute( const State& p, double t, double dt, std::uint64_t step, double pending_dt_half = 0.0 );
+    // The step's closing kick(dt_half) (kernels/Leapfrog.hpp kick), compiled here with the first
+    // half's vector flags (core/app/run/CMakeLists.txt).
+    void kick( const State& p, double dt_half ) const;
     // Time contacts and gravity by phase into these (null: untimed; core/PhaseTimers).
     void setTimers( PhaseTimers* timers );
 

@@ -372,7 +372,7 @@ class Simulation
         // reader); the same bits either way. The health scan between reads x, f and v at the half
         // step, which is finite where v is.
         if ( _spin || _domain )
-            kick( Exec(), _state, 0.5 * h );
+            _forces->kick( _state, 0.5 * h );
         else
             _pending_kick = 0.5 * h;
         stateChanged();
@@ -551,7 +551,7 @@ class Simulation
     {
         if ( !( _pending_kick > 0.0 ) )
             return;
-        kick( Exec(), _state, _pending_kick );
+        _forces->kick( _state, _pending_kick );
         _pending_kick = 0.0;
     }
     void stateChanged()
