@@ -249,7 +249,8 @@ ContactCounts evaluatePairSlotsOneByOne( const ExecSpace& space, const Model& mo
 // The same with the touching slots of kOwnersPerItem consecutive owners gathered into batches of W
 // (ContactLanes.hpp), in slot order, so that each owner's sum and each partner's share get the same
 // terms in the same order. prefetch: the histories are streamed ahead (SlotPrefetch.hpp; for a long
-// list, ContactSolver decides).
+// list, ContactSolver decides), and with the scatter each touching slot's partner row is asked for
+// as the slot enters a batch (its addition waits for the batch's law: 100k bed, 1 thread, -2%).
 template <int W, class ExecSpace, class Model, class MemSpace = typename ExecSpace::memory_space>
 ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& model, const ParticleState<MemSpace>& p,
                                         const Kokkos::View<double* [3], MemSpace>& v,
@@ -327,6 +328,8 @@ ContactCounts evaluatePairSlotsInLanes( const ExecSpace& space, const Model& mod
                 b.in.mi[n] = mi;
                 b.in.mj[n] = d.mass( j );
                 b.hist.put( n, d.hist( s ) );
+                if ( prefetch && terms.scatter ) // (the partner's row, added to when the batch is flushed)
+                    prefetchLine( reinterpret_cast<std::uintptr_t>( &d.received( d.slot_row( s ), 0 ) ) );
                 slot[n] = s;
                 who[n] = int( i - i0 );
                 if ( ++n == W )
