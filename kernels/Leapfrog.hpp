@@ -81,6 +81,15 @@ struct LeapfrogParticles
 // pass took 0.154 -> 0.064 s per 1000 steps on 2 threads with AVX-512, docs/performance.md): each
 // element gets the operations of LeapfrogParticles in the same order, so the same bits.
 inline constexpr int kParticleBlock = 64;
+// kick() alone takes the block form where it is compiled with AVX2 or wider (RUBBLE_NATIVE): with
+// SSE2's two lanes the per-particle kick was the faster (perf leapfrog_step, 100k particles, 2
+// threads: 2.8e8 against 2.5e8 particle-steps/s; with AVX-512 4.2e8). The fused pass takes it
+// always (SSE2: 0.150 -> 0.088 s per 1000 steps of the 20k peer bed).
+#if defined( __AVX2__ )
+inline constexpr bool kKickInBlocks = true;
+#else
+inline constexpr bool kKickInBlocks = false;
+#endif
 
 // Whether these [n][3] arrays can be taken as flat arrays (rows of 3, no padding).
 template <class... Views>
@@ -127,7 +136,7 @@ template <class ExecSpace, class MemSpace>
 void kick( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt_half )
 {
     const LeapfrogParticles<MemSpace> lp( p );
-    if constexpr ( std::is_same<MemSpace, Kokkos::HostSpace>::value )
+    if constexpr ( kKickInBlocks && std::is_same<MemSpace, Kokkos::HostSpace>::value )
         if ( flatRowsOfThree( p.v, p.omega, p.force, p.torque ) )
         {
             double* const v = p.v.data();
