@@ -120,6 +120,31 @@ struct BlockFactors
     }
 };
 
+// The state's [n][3] rows and per-particle numbers as flat arrays (where flatRowsOfThree holds).
+template <class MemSpace>
+struct FlatRows
+{
+    double *x, *v, *w, *f, *t;
+    const double *m, *inertia;
+    explicit FlatRows( const ParticleState<MemSpace>& p )
+        : x( p.x.data() ), v( p.v.data() ), w( p.omega.data() ), f( p.force.data() ), t( p.torque.data() ),
+          m( p.mass.data() ), inertia( p.inertia.data() )
+    {
+    }
+};
+
+// Runs body(i0, len) over particles 0 .. n - 1 in blocks of kParticleBlock (the last part-full).
+template <class ExecSpace, class Body>
+void forParticleBlocks( const ExecSpace& space, const char* label, const Index n, const Body& body )
+{
+    Kokkos::parallel_for(
+        label, Kokkos::RangePolicy<ExecSpace>( space, 0, ( n + kParticleBlock - 1 ) / kParticleBlock ),
+        KOKKOS_LAMBDA( const Index block ) {
+            const Index i0 = block * kParticleBlock;
+            body( i0, int( i0 + kParticleBlock < n ? kParticleBlock : n - i0 ) );
+        } );
+}
+
 // The kick of nq elements: v += a f, w += b t.
 KOKKOS_INLINE_FUNCTION void kickElements( const int nq, const double* __restrict__ a, const double* __restrict__ b,
                                           double* __restrict__ v, double* __restrict__ w, const double* __restrict__ f,
@@ -139,23 +164,13 @@ void kick( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt_h
     if constexpr ( kKickInBlocks && std::is_same<MemSpace, Kokkos::HostSpace>::value )
         if ( flatRowsOfThree( p.v, p.omega, p.force, p.torque ) )
         {
-            double* const v = p.v.data();
-            double* const w = p.omega.data();
-            const double* const f = p.force.data();
-            const double* const t = p.torque.data();
-            const double* const m = p.mass.data();
-            const double* const inertia = p.inertia.data();
-            const Index n = p.numOwned();
-            Kokkos::parallel_for(
-                "rubble::Leapfrog::kick",
-                Kokkos::RangePolicy<ExecSpace>( space, 0, ( n + kParticleBlock - 1 ) / kParticleBlock ),
-                KOKKOS_LAMBDA( const Index block ) {
-                    const Index i0 = block * kParticleBlock;
-                    const int len = int( i0 + kParticleBlock < n ? kParticleBlock : n - i0 );
+            const FlatRows<MemSpace> r( p );
+            forParticleBlocks(
+                space, "rubble::Leapfrog::kick", p.numOwned(), KOKKOS_LAMBDA( const Index i0, const int len ) {
                     BlockFactors k;
-                    k.set( m, inertia, i0, len, dt_half );
+                    k.set( r.m, r.inertia, i0, len, dt_half );
                     const Index q0 = 3 * i0;
-                    kickElements( 3 * len, k.a, k.b, v + q0, w + q0, f + q0, t + q0 );
+                    kickElements( 3 * len, k.a, k.b, r.v + q0, r.w + q0, r.f + q0, r.t + q0 );
                 } );
             return;
         }
@@ -237,44 +252,30 @@ template <class ExecSpace, class MemSpace, class VecView>
 void kickDriftPredictInBlocks( const ExecSpace& space, const ParticleState<MemSpace>& p, double dt, bool predict,
                                const VecView& v_pred, const VecView& w_pred, double pending_dt_half )
 {
-    double* const x = p.x.data();
-    double* const v = p.v.data();
-    double* const w = p.omega.data();
-    double* const f = p.force.data();
-    double* const t = p.torque.data();
-    const double* const m = p.mass.data();
-    const double* const inertia = p.inertia.data();
+    const FlatRows<MemSpace> r( p );
     double* const vp = v_pred.data();
     double* const wp = w_pred.data();
     const double dt_half = 0.5 * dt;
     const bool pending = pending_dt_half > 0.0;
     const bool same = pending_dt_half == dt_half; // (then the pending kick's factors are the kick's)
-    const Index n = p.numOwned();
-    Kokkos::parallel_for(
-        "rubble::Leapfrog::kickDriftPredict",
-        Kokkos::RangePolicy<ExecSpace>( space, 0, ( n + kParticleBlock - 1 ) / kParticleBlock ),
-        KOKKOS_LAMBDA( const Index block ) {
-            const Index i0 = block * kParticleBlock;
-            const int len = int( i0 + kParticleBlock < n ? kParticleBlock : n - i0 );
+    forParticleBlocks(
+        space, "rubble::Leapfrog::kickDriftPredict", p.numOwned(), KOKKOS_LAMBDA( const Index i0, const int len ) {
             BlockFactors k, k_p;
-            k.set( m, inertia, i0, len, dt_half );
+            k.set( r.m, r.inertia, i0, len, dt_half );
             if ( pending && !same )
-                k_p.set( m, inertia, i0, len, pending_dt_half );
+                k_p.set( r.m, r.inertia, i0, len, pending_dt_half );
             const BlockFactors& kp = same ? k : k_p;
             const Index q0 = 3 * i0;
             const int nq = 3 * len;
+            double *x = r.x + q0, *v = r.v + q0, *w = r.w + q0, *f = r.f + q0, *t = r.t + q0;
             if ( predict && pending )
-                firstHalfElements<true, true>( nq, dt, k.a, k.b, kp.a, kp.b, x + q0, v + q0, w + q0, f + q0, t + q0,
-                                               vp + q0, wp + q0 );
+                firstHalfElements<true, true>( nq, dt, k.a, k.b, kp.a, kp.b, x, v, w, f, t, vp + q0, wp + q0 );
             else if ( predict )
-                firstHalfElements<true, false>( nq, dt, k.a, k.b, kp.a, kp.b, x + q0, v + q0, w + q0, f + q0, t + q0,
-                                                vp + q0, wp + q0 );
+                firstHalfElements<true, false>( nq, dt, k.a, k.b, kp.a, kp.b, x, v, w, f, t, vp + q0, wp + q0 );
             else if ( pending )
-                firstHalfElements<false, true>( nq, dt, k.a, k.b, kp.a, kp.b, x + q0, v + q0, w + q0, f + q0, t + q0,
-                                                nullptr, nullptr );
+                firstHalfElements<false, true>( nq, dt, k.a, k.b, kp.a, kp.b, x, v, w, f, t, nullptr, nullptr );
             else
-                firstHalfElements<false, false>( nq, dt, k.a, k.b, kp.a, kp.b, x + q0, v + q0, w + q0, f + q0, t + q0,
-                                                 nullptr, nullptr );
+                firstHalfElements<false, false>( nq, dt, k.a, k.b, kp.a, kp.b, x, v, w, f, t, nullptr, nullptr );
         } );
 }
 
