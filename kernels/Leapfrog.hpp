@@ -78,7 +78,7 @@ struct LeapfrogParticles
 // The host passes below take a block of kParticleBlock particles at a time, their [n][3] arrays as
 // flat arrays of 3n numbers (each component one element), so that the compiler vectorises the
 // updates (it does not vectorise the per-particle form's loops of three; the 20k peer bed's fused
-// pass took 0.154 -> 0.064 s per 1000 steps on 2 threads with AVX-512, docs/performance.md): each
+// pass took 0.159 -> 0.064 s per 1000 steps on 2 threads with AVX-512, docs/performance.md): each
 // element gets the operations of LeapfrogParticles in the same order, so the same bits.
 inline constexpr int kParticleBlock = 64;
 // kick() alone takes the block form where it is compiled with AVX2 or wider (RUBBLE_NATIVE): with
