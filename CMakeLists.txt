@@ -57,6 +57,7 @@ message(STATUS "rubble: MPI ${RUBBLE_WITH_MPI} (RUBBLE_ENABLE_MPI=${RUBBLE_ENABL
 
 include(RubbleBackends)   # RUBBLE_TEST_BACKENDS from the Kokkos build
 include(RubbleWarnings)   # rubble_project_warnings(target)
+include(RubbleNative)     # rubble_native_sources(file ...): -march=native under RUBBLE_NATIVE
 
 # ---- version header --------------------------------------------------------------------------
 # Written at configure time and refreshed by every build (cmake/WriteVersion.cmake), so outputs name

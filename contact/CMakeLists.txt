@@ -10,7 +10,4 @@ add_library(rubble_contact CellList.cpp NeighbourList.cpp WallList.cpp ContactHi
             StiffnessAdvisor.cpp RigidMotionFit.cpp FlyerClearance.cpp)
 target_link_libraries(rubble_contact PUBLIC rubble_core)
 rubble_project_warnings(rubble_contact)
-if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  # The contact law in vector lanes (ContactLanes.hpp; the top-level CMakeLists.txt).
-  set_source_files_properties(ContactSolver.cpp PROPERTIES COMPILE_OPTIONS -march=native)
-endif()
+rubble_native_sources(ContactSolver.cpp) # the contact law in vector lanes (ContactLanes.hpp)

@@ -4,11 +4,9 @@ find_package(benchmark REQUIRED)
 add_executable(rubble-bench BenchMain.cpp bench_core.cpp bench_gravity.cpp bench_contact.cpp bench_analysis.cpp)
 target_link_libraries(rubble-bench PRIVATE rubble_core rubble_kernels rubble_tree rubble_contact rubble_pile benchmark::benchmark)
 rubble_project_warnings(rubble-bench)
-if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  # The leapfrog's passes as the run compiles them (core/app/run/CMakeLists.txt; contact kernels and
-  # the tree walk come compiled so from their libraries).
-  set_source_files_properties(bench_core.cpp PROPERTIES COMPILE_OPTIONS -march=native)
-endif()
+# The leapfrog's passes as the run compiles them (core/app/run/CMakeLists.txt; the contact kernels
+# and the tree walk come compiled so from their libraries).
+rubble_native_sources(bench_core.cpp)
 set(_threads "")
 if(Kokkos_ENABLE_OPENMP)
   set(_threads --kokkos-threads=2)

@@ -189,10 +189,8 @@ set_tests_properties(run_signal_resume PROPERTIES LABELS unit SKIP_RETURN_CODE 7
 rubble_add_test(test_contact_laws SOURCES test_contact_laws.cpp test_contact_frame.cpp test_contact_lanes.cpp
                 test_force_sum.cpp LABELS physics
                 LIBS rubble_contact rubble_kernels)
-if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  # The branch-free law in the vector code that the kernels run (contact/CMakeLists.txt).
-  set_source_files_properties(test_contact_lanes.cpp PROPERTIES COMPILE_OPTIONS -march=native)
-endif()
+# The branch-free law in the vector code that the kernels run (contact/CMakeLists.txt).
+rubble_native_sources(test_contact_lanes.cpp)
 rubble_add_test(test_contact_detection SOURCES test_contact_detection.cpp LABELS unit LIBS rubble_contact rubble_kernels
                 rubble_analysis)
 rubble_add_test(test_tree_gravity SOURCES test_tree_gravity.cpp LABELS physics LIBS rubble_tree rubble_kernels)

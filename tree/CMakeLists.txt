@@ -3,7 +3,4 @@
 add_library(rubble_tree TreeGravity.cpp)
 target_link_libraries(rubble_tree PUBLIC rubble_core)
 rubble_project_warnings(rubble_tree)
-if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  # The walk's vector loops (see the top-level CMakeLists.txt for why only here).
-  set_source_files_properties(TreeGravity.cpp PROPERTIES COMPILE_OPTIONS -march=native)
-endif()
+rubble_native_sources(TreeGravity.cpp) # the walk's vector loops (the top-level CMakeLists.txt)

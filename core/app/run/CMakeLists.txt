@@ -7,8 +7,6 @@ add_library(rubble_run ForceField.cpp RankPartition.cpp RankHalo.cpp RankMigrati
             ForceFieldParams.cpp)
 target_link_libraries(rubble_run PUBLIC rubble_core rubble_kernels rubble_tree rubble_contact rubble_analysis)
 rubble_project_warnings(rubble_run)
-if(RUBBLE_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT Kokkos_ENABLE_CUDA)
-  # The leapfrog's host passes in vector lanes (kernels/Leapfrog.hpp, instantiated here by
-  # ForceField's first half and closing kick; the top-level CMakeLists.txt).
-  set_source_files_properties(ForceField.cpp PROPERTIES COMPILE_OPTIONS -march=native)
-endif()
+# The leapfrog's host passes in vector lanes (kernels/Leapfrog.hpp, instantiated here by ForceField's
+# first half and closing kick).
+rubble_native_sources(ForceField.cpp)
